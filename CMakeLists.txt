@@ -22,6 +22,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(hwy REQUIRED)
 find_package(TBB REQUIRED)
 if(DTRAJ_BUILD_APP)
@@ -64,10 +65,11 @@ endif()
 
 # --- the engine -------------------------------------------------------------
 add_subdirectory(kernel)
+add_subdirectory(geometry)
 add_subdirectory(io)
 
 add_library(dtraj INTERFACE)
-target_link_libraries(dtraj INTERFACE dtraj::kernel dtraj::io)
+target_link_libraries(dtraj INTERFACE dtraj::kernel dtraj::geometry dtraj::io)
 add_library(dtraj::dtraj ALIAS dtraj)
 
 if(DTRAJ_BUILD_APP)

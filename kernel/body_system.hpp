@@ -73,8 +73,17 @@ class BodySystem {
     return la;
   }
 
-  // A CFD field is sampled lane by lane through its scalar interface.
+  // A CFD field is sampled for the whole lane group through its batch
+  // interface; lanes outside its domain keep the ambient values.
   void SampleField(const V& t_s, const Vec3<V>& p_W, LocalAir<V>* la) {
+    double px[kWidth], py[kWidth], pz[kWidth], t[kWidth];
+    StoreLanes(p_W.x, px);
+    StoreLanes(p_W.y, py);
+    StoreLanes(p_W.z, pz);
+    StoreLanes(t_s, t);
+    GasSample g[kWidth];
+    bool inside[kWidth];
+    model_.env.field->SampleLanes(kWidth, px, py, pz, t, hints_, g, inside);
     double rho[kWidth], p[kWidth], T[kWidth], a[kWidth], vx[kWidth], vy[kWidth], vz[kWidth], cell[kWidth];
     StoreLanes(la->air.rho, rho);
     StoreLanes(la->air.p, p);
@@ -84,22 +93,16 @@ class BodySystem {
     StoreLanes(la->v_air_W.y, vy);
     StoreLanes(la->v_air_W.z, vz);
     StoreLanes(cell_size_m_, cell);
-    double px[kWidth], py[kWidth], pz[kWidth], t[kWidth];
-    StoreLanes(p_W.x, px);
-    StoreLanes(p_W.y, py);
-    StoreLanes(p_W.z, pz);
-    StoreLanes(t_s, t);
     for (int i = 0; i < kWidth; ++i) {
-      GasSample g;
-      if (!model_.env.field->Sample({px[i], py[i], pz[i]}, t[i], &hints_[i], &g)) continue;
-      rho[i] = g.rho_kgpm3;
-      p[i] = g.p_Pa;
-      T[i] = g.T_K;
-      a[i] = g.a_mps;
-      vx[i] = g.v_air_W.x;
-      vy[i] = g.v_air_W.y;
-      vz[i] = g.v_air_W.z;
-      cell[i] = g.cell_size_m;
+      if (!inside[i]) continue;
+      rho[i] = g[i].rho_kgpm3;
+      p[i] = g[i].p_Pa;
+      T[i] = g[i].T_K;
+      a[i] = g[i].a_mps;
+      vx[i] = g[i].v_air_W.x;
+      vy[i] = g[i].v_air_W.y;
+      vz[i] = g[i].v_air_W.z;
+      cell[i] = g[i].cell_size_m;
     }
     la->air.rho = LoadLanes<V>(rho);
     la->air.p = LoadLanes<V>(p);

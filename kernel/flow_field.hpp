@@ -32,6 +32,15 @@ class FlowField {
   // Gas state at p_W and time t. Returns false outside the field's domain
   // (the case's ambient model then applies); `hint` may be updated.
   virtual bool Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const = 0;
+
+  // The batch interface: n lanes of a tile at once, each with its own hint;
+  // inside[i] is Sample's result for lane i. One virtual call per tile
+  // evaluation; implementations override it with a loop that is not
+  // dispatched per lane.
+  virtual void SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
+                           FieldHint* hints, GasSample* out, bool* inside) const {
+    for (int i = 0; i < n; ++i) inside[i] = Sample({x_W[i], y_W[i], z_W[i]}, t_s[i], &hints[i], &out[i]);
+  }
 };
 
 }  // namespace dtraj

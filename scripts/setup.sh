@@ -15,7 +15,8 @@ packages=(
   libtomlplusplus-dev                 # TOML case files
   libcli11-dev                        # command-line parsing
   doctest-dev                         # unit tests
-  libhdf5-dev                         # HDF5 C library: the ensemble summary (summary.h5)
+  libhdf5-dev                         # HDF5 C library: Loci grids/solutions, the ensemble summary
+  nlohmann-json3-dev                  # JSON: ParaView .p3d meta files of Plot3D time series
 )
 
 missing=()

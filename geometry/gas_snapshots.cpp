@@ -1,0 +1,62 @@
+#include "geometry/gas_snapshots.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace dtraj {
+
+void GasSnapshots::Add(double t_s, const NodalGas& gas, std::size_t node_offset, std::size_t num_nodes_total) {
+  // A block-by-block build adds the same time repeatedly, filling one packed array.
+  if (times_.empty() || times_.back() != t_s) {
+    if (!times_.empty() && !(t_s > times_.back()))
+      throw std::invalid_argument("field snapshots must be given in increasing time (" + std::to_string(t_s) +
+                                  " after " + std::to_string(times_.back()) + ")");
+    times_.push_back(t_s);
+    packed_.emplace_back(num_nodes_total * kStride, 0.0);
+  }
+  std::vector<double>& dst = packed_.back();
+  if (node_offset + gas.size() > num_nodes_total)
+    throw std::invalid_argument("gas state has more nodes than the grid");
+  for (std::size_t n = 0; n < gas.size(); ++n) {
+    double* d = &dst[(node_offset + n) * kStride];
+    d[0] = gas.rho_kgpm3[n];
+    d[1] = gas.p_Pa[n];
+    d[2] = gas.T_K[n];
+    d[3] = gas.a_mps[n];
+    d[4] = gas.vx_mps[n];
+    d[5] = gas.vy_mps[n];
+    d[6] = gas.vz_mps[n];
+  }
+}
+
+void GasSnapshots::Blend(double t_s, const std::int64_t* nodes, const double* w, int count, GasSample* out) const {
+  // Bracket t between snapshots k0 and k0 + 1 with weight w1 on the later one.
+  std::size_t k0 = 0;
+  double w1 = 0.0;
+  const std::size_t ns = times_.size();
+  if (ns > 1 && t_s > times_.front()) {
+    if (t_s >= times_.back()) {
+      k0 = ns - 1;
+    } else {
+      k0 = static_cast<std::size_t>(std::upper_bound(times_.begin(), times_.end(), t_s) - times_.begin()) - 1;
+      w1 = (t_s - times_[k0]) / (times_[k0 + 1] - times_[k0]);
+    }
+  }
+  double acc[kStride] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (int s = 0; s < (w1 > 0 ? 2 : 1); ++s) {
+    const double ws = s == 0 ? 1.0 - w1 : w1;
+    const double* base = packed_[k0 + static_cast<std::size_t>(s)].data();
+    for (int n = 0; n < count; ++n) {
+      const double* g = base + nodes[n] * kStride;
+      const double wn = ws * w[n];
+      for (int c = 0; c < 7; ++c) acc[c] += wn * g[c];
+    }
+  }
+  out->rho_kgpm3 = acc[0];
+  out->p_Pa = acc[1];
+  out->T_K = acc[2];
+  out->a_mps = acc[3];
+  out->v_air_W = {acc[4], acc[5], acc[6]};
+}
+
+}  // namespace dtraj

@@ -1,0 +1,77 @@
+// A gas-state field on curvilinear structured blocks (Plot3D), with iblank
+// and overlapping (overset) blocks, at one or more snapshot times.
+//
+// Point location: a stencil walk from the body's last cell, inverting the
+// trilinear cell map by Newton's method (the map's inverse gives the
+// interpolation weights, so a field linear in x is reproduced exactly); when
+// the walk leaves the block or does not settle, a global search through a
+// box tree over all cells. Among the cells of all blocks that contain a
+// point the policy of FORMATS.md §1.6 picks one: hidden cells (a corner with
+// iblank 0) are never served, cells without fringe corners are preferred,
+// then the smallest cell. Cells that overlap no other block's cells are
+// served straight from the walk.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "geometry/box_tree.hpp"
+#include "geometry/gas_snapshots.hpp"
+#include "geometry/structured_grid.hpp"
+#include "kernel/flow_field.hpp"
+
+namespace dtraj {
+
+// Where a point lies in a block: cell (i, j, k) and local coordinates in [0, 1]^3.
+struct StructuredLocation {
+  int block = -1;
+  int i = 0, j = 0, k = 0;
+  Vec3d xi{0.5, 0.5, 0.5};
+  double cell_size_m = 0;  // smallest edge length of the cell map at xi
+  double volume_m3 = 0;    // |det J| at the cell centre
+  std::uint8_t flags = 0;
+};
+
+class StructuredField final : public FlowField {
+ public:
+  // Cell flags.
+  static constexpr std::uint8_t kHidden = 1;  // a corner is blanked (iblank 0)
+  static constexpr std::uint8_t kFringe = 2;  // a corner is a fringe point (iblank < 0)
+  static constexpr std::uint8_t kShared = 4;  // overlaps a cell of another block
+
+  // `gas` holds the snapshots with the nodes of all blocks concatenated in
+  // block order. Throws std::invalid_argument when sizes disagree.
+  StructuredField(std::vector<StructuredBlock> blocks, GasSnapshots gas);
+
+  bool Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const override;
+  void SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
+                   FieldHint* hints, GasSample* out, bool* inside) const override;
+
+  // Point location alone (tests, diagnostics): false outside every block or
+  // in a hole.
+  bool Locate(const Vec3d& p_W, FieldHint* hint, StructuredLocation* loc) const;
+
+  const std::vector<StructuredBlock>& blocks() const { return blocks_; }
+  const Box3& bounds() const { return tree_.bounds(); }
+  std::int64_t num_cells() const { return cell_offset_.back(); }
+
+ private:
+  struct BlockCells {
+    int ci = 0, cj = 0, ck = 0;  // cells per direction (2D: ck = 1)
+    std::vector<std::uint8_t> flags;
+  };
+  bool Walk(const Vec3d& p, int block, std::int64_t cell, StructuredLocation* loc) const;
+  bool InCell(const Vec3d& p, int block, int i, int j, int k, StructuredLocation* loc, bool* converged) const;
+  bool Search(const Vec3d& p, StructuredLocation* loc) const;
+  std::int64_t CellIndex(int block, int i, int j, int k) const;
+  void CornerNodes(const StructuredLocation& loc, std::int64_t nodes[8], double w[8], int* count) const;
+
+  std::vector<StructuredBlock> blocks_;
+  std::vector<BlockCells> cells_;
+  std::vector<std::int64_t> node_offset_;  // first global node of each block
+  std::vector<std::int64_t> cell_offset_;  // first global cell of each block (+ total)
+  BoxTree tree_;                           // over all cells, id = global cell
+  GasSnapshots gas_;
+};
+
+}  // namespace dtraj

@@ -1,0 +1,103 @@
+// A gas-state field on an unstructured polyhedral mesh (Loci), node values at
+// one or more snapshot times.
+//
+// Every cell is split into tetrahedra (apex = mean of the cell's nodes, base =
+// a fan triangle of a face about the mean of the face's nodes), and values
+// are interpolated linearly inside the tetrahedron that holds the point. The
+// split works for every cell shape, is continuous across faces (a face's fan
+// depends on the face alone), and reproduces a field linear in x exactly
+// (the mean of linear values is the value at the mean point).
+//
+// Point location: a walk from the body's last cell across the face whose
+// plane the point violates most (FORMATS.md §2.4); when the walk reaches the
+// boundary or does not settle, a box-tree search over all cells. The test
+// against a cell is cheap where it can be: each face has a mean plane and a
+// warp (how far its nodes stray from that plane), and a point farther than
+// the warp from every plane is decided by the planes alone; only points in
+// a warped face's slab are decided by the exact tetrahedra.
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "geometry/box_tree.hpp"
+#include "geometry/gas_snapshots.hpp"
+#include "geometry/poly_mesh.hpp"
+#include "kernel/flow_field.hpp"
+
+namespace dtraj {
+
+class UnstructuredField final : public FlowField {
+ public:
+  static constexpr int kMaxCellNodes = 64;
+
+  // Throws std::invalid_argument for an inconsistent mesh or gas state.
+  UnstructuredField(PolyMesh mesh, GasSnapshots gas);
+
+  bool Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const override;
+  void SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
+                   FieldHint* hints, GasSample* out, bool* inside) const override;
+
+  // The cell holding p (-1 outside the mesh), updating the hint; with
+  // `nodes`/`w` (kMaxCellNodes each) the interpolation weights as well.
+  std::int64_t Locate(const Vec3d& p_W, FieldHint* hint, std::int64_t* nodes = nullptr, double* w = nullptr,
+                      int* count = nullptr) const;
+
+  const PolyMesh& mesh() const { return mesh_; }
+  const Box3& bounds() const { return tree_.bounds(); }
+
+ private:
+  // Result of testing p against one cell.
+  struct Probe {
+    bool inside = false;
+    std::int64_t exit_face = -1;  // outside: the face to walk across
+  };
+  // Mean plane of a face: unit normal (right-hand, out of cl), offset, warp.
+  struct FacePlane {
+    Vec3d n;
+    double offset = 0, warp = 0;
+  };
+  // The barycentric coordinates (apex, face centre, A, B) of p in the best
+  // tetrahedron of the given face (or of every face with face = -1); returns
+  // the smallest of the four.
+  double BestTet(const Vec3d& p, std::size_t cell, std::int64_t face, double lambda[4], std::size_t* best_face,
+                 std::int32_t* na, std::int32_t* nb) const;
+  Probe Test(const Vec3d& p, std::int64_t cell) const;
+  // Calls fn(face, node_a, node_b, F, A, B) for every outward fan triangle
+  // (face centre F, edge A -> B) of a cell.
+  // (Only the faces of code `only` when it is >= 0.)
+  template <class Fn>
+  void ForEachFan(std::size_t cell, Fn&& fn, std::int64_t only = -1) const {
+    for (std::int64_t q = cell_face_offsets_[cell]; q < cell_face_offsets_[cell + 1]; ++q) {
+      const std::int64_t code = cell_faces_[static_cast<std::size_t>(q)];
+      const std::size_t f = static_cast<std::size_t>(code >> 1);
+      if (only >= 0 && static_cast<std::size_t>(only) != f) continue;
+      const bool reversed = (code & 1) != 0;
+      const std::int64_t b = mesh_.face_offsets[f], e = mesh_.face_offsets[f + 1];
+      for (std::int64_t k = b; k < e; ++k) {
+        std::int32_t na = mesh_.face_nodes[static_cast<std::size_t>(k)];
+        std::int32_t nb = mesh_.face_nodes[static_cast<std::size_t>(k + 1 < e ? k + 1 : b)];
+        if (reversed) std::swap(na, nb);
+        fn(f, na, nb, face_mid_W_[f], mesh_.p_W[static_cast<std::size_t>(na)], mesh_.p_W[static_cast<std::size_t>(nb)]);
+      }
+    }
+  }
+  void Weights(const Vec3d& p, std::int64_t cell, std::int64_t* nodes, double* w, int* count) const;
+  std::int64_t Walk(const Vec3d& p, std::int64_t cell) const;
+  std::int64_t Search(const Vec3d& p) const;
+
+  PolyMesh mesh_;
+  std::vector<std::int64_t> cell_face_offsets_;
+  std::vector<std::int64_t> cell_faces_;  // (face << 1) | 1 where the cell is the face's cr (face reversed)
+  std::vector<std::int64_t> cell_node_offsets_;
+  std::vector<std::int32_t> cell_nodes_;
+  std::vector<Vec3d> apex_W_;     // mean of each cell's nodes
+  std::vector<Vec3d> face_mid_W_; // mean of each face's nodes
+  std::vector<FacePlane> face_plane_;
+  std::vector<double> cell_size_m_;
+  BoxTree tree_;
+  GasSnapshots gas_;
+};
+
+}  // namespace dtraj

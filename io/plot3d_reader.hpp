@@ -1,0 +1,150 @@
+// Plot3D grid, solution (Q, standard and OVERFLOW) and function files in every
+// variant of FORMATS.md §1, with an auto-detection that must explain the whole
+// file (§1.7) and reports ambiguity instead of guessing. User hints filter the
+// candidates; they never skip validation. Errors throw InputError naming the
+// file, the record or byte offset, and what was expected.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/gas_nodes.hpp"
+#include "geometry/structured_grid.hpp"
+#include "io/input_error.hpp"
+
+namespace dtraj {
+
+inline constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+
+enum class Plot3dEncoding { kFortran, kC, kAscii };
+enum class ByteOrder { kLittle, kBig };
+
+// The layout of one file, as detected (or as forced by hints).
+struct Plot3dLayout {
+  Plot3dEncoding encoding = Plot3dEncoding::kFortran;
+  ByteOrder byte_order = ByteOrder::kLittle;  // binary only
+  int marker_bytes = 4;      // Fortran record markers: 4 or 8 (0 for C and ASCII)
+  bool multi = true;         // starts with an ngrid record
+  int ndim = 3;              // 3 or 2
+  int real_bytes = 4;        // 4 or 8 (ASCII: 8)
+  bool iblank = false;       // grid files only
+  bool planes = false;       // PLANES records (one per k-plane), Fortran only
+  bool subrecords = false;   // some record was split into Fortran sub-records
+
+  std::string Describe() const;  // e.g. "Fortran unformatted, 4-byte markers, little-endian, multi-grid, 3D, float32, iblank"
+};
+
+// Any subset of the layout axes the user knows; unset ones are detected.
+struct Plot3dHints {
+  std::optional<Plot3dEncoding> encoding;
+  std::optional<ByteOrder> byte_order;
+  std::optional<int> marker_bytes;
+  std::optional<bool> multi;
+  std::optional<int> ndim;
+  std::optional<int> real_bytes;
+  std::optional<bool> iblank;
+  std::optional<bool> planes;
+};
+
+struct Plot3dGrid {
+  std::string path;
+  Plot3dLayout layout;
+  std::vector<StructuredBlock> blocks;  // coordinates as in the file (no length unit applied)
+  std::vector<std::string> warnings;    // e.g. candidates dropped by the plausibility filter
+};
+
+struct Plot3dQBlock {
+  int ni = 1, nj = 1, nk = 1;
+  // Standard header (OVERFLOW: REFMACH, ALPHA, REY, TIME).
+  double fsmach = 0, alpha_deg = 0, re = 0, time = 0;
+  // OVERFLOW header only (NaN in standard files).
+  double gaminf = kUnset, beta_deg = kUnset, tinf_R = kUnset, overflow_fsmach = kUnset;
+  int nvar = 0;              // q1..q_nvar
+  std::vector<double> q;     // variable-major: q[v * npts + idx], v = 0 .. nvar-1
+  std::vector<std::int32_t> iblank;  // copied from the grid block; empty: every point valid
+
+  std::size_t num_points() const { return static_cast<std::size_t>(ni) * nj * nk; }
+};
+
+struct Plot3dSolution {
+  std::string path;
+  Plot3dLayout layout;       // real_bytes re-derived for this file
+  bool overflow = false;     // OVERFLOW Q variant (§1.3)
+  int nq = 0, nqc = 0;       // OVERFLOW only: NQ and NQC from the dimensions record
+  int ndim = 3;
+  std::vector<Plot3dQBlock> blocks;
+  std::vector<std::string> warnings;  // e.g. trailing padding bytes
+};
+
+struct Plot3dFunctionBlock {
+  int ni = 1, nj = 1, nk = 1;
+  int nvar = 0;
+  std::vector<double> f;     // variable-major, as Plot3dQBlock::q
+};
+
+struct Plot3dFunction {
+  std::string path;
+  Plot3dLayout layout;
+  std::vector<Plot3dFunctionBlock> blocks;
+  std::vector<std::string> warnings;
+};
+
+Plot3dGrid ReadPlot3dGrid(const std::string& path, const Plot3dHints& hints = {});
+// Q and function files inherit byte order, markers, multi and ndim from the
+// grid (not the real width) and must match its blocks and dimensions.
+Plot3dSolution ReadPlot3dSolution(const std::string& path, const Plot3dGrid& grid);
+Plot3dFunction ReadPlot3dFunction(const std::string& path, const Plot3dGrid& grid);
+
+// How nondimensional Q relates to the dimensional state (FORMATS.md §1.5).
+enum class QScaling { kSpeedOfSound, kFreeStreamVelocity };
+
+struct ReferenceState {
+  double gamma = 1.4;
+  double R_JpkgK = 287.05;
+  // Two of these four (normally p and T); NaN = not given.
+  double p_inf_Pa = kUnset, T_inf_K = kUnset, rho_inf_kgpm3 = kUnset, a_inf_mps = kUnset;
+  double mach_inf = kUnset;         // needed for U-infinity scaling and the sanity check; NaN = not given
+  double length_unit_m = 1;  // grid length unit
+  QScaling scaling = QScaling::kSpeedOfSound;
+  bool allow_unnormalised = false;  // convert even where q1 <= 0 or p* <= 0 (counted in warnings)
+};
+
+// Dimensional node state of one block. Throws InputError (naming the file and
+// block) when the reference state is incomplete or the Q file is not
+// normalised; free-stream sanity findings are appended to `warnings`.
+NodalGas ConvertQ(const Plot3dSolution& q, int block, const ReferenceState& ref,
+                  std::vector<std::string>* warnings);
+
+// The free-stream sanity check of §1.5 over all blocks (outer faces of each
+// block): one warning per finding.
+std::vector<std::string> CheckFreeStream(const Plot3dSolution& q, const ReferenceState& ref);
+
+// A ParaView .p3d meta file (JSON): the layout keys and the time series.
+struct Plot3dSeriesEntry {
+  double time = 0;
+  std::string xyz, q, function;  // resolved against the meta file's folder; empty if absent
+};
+struct Plot3dMeta {
+  Plot3dHints hints;
+  std::optional<double> gamma, R;
+  std::vector<Plot3dSeriesEntry> files;
+};
+Plot3dMeta ReadPlot3dMeta(const std::string& path);
+// True when the file's first byte is '{' (a .p3d meta file, not a grid).
+bool IsPlot3dMetaFile(const std::string& path);
+
+// The Mach number a Q block header states: OVERFLOW FSMACH if non-zero, else
+// REFMACH / fsmach (§1.3).
+double HeaderMach(const Plot3dQBlock& b);
+
+// The text of `dtraj field info` for a grid and its solution/function files:
+// layout, blocks, dimensions, domain bounds and the range of every variable
+// (blanked points excluded).
+std::string DescribePlot3d(const Plot3dGrid& grid, const std::vector<Plot3dSolution>& solutions,
+                           const std::vector<Plot3dFunction>& functions);
+
+}  // namespace dtraj

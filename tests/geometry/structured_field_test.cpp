@@ -1,0 +1,225 @@
+// Point location and interpolation on curvilinear structured blocks.
+#include "geometry/structured_field.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "support/grids.hpp"
+
+namespace dtraj {
+namespace {
+
+using test::DistortedBlock;
+using test::LinearGas;
+
+GasSnapshots OneSnapshot(const NodalGas& g) {
+  GasSnapshots s;
+  s.Add(0.0, g, 0, g.size());
+  return s;
+}
+
+StructuredField LinearField(const LinearGas& lin, int n = 9, double h = 0.25) {
+  StructuredBlock b = DistortedBlock(n, n, n, h);
+  NodalGas g = lin.At(b.p_W);
+  return StructuredField({std::move(b)}, OneSnapshot(g));
+}
+
+// A point inside cell (i, j, k) of a distorted block at local coordinates s.
+Vec3d PointIn(int i, int j, int k, double h, Vec3d s) {
+  return test::Distort((i + s.x) * h, (j + s.y) * h, (k + s.z) * h);
+}
+
+TEST_CASE("structured field: a linear field on a distorted curvilinear block is interpolated exactly") {
+  const LinearGas lin;
+  const StructuredField f = LinearField(lin);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.02, 1.98);
+  double max_err = 0;
+  FieldHint hint;
+  for (int n = 0; n < 2000; ++n) {
+    // Points on the distorted image of [0, 2]^3 (inside the block).
+    const Vec3d x = test::Distort(u(rng), u(rng), u(rng));
+    GasSample g;
+    REQUIRE(f.Sample(x, 0.0, &hint, &g));
+    max_err = std::max(max_err, lin.Error(g, x));
+  }
+  // Newton converges to 1e-13 in the local coordinates; values are O(10).
+  std::printf("structured linear field: max error %.2e\n", max_err);
+  CHECK(max_err < 1e-10);
+}
+
+TEST_CASE("structured field: the walk from any hint and the global search find the same cell") {
+  const StructuredField f = LinearField(LinearGas{});
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<int> cell(0, 7);
+  std::uniform_real_distribution<double> s(0.05, 0.95);
+  for (int n = 0; n < 300; ++n) {
+    const int i = cell(rng), j = cell(rng), k = cell(rng);
+    const Vec3d x = PointIn(i, j, k, 0.25, {s(rng), s(rng), s(rng)});
+    FieldHint far{0, cell(rng) + 8 * (cell(rng) + 8 * cell(rng))}, none;
+    StructuredLocation a, b;
+    REQUIRE(f.Locate(x, &far, &a));
+    REQUIRE(f.Locate(x, &none, &b));
+    CHECK(a.i == i);
+    CHECK(a.j == j);
+    CHECK(a.k == k);
+    CHECK(b.i == i);
+    CHECK(b.j == j);
+    CHECK(b.k == k);
+    CHECK(far.cell == none.cell);
+  }
+}
+
+TEST_CASE("structured field: points outside the grid are not served") {
+  const StructuredField f = LinearField(LinearGas{});
+  FieldHint hint;
+  GasSample g;
+  CHECK_FALSE(f.Sample({-0.5, 1, 1}, 0, &hint, &g));
+  CHECK_FALSE(f.Sample({1, 1, 2.6}, 0, &hint, &g));
+  REQUIRE(f.Sample({1, 1, 1}, 0, &hint, &g));
+  // and from a hint next to the boundary the walk stops at the boundary
+  CHECK_FALSE(f.Sample({1, 1, 3.0}, 0, &hint, &g));
+  CHECK(f.Sample({1, 1, 1.5}, 0, &hint, &g));
+}
+
+// Two overlapping blocks on [0, 2]^3 (coarse, A) and [1, 2]^3 (fine, B):
+// A blanks a hole, B has a fringe layer on its outer faces.
+struct OversetPair {
+  StructuredField field;
+  static StructuredField Make() {
+    StructuredBlock A = DistortedBlock(9, 9, 9, 0.25);
+    A.iblank.assign(A.num_nodes(), 1);
+    // hole: nodes with 5 <= i, j, k <= 6 (x, y, z in [1.25, 1.5] before distortion)
+    for (int k = 5; k <= 6; ++k)
+      for (int j = 5; j <= 6; ++j)
+        for (int i = 5; i <= 6; ++i) A.iblank[A.Index(i, j, k)] = 0;
+    StructuredBlock B = DistortedBlock(9, 9, 9, 0.125, {0, 0, 0});
+    // B's nodes span the distorted image of [0, 1]^3 scaled: shift it into the
+    // image of [1, 2]^3 by building it on the distorted lattice directly.
+    for (int k = 0; k < 9; ++k)
+      for (int j = 0; j < 9; ++j)
+        for (int i = 0; i < 9; ++i) B.p_W[B.Index(i, j, k)] = test::Distort(1 + i * 0.125, 1 + j * 0.125, 1 + k * 0.125);
+    B.iblank.assign(B.num_nodes(), 1);
+    for (int k = 0; k < 9; ++k)
+      for (int j = 0; j < 9; ++j)
+        for (int i = 0; i < 9; ++i)
+          if (i == 0 || j == 0 || k == 0 || i == 8 || j == 8 || k == 8) B.iblank[B.Index(i, j, k)] = -1;
+    NodalGas g = LinearGas{}.At(A.p_W);
+    NodalGas gb = LinearGas{}.At(B.p_W);
+    GasSnapshots s;
+    s.Add(0.0, g, 0, A.num_nodes() + B.num_nodes());
+    s.Add(0.0, gb, A.num_nodes(), A.num_nodes() + B.num_nodes());
+    return StructuredField({std::move(A), std::move(B)}, std::move(s));
+  }
+  OversetPair() : field(Make()) {}
+};
+
+TEST_CASE("structured field: blanked cells are never served, fringe cells only as a second choice") {
+  const OversetPair o;
+  StructuredLocation loc;
+  // Inside A's hole, covered by B's interior: served by B.
+  {
+    FieldHint h{0, 0};
+    REQUIRE(o.field.Locate(test::Distort(1.375, 1.375, 1.375), &h, &loc));
+    CHECK(loc.block == 1);
+    CHECK((loc.flags & StructuredField::kHidden) == 0);
+  }
+  // In B's fringe layer (cells touching its outer faces), where A is valid: A.
+  {
+    FieldHint h{1, 0};
+    REQUIRE(o.field.Locate(test::Distort(1.06, 1.9, 1.9), &h, &loc));
+    CHECK(loc.block == 0);
+  }
+  // Inside B away from its fringe and from A's hole: both valid, B is smaller.
+  {
+    FieldHint h;
+    REQUIRE(o.field.Locate(test::Distort(1.8, 1.8, 1.8), &h, &loc));
+    CHECK(loc.block == 1);
+  }
+  // Outside B, in A: A.
+  {
+    FieldHint h;
+    REQUIRE(o.field.Locate(test::Distort(0.4, 0.4, 0.4), &h, &loc));
+    CHECK(loc.block == 0);
+  }
+  // No served cell ever has a blanked corner, over a scan of the whole box.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.01, 1.99);
+  FieldHint h;
+  int served = 0;
+  for (int n = 0; n < 3000; ++n) {
+    if (!o.field.Locate(test::Distort(u(rng), u(rng), u(rng)), &h, &loc)) continue;
+    ++served;
+    CHECK((loc.flags & StructuredField::kHidden) == 0);
+  }
+  CHECK(served == 3000);  // B covers A's hole entirely
+}
+
+TEST_CASE("structured field: a hole no block covers gives no flow data") {
+  StructuredBlock A = DistortedBlock(9, 9, 9, 0.25);
+  A.iblank.assign(A.num_nodes(), 1);
+  A.iblank[A.Index(4, 4, 4)] = 0;
+  NodalGas g = LinearGas{}.At(A.p_W);
+  const StructuredField f({std::move(A)}, OneSnapshot(g));
+  FieldHint h;
+  GasSample s;
+  CHECK_FALSE(f.Sample(test::Distort(1.1, 1.1, 1.1), 0, &h, &s));  // a cell around node (4,4,4)
+  CHECK(f.Sample(test::Distort(0.3, 0.3, 0.3), 0, &h, &s));
+}
+
+TEST_CASE("structured field: a planar (2D) block serves every z with its x-y values") {
+  StructuredBlock b;
+  b.ni = 6, b.nj = 5, b.nk = 1;
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 6; ++i) {
+      const Vec3d d = test::Distort(i * 0.3, j * 0.3, 0.0);
+      b.p_W.push_back({d.x, d.y, 0.0});
+    }
+  LinearGas lin;
+  lin.grad_v = {{{1.5, -0.5, 0}, {0.3, 2.0, 0}, {0, 0, 0}}};
+  NodalGas g = lin.At(b.p_W);
+  const StructuredField f({std::move(b)}, OneSnapshot(g));
+  FieldHint h;
+  for (double z : {-5.0, 0.0, 3.0}) {
+    const Vec3d x = test::Distort(0.7, 0.5, 0.0);
+    GasSample s;
+    REQUIRE(f.Sample({x.x, x.y, z}, 0, &h, &s));
+    const Vec3d v = lin.V({x.x, x.y, 0});
+    CHECK(std::abs(s.v_air_W.x - v.x) < 1e-10);
+    CHECK(std::abs(s.v_air_W.y - v.y) < 1e-10);
+  }
+}
+
+TEST_CASE("structured field: snapshots are interpolated linearly in time and held outside their span") {
+  StructuredBlock b = DistortedBlock(3, 3, 3, 1.0);
+  const std::size_t n = b.num_nodes();
+  GasSnapshots s;
+  s.Add(1.0, test::UniformGas(n, 1.0, 1e5, 300, 347, {10, 0, 0}), 0, n);
+  s.Add(3.0, test::UniformGas(n, 2.0, 2e5, 400, 400, {30, 0, 4}), 0, n);
+  const StructuredField f({std::move(b)}, std::move(s));
+  FieldHint h;
+  GasSample g;
+  REQUIRE(f.Sample({1, 1, 1}, 2.5, &h, &g));
+  CHECK(g.rho_kgpm3 == doctest::Approx(1.75).epsilon(1e-14));
+  CHECK(g.v_air_W.x == doctest::Approx(25.0).epsilon(1e-14));
+  CHECK(g.v_air_W.z == doctest::Approx(3.0).epsilon(1e-14));
+  REQUIRE(f.Sample({1, 1, 1}, 0.0, &h, &g));
+  CHECK(g.rho_kgpm3 == 1.0);
+  REQUIRE(f.Sample({1, 1, 1}, 9.0, &h, &g));
+  CHECK(g.T_K == 400.0);
+}
+
+TEST_CASE("structured field: the cell size follows the local grid spacing") {
+  const StructuredField f = LinearField(LinearGas{}, 9, 0.25);
+  FieldHint h;
+  GasSample g;
+  REQUIRE(f.Sample({1, 1, 1}, 0, &h, &g));
+  CHECK(g.cell_size_m > 0.2);
+  CHECK(g.cell_size_m < 0.3);
+}
+
+}  // namespace
+}  // namespace dtraj
