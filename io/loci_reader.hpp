@@ -43,7 +43,9 @@ struct VogGrid {
 };
 
 // Reads and validates a .vog (cluster codec checks, closure and positive
-// volumes, §2.3-2.4).
+// volumes, §2.3-2.4). Throws InputError "PATH: ..." naming the dataset, or the
+// cluster and byte, or the cell; HDF5's own error printing is suppressed and a
+// file HDF5 refuses (e.g. an unfinished write) is reported with the reason.
 VogGrid ReadVog(const std::string& path);
 
 // One solution of a Loci output/ directory.
@@ -59,8 +61,10 @@ struct LociSolution {
   std::vector<std::string> extra_variables;  // other _sca/_vec files present (not read)
 };
 
-// The iterations present in `output_dir` for case `case_name` (from r_sca.*_<case>),
-// in a stable order (by time when timestep files exist, else by name).
+// The iterations present in `output_dir` for case `case_name` (from r_sca.<it>_<case>;
+// an <it> with '_' or '.' is taken as another case's), in a stable order: by time when
+// every iteration has a timestep_txt file, else numerically when all are integers,
+// else by name. Empty when there are none; throws InputError when the folder is missing.
 std::vector<std::string> ListLociIterations(const std::string& output_dir, const std::string& case_name);
 
 // Reads r, t, pg, a, v and Pambient of one iteration; `num_nodes` must match.
