@@ -249,6 +249,7 @@ int ReplaySample(const Case& c, const CaseSampleSource& source, const RunOptions
 int RunCase(const RunOptions& opt) {
   // everything is read and checked before anything is written
   const Case c = ReadCase(opt.case_path);
+  for (const std::string& w : c.warnings) std::cerr << "dtraj: warning: " << w << "\n";
   const CaseSampleSource source(c);
   const fs::path out = opt.out_dir.empty() ? fs::path(c.output.dir) : fs::path(opt.out_dir);
   const bool history = c.output.history && !opt.no_history;

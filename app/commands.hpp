@@ -3,7 +3,9 @@
 // stderr and exit status 1. They return the exit status otherwise.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace dtraj::cli {
 
@@ -27,5 +29,14 @@ struct SphereOptions {
 int AeroSphere(const SphereOptions& opt);
 
 int AeroInfo(const std::string& path);
+
+// `dtraj field info GRID [Q|FUNCTION...]`, `field info META.p3d`, or
+// `field info GRID.vog [OUTPUT_DIR...]`.
+struct FieldInfoOptions {
+  std::vector<std::string> files;
+  std::string case_name;              // Loci: the case name of the output files (default: the .vog's stem)
+  std::optional<double> pambient_Pa;  // Loci: replaces a missing Pambient_par
+};
+int FieldInfo(const FieldInfoOptions& opt);
 
 }  // namespace dtraj::cli

@@ -72,8 +72,21 @@ int main(int argc, char** argv) {
   CLI::App* info_cmd = aero_cmd->add_subcommand("info", "Describe and check a database file");
   info_cmd->add_option("file", info_path, "Database file")->required();
 
+  CLI::App* field_cmd = app.add_subcommand("field", "CFD flow fields (Plot3D, Loci)");
+  field_cmd->require_subcommand(1);
+  dtraj::cli::FieldInfoOptions field_info;
+  double pambient = 0;
+  CLI::App* field_info_cmd = field_cmd->add_subcommand(
+      "info", "Detected format, blocks or cells, bounds and variable ranges of CFD files");
+  field_info_cmd->add_option("files", field_info.files,
+                             "GRID [Q|FUNCTION...] (Plot3D), META.p3d, or GRID.vog [OUTPUT_DIR...] (Loci)")
+      ->required();
+  field_info_cmd->add_option("--case", field_info.case_name, "Loci case name of the output files (default: the .vog's stem)");
+  CLI::Option* o_pamb = field_info_cmd->add_option("--pambient", pambient, "Loci: ambient pressure [Pa] where Pambient_par is missing");
+
   try {
     app.parse(argc, argv);
+    if (*o_pamb) field_info.pambient_Pa = pambient;
     if (sphere_cmd->parsed()) {
       if (!*o_cd && !*o_table) throw CLI::ValidationError("aero sphere", "give --cd or --cd-table");
       if (!*o_diam && !*o_area) throw CLI::ValidationError("aero sphere", "give --diameter, or --area and --length");
@@ -87,6 +100,7 @@ int main(int argc, char** argv) {
     if (run_cmd->parsed()) return dtraj::cli::RunCase(run);
     if (sphere_cmd->parsed()) return dtraj::cli::AeroSphere(sphere);
     if (info_cmd->parsed()) return dtraj::cli::AeroInfo(info_path);
+    if (field_info_cmd->parsed()) return dtraj::cli::FieldInfo(field_info);
   } catch (const std::exception& e) {
     return Fail(e.what());
   }

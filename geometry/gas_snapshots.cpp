@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include <hwy/highway.h>
+
 namespace dtraj {
 
 void GasSnapshots::Add(double t_s, const NodalGas& gas, std::size_t node_offset, std::size_t num_nodes_total) {
@@ -42,16 +44,24 @@ void GasSnapshots::Blend(double t_s, const std::int64_t* nodes, const double* w,
       w1 = (t_s - times_[k0]) / (times_[k0 + 1] - times_[k0]);
     }
   }
-  double acc[kStride] = {0, 0, 0, 0, 0, 0, 0, 0};
+  // A node's values fill one cache line: accumulate them as whole vectors
+  // (Mul then Add, never fused, so every build rounds the same way).
+  namespace hn = hwy::HWY_NAMESPACE;
+  const hn::CappedTag<double, kStride> d;  // at most one node per vector
+  const std::size_t lanes = hn::Lanes(d), nvec = kStride / lanes;
+  HWY_ALIGN double acc[kStride];
+  hn::Vec<decltype(d)> sum[kStride];
+  for (std::size_t v = 0; v < nvec; ++v) sum[v] = hn::Zero(d);
   for (int s = 0; s < (w1 > 0 ? 2 : 1); ++s) {
     const double ws = s == 0 ? 1.0 - w1 : w1;
     const double* base = packed_[k0 + static_cast<std::size_t>(s)].data();
     for (int n = 0; n < count; ++n) {
       const double* g = base + nodes[n] * kStride;
-      const double wn = ws * w[n];
-      for (int c = 0; c < 7; ++c) acc[c] += wn * g[c];
+      const auto wn = hn::Set(d, ws * w[n]);
+      for (std::size_t v = 0; v < nvec; ++v) sum[v] = hn::Add(sum[v], hn::Mul(wn, hn::LoadU(d, g + v * lanes)));
     }
   }
+  for (std::size_t v = 0; v < nvec; ++v) hn::Store(sum[v], d, acc + v * lanes);
   out->rho_kgpm3 = acc[0];
   out->p_Pa = acc[1];
   out->T_K = acc[2];

@@ -24,9 +24,13 @@ struct TrilinearMap {
         e12(X[3] - X[1] - X[2] + X[0]), e13(X[5] - X[1] - X[4] + X[0]), e23(X[6] - X[2] - X[4] + X[0]),
         e123(X[7] - X[3] - X[5] - X[6] + X[1] + X[2] + X[4] - X[0]) {}
 
-  Vec3d At(const Vec3d& s) const {
-    return e0 + e1 * s.x + e2 * s.y + e3 * s.z + e12 * (s.x * s.y) + e13 * (s.x * s.z) + e23 * (s.y * s.z) +
-           e123 * (s.x * s.y * s.z);
+  // x(s) and the columns of the Jacobian d x / d (xi, eta, zeta), sharing products.
+  void Evaluate(const Vec3d& s, Vec3d* x, Vec3d J[3]) const {
+    const double xy = s.x * s.y, xz = s.x * s.z, yz = s.y * s.z;
+    J[0] = e1 + e12 * s.y + e13 * s.z + e123 * yz;
+    J[1] = e2 + e12 * s.x + e23 * s.z + e123 * xz;
+    J[2] = e3 + e13 * s.x + e23 * s.y + e123 * xy;
+    *x = e0 + e1 * s.x + e2 * s.y + e3 * s.z + e12 * xy + e13 * xz + e23 * yz + e123 * (xy * s.z);
   }
   // Columns of the Jacobian d x / d (xi, eta, zeta).
   void Jacobian(const Vec3d& s, Vec3d J[3]) const {
@@ -147,29 +151,30 @@ bool StructuredField::InCell(const Vec3d& p, int block, int i, int j, int k, Str
     target.z = 0.5;
   }
   const TrilinearMap map(X);
-  Vec3d s{0.5, 0.5, 0.5}, J[3];
+  Vec3d s = loc->xi, J[3];
   *converged = false;
   for (int it = 0; it < 12; ++it) {
-    map.Jacobian(s, J);
+    Vec3d x;
+    map.Evaluate(s, &x, J);
     Vec3d d;
-    if (!Solve3(J, map.At(s) - target, &d)) break;
+    if (!Solve3(J, x - target, &d)) break;
     s = s - d;
     // Far outside, the bilinear terms can throw Newton off; the walk only
     // needs a direction there.
     s = {std::clamp(s.x, -20.0, 21.0), std::clamp(s.y, -20.0, 21.0), std::clamp(s.z, -20.0, 21.0)};
-    if (std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}) < 1e-13) {
+    // Quadratic convergence: after a step of 1e-7 the error is ~1e-14.
+    if (std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}) < 1e-7) {
       *converged = true;
       break;
     }
   }
   if (!*converged) {
     // Accept the last iterate if it lands inside with a small residual.
-    const Vec3d r = map.At(s) - target;
-    map.Jacobian(s, J);
+    Vec3d x;
+    map.Evaluate(s, &x, J);
     const double scale = std::max({Norm(J[0]), Norm(J[1]), Norm(J[2])});
-    *converged = Norm(r) <= 1e-10 * scale;
+    *converged = Norm(x - target) <= 1e-10 * scale;
   }
-  map.Jacobian(s, J);
   loc->block = block;
   loc->i = i;
   loc->j = j;
@@ -180,6 +185,8 @@ bool StructuredField::InCell(const Vec3d& p, int block, int i, int j, int k, Str
   return *converged && Inside01(s.x) && Inside01(s.y) && Inside01(s.z);
 }
 
+// Newton starts from `loc->xi` (the body's last local coordinates); in the
+// next cell of the walk, from the same point in that cell's coordinates.
 bool StructuredField::Walk(const Vec3d& p, int block, std::int64_t cell, StructuredLocation* loc) const {
   const BlockCells& C = cells_[static_cast<std::size_t>(block)];
   int i = static_cast<int>(cell % C.ci), j = static_cast<int>((cell / C.ci) % C.cj),
@@ -187,10 +194,12 @@ bool StructuredField::Walk(const Vec3d& p, int block, std::int64_t cell, Structu
   for (int step = 0; step < kMaxWalkSteps; ++step) {
     bool trusted = false;
     if (InCell(p, block, i, j, k, loc, &trusted)) return true;
-    const int ni = std::clamp(i + WalkStep(loc->xi.x, trusted), 0, C.ci - 1);
-    const int nj = std::clamp(j + WalkStep(loc->xi.y, trusted), 0, C.cj - 1);
-    const int nk = std::clamp(k + WalkStep(loc->xi.z, trusted), 0, C.ck - 1);
+    const int di = WalkStep(loc->xi.x, trusted), dj = WalkStep(loc->xi.y, trusted), dk = WalkStep(loc->xi.z, trusted);
+    const int ni = std::clamp(i + di, 0, C.ci - 1), nj = std::clamp(j + dj, 0, C.cj - 1), nk = std::clamp(k + dk, 0, C.ck - 1);
     if (ni == i && nj == j && nk == k) return false;  // pushing against the block's boundary
+    loc->xi = {std::clamp(loc->xi.x - (ni - i), 0.0, 1.0), std::clamp(loc->xi.y - (nj - j), 0.0, 1.0),
+               std::clamp(loc->xi.z - (nk - k), 0.0, 1.0)};
+    if (!trusted) loc->xi = {0.5, 0.5, 0.5};
     i = ni, j = nj, k = nk;
   }
   return false;
@@ -207,7 +216,7 @@ bool StructuredField::Search(const Vec3d& p, StructuredLocation* loc) const {
     const std::int64_t c = id - cell_offset_[static_cast<std::size_t>(b)];
     const std::uint8_t flags = C.flags[static_cast<std::size_t>(c)];
     if (flags & kHidden) return false;
-    StructuredLocation l;
+    StructuredLocation l;  // Newton from the cell centre
     bool trusted;
     if (!InCell(p, b, static_cast<int>(c % C.ci), static_cast<int>((c / C.ci) % C.cj),
                 static_cast<int>(c / (static_cast<std::int64_t>(C.ci) * C.cj)), &l, &trusted))
@@ -240,6 +249,7 @@ bool StructuredField::Search(const Vec3d& p, StructuredLocation* loc) const {
 
 bool StructuredField::Locate(const Vec3d& p_W, FieldHint* hint, StructuredLocation* loc) const {
   bool found = false;
+  loc->xi = {hint->local[0], hint->local[1], hint->local[2]};
   if (hint->block >= 0 && hint->block < static_cast<std::int64_t>(blocks_.size()) && hint->cell >= 0 &&
       Walk(p_W, static_cast<int>(hint->block), hint->cell, loc)) {
     if (!(loc->flags & kShared)) {
@@ -251,6 +261,7 @@ bool StructuredField::Locate(const Vec3d& p_W, FieldHint* hint, StructuredLocati
   if (!found) return false;
   hint->block = loc->block;
   hint->cell = CellIndex(loc->block, loc->i, loc->j, loc->k);
+  hint->local[0] = loc->xi.x, hint->local[1] = loc->xi.y, hint->local[2] = loc->xi.z;
   return true;
 }
 

@@ -338,7 +338,7 @@ class CaseParser {
   Case Run(const toml::table& root) {
     Section top(file_, root, "",
                 {"units", "name", "description", "debris", "environment", "integrator", "aero", "initial", "end",
-                 "monte_carlo", "dispersions", "output"});
+                 "monte_carlo", "dispersions", "output", "field"});
     ReadUnits(top);
     c_.name = top.String("name").value_or(fs::path(file_).stem().string());
     if (!IsSafeName(c_.name)) {
@@ -357,6 +357,7 @@ class CaseParser {
     ReadMonteCarlo(top);
     ReadDispersions(top);
     ReadOutput(top);
+    ReadField(top);
 
     // the diagonal fast path only if every body a sample can fly has a diagonal tensor
     // (the dispersions' scale factors keep it so)
@@ -885,6 +886,126 @@ class CaseParser {
   }
 
   // [output]
+  // [field]: a CFD flow field; loaded here so that its errors are load-time errors.
+  void ReadField(const Section& top) {
+    const toml::table* t = top.Table("field");
+    if (!t) return;
+    const Section s(file_, *t, "field",
+                    {"format", "grid", "solutions", "meta", "times", "length_unit", "origin", "layout", "reference",
+                     "output", "case_name", "iterations", "pambient"});
+    FieldSpec f;
+    f.where = FileLoc{file_, s.TableLine()};
+    s.Require("format");
+    f.format = s.Choice("format", {"plot3d", "loci"}, 0) == 1 ? FieldFormat::kLoci : FieldFormat::kPlot3d;
+    f.length_unit_m = s.Positive("length_unit", 1.0);
+    f.origin_W = s.Vector3("origin").value_or(Vec3d{0, 0, 0});
+    if (const auto times = s.NumberArray("times")) f.times_s = *times;
+    auto strings = [&](std::string_view key) {
+      std::vector<std::string> out;
+      const toml::node* n = s.Get(key);
+      if (!n) return out;
+      const toml::array* a = n->as_array();
+      if (!a) s.Fail(key, std::string("expected an array of strings, got ") + TypeName(*n));
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        const auto* str = a->get(i)->as_string();
+        if (!str) s.Fail(key, "element " + std::to_string(i + 1) + ": expected a string");
+        out.push_back(str->get());
+      }
+      return out;
+    };
+    if (f.format == FieldFormat::kPlot3d) {
+      for (const char* k : {"output", "case_name", "iterations", "pambient"})
+        s.Forbid(k, "only used with format = \"loci\"");
+      if (const auto meta = s.String("meta")) {
+        for (const char* k : {"grid", "solutions"}) s.Forbid(k, "not used with field.meta (the meta file lists the files)");
+        f.meta = ExistingFile(s, "meta", *meta);
+      } else {
+        s.Require("grid");
+        s.Require("solutions");
+        f.grid = ExistingFile(s, "grid", *s.String("grid"));
+        for (const std::string& q : strings("solutions")) f.solutions.push_back(ExistingFile(s, "solutions", q));
+        if (f.solutions.empty()) s.Fail("solutions", "expected at least one Q file");
+      }
+      ReadPlot3dLayout(s, &f.hints);
+      ReadReference(s, &f.reference);
+    } else {
+      for (const char* k : {"solutions", "meta", "layout", "reference"})
+        s.Forbid(k, "only used with format = \"plot3d\"");
+      s.Require("grid");
+      s.Require("output");
+      f.grid = ExistingFile(s, "grid", *s.String("grid"));
+      f.output_dir = Resolve(*s.String("output")).string();
+      std::error_code ec;
+      if (!fs::is_directory(f.output_dir, ec)) s.Fail("output", "directory " + Quoted(f.output_dir) + " not found");
+      f.case_name = s.String("case_name").value_or("");
+      f.iterations = strings("iterations");
+      if (s.Has("pambient")) f.pambient_Pa = s.Positive("pambient", 0.0);
+    }
+    LoadedField loaded = LoadField(f);
+    c_.field = std::move(loaded.field);
+    c_.model.env.field = c_.field.get();
+    c_.warnings.insert(c_.warnings.end(), loaded.warnings.begin(), loaded.warnings.end());
+    c_.field_spec = std::move(f);
+  }
+
+  // [field.layout]: Plot3D layout hints (any subset; the rest is detected).
+  void ReadPlot3dLayout(const Section& field, Plot3dHints* h) {
+    const toml::table* t = field.Table("layout");
+    if (!t) return;
+    const Section s(file_, *t, "field.layout",
+                    {"encoding", "byte_order", "record_markers", "multi_grid", "dims", "precision", "iblank", "records"});
+    if (s.Has("encoding"))
+      h->encoding = std::array{Plot3dEncoding::kFortran, Plot3dEncoding::kC, Plot3dEncoding::kAscii}[static_cast<std::size_t>(
+          s.Choice("encoding", {"fortran", "c", "ascii"}, 0))];
+    if (s.Has("byte_order")) h->byte_order = s.Choice("byte_order", {"little", "big"}, 0) == 0 ? ByteOrder::kLittle : ByteOrder::kBig;
+    if (const auto m = s.Integer("record_markers")) {
+      if (*m != 4 && *m != 8) s.Fail("record_markers", "expected 4 or 8 (bytes)");
+      h->marker_bytes = static_cast<int>(*m);
+    }
+    if (s.Has("multi_grid")) h->multi = s.Bool("multi_grid", true);
+    if (const auto d = s.Integer("dims")) {
+      if (*d != 2 && *d != 3) s.Fail("dims", "expected 2 or 3");
+      h->ndim = static_cast<int>(*d);
+    }
+    if (const auto p = s.Integer("precision")) {
+      if (*p != 32 && *p != 64) s.Fail("precision", "expected 32 or 64 (bits)");
+      h->real_bytes = static_cast<int>(*p / 8);
+    }
+    if (s.Has("iblank")) h->iblank = s.Bool("iblank", false);
+    if (s.Has("records")) h->planes = s.Choice("records", {"whole", "planes"}, 0) == 1;
+  }
+
+  // [field.reference]: the free-stream state that scales a nondimensional Q.
+  void ReadReference(const Section& field, ReferenceState* r) {
+    const toml::table* t = field.Table("reference");
+    if (!t) field.FailTable("missing [field.reference]: the free-stream state that scales the Q files "
+                            "(two of pressure, temperature, density, speed_of_sound)");
+    const Section s(file_, *t, "field.reference",
+                    {"pressure", "temperature", "density", "speed_of_sound", "gamma", "gas_constant", "mach",
+                     "scaling", "allow_unnormalised"});
+    r->gamma = s.Positive("gamma", 1.4);
+    if (!(r->gamma > 1.0)) s.Fail("gamma", "expected a ratio of specific heats > 1");
+    r->R_JpkgK = s.Positive("gas_constant", 287.05);
+    int given = 0;
+    auto opt = [&](const char* key, double* dst) {
+      if (!s.Has(key)) return;
+      *dst = s.Positive(key, 0.0);
+      ++given;
+    };
+    opt("pressure", &r->p_inf_Pa);
+    opt("temperature", &r->T_inf_K);
+    opt("density", &r->rho_inf_kgpm3);
+    opt("speed_of_sound", &r->a_inf_mps);
+    if (given != 2)
+      s.FailTable("expected exactly two of pressure, temperature, density, speed_of_sound, got " + std::to_string(given));
+    if (s.Has("mach")) r->mach_inf = s.Positive("mach", 0.0);
+    r->scaling = s.Choice("scaling", {"speed_of_sound", "freestream_velocity"}, 0) == 0 ? QScaling::kSpeedOfSound
+                                                                                      : QScaling::kFreeStreamVelocity;
+    if (r->scaling == QScaling::kFreeStreamVelocity && !s.Has("mach"))
+      s.FailTable("scaling = \"freestream_velocity\" needs mach (U_inf = M a_inf)");
+    r->allow_unnormalised = s.Bool("allow_unnormalised", false);
+  }
+
   void ReadOutput(const Section& top) {
     const toml::table* t = top.Table("output");
     const toml::table empty;

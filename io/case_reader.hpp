@@ -6,11 +6,14 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "io/dispersions.hpp"
+#include "io/field_loader.hpp"
 #include "io/input_error.hpp"
 #include "kernel/aero_database.hpp"
 #include "kernel/trajectory.hpp"
@@ -57,6 +60,9 @@ struct Case {
   MonteCarloSpec monte_carlo;  // [monte_carlo]; enabled = false without the section
   DispersionSpec dispersions;  // [dispersions] (only with [monte_carlo])
   OutputSpec output;
+  std::optional<FieldSpec> field_spec;         // [field], when the case has a CFD field
+  std::shared_ptr<const FlowField> field;      // loaded from it; model.env.field points here
+  std::vector<std::string> warnings;           // load-time findings for the user (not errors)
 };
 
 // Reads and validates a case file and everything it refers to (aero

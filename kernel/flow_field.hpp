@@ -11,10 +11,12 @@
 namespace dtraj {
 
 // Per-body search state carried between calls: the last block and cell a body
-// was found in, so that the next query starts its walk there.
+// was found in, so that the next query starts its walk there, and where in
+// that cell (local coordinates; a structured field starts Newton there).
 struct FieldHint {
   std::int64_t block = -1;
   std::int64_t cell = -1;
+  double local[3] = {0.5, 0.5, 0.5};
 };
 
 struct GasSample {

@@ -24,15 +24,17 @@ inline Vec3d Distort(double x, double y, double z) {
           z + 0.06 * std::sin(1.9 * x + 1.1 * y)};
 }
 
-// n^3 cells over [origin, origin + n h]^3, distorted.
-inline StructuredBlock DistortedBlock(int ni, int nj, int nk, double h, Vec3d origin = {0, 0, 0}) {
+// The distortion applied to a lattice of size ~2 scale.
+inline Vec3d Distort(const Vec3d& x, double scale) { return Distort(x.x / scale, x.y / scale, x.z / scale) * scale; }
+
+// Nodes ni x nj x nk with spacing h from `origin`, distorted at `scale`.
+inline StructuredBlock DistortedBlock(int ni, int nj, int nk, double h, Vec3d origin = {0, 0, 0}, double scale = 1) {
   StructuredBlock b;
   b.ni = ni, b.nj = nj, b.nk = nk;
   for (int k = 0; k < nk; ++k)
     for (int j = 0; j < nj; ++j)
       for (int i = 0; i < ni; ++i) {
-        const Vec3d d = Distort(i * h, j * h, k * h);
-        b.p_W.push_back(origin + d);
+        b.p_W.push_back(origin + Distort(Vec3d{i * h, j * h, k * h}, scale));
       }
   return b;
 }
@@ -155,14 +157,15 @@ inline PolyMesh BuildPolyMesh(std::vector<Vec3d> nodes, const std::vector<Elemen
 
 // A distorted lattice of n^3 cubes of size h with every cell shape:
 // columns with i + j even are split into two prisms each; the others hold
-// hexahedra (k even) or six pyramids about a centre node (k odd). With
+// hexahedra (k even) or six pyramids about a centre node (k odd), distorted
+// at `scale`. With
 // `tets`, every cube is instead split into six tetrahedra (Kuhn).
-inline PolyMesh MixedMesh(int n, double h, bool tets = false) {
+inline PolyMesh MixedMesh(int n, double h, bool tets = false, double scale = 1) {
   std::vector<Vec3d> nodes;
   auto id = [n](int i, int j, int k) { return i + (n + 1) * (j + (n + 1) * k); };
   for (int k = 0; k <= n; ++k)
     for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) nodes.push_back(Distort(i * h, j * h, k * h));
+      for (int i = 0; i <= n; ++i) nodes.push_back(Distort(Vec3d{i * h, j * h, k * h}, scale));
   std::vector<Element> elements;
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)

@@ -1,0 +1,198 @@
+// Flow-field throughput: point location + interpolation along coherent
+// trajectories (field_lookup/*), and whole ensembles flown through a plume
+// read from Plot3D and from Loci files (plume_*/*), against the scalar path
+// in the same run.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "bench_models.hpp"
+#include "geometry/structured_field.hpp"
+#include "io/field_loader.hpp"
+#include "support/grids.hpp"
+#include "support/loci_fixture.hpp"
+#include "support/plot3d_fixture.hpp"
+#include "support/temp_dir.hpp"
+
+namespace dtraj::bench {
+namespace {
+
+constexpr double kGamma = 1.4, kR = 287.05, kP0 = 101325.0, kT0 = 288.15;
+
+// Node positions of the plume grid: 80 x 80 x 120 m above the pad, cells
+// clustered toward the plume axis (0.4 m there, 3 m at the edge) and sheared
+// so that the grid is curvilinear.
+Vec3d PlumeNode(int i, int j, int k, int ni, int nj, int nk) {
+  auto cluster = [](double s) { return std::sinh(2.2 * s) / std::sinh(2.2); };  // s in [-1, 1]
+  const double x = 40 * cluster(2.0 * i / (ni - 1) - 1), y = 40 * cluster(2.0 * j / (nj - 1) - 1);
+  const double t = static_cast<double>(k) / (nk - 1), z = 120 * std::pow(t, 1.3);
+  return {x + 1.5 * std::sin(z / 20), y + 0.8 * std::sin(x / 15), z + 0.5 * std::sin((x + y) / 25)};
+}
+
+// A buoyant jet in a crosswind: hot fast core spreading with height,
+// hydrostatic pressure, the gas law for density and sound speed.
+void PlumeGas(const Vec3d& x, double* rho, double* p, double* T, double* a, Vec3d* v) {
+  const double b = 3.0 + 0.12 * x.z, r = std::hypot(x.x, x.y), f = std::exp(-(r / b) * (r / b));
+  const double w = 60.0 * (3.0 / b) * f;
+  *T = kT0 + 300.0 * (3.0 / b) * (3.0 / b) * f;
+  *p = kP0 - 1.2 * kStandardGravity * x.z;
+  *rho = *p / (kR * *T);
+  *a = std::sqrt(kGamma * kR * *T);
+  const double u_r = -0.08 * w * (r / b);  // entrainment toward the axis
+  const double cx = r > 0 ? x.x / r : 0, cy = r > 0 ? x.y / r : 0;
+  *v = {6.0 * std::pow(std::max(x.z, 1.0) / 120.0, 0.2) + u_r * cx, u_r * cy, w};
+}
+
+NodalGas PlumeAt(const std::vector<Vec3d>& nodes) {
+  NodalGas g;
+  g.Resize(nodes.size());
+  for (std::size_t n = 0; n < nodes.size(); ++n) {
+    Vec3d v;
+    PlumeGas(nodes[n], &g.rho_kgpm3[n], &g.p_Pa[n], &g.T_K[n], &g.a_mps[n], &v);
+    g.vx_mps[n] = v.x, g.vy_mps[n] = v.y, g.vz_mps[n] = v.z;
+  }
+  return g;
+}
+
+// The plume written as a Plot3D grid and Q file (Fortran, float64) and read
+// back through the case's loader, as a run would.
+std::shared_ptr<const FlowField> PlotPlume() {
+  static std::shared_ptr<const FlowField> field = [] {
+    const int ni = 61, nj = 61, nk = 81;
+    StructuredBlock b;
+    b.ni = ni, b.nj = nj, b.nk = nk;
+    for (int k = 0; k < nk; ++k)
+      for (int j = 0; j < nj; ++j)
+        for (int i = 0; i < ni; ++i) b.p_W.push_back(PlumeNode(i, j, k, ni, nj, nk));
+    const NodalGas g = PlumeAt(b.p_W);
+    const double rho_inf = kP0 / (kR * kT0), a_inf = std::sqrt(kGamma * kR * kT0);
+    Plot3dQBlock q;
+    q.ni = ni, q.nj = nj, q.nk = nk, q.nvar = 5;
+    const std::size_t n = b.num_nodes();
+    q.q.resize(5 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = g.rho_kgpm3[i] / rho_inf;
+      const Vec3d V{g.vx_mps[i] / a_inf, g.vy_mps[i] / a_inf, g.vz_mps[i] / a_inf};
+      q.q[i] = r, q.q[n + i] = r * V.x, q.q[2 * n + i] = r * V.y, q.q[3 * n + i] = r * V.z;
+      q.q[4 * n + i] = g.p_Pa[i] / (rho_inf * a_inf * a_inf) / (kGamma - 1) + 0.5 * r * Dot(V, V);
+    }
+    test::TempDir dir("dtraj-bench");
+    test::P3dFormat fmt;
+    fmt.real_bytes = 8;
+    dir.Write("plume.xyz", test::WriteP3dGrid({b}, fmt, false));
+    dir.Write("plume.q", test::WriteP3dQ({q}, fmt));
+    FieldSpec spec;
+    spec.grid = dir / "plume.xyz";
+    spec.solutions = {dir / "plume.q"};
+    spec.reference.p_inf_Pa = kP0;
+    spec.reference.T_inf_K = kT0;
+    return LoadField(spec).field;
+  }();
+  return field;
+}
+
+// The same plume on an unstructured hexahedral mesh written as a Loci .vog
+// and output/ directory.
+std::shared_ptr<const FlowField> LociPlume() {
+  static std::shared_ptr<const FlowField> field = [] {
+    const int ni = 41, nj = 41, nk = 51;
+    std::vector<Vec3d> nodes;
+    for (int k = 0; k < nk; ++k)
+      for (int j = 0; j < nj; ++j)
+        for (int i = 0; i < ni; ++i) nodes.push_back(PlumeNode(i, j, k, ni, nj, nk));
+    auto id = [&](int i, int j, int k) { return i + ni * (j + nj * k); };
+    std::vector<test::Element> hexes;
+    for (int k = 0; k + 1 < nk; ++k)
+      for (int j = 0; j + 1 < nj; ++j)
+        for (int i = 0; i + 1 < ni; ++i)
+          hexes.push_back({test::Shape::kHex,
+                           {id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
+                            id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)}});
+    const PolyMesh mesh = test::BuildPolyMesh(nodes, hexes);
+    test::TempDir dir("dtraj-bench");
+    test::loci::WriteVog(dir / "plume.vog", mesh);
+    test::loci::WriteLociOutput(dir / "output", "plume", "0", PlumeAt(mesh.p_W), kP0, 0.0);
+    FieldSpec spec;
+    spec.format = FieldFormat::kLoci;
+    spec.grid = dir / "plume.vog";
+    spec.output_dir = dir / "output";
+    return LoadField(spec).field;
+  }();
+  return field;
+}
+
+// Lookups along 4096 straight paths through the plume core, 64 points
+// each, 5 cm apart: every path keeps its own hint, as a lane does.
+void FieldLookup(benchmark::State& state, const FlowField& f) {
+  constexpr int kPaths = 4096, kPoints = 64;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Vec3d> start(kPaths), dir(kPaths);
+  for (int p = 0; p < kPaths; ++p) {
+    start[p] = {8 * u(rng), 8 * u(rng), 30 + 20 * u(rng)};
+    const Vec3d d{u(rng), u(rng), u(rng) + 1e-3};
+    dir[p] = d * (0.05 / Norm(d));
+  }
+  std::vector<FieldHint> hints(kPaths);
+  double lookups = 0, inside = 0;
+  for (auto _ : state) {
+    for (int k = 0; k < kPoints; ++k) {
+      for (int p = 0; p < kPaths; ++p) {
+        GasSample g;
+        inside += f.Sample(start[p] + dir[p] * static_cast<double>(k), 0.0, &hints[p], &g);
+        benchmark::DoNotOptimize(g);
+      }
+    }
+    lookups += kPaths * kPoints;
+  }
+  state.counters["lookups_per_second"] = benchmark::Counter(lookups, benchmark::Counter::kIsRate);
+  state.counters["ns_per_lookup"] =
+      benchmark::Counter(lookups * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["inside"] = inside / lookups;
+}
+
+void BM_FieldLookupPlot3d(benchmark::State& state) { FieldLookup(state, *PlotPlume()); }
+void BM_FieldLookupLoci(benchmark::State& state) { FieldLookup(state, *LociPlume()); }
+BENCHMARK(BM_FieldLookupPlot3d)->Name("field_lookup/plot3d")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FieldLookupLoci)->Name("field_lookup/loci")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Tumbling bricks released in the plume core, 0.25 s of fixed-step RK4:
+// four field samples per step.
+std::vector<BodyInit> PlumeBodies(std::size_t n) {
+  std::vector<BodyInit> bodies = BrickBodies(n);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (BodyInit& b : bodies) {
+    b.x0.set_p_W({6 * u(rng), 6 * u(rng), 25 + 15 * u(rng)});
+    b.x0.set_v_W({10 * u(rng), 10 * u(rng), 10 * u(rng)});
+  }
+  return bodies;
+}
+
+void FlyPlume(benchmark::State& state, const FlowField* f, bool batch) {
+  SimulationModel m = BrickModel(Method::kRk4, 1e-3, 0.25);
+  m.env.field = f;
+  const std::vector<BodyInit> bodies = PlumeBodies(2048);
+  const ListSampleSource src(bodies);
+  EnsembleOptions opt;
+  opt.threads = 1;
+  double steps = 0;
+  for (auto _ : state) {
+    const EnsembleResult r = batch ? RunEnsemble(m, src, opt) : RunEnsembleScalar(m, src, opt);
+    for (const SampleOutcome& o : r.outcomes) steps += static_cast<double>(o.steps);
+    benchmark::DoNotOptimize(r.outcomes.data());
+  }
+  state.counters["body_steps_per_second"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
+}
+
+void BM_PlumePlot3d(benchmark::State& state, bool batch) { FlyPlume(state, PlotPlume().get(), batch); }
+void BM_PlumeLoci(benchmark::State& state, bool batch) { FlyPlume(state, LociPlume().get(), batch); }
+BENCHMARK_CAPTURE(BM_PlumePlot3d, scalar, false)->Name("plume_plot3d/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PlumePlot3d, batch, true)->Name("plume_plot3d/batch")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PlumeLoci, scalar, false)->Name("plume_loci/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PlumeLoci, batch, true)->Name("plume_loci/batch")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace dtraj::bench

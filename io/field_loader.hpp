@@ -1,0 +1,46 @@
+// Builds the CFD flow field a case names ([field], docs/case_format.md):
+// reads the Plot3D grid and Q files (or a ParaView .p3d series) or the Loci
+// .vog and output/ directory, converts to the dimensional gas state, places
+// the grid in the world frame and assembles the time snapshots.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/input_error.hpp"
+#include "io/plot3d_reader.hpp"
+#include "kernel/flow_field.hpp"
+
+namespace dtraj {
+
+enum class FieldFormat { kPlot3d, kLoci };
+
+struct FieldSpec {
+  FieldFormat format = FieldFormat::kPlot3d;
+  FileLoc where;                        // the [field] table, for messages
+  std::string grid;                     // Plot3D grid file or Loci .vog (resolved paths)
+  std::vector<std::string> solutions;   // Plot3D Q files, one per snapshot
+  std::string meta;                     // ParaView .p3d meta file (instead of grid + solutions)
+  std::vector<double> times_s;          // snapshot times; empty: from the files (or 0 for one snapshot)
+  Plot3dHints hints;                    // Plot3D layout hints
+  ReferenceState reference;             // Plot3D nondimensional -> dimensional
+  double length_unit_m = 1.0;           // grid length unit [m]
+  Vec3d origin_W{0, 0, 0};              // where the grid's origin lies in W [m]
+  std::string output_dir;               // Loci output/ directory
+  std::string case_name;                // Loci case name (default: the .vog's stem)
+  std::vector<std::string> iterations;  // Loci iterations; empty: all
+  std::optional<double> pambient_Pa;    // Loci: replaces a missing Pambient_par
+};
+
+struct LoadedField {
+  std::shared_ptr<const FlowField> field;
+  std::vector<std::string> warnings;    // for the user (free-stream checks, padding, unnamed surfaces)
+  std::string summary;                  // one line: format, blocks/cells, snapshots, bounds
+};
+
+// Throws InputError naming the file and what was wrong.
+LoadedField LoadField(const FieldSpec& spec);
+
+}  // namespace dtraj

@@ -1,0 +1,109 @@
+// `dtraj field info` and cases with a [field]: CFD files from the command line.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "support/cli.hpp"
+#include "support/grids.hpp"
+#include "support/loci_fixture.hpp"
+#include "support/temp_dir.hpp"
+
+namespace dtraj::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kData = DTRAJ_TEST_DATA_DIR;
+const std::string kSourceDir = DTRAJ_SOURCE_DIR;
+
+bool Has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+
+// A case flying the default example's sphere through the given [field] table.
+std::string FieldCase(const std::string& field_toml, const std::string& position) {
+  const std::string ex = kSourceDir + "/examples/default/";
+  return "name = \"field\"\n"
+         "[debris]\nname = \"ball\"\naero = \"" + ex + "sphere.aero\"\nmass = 0.5\ninertia = [5e-4, 5e-4, 5e-4]\n"
+         "[integrator]\nmethod = \"rk4_doubling\"\ndt = 1e-3\nsteps_per_cell = 2\n"
+         "[end]\nt_max = 0.5\nground = false\n"
+         "[initial]\nposition = " + position + "\nvelocity = [0, 0, 0]\n" + field_toml;
+}
+
+TEST_CASE("app field info: Plot3D grid and Q, detected layout, blocks, bounds and ranges") {
+  TempDir tmp("dtraj-field-cli");
+  const Result r = Dtraj(tmp, "field info " + Quote(kData + "/plot3d/vtkdata_multi-bin.xyz") + " " +
+                                  Quote(kData + "/plot3d/vtkdata_multi-bin.q"));
+  INFO("stdout: " << r.out << "\nstderr: " << r.err);
+  REQUIRE(r.status == 0);
+  CHECK(Has(r.out, "Fortran"));
+  CHECK(Has(r.out, "8"));
+  CHECK(Has(r.out, "12"));
+  CHECK(Has(r.out, "-7.81575"));
+  CHECK(Has(r.out, "14.3622"));
+}
+
+TEST_CASE("app field info: a Loci grid names its boundaries and counts its cells") {
+  TempDir tmp("dtraj-field-cli");
+  const Result r = Dtraj(tmp, "field info " + Quote(kData + "/loci/flowPsi_rotor67_rotor67.vog"));
+  INFO("stdout: " << r.out << "\nstderr: " << r.err);
+  REQUIRE(r.status == 0);
+  CHECK(Has(r.out, "42625"));
+  CHECK(Has(r.out, "38880"));
+  CHECK(Has(r.out, "blade"));
+  CHECK(Has(r.out, "shroud"));
+}
+
+TEST_CASE("app field info: the broken HDF5 grid and a truncated Plot3D file fail naming the file") {
+  TempDir tmp("dtraj-field-cli");
+  const std::string broken = kData + "/loci/quickTest_FVM_tests_wedges_broken.vog";
+  Result r = Dtraj(tmp, "field info " + Quote(broken));
+  CHECK(r.status == 1);
+  CHECK(Has(r.err, "dtraj: error: " + broken));
+  CHECK(Lines(r.err).size() == 1);
+
+  const std::string full = ReadText(kData + "/plot3d/mayavi_tiny.xyz");
+  const std::string cut = tmp.Write("cut.xyz", full.substr(0, full.size() - 7));
+  r = Dtraj(tmp, "field info " + Quote(cut));
+  CHECK(r.status == 1);
+  CHECK(Has(r.err, "dtraj: error: " + cut));
+}
+
+TEST_CASE("app run: a case flies through a Plot3D field read from the sample files") {
+  TempDir tmp("dtraj-field-cli");
+  const std::string field = "[field]\nformat = \"plot3d\"\ngrid = \"" + kData + "/plot3d/vtkdata_multi-bin.xyz\"\n"
+                            "solutions = [\"" + kData + "/plot3d/vtkdata_multi-bin.q\"]\n"
+                            "length_unit = 10.0\n"
+                            "[field.reference]\npressure = 101325.0\ntemperature = 288.15\n";
+  const std::string path = tmp.Write("case.toml", FieldCase(field, "[20.0, 40.0, 30.0]"));
+  const Result r = Dtraj(tmp, "run " + Quote(path) + " --out " + Quote(tmp / "out"));
+  INFO("stdout: " << r.out << "\nstderr: " << r.err);
+  REQUIRE(r.status == 0);
+  const std::vector<std::string> rows = Lines(ReadText(tmp / "out/summary.csv"));
+  REQUIRE(rows.size() == 2);
+  const std::vector<std::string> hist = Lines(ReadText(tmp / "out/trajectories/1.csv"));
+  CHECK(hist.size() > 10);
+}
+
+TEST_CASE("app run: a case flies through a Loci field; missing reference state is a located error") {
+  TempDir tmp("dtraj-field-cli");
+  const PolyMesh mesh = MixedMesh(4, 10.0, false, 20.0);
+  loci::WriteVog(tmp / "box.vog", mesh);
+  loci::WriteLociOutput(tmp / "output", "box", "0", UniformGas(mesh.num_nodes(), 1.2, 101325, 294, 343.7, {30, 0, 0}),
+                        101325, 0.0);
+  const std::string field = "[field]\nformat = \"loci\"\ngrid = \"box.vog\"\noutput = \"output\"\n";
+  const std::string path = tmp.Write("case.toml", FieldCase(field, "[5.0, 20.0, 30.0]"));
+  Result r = Dtraj(tmp, "run " + Quote(path) + " --out " + Quote(tmp / "out"));
+  INFO("stdout: " << r.out << "\nstderr: " << r.err);
+  REQUIRE(r.status == 0);
+  CHECK(fs::exists(tmp / "out/summary.csv"));
+
+  const std::string bad = tmp.Write("bad.toml", FieldCase("[field]\nformat = \"plot3d\"\ngrid = \"box.vog\"\n"
+                                                          "solutions = [\"box.vog\"]\n", "[5.0, 20.0, 30.0]"));
+  r = Dtraj(tmp, "run " + Quote(bad));
+  CHECK(r.status == 1);
+  CHECK(Has(r.err, "bad.toml:"));
+  CHECK(Has(r.err, "field.reference"));
+}
+
+}  // namespace
+}  // namespace dtraj::test
