@@ -4,6 +4,7 @@
 // in the same run.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -124,9 +125,11 @@ std::shared_ptr<const FlowField> LociPlume() {
 }
 
 // Lookups along 4096 straight paths through the plume core, 64 points
-// each, 5 cm apart: every path keeps its own hint, as a lane does.
-void FieldLookup(benchmark::State& state, const FlowField& f) {
-  constexpr int kPaths = 4096, kPoints = 64;
+// each, 5 cm apart: every path keeps its own hint, as a lane does. `batch`
+// asks through the batch interface in groups of 8 paths, as the engine's
+// lane groups do; otherwise one Sample per lookup.
+void FieldLookup(benchmark::State& state, const FlowField& f, bool batch) {
+  constexpr int kPaths = 4096, kPoints = 64, kGroup = 8;
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<Vec3d> start(kPaths), dir(kPaths);
@@ -136,27 +139,41 @@ void FieldLookup(benchmark::State& state, const FlowField& f) {
     dir[p] = d * (0.05 / Norm(d));
   }
   std::vector<FieldHint> hints(kPaths);
-  double lookups = 0, inside = 0;
+  double lookups = 0, inside = 0, seconds = 0;
   for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < kPoints; ++k) {
-      for (int p = 0; p < kPaths; ++p) {
-        GasSample g;
-        inside += f.Sample(start[p] + dir[p] * static_cast<double>(k), 0.0, &hints[p], &g);
+      for (int p0 = 0; p0 < kPaths; p0 += kGroup) {
+        double x[kGroup], y[kGroup], z[kGroup], t[kGroup] = {};
+        GasSample g[kGroup];
+        bool in[kGroup];
+        for (int l = 0; l < kGroup; ++l) {
+          const Vec3d q = start[p0 + l] + dir[p0 + l] * static_cast<double>(k);
+          x[l] = q.x, y[l] = q.y, z[l] = q.z;
+        }
+        if (batch) {
+          f.SampleLanes(kGroup, x, y, z, t, &hints[p0], g, in);
+        } else {
+          for (int l = 0; l < kGroup; ++l) in[l] = f.Sample({x[l], y[l], z[l]}, t[l], &hints[p0 + l], &g[l]);
+        }
+        for (int l = 0; l < kGroup; ++l) inside += in[l];
         benchmark::DoNotOptimize(g);
       }
     }
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     lookups += kPaths * kPoints;
   }
   state.counters["lookups_per_second"] = benchmark::Counter(lookups, benchmark::Counter::kIsRate);
-  state.counters["ns_per_lookup"] =
-      benchmark::Counter(lookups * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_lookup"] = 1e9 * seconds / lookups;
   state.counters["inside"] = inside / lookups;
 }
 
-void BM_FieldLookupPlot3d(benchmark::State& state) { FieldLookup(state, *PlotPlume()); }
-void BM_FieldLookupLoci(benchmark::State& state) { FieldLookup(state, *LociPlume()); }
-BENCHMARK(BM_FieldLookupPlot3d)->Name("field_lookup/plot3d")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_FieldLookupLoci)->Name("field_lookup/loci")->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_FieldLookupPlot3d(benchmark::State& state, bool batch) { FieldLookup(state, *PlotPlume(), batch); }
+void BM_FieldLookupLoci(benchmark::State& state, bool batch) { FieldLookup(state, *LociPlume(), batch); }
+BENCHMARK_CAPTURE(BM_FieldLookupPlot3d, scalar, false)->Name("field_lookup/plot3d/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FieldLookupPlot3d, batch, true)->Name("field_lookup/plot3d")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FieldLookupLoci, scalar, false)->Name("field_lookup/loci/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FieldLookupLoci, batch, true)->Name("field_lookup/loci")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Tumbling bricks released in the plume core, 0.25 s of fixed-step RK4:
 // four field samples per step.

@@ -28,6 +28,8 @@ class GasSnapshots {
   std::size_t num_snapshots() const { return times_.size(); }
   const std::vector<double>& times() const { return times_; }
   std::size_t num_nodes() const { return packed_.empty() ? 0 : packed_[0].size() / kStride; }
+  // The packed node values of one snapshot (kStride doubles per node).
+  const double* packed(std::size_t snapshot) const { return packed_[snapshot].data(); }
 
   // sum_n w[n] g(node[n]) at time t (held constant before the first and after
   // the last snapshot); fills every GasSample member but cell_size_m.

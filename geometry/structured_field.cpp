@@ -5,6 +5,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "geometry/trilinear.hpp"
+#include "kernel/simd_lanes.hpp"
+
 namespace dtraj {
 
 namespace {
@@ -12,42 +15,6 @@ namespace {
 // Local coordinates within this of [0, 1] count as inside (round-off at faces).
 constexpr double kXiTol = 1e-9;
 constexpr int kMaxWalkSteps = 200;
-
-// The trilinear cell map in monomial form,
-// x = e0 + xi e1 + eta e2 + zeta e3 + xi eta e12 + xi zeta e13 + eta zeta e23 + xi eta zeta e123,
-// built from the corners X[a + 2b + 4c] at (i+a, j+b, k+c).
-struct TrilinearMap {
-  Vec3d e0, e1, e2, e3, e12, e13, e23, e123;
-
-  explicit TrilinearMap(const Vec3d X[8])
-      : e0(X[0]), e1(X[1] - X[0]), e2(X[2] - X[0]), e3(X[4] - X[0]),
-        e12(X[3] - X[1] - X[2] + X[0]), e13(X[5] - X[1] - X[4] + X[0]), e23(X[6] - X[2] - X[4] + X[0]),
-        e123(X[7] - X[3] - X[5] - X[6] + X[1] + X[2] + X[4] - X[0]) {}
-
-  // x(s) and the columns of the Jacobian d x / d (xi, eta, zeta), sharing products.
-  void Evaluate(const Vec3d& s, Vec3d* x, Vec3d J[3]) const {
-    const double xy = s.x * s.y, xz = s.x * s.z, yz = s.y * s.z;
-    J[0] = e1 + e12 * s.y + e13 * s.z + e123 * yz;
-    J[1] = e2 + e12 * s.x + e23 * s.z + e123 * xz;
-    J[2] = e3 + e13 * s.x + e23 * s.y + e123 * xy;
-    *x = e0 + e1 * s.x + e2 * s.y + e3 * s.z + e12 * xy + e13 * xz + e23 * yz + e123 * (xy * s.z);
-  }
-  // Columns of the Jacobian d x / d (xi, eta, zeta).
-  void Jacobian(const Vec3d& s, Vec3d J[3]) const {
-    J[0] = e1 + e12 * s.y + e13 * s.z + e123 * (s.y * s.z);
-    J[1] = e2 + e12 * s.x + e23 * s.z + e123 * (s.x * s.z);
-    J[2] = e3 + e13 * s.x + e23 * s.y + e123 * (s.x * s.y);
-  }
-};
-
-// Solves [J0 J1 J2] d = r by Cramer's rule; false for a singular map.
-bool Solve3(const Vec3d J[3], const Vec3d& r, Vec3d* d) {
-  const Vec3d c12 = Cross(J[1], J[2]), c20 = Cross(J[2], J[0]), c01 = Cross(J[0], J[1]);
-  const double det = Dot(J[0], c12);
-  if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return false;
-  *d = Vec3d{Dot(r, c12), Dot(r, c20), Dot(r, c01)} * (1.0 / det);
-  return true;
-}
 
 bool Inside01(double s) { return s >= -kXiTol && s <= 1.0 + kXiTol; }
 
@@ -117,6 +84,10 @@ StructuredField::StructuredField(std::vector<StructuredBlock> blocks, GasSnapsho
         }
   }
   tree_ = BoxTree(boxes);
+  xyz4_.reserve(4 * static_cast<std::size_t>(node_offset_.back() + 1));
+  for (const StructuredBlock& B : blocks_)
+    for (const Vec3d& p : B.p_W) xyz4_.insert(xyz4_.end(), {p.x, p.y, p.z, 0.0});
+  xyz4_.insert(xyz4_.end(), 4, 0.0);
   if (blocks_.size() > 1) {
     for (std::size_t b = 0; b < blocks_.size(); ++b) {
       for (std::int64_t c = 0; c < cell_offset_[b + 1] - cell_offset_[b]; ++c) {
@@ -150,24 +121,9 @@ bool StructuredField::InCell(const Vec3d& p, int block, int i, int j, int k, Str
     for (int c = 0; c < 8; ++c) X[c].z = (c >> 2) & 1;
     target.z = 0.5;
   }
-  const TrilinearMap map(X);
-  Vec3d s = loc->xi, J[3];
-  *converged = false;
-  for (int it = 0; it < 12; ++it) {
-    Vec3d x;
-    map.Evaluate(s, &x, J);
-    Vec3d d;
-    if (!Solve3(J, x - target, &d)) break;
-    s = s - d;
-    // Far outside, the bilinear terms can throw Newton off; the walk only
-    // needs a direction there.
-    s = {std::clamp(s.x, -20.0, 21.0), std::clamp(s.y, -20.0, 21.0), std::clamp(s.z, -20.0, 21.0)};
-    // Quadratic convergence: after a step of 1e-7 the error is ~1e-14.
-    if (std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}) < 1e-7) {
-      *converged = true;
-      break;
-    }
-  }
+  const TrilinearMap<double> map(X);
+  Vec3d s = loc->xi, J[3] = {};
+  *converged = InvertTrilinear(map, target, &s, J);
   if (!*converged) {
     // Accept the last iterate if it lands inside with a small residual.
     Vec3d x;
@@ -187,10 +143,14 @@ bool StructuredField::InCell(const Vec3d& p, int block, int i, int j, int k, Str
 
 // Newton starts from `loc->xi` (the body's last local coordinates); in the
 // next cell of the walk, from the same point in that cell's coordinates.
-bool StructuredField::Walk(const Vec3d& p, int block, std::int64_t cell, StructuredLocation* loc) const {
+bool StructuredField::Walk(const Vec3d& p, int block, std::int64_t cell, const std::int32_t ijk[3],
+                           StructuredLocation* loc) const {
   const BlockCells& C = cells_[static_cast<std::size_t>(block)];
-  int i = static_cast<int>(cell % C.ci), j = static_cast<int>((cell / C.ci) % C.cj),
-      k = static_cast<int>(cell / (static_cast<std::int64_t>(C.ci) * C.cj));
+  int i = ijk[0], j = ijk[1], k = ijk[2];
+  if (i < 0) {
+    i = static_cast<int>(cell % C.ci), j = static_cast<int>((cell / C.ci) % C.cj),
+    k = static_cast<int>(cell / (static_cast<std::int64_t>(C.ci) * C.cj));
+  }
   for (int step = 0; step < kMaxWalkSteps; ++step) {
     bool trusted = false;
     if (InCell(p, block, i, j, k, loc, &trusted)) return true;
@@ -230,8 +190,8 @@ bool StructuredField::Search(const Vec3d& p, StructuredLocation* loc) const {
         X[q] = B.p_W[B.Index(l.i + (q & 1), l.j + ((q >> 1) & 1), l.k + ((q >> 2) & 1) * dk)];
       if (B.planar)
         for (int q = 0; q < 8; ++q) X[q].z = (q >> 2) & 1;
-      Vec3d J[3];
-      TrilinearMap(X).Jacobian({0.5, 0.5, 0.5}, J);
+      Vec3d J[3], x;
+      TrilinearMap<double>(X).Evaluate({0.5, 0.5, 0.5}, &x, J);
       l.volume_m3 = std::abs(Dot(J[0], Cross(J[1], J[2])));
     }
     const bool fringe = (flags & kFringe) != 0;
@@ -251,7 +211,7 @@ bool StructuredField::Locate(const Vec3d& p_W, FieldHint* hint, StructuredLocati
   bool found = false;
   loc->xi = {hint->local[0], hint->local[1], hint->local[2]};
   if (hint->block >= 0 && hint->block < static_cast<std::int64_t>(blocks_.size()) && hint->cell >= 0 &&
-      Walk(p_W, static_cast<int>(hint->block), hint->cell, loc)) {
+      Walk(p_W, static_cast<int>(hint->block), hint->cell, hint->ijk, loc)) {
     if (!(loc->flags & kShared)) {
       if (loc->flags & kHidden) return false;  // a hole no other block covers
       found = true;
@@ -262,6 +222,7 @@ bool StructuredField::Locate(const Vec3d& p_W, FieldHint* hint, StructuredLocati
   hint->block = loc->block;
   hint->cell = CellIndex(loc->block, loc->i, loc->j, loc->k);
   hint->local[0] = loc->xi.x, hint->local[1] = loc->xi.y, hint->local[2] = loc->xi.z;
+  hint->ijk[0] = loc->i, hint->ijk[1] = loc->j, hint->ijk[2] = loc->k;
   return true;
 }
 
@@ -278,21 +239,195 @@ void StructuredField::CornerNodes(const StructuredLocation& loc, std::int64_t no
   *count = corners;
 }
 
-bool StructuredField::Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const {
-  StructuredLocation loc;
-  if (!Locate(p_W, hint, &loc)) return false;
+void StructuredField::Serve(const StructuredLocation& loc, double t_s, GasSample* out) const {
   std::int64_t nodes[8];
   double w[8];
   int count = 0;
   CornerNodes(loc, nodes, w, &count);
   gas_.Blend(t_s, nodes, w, count, out);
   out->cell_size_m = loc.cell_size_m;
+}
+
+// The interpolation of a lane group at its locations (served[l]): with one
+// snapshot, the corner values of all lanes are loaded as transposed rows and
+// summed in SIMD, in the scalar Blend's order.
+void StructuredField::ServeLanes(const StructuredLocation* locs, const bool* served, const double* t_s,
+                                 GasSample* out) const {
+  using V = SimdD;
+  constexpr int W = LaneTraits<V>::kWidth;
+  if (gas_.num_snapshots() != 1) {
+    for (int l = 0; l < W; ++l)
+      if (served[l]) Serve(locs[l], t_s[l], &out[l]);
+    return;
+  }
+  double w[8][W], row[8][W];
+  for (int l = 0; l < W; ++l) {
+    std::int64_t nodes[8];
+    double wl[8];
+    int count = 0;
+    if (served[l]) CornerNodes(locs[l], nodes, wl, &count);
+    for (int c = 0; c < 8; ++c) {
+      const bool used = c < count;
+      w[c][l] = used ? wl[c] : 0.0;  // planar cells have 4 corners; unserved lanes none
+      row[c][l] = used ? static_cast<double>(GasSnapshots::kStride * nodes[c]) : 0.0;
+    }
+  }
+  V acc[GasSnapshots::kStride];
+  for (V& a : acc) a = V(0.0);
+  for (int c = 0; c < 8; ++c) {
+    V g[GasSnapshots::kStride];
+    LoadRows8(gas_.packed(0), ToIndex(LoadLanes<V>(row[c])), g);
+    const V wc = LoadLanes<V>(w[c]);
+    for (int v = 0; v < 7; ++v) acc[v] = acc[v] + wc * g[v];
+  }
+  double a[7][W];
+  for (int v = 0; v < 7; ++v) StoreLanes(acc[v], a[v]);
+  for (int l = 0; l < W; ++l) {
+    if (!served[l]) continue;
+    out[l].rho_kgpm3 = a[0][l];
+    out[l].p_Pa = a[1][l];
+    out[l].T_K = a[2][l];
+    out[l].a_mps = a[3][l];
+    out[l].v_air_W = {a[4][l], a[5][l], a[6][l]};
+    out[l].cell_size_m = locs[l].cell_size_m;
+  }
+}
+
+bool StructuredField::Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const {
+  StructuredLocation loc;
+  if (!Locate(p_W, hint, &loc)) return false;
+  Serve(loc, t_s, out);
   return true;
 }
 
+// The batch path. A lane group walks together: each round gathers the
+// corners of every lane's current cell and inverts them in one SIMD Newton
+// solve; a lane whose point lies in its cell is served, one whose point
+// lies in a neighbour moves there for the next round, exactly as the scalar
+// walk would. Lanes that leave the block, do not converge, or land in a cell
+// that needs the overlap policy or is hidden take the scalar path. Both run
+// the same template, so every lane gets the bits the scalar path gives it.
 void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
                                   FieldHint* hints, GasSample* out, bool* inside) const {
-  for (int i = 0; i < n; ++i) inside[i] = StructuredField::Sample({x_W[i], y_W[i], z_W[i]}, t_s[i], &hints[i], &out[i]);
+  using V = SimdD;
+  constexpr int W = LaneTraits<V>::kWidth;
+  constexpr int kRounds = 3;
+  int first = 0;
+  for (; W > 1 && first + W <= n; first += W) {
+    int blk[W], ci[W], cj[W], ck[W];
+    bool active[W], scalar[W], served[W] = {};
+    StructuredLocation locs[W];
+    double sx[W], sy[W], sz[W];
+    for (int l = 0; l < W; ++l) {
+      const FieldHint& h = hints[first + l];
+      const bool hinted = h.block >= 0 && h.block < static_cast<std::int64_t>(blocks_.size()) && h.cell >= 0 &&
+                          h.cell < cell_offset_[static_cast<std::size_t>(h.block) + 1] -
+                                       cell_offset_[static_cast<std::size_t>(h.block)];
+      active[l] = hinted;
+      scalar[l] = !hinted;
+      blk[l] = hinted ? static_cast<int>(h.block) : 0;
+      const BlockCells& C = cells_[static_cast<std::size_t>(blk[l])];
+      const std::int64_t cell = hinted ? h.cell : 0;
+      if (hinted && h.ijk[0] >= 0) {
+        ci[l] = h.ijk[0], cj[l] = h.ijk[1], ck[l] = h.ijk[2];
+      } else {
+        ci[l] = static_cast<int>(cell % C.ci), cj[l] = static_cast<int>((cell / C.ci) % C.cj),
+        ck[l] = static_cast<int>(cell / (static_cast<std::int64_t>(C.ci) * C.cj));
+      }
+      sx[l] = h.local[0], sy[l] = h.local[1], sz[l] = h.local[2];
+    }
+    for (int round = 0; round < kRounds; ++round) {
+      // Corner pairs (i, i+1) of each lane's cell: one transposed 8-double row each.
+      double row[4][W], planar_d[W], tx[W], ty[W], tz[W];
+      for (int l = 0; l < W; ++l) {
+        const int g = first + l;
+        const StructuredBlock& B = blocks_[static_cast<std::size_t>(blk[l])];
+        const std::int64_t n0 =
+            node_offset_[static_cast<std::size_t>(blk[l])] + static_cast<std::int64_t>(B.Index(ci[l], cj[l], ck[l]));
+        const std::int64_t dj = B.ni, dk = B.planar ? 0 : static_cast<std::int64_t>(B.ni) * B.nj;
+        for (int q = 0; q < 4; ++q) row[q][l] = static_cast<double>(4 * (n0 + ((q & 1) ? dj : 0) + ((q & 2) ? dk : 0)));
+        planar_d[l] = B.planar ? 1.0 : 0.0;
+        tx[l] = x_W[g], ty[l] = y_W[g], tz[l] = B.planar ? 0.5 : z_W[g];
+      }
+      const MaskOf<V> planar = LoadLanes<V>(planar_d) > V(0.0);
+      Vec3<V> corners[8];
+      for (int q = 0; q < 4; ++q) {
+        V r[8];
+        LoadRows8(xyz4_.data(), ToIndex(LoadLanes<V>(row[q])), r);
+        // a planar cell is a unit extrusion in z
+        const V z0 = Select(planar, V(static_cast<double>(q >> 1)), r[2]), z1 = Select(planar, V(static_cast<double>(q >> 1)), r[6]);
+        corners[2 * q] = {r[0], r[1], z0};
+        corners[2 * q + 1] = {r[4], r[5], z1};
+      }
+      const TrilinearMap<V> map(corners);
+      Vec3<V> s{LoadLanes<V>(sx), LoadLanes<V>(sy), LoadLanes<V>(sz)}, J[3];
+      for (Vec3<V>& Jc : J) Jc = {V(0.0), V(0.0), V(0.0)};
+      const MaskOf<V> done = InvertTrilinear(map, {LoadLanes<V>(tx), LoadLanes<V>(ty), LoadLanes<V>(tz)}, &s, J);
+      const V lo(-kXiTol), hi(1.0 + kXiTol);
+      const MaskOf<V> in = s.x >= lo && s.x <= hi && s.y >= lo && s.y <= hi && s.z >= lo && s.z <= hi;
+      double in_d[W], done_d[W], len[3][W];
+      StoreLanes(Select(in, V(1.0), V(0.0)), in_d);
+      StoreLanes(Select(done, V(1.0), V(0.0)), done_d);
+      StoreLanes(s.x, sx);
+      StoreLanes(s.y, sy);
+      StoreLanes(s.z, sz);
+      for (int c = 0; c < 3; ++c) StoreLanes(Norm(J[c]), len[c]);
+      bool more = false;
+      for (int l = 0; l < W; ++l) {
+        if (!active[l]) continue;
+        active[l] = false;
+        if (done_d[l] == 0.0) {
+          scalar[l] = true;
+          continue;
+        }
+        const int b = blk[l];
+        const BlockCells& C = cells_[static_cast<std::size_t>(b)];
+        if (in_d[l] == 0.0) {
+          // the scalar walk's next step
+          const int ni = std::clamp(ci[l] + WalkStep(sx[l], true), 0, C.ci - 1);
+          const int nj = std::clamp(cj[l] + WalkStep(sy[l], true), 0, C.cj - 1);
+          const int nk = std::clamp(ck[l] + WalkStep(sz[l], true), 0, C.ck - 1);
+          if (round + 1 == kRounds || (ni == ci[l] && nj == cj[l] && nk == ck[l])) {
+            scalar[l] = true;
+            continue;
+          }
+          sx[l] = std::clamp(sx[l] - (ni - ci[l]), 0.0, 1.0);
+          sy[l] = std::clamp(sy[l] - (nj - cj[l]), 0.0, 1.0);
+          sz[l] = std::clamp(sz[l] - (nk - ck[l]), 0.0, 1.0);
+          ci[l] = ni, cj[l] = nj, ck[l] = nk;
+          active[l] = more = true;
+          continue;
+        }
+        const std::int64_t cell = CellIndex(b, ci[l], cj[l], ck[l]);
+        StructuredLocation loc;
+        loc.flags = C.flags[static_cast<std::size_t>(cell)];
+        if (loc.flags & (kShared | kHidden)) {
+          scalar[l] = true;
+          continue;
+        }
+        loc.block = b, loc.i = ci[l], loc.j = cj[l], loc.k = ck[l];
+        loc.xi = {sx[l], sy[l], sz[l]};
+        loc.cell_size_m = blocks_[static_cast<std::size_t>(b)].planar ? std::min(len[0][l], len[1][l])
+                                                                      : std::min({len[0][l], len[1][l], len[2][l]});
+        FieldHint& h = hints[first + l];
+        h.cell = cell;
+        h.local[0] = sx[l], h.local[1] = sy[l], h.local[2] = sz[l];
+        h.ijk[0] = ci[l], h.ijk[1] = cj[l], h.ijk[2] = ck[l];
+        locs[l] = loc;
+        served[l] = true;
+      }
+      if (!more) break;
+    }
+    ServeLanes(locs, served, t_s + first, out + first);
+    for (int l = 0; l < W; ++l)
+      if (served[l]) inside[first + l] = true;
+    for (int l = 0; l < W; ++l) {
+      const int g = first + l;
+      if (scalar[l]) inside[g] = StructuredField::Sample({x_W[g], y_W[g], z_W[g]}, t_s[g], &hints[g], &out[g]);
+    }
+  }
+  for (int g = first; g < n; ++g)
+    inside[g] = StructuredField::Sample({x_W[g], y_W[g], z_W[g]}, t_s[g], &hints[g], &out[g]);
 }
 
 }  // namespace dtraj

@@ -60,16 +60,20 @@ class StructuredField final : public FlowField {
     int ci = 0, cj = 0, ck = 0;  // cells per direction (2D: ck = 1)
     std::vector<std::uint8_t> flags;
   };
-  bool Walk(const Vec3d& p, int block, std::int64_t cell, StructuredLocation* loc) const;
+  bool Walk(const Vec3d& p, int block, std::int64_t cell, const std::int32_t ijk[3], StructuredLocation* loc) const;
   bool InCell(const Vec3d& p, int block, int i, int j, int k, StructuredLocation* loc, bool* converged) const;
   bool Search(const Vec3d& p, StructuredLocation* loc) const;
   std::int64_t CellIndex(int block, int i, int j, int k) const;
   void CornerNodes(const StructuredLocation& loc, std::int64_t nodes[8], double w[8], int* count) const;
+  void Serve(const StructuredLocation& loc, double t_s, GasSample* out) const;  // interpolate at a location
+  void ServeLanes(const StructuredLocation* locs, const bool* served, const double* t_s, GasSample* out) const;
 
   std::vector<StructuredBlock> blocks_;
   std::vector<BlockCells> cells_;
   std::vector<std::int64_t> node_offset_;  // first global node of each block
   std::vector<std::int64_t> cell_offset_;  // first global cell of each block (+ total)
+  std::vector<double> xyz4_;               // node positions, 4 doubles per node (x, y, z, 0) + one spare node:
+                                           // one 8-double row holds the corners i and i+1 (the batch path)
   BoxTree tree_;                           // over all cells, id = global cell
   GasSnapshots gas_;
 };

@@ -17,6 +17,7 @@ struct FieldHint {
   std::int64_t block = -1;
   std::int64_t cell = -1;
   double local[3] = {0.5, 0.5, 0.5};
+  std::int32_t ijk[3] = {-1, -1, -1};  // structured: the cell's (i, j, k) when ijk[0] >= 0 (saves divisions)
 };
 
 struct GasSample {

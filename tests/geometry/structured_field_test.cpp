@@ -117,6 +117,14 @@ struct OversetPair {
   OversetPair() : field(Make()) {}
 };
 
+// One overset pair shared by the tests that only read it.
+struct OversetPairHolder {
+  static const OversetPair& Get() {
+    static const OversetPair pair;
+    return pair;
+  }
+};
+
 TEST_CASE("structured field: blanked cells are never served, fringe cells only as a second choice") {
   const OversetPair o;
   StructuredLocation loc;
@@ -156,6 +164,40 @@ TEST_CASE("structured field: blanked cells are never served, fringe cells only a
     CHECK((loc.flags & StructuredField::kHidden) == 0);
   }
   CHECK(served == 3000);  // B covers A's hole entirely
+}
+
+TEST_CASE("structured field: the batch interface gives every lane the bits of the scalar lookup") {
+  const OversetPair& o = OversetPairHolder::Get();
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-0.2, 2.2), step(-0.05, 0.05);
+  constexpr int kN = 37;  // a few SIMD groups and a scalar tail
+  double x[kN], y[kN], z[kN], t[kN];
+  FieldHint hb[kN], hs[kN];
+  for (int i = 0; i < kN; ++i) {
+    const Vec3d p = test::Distort(u(rng), u(rng), u(rng));
+    x[i] = p.x, y[i] = p.y, z[i] = p.z, t[i] = 0;
+  }
+  int served = 0;
+  for (int pass = 0; pass < 50; ++pass) {  // coherent motion: most lanes stay in their cell
+    GasSample gb[kN], gs[kN];
+    bool ib[kN], is[kN];
+    o.field.SampleLanes(kN, x, y, z, t, hb, gb, ib);
+    for (int i = 0; i < kN; ++i) is[i] = o.field.Sample({x[i], y[i], z[i]}, t[i], &hs[i], &gs[i]);
+    for (int i = 0; i < kN; ++i) {
+      REQUIRE(ib[i] == is[i]);
+      served += ib[i];
+      if (!ib[i]) continue;
+      CHECK(gb[i].rho_kgpm3 == gs[i].rho_kgpm3);
+      CHECK(gb[i].p_Pa == gs[i].p_Pa);
+      CHECK(gb[i].v_air_W.x == gs[i].v_air_W.x);
+      CHECK(gb[i].v_air_W.z == gs[i].v_air_W.z);
+      CHECK(gb[i].cell_size_m == gs[i].cell_size_m);
+      CHECK(hb[i].cell == hs[i].cell);
+      CHECK(hb[i].local[0] == hs[i].local[0]);
+    }
+    for (int i = 0; i < kN; ++i) x[i] += step(rng), y[i] += step(rng), z[i] += step(rng);
+  }
+  CHECK(served > 1000);
 }
 
 TEST_CASE("structured field: a hole no block covers gives no flow data") {
