@@ -141,8 +141,8 @@ bool StructuredField::InCell(const Vec3d& p, int block, int i, int j, int k, Str
   return *converged && Inside01(s.x) && Inside01(s.y) && Inside01(s.z);
 }
 
-// Newton starts from `loc->xi` (the body's last local coordinates); in the
-// next cell of the walk, from the same point in that cell's coordinates.
+// Newton starts from the centre of every cell it tries, so that the result
+// depends on the cell alone, not on where the walk came from.
 bool StructuredField::Walk(const Vec3d& p, int block, std::int64_t cell, const std::int32_t ijk[3],
                            StructuredLocation* loc) const {
   const BlockCells& C = cells_[static_cast<std::size_t>(block)];
@@ -153,13 +153,11 @@ bool StructuredField::Walk(const Vec3d& p, int block, std::int64_t cell, const s
   }
   for (int step = 0; step < kMaxWalkSteps; ++step) {
     bool trusted = false;
+    loc->xi = {0.5, 0.5, 0.5};
     if (InCell(p, block, i, j, k, loc, &trusted)) return true;
     const int di = WalkStep(loc->xi.x, trusted), dj = WalkStep(loc->xi.y, trusted), dk = WalkStep(loc->xi.z, trusted);
     const int ni = std::clamp(i + di, 0, C.ci - 1), nj = std::clamp(j + dj, 0, C.cj - 1), nk = std::clamp(k + dk, 0, C.ck - 1);
     if (ni == i && nj == j && nk == k) return false;  // pushing against the block's boundary
-    loc->xi = {std::clamp(loc->xi.x - (ni - i), 0.0, 1.0), std::clamp(loc->xi.y - (nj - j), 0.0, 1.0),
-               std::clamp(loc->xi.z - (nk - k), 0.0, 1.0)};
-    if (!trusted) loc->xi = {0.5, 0.5, 0.5};
     i = ni, j = nj, k = nk;
   }
   return false;
@@ -209,7 +207,6 @@ bool StructuredField::Search(const Vec3d& p, StructuredLocation* loc) const {
 
 bool StructuredField::Locate(const Vec3d& p_W, FieldHint* hint, StructuredLocation* loc) const {
   bool found = false;
-  loc->xi = {hint->local[0], hint->local[1], hint->local[2]};
   if (hint->block >= 0 && hint->block < static_cast<std::int64_t>(blocks_.size()) && hint->cell >= 0 &&
       Walk(p_W, static_cast<int>(hint->block), hint->cell, hint->ijk, loc)) {
     if (!(loc->flags & kShared)) {
@@ -221,7 +218,6 @@ bool StructuredField::Locate(const Vec3d& p_W, FieldHint* hint, StructuredLocati
   if (!found) return false;
   hint->block = loc->block;
   hint->cell = CellIndex(loc->block, loc->i, loc->j, loc->k);
-  hint->local[0] = loc->xi.x, hint->local[1] = loc->xi.y, hint->local[2] = loc->xi.z;
   hint->ijk[0] = loc->i, hint->ijk[1] = loc->j, hint->ijk[2] = loc->k;
   return true;
 }
@@ -334,7 +330,6 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
         ci[l] = static_cast<int>(cell % C.ci), cj[l] = static_cast<int>((cell / C.ci) % C.cj),
         ck[l] = static_cast<int>(cell / (static_cast<std::int64_t>(C.ci) * C.cj));
       }
-      sx[l] = h.local[0], sy[l] = h.local[1], sz[l] = h.local[2];
     }
     for (int round = 0; round < kRounds; ++round) {
       // Corner pairs (i, i+1) of each lane's cell: one transposed 8-double row each.
@@ -360,7 +355,7 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
         corners[2 * q + 1] = {r[4], r[5], z1};
       }
       const TrilinearMap<V> map(corners);
-      Vec3<V> s{LoadLanes<V>(sx), LoadLanes<V>(sy), LoadLanes<V>(sz)}, J[3];
+      Vec3<V> s{V(0.5), V(0.5), V(0.5)}, J[3];  // from the cell centre, as the scalar walk
       for (Vec3<V>& Jc : J) Jc = {V(0.0), V(0.0), V(0.0)};
       const MaskOf<V> done = InvertTrilinear(map, {LoadLanes<V>(tx), LoadLanes<V>(ty), LoadLanes<V>(tz)}, &s, J);
       const V lo(-kXiTol), hi(1.0 + kXiTol);
@@ -391,9 +386,6 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
             scalar[l] = true;
             continue;
           }
-          sx[l] = std::clamp(sx[l] - (ni - ci[l]), 0.0, 1.0);
-          sy[l] = std::clamp(sy[l] - (nj - cj[l]), 0.0, 1.0);
-          sz[l] = std::clamp(sz[l] - (nk - ck[l]), 0.0, 1.0);
           ci[l] = ni, cj[l] = nj, ck[l] = nk;
           active[l] = more = true;
           continue;
@@ -411,7 +403,6 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
                                                                       : std::min({len[0][l], len[1][l], len[2][l]});
         FieldHint& h = hints[first + l];
         h.cell = cell;
-        h.local[0] = sx[l], h.local[1] = sy[l], h.local[2] = sz[l];
         h.ijk[0] = ci[l], h.ijk[1] = cj[l], h.ijk[2] = ck[l];
         locs[l] = loc;
         served[l] = true;

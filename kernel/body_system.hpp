@@ -54,13 +54,15 @@ class BodySystem {
   MaskOf<V> AtmosphereClamped() const { return atmosphere_clamped_; }
   const Environment& environment() const { return model_.env; }
 
-  // The largest step that keeps `steps_per_cell` steps in the current cell.
-  V StepLimit(const BodyState<V>& x, double steps_per_cell) const {
+  // The largest step that keeps `steps_per_cell` steps in a cell of size cell_m.
+  V StepLimit(const BodyState<V>& x, const V& cell_m, double steps_per_cell) const {
     const V speed = Norm(x.v_W());
     const V inf(std::numeric_limits<double>::infinity());
-    const MaskOf<V> limited = (cell_size_m_ < inf) && (speed > V(0.0));
-    return Select(limited, cell_size_m_ / (V(steps_per_cell) * Select(limited, speed, V(1.0))), inf);
+    const MaskOf<V> limited = (cell_m < inf) && (speed > V(0.0));
+    return Select(limited, cell_m / (V(steps_per_cell) * Select(limited, speed, V(1.0))), inf);
   }
+  // The CFD cell size at the point of the last evaluation (inf outside a field).
+  V CellSize() const { return cell_size_m_; }
 
  private:
   LocalAir<V> AirAt(const V& t_s, const Vec3<V>& p_W) {

@@ -11,12 +11,13 @@
 namespace dtraj {
 
 // Per-body search state carried between calls: the last block and cell a body
-// was found in, so that the next query starts its walk there, and where in
-// that cell (local coordinates; a structured field starts Newton there).
+// was found in, so that the next query starts its walk there. The result of
+// a query depends on the point alone, never on the hint (the batch engine
+// evaluates lanes at trial points the scalar path never visits, and both must
+// agree bit for bit), so a hint only saves time.
 struct FieldHint {
   std::int64_t block = -1;
   std::int64_t cell = -1;
-  double local[3] = {0.5, 0.5, 0.5};
   std::int32_t ijk[3] = {-1, -1, -1};  // structured: the cell's (i, j, k) when ijk[0] >= 0 (saves divisions)
 };
 

@@ -43,6 +43,7 @@ struct LaneIntegrator {
   V status;         // LaneStatus as an exact integer
   BodyState<V> k1;  // f(t_s, x) when k1_valid (Dormand-Prince first-same-as-last)
   V k1_valid;       // 1: k1 is valid, 0: not
+  V cell_m;         // CFD cell size at x, from the evaluation that gave k1 (steps_per_cell); inf outside a field [m]
   // counters
   V steps;             // accepted steps
   V rejected;          // rejected adaptive attempts
@@ -64,6 +65,7 @@ DTRAJ_HD void ForEachLaneValue(LaneIntegrator<V>& L, F&& f) {
   f(L.status);
   ForEachLaneValue(L.k1, f);
   f(L.k1_valid);
+  f(L.cell_m);
   f(L.steps);
   f(L.rejected);
   f(L.evals);
@@ -120,22 +122,27 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
   const bool adaptive = s.method != Method::kRk4;
   const bool fsal = s.method == Method::kDormandPrince54;
 
-  // step size: the controller's proposal, capped by the time limit and the cell size
-  const V t_left = V(end.t_max_s) - L->t_s;
-  V h = Min(L->h_s, t_left);
-  if (s.steps_per_cell >= 1.0) h = Min(h, sys.StepLimit(L->x, s.steps_per_cell));
-  if (adaptive) h = Max(h, Min(V(s.dt_min_s), t_left));
-  const MaskOf<V> hits_time_limit = h >= t_left;
-
   // k1 = f(t, x), reused from the last accepted step where the method allows it
-  // (Dormand-Prince: the last stage is the derivative at the new point).
+  // (Dormand-Prince: the last stage is the derivative at the new point). The
+  // cell size at x comes with it.
   sys.ResetFlags();
   BodyState<V> k1 = L->k1;
   const MaskOf<V> need_k1 = fsal ? (active && (L->k1_valid == V(0.0))) : active;
-  if (AnyOf(need_k1)) k1 = Select(need_k1, sys.Derivative(L->t_s, L->x), k1);
+  if (AnyOf(need_k1)) {
+    k1 = Select(need_k1, sys.Derivative(L->t_s, L->x), k1);
+    L->cell_m = Select(need_k1, sys.CellSize(), L->cell_m);
+  }
   L->evals = Select(need_k1, L->evals + V(1.0), L->evals);
 
+  // step size: the controller's proposal, capped by the time limit and the cell size
+  const V t_left = V(end.t_max_s) - L->t_s;
+  V h = Min(L->h_s, t_left);
+  if (s.steps_per_cell >= 1.0) h = Min(h, sys.StepLimit(L->x, L->cell_m, s.steps_per_cell));
+  if (adaptive) h = Max(h, Min(V(s.dt_min_s), t_left));
+  const MaskOf<V> hits_time_limit = h >= t_left;
+
   const StepAttempt<V> att = AttemptStep(sys, s, L->t_s, L->x, h, k1);
+  const V cell_new = sys.CellSize();  // at x_new for Dormand-Prince, whose last stage is there
   L->evals = Select(active, L->evals + V(att.evals), L->evals);
   const MaskOf<V> finite = AllFinite(att.x_new) && (att.error_ratio == att.error_ratio);
   if (fsal) {
@@ -225,6 +232,7 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
   L->t_s = Select(accept, t_new, L->t_s);
   L->steps = Select(accept, L->steps + V(1.0), L->steps);
   if (fsal) L->k1 = Select(accept, att.k_new, L->k1);
+  if (fsal) L->cell_m = Select(accept, cell_new, L->cell_m);
   L->status = Select(accept && hits_time_limit && !crossed && L->status == V(double(LaneStatus::kRunning)),
                      V(double(LaneStatus::kTimeLimit)), L->status);
   L->status = Select(accept && L->steps >= V(end.max_steps) && L->status == V(double(LaneStatus::kRunning)),

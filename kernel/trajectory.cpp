@@ -48,6 +48,7 @@ LaneIntegrator<double> InitLane(const SimulationModel& model, const BodyInit& in
   L.h_s = model.integrator.dt_s;
   L.status = double(LaneStatus::kRunning);
   L.k1_valid = 0.0;
+  L.cell_m = std::numeric_limits<double>::infinity();
   // a body released below the ground, or outside the box, ends at once (one
   // released on the surface may fly off it)
   MaskOf<double> ground = false;
