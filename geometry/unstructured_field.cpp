@@ -96,11 +96,13 @@ double UnstructuredField::BestTet(const Vec3d& p, std::size_t cell, std::int64_t
   ForEachFan(
       cell,
       [&](std::size_t f, std::int32_t na, std::int32_t nb, const Vec3d& F, const Vec3d& A, const Vec3d& B) {
+        if (best >= 0) return;  // p is inside a tetrahedron already: they do not overlap
         const Vec3d f_ = F - X, a_ = A - X, b_ = B - X;
         const Vec3d ab = Cross(a_, b_);
         const double V = Dot(f_, ab);
         if (!(V > 0)) return;
-        const double l1 = Dot(p_, ab) / V, l2 = Dot(p_, Cross(b_, f_)) / V, l3 = Dot(p_, Cross(f_, a_)) / V;
+        const double inv = 1.0 / V;
+        const double l1 = Dot(p_, ab) * inv, l2 = Dot(p_, Cross(b_, f_)) * inv, l3 = Dot(p_, Cross(f_, a_)) * inv;
         const double l0 = 1.0 - l1 - l2 - l3;
         const double m = std::min({l0, l1, l2, l3});
         if (m > best) {
