@@ -1,7 +1,9 @@
 // `dtraj field info` and cases with a [field]: CFD files from the command line.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include "support/cli.hpp"
@@ -103,6 +105,32 @@ TEST_CASE("app run: a case flies through a Loci field; missing reference state i
   CHECK(r.status == 1);
   CHECK(Has(r.err, "bad.toml:"));
   CHECK(Has(r.err, "field.reference"));
+}
+
+}  // namespace
+}  // namespace dtraj::test
+
+namespace dtraj::test {
+namespace {
+
+TEST_CASE("app run: the bundled CFD example flies its releases through the Plot3D sample") {
+  TempDir tmp("dtraj-field-cli");
+  const Result r = Dtraj(tmp, "run " + Quote(kSourceDir + "/examples/cfd_plot3d/case.toml") + " --out " + Quote(tmp / "out"));
+  INFO("stdout: " << r.out << "\nstderr: " << r.err);
+  REQUIRE(r.status == 0);
+  const std::vector<std::string> rows = Lines(ReadText(tmp / "out/summary.csv"));
+  REQUIRE(rows.size() == 4);
+  // the stream (about 3 x 340 m/s along +x) carries every ball far downstream
+  auto fields = [](const std::string& line) {
+    std::vector<std::string> f;
+    std::istringstream in(line);
+    for (std::string x; std::getline(in, x, ',');) f.push_back(x);
+    return f;
+  };
+  const std::vector<std::string> header = fields(rows[0]);
+  const auto x_col = static_cast<std::size_t>(std::find(header.begin(), header.end(), "x_m") - header.begin());
+  REQUIRE(x_col < header.size());
+  for (std::size_t k = 1; k < rows.size(); ++k) CHECK(std::stod(fields(rows[k])[x_col]) > 200.0);
 }
 
 }  // namespace
