@@ -256,25 +256,39 @@ void StructuredField::ServeLanes(const StructuredLocation* locs, const bool* ser
       if (served[l]) Serve(locs[l], t_s[l], &out[l]);
     return;
   }
-  double w[8][W], row[8][W];
+  // Per lane: local coordinates, first corner node, the node strides in j
+  // and k, planar or not; unserved lanes read node 0 with weight 0.
+  double xs[W], ys[W], zs[W], n0[W], dj[W], dk[W], planar_d[W], served_d[W];
   for (int l = 0; l < W; ++l) {
-    std::int64_t nodes[8];
-    double wl[8];
-    int count = 0;
-    if (served[l]) CornerNodes(locs[l], nodes, wl, &count);
-    for (int c = 0; c < 8; ++c) {
-      const bool used = c < count;
-      w[c][l] = used ? wl[c] : 0.0;  // planar cells have 4 corners; unserved lanes none
-      row[c][l] = used ? static_cast<double>(GasSnapshots::kStride * nodes[c]) : 0.0;
-    }
+    const StructuredLocation& loc = locs[l];
+    const StructuredBlock& B = blocks_[static_cast<std::size_t>(served[l] ? loc.block : 0)];
+    xs[l] = loc.xi.x, ys[l] = loc.xi.y, zs[l] = loc.xi.z;
+    n0[l] = served[l] ? static_cast<double>(node_offset_[static_cast<std::size_t>(loc.block)] +
+                                            static_cast<std::int64_t>(B.Index(loc.i, loc.j, loc.k)))
+                      : 0.0;
+    dj[l] = static_cast<double>(B.ni);
+    dk[l] = B.planar ? 0.0 : static_cast<double>(B.ni) * B.nj;
+    planar_d[l] = B.planar ? 1.0 : 0.0;
+    served_d[l] = served[l] ? 1.0 : 0.0;
   }
+  const V sxv = LoadLanes<V>(xs), syv = LoadLanes<V>(ys), szv = LoadLanes<V>(zs);
+  const V n0v = LoadLanes<V>(n0), djv = LoadLanes<V>(dj), dkv = LoadLanes<V>(dk);
+  const MaskOf<V> planar = LoadLanes<V>(planar_d) > V(0.0), use = LoadLanes<V>(served_d) > V(0.0);
   V acc[GasSnapshots::kStride];
   for (V& a : acc) a = V(0.0);
   for (int c = 0; c < 8; ++c) {
+    const int ia = c & 1, ib = (c >> 1) & 1, id = (c >> 2) & 1;
+    // the weights of CornerNodes, in its order of products
+    const V wx = ia ? sxv : V(1.0) - sxv, wy = ib ? syv : V(1.0) - syv, wz = id ? szv : V(1.0) - szv;
+    const V wc = (wx * wy) * Select(planar, V(1.0), wz);
+    // a planar cell has corners 0-3 only: the others leave the sums untouched
+    const MaskOf<V> add = use && (id == 0 ? !NoLanes<V>() : !planar);
+    V node = n0v + V(static_cast<double>(ia));
+    if (ib) node = node + djv;
+    if (id) node = node + dkv;
     V g[GasSnapshots::kStride];
-    LoadRows8(gas_.packed(0), ToIndex(LoadLanes<V>(row[c])), g);
-    const V wc = LoadLanes<V>(w[c]);
-    for (int v = 0; v < 7; ++v) acc[v] = acc[v] + wc * g[v];
+    LoadRows8(gas_.packed(0), ToIndex(Select(add, node, V(0.0)) * V(double(GasSnapshots::kStride))), g);
+    for (int v = 0; v < 7; ++v) acc[v] = Select(add, acc[v] + wc * g[v], acc[v]);
   }
   double a[7][W];
   for (int v = 0; v < 7; ++v) StoreLanes(acc[v], a[v]);

@@ -65,19 +65,34 @@ class BodySystem {
   V CellSize() const { return cell_size_m_; }
 
  private:
+  // The air at p_W: the CFD field's gas state where a lane is inside the
+  // field, the ambient model (atmosphere and wind) elsewhere. The ambient
+  // model is evaluated only when some lane needs it: inside a field it is
+  // the larger part of the environment's cost.
   LocalAir<V> AirAt(const V& t_s, const Vec3<V>& p_W) {
     const Environment& env = model_.env;
-    const Ambient<V> amb = SampleAmbient(env, p_W);
-    LocalAir<V> la{amb.air, amb.v_air_W, amb.w_air_W, GravityAt(env, p_W)};
-    cell_size_m_ = amb.cell_size_m;
-    atmosphere_clamped_ = atmosphere_clamped_ || amb.atmosphere_clamped;
-    if (env.field) SampleField(t_s, p_W, &la);
+    const V zero(0.0), inf(std::numeric_limits<double>::infinity());
+    LocalAir<V> la{{zero, zero, zero, zero, zero}, {zero, zero, zero}, {zero, zero, zero}, GravityAt(env, p_W)};
+    cell_size_m_ = inf;
+    MaskOf<V> in_field = NoLanes<V>();
+    if (env.field) in_field = SampleField(t_s, p_W, &la);
+    if (!AllOf(in_field)) {
+      const Ambient<V> amb = SampleAmbient(env, p_W);
+      la.air = {Select(in_field, la.air.rho, amb.air.rho), Select(in_field, la.air.p, amb.air.p),
+                Select(in_field, la.air.T, amb.air.T), Select(in_field, la.air.a, amb.air.a),
+                Select(in_field, la.air.mu, amb.air.mu)};
+      la.v_air_W = Select(in_field, la.v_air_W, amb.v_air_W);
+      la.w_air_W = Select(in_field, la.w_air_W, amb.w_air_W);
+      cell_size_m_ = Select(in_field, cell_size_m_, amb.cell_size_m);
+      atmosphere_clamped_ = atmosphere_clamped_ || (amb.atmosphere_clamped && !in_field);
+    }
     return la;
   }
 
   // A CFD field is sampled for the whole lane group through its batch
-  // interface; lanes outside its domain keep the ambient values.
-  void SampleField(const V& t_s, const Vec3<V>& p_W, LocalAir<V>* la) {
+  // interface; returns the lanes inside its domain, whose gas state and cell
+  // size it sets (viscosity by Sutherland's law, as US76 does).
+  MaskOf<V> SampleField(const V& t_s, const Vec3<V>& p_W, LocalAir<V>* la) {
     double px[kWidth], py[kWidth], pz[kWidth], t[kWidth];
     StoreLanes(p_W.x, px);
     StoreLanes(p_W.y, py);
@@ -86,32 +101,26 @@ class BodySystem {
     GasSample g[kWidth];
     bool inside[kWidth];
     model_.env.field->SampleLanes(kWidth, px, py, pz, t, hints_, g, inside);
-    double rho[kWidth], p[kWidth], T[kWidth], a[kWidth], vx[kWidth], vy[kWidth], vz[kWidth], cell[kWidth];
-    StoreLanes(la->air.rho, rho);
-    StoreLanes(la->air.p, p);
-    StoreLanes(la->air.T, T);
-    StoreLanes(la->air.a, a);
-    StoreLanes(la->v_air_W.x, vx);
-    StoreLanes(la->v_air_W.y, vy);
-    StoreLanes(la->v_air_W.z, vz);
-    StoreLanes(cell_size_m_, cell);
+    double in[kWidth], rho[kWidth], p[kWidth], T[kWidth], a[kWidth], vx[kWidth], vy[kWidth], vz[kWidth], cell[kWidth];
     for (int i = 0; i < kWidth; ++i) {
-      if (!inside[i]) continue;
-      rho[i] = g[i].rho_kgpm3;
-      p[i] = g[i].p_Pa;
-      T[i] = g[i].T_K;
-      a[i] = g[i].a_mps;
-      vx[i] = g[i].v_air_W.x;
-      vy[i] = g[i].v_air_W.y;
-      vz[i] = g[i].v_air_W.z;
-      cell[i] = g[i].cell_size_m;
+      // outside lanes get harmless values (the ambient replaces them)
+      const bool ok = inside[i];
+      in[i] = ok ? 1.0 : 0.0;
+      rho[i] = ok ? g[i].rho_kgpm3 : 1.0;
+      p[i] = ok ? g[i].p_Pa : 1.0;
+      T[i] = ok ? g[i].T_K : 1.0;
+      a[i] = ok ? g[i].a_mps : 1.0;
+      vx[i] = ok ? g[i].v_air_W.x : 0.0;
+      vy[i] = ok ? g[i].v_air_W.y : 0.0;
+      vz[i] = ok ? g[i].v_air_W.z : 0.0;
+      cell[i] = ok ? g[i].cell_size_m : std::numeric_limits<double>::infinity();
     }
-    la->air.rho = LoadLanes<V>(rho);
-    la->air.p = LoadLanes<V>(p);
-    la->air.T = LoadLanes<V>(T);
-    la->air.a = LoadLanes<V>(a);
+    const V T_K = LoadLanes<V>(T);
+    la->air = {LoadLanes<V>(rho), LoadLanes<V>(p), T_K, LoadLanes<V>(a),
+               V(us76::kSutherlandBeta) * T_K * Sqrt(T_K) / (T_K + V(us76::kSutherlandS))};
     la->v_air_W = {LoadLanes<V>(vx), LoadLanes<V>(vy), LoadLanes<V>(vz)};
     cell_size_m_ = LoadLanes<V>(cell);
+    return LoadLanes<V>(in) > V(0.0);
   }
 
   const SimulationModel& model_;

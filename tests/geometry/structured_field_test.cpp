@@ -232,6 +232,24 @@ TEST_CASE("structured field: a planar (2D) block serves every z with its x-y val
     CHECK(std::abs(s.v_air_W.x - v.x) < 1e-10);
     CHECK(std::abs(s.v_air_W.y - v.y) < 1e-10);
   }
+  // and the batch interface gives the same bits for planar cells
+  double x[8], y[8], z[8], t[8] = {};
+  for (int l = 0; l < 8; ++l) {
+    const Vec3d q = test::Distort(0.2 + 0.17 * l, 0.3 + 0.11 * l, 0.0);
+    x[l] = q.x, y[l] = q.y, z[l] = 2.0 * l - 7.0;
+  }
+  FieldHint hb[8], hs[8];
+  GasSample gb[8], gs[8];
+  bool ib[8];
+  for (int pass = 0; pass < 2; ++pass) {  // the second pass starts from the hints
+    f.SampleLanes(8, x, y, z, t, hb, gb, ib);
+    for (int l = 0; l < 8; ++l) {
+      REQUIRE(ib[l] == f.Sample({x[l], y[l], z[l]}, 0, &hs[l], &gs[l]));
+      CHECK(gb[l].v_air_W.x == gs[l].v_air_W.x);
+      CHECK(gb[l].p_Pa == gs[l].p_Pa);
+      CHECK(gb[l].cell_size_m == gs[l].cell_size_m);
+    }
+  }
 }
 
 TEST_CASE("structured field: snapshots are interpolated linearly in time and held outside their span") {
