@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev                       # small dense linear algebra at the edges (set-up, tests)
   libhwy-dev                          # Highway: portable SIMD for the batch engine
   libtbb-dev                          # oneTBB: ensembles over all cores
+  libembree-dev                       # Embree 3: facility surfaces (crossing and wall-distance queries)
   libbenchmark-dev                    # Google Benchmark: the dtraj-bench harness
   libtomlplusplus-dev                 # TOML case files
   libcli11-dev                        # command-line parsing

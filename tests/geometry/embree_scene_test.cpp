@@ -1,0 +1,133 @@
+// The facility scene: segment crossings located exactly, no tunnelling
+// through thin walls at any speed, nearest-point queries.
+#include "geometry/embree_scene.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+namespace dtraj {
+namespace {
+
+// A square [x0-h, x0+h] x [y0-h, y0+h] at height z, two triangles.
+TriangleMesh Square(double x0, double y0, double z, double h, const char* name = "deck") {
+  TriangleMesh m;
+  m.name = name;
+  m.vertices = {{x0 - h, y0 - h, z}, {x0 + h, y0 - h, z}, {x0 + h, y0 + h, z}, {x0 - h, y0 + h, z}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+
+// A closed box [lo, hi], 12 triangles, outward normals.
+TriangleMesh Box(Vec3d lo, Vec3d hi, const char* name) {
+  TriangleMesh m;
+  m.name = name;
+  for (int k = 0; k < 8; ++k) m.vertices.push_back({k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : q) {
+    m.triangles.push_back({f[0], f[1], f[2]});
+    m.triangles.push_back({f[0], f[2], f[3]});
+  }
+  return m;
+}
+
+TEST_CASE("embree scene: a segment through a plane is located exactly, the normal faces the segment's side") {
+  const EmbreeScene s({Square(0, 0, 0, 50)});
+  SurfaceHit h;
+  REQUIRE(s.FirstHit({1, 2, 1}, {3, 2, -3}, &h));
+  CHECK(h.t == doctest::Approx(0.25).epsilon(1e-15));
+  CHECK(h.p_W.x == doctest::Approx(1.5).epsilon(1e-15));
+  CHECK(std::abs(h.p_W.z) < 1e-15);
+  CHECK(h.n_W.z == 1.0);
+  CHECK(h.surface == 0);
+  REQUIRE(s.FirstHit({1, 2, -1}, {1, 2, 1}, &h));
+  CHECK(h.n_W.z == -1.0);
+  CHECK_FALSE(s.FirstHit({1, 2, 1}, {1, 2, 0.5}, &h));    // stops short
+  CHECK_FALSE(s.FirstHit({60, 2, 1}, {60, 2, -1}, &h));   // misses the edge
+}
+
+TEST_CASE("embree scene: no tunnelling through a 1 mm plate at any speed") {
+  const EmbreeScene s({Box({-5, -5, 0}, {5, 5, 0.001}, "plate")});
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (double len : {1e-4, 1e-2, 1.0, 100.0, 1e4}) {
+    for (int n = 0; n < 200; ++n) {
+      // a segment that starts above the plate and ends below it, at any angle
+      const Vec3d dir = Vec3d{0.5 * u(rng), 0.5 * u(rng), -1.0};
+      const Vec3d hit_at{3 * u(rng), 3 * u(rng), 0.001};
+      const double before = len * (0.05 + 0.9 * (u(rng) + 1) / 2);
+      const Vec3d a = hit_at - dir * (before / Norm(dir)), b = a + dir * (len / Norm(dir));
+      if (b.z > 0) continue;  // a short segment that does not reach through
+      SurfaceHit h;
+      REQUIRE(s.FirstHit(a, b, &h));
+      CHECK(h.n_W.z == 1.0);                        // the top face, first
+      CHECK(std::abs(h.p_W.z - 0.001) < 1e-12 * std::max(1.0, len));
+    }
+  }
+}
+
+TEST_CASE("embree scene: a chain of steps ending on, near or just past a surface never passes it unseen") {
+  // the clearance is 16 float ulps of the scene's extent: under 1 mm for 500 m
+  const EmbreeScene s({Square(1e4, -3e4, 250, 500)});  // far from the origin: float coordinates are coarse
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(0, 1);
+  int crossings = 0;
+  for (int n = 0; n < 2000; ++n) {
+    // steps that end at tiny heights above or below the plane, then continue down
+    Vec3d p{1e4 + 100 * u(rng), -3e4 + 100 * u(rng), 250 + 1.0};
+    const double end_height = std::ldexp(u(rng) - 0.5, -static_cast<int>(10 + 30 * u(rng)));  // +-2^-10 .. 2^-40 m
+    const Vec3d mid{p.x + 0.1, p.y, 250 + end_height}, end{p.x + 0.2, p.y, 249.0};
+    SurfaceHit h;
+    const bool first = s.FirstHit(p, mid, &h);
+    const bool second = !first && s.FirstHit(mid, end, &h);
+    CHECK((first || second));
+    if (first || second) {
+      ++crossings;
+      // on the plane, or at a segment end that lies within the scene's float
+      // precision in front of it (the contact is taken there), never behind
+      CHECK(h.p_W.z >= 250 - 1e-9);
+      CHECK(h.p_W.z - 250 <= s.Clearance());
+    }
+  }
+  CHECK(crossings == 2000);
+}
+
+TEST_CASE("embree scene: the first of several surfaces along a segment is reported") {
+  const EmbreeScene s({Square(0, 0, 0, 10, "deck"), Box({-1, -1, 2}, {1, 1, 3}, "vehicle")});
+  SurfaceHit h;
+  REQUIRE(s.FirstHit({0, 0, 5}, {0, 0, -1}, &h));
+  CHECK(h.surface == 1);
+  CHECK(h.p_W.z == doctest::Approx(3.0).epsilon(1e-15));
+  REQUIRE(s.FirstHit({5, 0, 5}, {5, 0, -1}, &h));
+  CHECK(h.surface == 0);
+}
+
+TEST_CASE("embree scene: nearest point and wall distance, within the radius only") {
+  const EmbreeScene s({Box({0, 0, 0}, {2, 2, 2}, "block")});
+  SurfaceHit h;
+  REQUIRE(s.Nearest({1, 1, 2.3}, 1.0, &h));
+  CHECK(h.distance_m == doctest::Approx(0.3).epsilon(1e-12));
+  CHECK(h.n_W.z == doctest::Approx(1.0));
+  REQUIRE(s.Nearest({3, 3, 1}, 2.0, &h));  // nearest is the vertical edge x = y = 2
+  CHECK(h.distance_m == doctest::Approx(std::sqrt(2.0)).epsilon(1e-12));
+  CHECK(h.p_W.x == doctest::Approx(2.0));
+  CHECK(h.p_W.y == doctest::Approx(2.0));
+  CHECK_FALSE(s.Nearest({1, 1, 2.3}, 0.2, &h));
+}
+
+TEST_CASE("embree scene: empty, non-finite or badly indexed meshes are refused") {
+  TriangleMesh empty;
+  empty.name = "empty";
+  CHECK_THROWS_AS(EmbreeScene({empty}), std::invalid_argument);
+  TriangleMesh nan = Square(0, 0, 0, 1, "nan");
+  nan.vertices[2].y = std::nan("");
+  CHECK_THROWS_WITH_AS(EmbreeScene({nan}), doctest::Contains("non-finite"), std::invalid_argument);
+  TriangleMesh bad = Square(0, 0, 0, 1, "bad");
+  bad.triangles[1][2] = 7;
+  CHECK_THROWS_WITH_AS(EmbreeScene({bad}), doctest::Contains("vertex index 7"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dtraj
