@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" = "--sanitize" ]; then
-  scripts/setup.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDTRAJ_SANITIZE=ON
+  scripts/setup.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDTRAJ_SANITIZE=ON -DDTRAJ_BUILD_BENCH=OFF
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
 else
