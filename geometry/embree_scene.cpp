@@ -181,9 +181,11 @@ bool EmbreeScene::FirstHit(const Vec3d& a_W, const Vec3d& b_W, SurfaceHit* hit) 
     if (std::abs(db) > clearance_m_ || std::abs(da) < std::abs(db)) return false;
   }
   const double denom = da - db;
-  const double frac = denom != 0 ? std::clamp(da / denom, 0.0, 1.0) : 0.0;
-  hit->t = frac;
-  hit->p_W = a_W + d * frac;
+  const double along = denom != 0 ? da / denom : 0.0;
+  hit->t = std::clamp(along, 0.0, 1.0);
+  // on the plane (where the segment's line meets it), even when the crossing
+  // is taken at an end point within the clearance
+  hit->p_W = a_W + d * along;
   hit->n_W = da >= 0 ? n : -n;
   hit->surface = static_cast<std::int32_t>(rh.hit.geomID);
   hit->triangle = static_cast<std::int32_t>(rh.hit.primID);

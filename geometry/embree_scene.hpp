@@ -15,19 +15,20 @@
 
 namespace dtraj {
 
-class EmbreeScene final : public SurfaceScene {
+class EmbreeScene {
  public:
   // Surfaces in W; the index in `surfaces` is SurfaceHit::surface. Throws
   // std::invalid_argument for an empty or non-finite mesh or a bad index,
   // std::runtime_error when Embree fails.
   explicit EmbreeScene(std::vector<TriangleMesh> surfaces);
-  ~EmbreeScene() override;
+  ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-  bool FirstHit(const Vec3d& a_W, const Vec3d& b_W, SurfaceHit* hit) const override;
-  bool Nearest(const Vec3d& p_W, double radius_m, SurfaceHit* out) const override;
-  double Clearance() const override { return clearance_m_; }
+  // As SurfaceScene's (kernel/surface_scene.hpp).
+  bool FirstHit(const Vec3d& a_W, const Vec3d& b_W, SurfaceHit* hit) const;
+  bool Nearest(const Vec3d& p_W, double radius_m, SurfaceHit* out) const;
+  double Clearance() const { return clearance_m_; }
 
   const std::vector<TriangleMesh>& surfaces() const { return surfaces_; }
   std::size_t num_triangles() const;

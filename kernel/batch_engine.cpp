@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <mutex>
 #include <vector>
 
 #include "kernel/ensemble.hpp"
@@ -109,7 +110,14 @@ struct RunContext {
   std::atomic<std::size_t> finished{0};
   EnsembleResult* result;
 
+  std::mutex contacts_mutex;
+
   bool Cancelled() const { return opt.cancel && opt.cancel->load(std::memory_order_relaxed); }
+
+  void AddContacts(std::vector<SampleContact> c) {
+    const std::lock_guard<std::mutex> lock(contacts_mutex);
+    result->contacts.insert(result->contacts.end(), c.begin(), c.end());
+  }
 
   // The next pending sample as a lane, or false when none is left.
   bool Take(ScalarLane* s) {
@@ -135,22 +143,35 @@ struct RunContext {
 
 bool Running(double status) { return status == double(LaneStatus::kRunning); }
 
+// Contacts of a worker's lanes, tagged with the sample each lane flies.
+class TileContacts final : public ContactSink {
+ public:
+  void Bind(const std::int64_t* samples) { samples_ = samples; }
+  void Record(int lane, const ContactEvent& e) override { out.push_back({samples_[lane], e}); }
+  std::vector<SampleContact> out;
+
+ private:
+  const std::int64_t* samples_ = nullptr;
+};
+
 // Up to `steps` steps of every running lane of a group.
-void Sweep(const RunContext& ctx, LaneGroup* g, int steps) {
+void Sweep(const RunContext& ctx, LaneGroup* g, int steps, TileContacts* contacts) {
   const SimulationModel& m = ctx.model;
   BodySystem<V> sys(m, g->params, g->hints);
+  contacts->Bind(g->sample);
   for (int s = 0; s < steps; ++s) {
     const MaskOf<V> running = g->L.status == V(double(LaneStatus::kRunning));
     if (NoneOf(running)) break;
-    AdvanceTracked(sys, m, ctx.c_W, g->p0_W, &g->L, &g->max_xr_m, running);
+    AdvanceTracked(sys, m, ctx.c_W, g->p0_W, &g->L, &g->max_xr_m, running, contacts);
   }
 }
 
 // The scalar path for one lane to its end: the same templates with V = double.
-void FinishScalar(const RunContext& ctx, ScalarLane* s) {
+void FinishScalar(const RunContext& ctx, ScalarLane* s, TileContacts* contacts) {
   const SimulationModel& m = ctx.model;
   BodySystem<double> sys(m, s->params, &s->hint);
-  while (Running(s->L.status)) AdvanceTracked(sys, m, ctx.c_W, s->p0_W, &s->L, &s->max_xr_m, true);
+  contacts->Bind(&s->sample);
+  while (Running(s->L.status)) AdvanceTracked(sys, m, ctx.c_W, s->p0_W, &s->L, &s->max_xr_m, true, contacts);
 }
 
 void RunTile(RunContext& ctx) {
@@ -177,9 +198,10 @@ void RunTile(RunContext& ctx) {
       if ((pending = ctx.Take(&s))) Insert(s, &g, j);
     }
 
+  TileContacts contacts;
   int active_groups = groups;
   while (true) {
-    for (int gi = 0; gi < active_groups; ++gi) Sweep(ctx, &tile[static_cast<std::size_t>(gi)], sweep);
+    for (int gi = 0; gi < active_groups; ++gi) Sweep(ctx, &tile[static_cast<std::size_t>(gi)], sweep, &contacts);
 
     // retire finished lanes and refill them
     int live = 0;
@@ -219,7 +241,7 @@ void RunTile(RunContext& ctx) {
     }
     if (static_cast<int>(alive.size()) <= tail) {
       for (ScalarLane& s : alive) {
-        FinishScalar(ctx, &s);
+        FinishScalar(ctx, &s, &contacts);
         ctx.Retire(s);
       }
       break;
@@ -228,13 +250,14 @@ void RunTile(RunContext& ctx) {
       Insert(alive[i], &tile[i / kW], static_cast<int>(i % kW));
     active_groups = static_cast<int>((alive.size() + kW - 1) / kW);
   }
+  ctx.AddContacts(std::move(contacts.out));
 }
 
 }  // namespace
 
 EnsembleResult RunEnsemble(const SimulationModel& model, const SampleSource& source, const EnsembleOptions& opt) {
   EnsembleResult result;
-  RunContext ctx{model, source, opt, model.CrossRangeAxis(), source.size(), {}, {}, &result};
+  RunContext ctx{model, source, opt, model.CrossRangeAxis(), source.size(), {}, {}, &result, {}};
   result.outcomes.resize(ctx.n);
   const int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
@@ -243,6 +266,15 @@ EnsembleResult RunEnsemble(const SimulationModel& model, const SampleSource& sou
   });
   result.finished = ctx.finished.load();
   result.cancelled = ctx.Cancelled() && result.finished < ctx.n;
+  // the contacts of finished samples, in the order the scalar path gives them
+  // (a cancelled run drops the samples in flight, and their contacts)
+  std::vector<SampleContact>& c = result.contacts;
+  c.erase(std::remove_if(c.begin(), c.end(),
+                         [&](const SampleContact& x) {
+                           return result.outcomes[static_cast<std::size_t>(x.sample)].status == LaneStatus::kRunning;
+                         }),
+          c.end());
+  std::stable_sort(c.begin(), c.end(), [](const SampleContact& a, const SampleContact& b) { return a.sample < b.sample; });
   return result;
 }
 

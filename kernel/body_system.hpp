@@ -53,6 +53,7 @@ class BodySystem {
   MaskOf<V> RateClamped() const { return rate_clamped_; }
   MaskOf<V> AtmosphereClamped() const { return atmosphere_clamped_; }
   const Environment& environment() const { return model_.env; }
+  const BodyParams<V>& body() const { return body_; }
 
   // The largest step that keeps `steps_per_cell` steps in a cell of size cell_m.
   V StepLimit(const BodyState<V>& x, const V& cell_m, double steps_per_cell) const {
@@ -99,9 +100,10 @@ class BodySystem {
     StoreLanes(p_W.z, pz);
     StoreLanes(t_s, t);
     GasSample g[kWidth];
-    bool inside[kWidth];
+    bool inside[kWidth] = {};
     model_.env.field->SampleLanes(kWidth, px, py, pz, t, hints_, g, inside);
-    double in[kWidth], rho[kWidth], p[kWidth], T[kWidth], a[kWidth], vx[kWidth], vy[kWidth], vz[kWidth], cell[kWidth];
+    double in[kWidth] = {}, rho[kWidth] = {}, p[kWidth] = {}, T[kWidth] = {}, a[kWidth] = {}, vx[kWidth] = {},
+           vy[kWidth] = {}, vz[kWidth] = {}, cell[kWidth] = {};
     for (int i = 0; i < kWidth; ++i) {
       // outside lanes get harmless values (the ambient replaces them)
       const bool ok = inside[i];

@@ -32,6 +32,7 @@ EnsembleResult RunEnsembleScalar(const SimulationModel& model, const SampleSourc
     }
     const TrajectoryResult t = SimulateTrajectory(model, source.Make(k));
     r.outcomes[k] = OutcomeOf(t.lane, t.max_cross_range_m);
+    for (const ContactEvent& e : t.contacts) r.contacts.push_back({static_cast<std::int64_t>(k), e});
     ++r.finished;
     if (opt.progress) opt.progress(r.finished, n);
   }

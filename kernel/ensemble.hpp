@@ -53,8 +53,15 @@ struct EnsembleOptions {
   std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
+// A facility-surface contact of one sample.
+struct SampleContact {
+  std::int64_t sample = 0;
+  ContactEvent event;
+};
+
 struct EnsembleResult {
   std::vector<SampleOutcome> outcomes;  // index = sample
+  std::vector<SampleContact> contacts;  // every contact of the finished samples, by sample, then time
   std::size_t finished = 0;             // samples flown to their end
   bool cancelled = false;
 };

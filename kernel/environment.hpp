@@ -13,6 +13,7 @@
 namespace dtraj {
 
 class FlowField;
+class SurfaceScene;
 
 enum class AtmosphereKind { kUniform, kUs76 };
 enum class WindKind { kNone, kConstant, kPowerLaw, kLinearShear, kTable };
@@ -56,6 +57,7 @@ struct Environment {
   GravityModel gravity;
   double origin_altitude_m = 0.0;  // altitude of the world origin [m]
   const FlowField* field = nullptr;  // optional CFD field (not owned)
+  const SurfaceScene* surfaces = nullptr;  // optional facility surfaces (not owned)
 
   // unit vector opposite to gravity; +z_W when there is no gravity
   Vec3d up_W() const {

@@ -13,9 +13,12 @@ enum class LaneStatus : int {
   kOutOfTable = 4,    // left the aero table's range under the 'stop' policy
   kNonFinite = 5,     // the state became NaN or infinite
   kMaxSteps = 6,      // reached the step-count limit
+  kImpact = 7,        // reached an absorbing facility surface
+  kTarget = 8,        // reached a target surface that ends the flight
+  kAtRest = 9,        // came to rest on a facility surface
 };
 
-inline constexpr int kNumLaneStatus = 7;
+inline constexpr int kNumLaneStatus = 10;
 
 inline const char* LaneStatusName(LaneStatus s) {
   switch (s) {
@@ -26,6 +29,9 @@ inline const char* LaneStatusName(LaneStatus s) {
     case LaneStatus::kOutOfTable: return "out_of_table";
     case LaneStatus::kNonFinite: return "non_finite";
     case LaneStatus::kMaxSteps: return "max_steps";
+    case LaneStatus::kImpact: return "impact";
+    case LaneStatus::kTarget: return "target";
+    case LaneStatus::kAtRest: return "at_rest";
   }
   return "unknown";
 }

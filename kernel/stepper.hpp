@@ -4,11 +4,14 @@
 // set status codes (kernel/lane_status.hpp).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "kernel/environment.hpp"
 #include "kernel/integrators.hpp"
 #include "kernel/lane_status.hpp"
+#include "kernel/surface_scene.hpp"
 
 namespace dtraj {
 
@@ -110,13 +113,99 @@ DTRAJ_HD StepAttempt<V> AttemptStep(System& sys, const IntegratorSettings& s, co
   return r;
 }
 
+// The facility surfaces crossed by the segments a -> b of the lanes in
+// `active` (one batch query), as planes: unit normal on the body's side and
+// a point of the surface.
+template <class V>
+void FindSurfaceCrossings(const SurfaceScene& scene, const Vec3<V>& a, const Vec3<V>& b, MaskOf<V> active,
+                          MaskOf<V>* hit, Vec3<V>* n_W, Vec3<V>* p_W, V* surface) {
+  constexpr int W = LaneTraits<V>::kWidth;
+  double ax[W], ay[W], az[W], bx[W], by[W], bz[W], on[W];
+  StoreLanes(a.x, ax), StoreLanes(a.y, ay), StoreLanes(a.z, az);
+  StoreLanes(b.x, bx), StoreLanes(b.y, by), StoreLanes(b.z, bz);
+  StoreLanes(Select(active, V(1.0), V(0.0)), on);
+  Vec3d A[W], B[W];
+  int lane[W], n = 0;
+  for (int i = 0; i < W; ++i) {
+    if (on[i] == 0.0) continue;
+    A[n] = {ax[i], ay[i], az[i]}, B[n] = {bx[i], by[i], bz[i]}, lane[n] = i;
+    ++n;
+  }
+  SurfaceHit hits[W];
+  bool crossed[W];
+  if (n > 0) scene.FirstHits(n, A, B, crossed, hits);
+  double h[W] = {}, nx[W] = {}, ny[W] = {}, nz[W] = {}, px[W] = {}, py[W] = {}, pz[W] = {}, sf[W] = {};
+  for (int i = 0; i < W; ++i) nz[i] = 1.0, sf[i] = -1.0;
+  for (int k = 0; k < n; ++k) {
+    if (!crossed[k]) continue;
+    const int i = lane[k];
+    h[i] = 1.0;
+    nx[i] = hits[k].n_W.x, ny[i] = hits[k].n_W.y, nz[i] = hits[k].n_W.z;
+    px[i] = hits[k].p_W.x, py[i] = hits[k].p_W.y, pz[i] = hits[k].p_W.z;
+    sf[i] = hits[k].surface;
+  }
+  *hit = LoadLanes<V>(h) > V(0.0);
+  *n_W = {LoadLanes<V>(nx), LoadLanes<V>(ny), LoadLanes<V>(nz)};
+  *p_W = {LoadLanes<V>(px), LoadLanes<V>(py), LoadLanes<V>(pz)};
+  *surface = LoadLanes<V>(sf);
+}
+
+// The surfaces' responses at located contacts, lane by lane (contacts are
+// rare, and the scalar response is the one physics source of both paths):
+// new velocity and rates, the end of a flight, and one event per contact.
+template <class V>
+void RespondToContacts(const SurfaceScene& scene, const V& mass_kg, const V& t_s, const Vec3<V>& n_W, const V& surface,
+                       MaskOf<V> contact, BodyState<V>* x, V* status, ContactSink* sink) {
+  constexpr int W = LaneTraits<V>::kWidth;
+  double st[BodyState<V>::kSize][W], m[W], t[W], nx[W], ny[W], nz[W], sf[W], on[W], stat[W];
+  for (int c = 0; c < BodyState<V>::kSize; ++c) StoreLanes(x->s[c], st[c]);
+  StoreLanes(mass_kg, m), StoreLanes(t_s, t), StoreLanes(n_W.x, nx), StoreLanes(n_W.y, ny), StoreLanes(n_W.z, nz);
+  StoreLanes(surface, sf), StoreLanes(Select(contact, V(1.0), V(0.0)), on), StoreLanes(*status, stat);
+  const double clearance = scene.Clearance();
+  for (int i = 0; i < W; ++i) {
+    if (on[i] == 0.0) continue;
+    SurfaceHit hit;
+    hit.n_W = {nx[i], ny[i], nz[i]};
+    hit.p_W = Vec3d{st[0][i], st[1][i], st[2][i]} - hit.n_W * clearance;  // the surface point below the body
+    hit.surface = static_cast<std::int32_t>(sf[i]);
+    ContactEvent e;
+    e.t_s = t[i];
+    e.surface = hit.surface;
+    e.p_W = hit.p_W;
+    e.n_W = hit.n_W;
+    e.v_in_W = {st[3][i], st[4][i], st[5][i]};
+    const double speed = Norm(e.v_in_W), vn = -Dot(e.v_in_W, hit.n_W);
+    e.normal_speed_mps = vn;
+    e.incidence_deg = speed > 0 ? std::acos(std::clamp(vn / speed, -1.0, 1.0)) * kRadToDeg : 0.0;
+    e.kinetic_energy_J = 0.5 * m[i] * speed * speed;
+    Vec3d v = e.v_in_W, w{st[10][i], st[11][i], st[12][i]};
+    e.kind = scene.Respond(hit, m[i], &v, &w);
+    e.v_out_W = v;
+    st[3][i] = v.x, st[4][i] = v.y, st[5][i] = v.z;
+    st[10][i] = w.x, st[11][i] = w.y, st[12][i] = w.z;
+    if (e.kind == ContactKind::kPass) {
+      // through the target: a clearance behind it, so that it is not met again
+      st[0][i] -= 2 * clearance * hit.n_W.x, st[1][i] -= 2 * clearance * hit.n_W.y, st[2][i] -= 2 * clearance * hit.n_W.z;
+    }
+    const LaneStatus end = e.kind == ContactKind::kImpact ? LaneStatus::kImpact
+                           : e.kind == ContactKind::kTarget ? LaneStatus::kTarget
+                           : e.kind == ContactKind::kAtRest ? LaneStatus::kAtRest
+                                                            : LaneStatus::kRunning;
+    if (end != LaneStatus::kRunning) stat[i] = double(end);
+    if (sink) sink->Record(i, e);
+  }
+  for (int c = 0; c < BodyState<V>::kSize; ++c) x->s[c] = LoadLanes<V>(st[c]);
+  *status = LoadLanes<V>(stat);
+}
+
 // Advances every running lane in `active` by one accepted step (or one
 // rejected attempt). Ends lanes at the time limit, at a located ground or box
 // crossing, on a non-finite state, on leaving the table under the stop policy
 // and at the step limit.
 template <class V, class System>
 DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndConditions& end,
-                           OutOfTablePolicy table_policy, LaneIntegrator<V>* L, MaskOf<V> active) {
+                           OutOfTablePolicy table_policy, LaneIntegrator<V>* L, MaskOf<V> active,
+                           ContactSink* contacts = nullptr) {
   active = active && (L->status == V(double(LaneStatus::kRunning)));
   if (NoneOf(active)) return;
   const bool adaptive = s.method != Method::kRk4;
@@ -186,11 +275,29 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
       Select(accept && sys.AtmosphereClamped(), L->atmosphere_clamp_steps + V(1.0), L->atmosphere_clamp_steps);
   if (NoneOf(accept)) return;
 
-  // ground and box crossings inside the step: regula falsi (Illinois) on the
+  // Facility surfaces: the straight segment of every accepted step is tested
+  // against the scene; a crossed surface becomes an event plane, held a
+  // clearance in front of the surface so that the body stops just before it.
+  const SurfaceScene* scene = sys.environment().surfaces;
+  const V inf(std::numeric_limits<double>::infinity());
+  MaskOf<V> hit = NoLanes<V>();
+  Vec3<V> hit_n{V(0.0), V(0.0), V(1.0)}, hit_p{V(0.0), V(0.0), V(0.0)};
+  V hit_surface(-1.0);
+  if (scene) FindSurfaceCrossings(*scene, L->x.p_W(), att.x_new.p_W(), accept, &hit, &hit_n, &hit_p, &hit_surface);
+  const V clearance(scene ? scene->Clearance() : 0.0);
+  // signed distance to the nearest end surface (ground, box, a crossed facility surface)
+  auto distance = [&](const BodyState<V>& x, MaskOf<V>* ground_is_nearest, MaskOf<V>* surface_is_nearest) {
+    const V d_end = EndSurfaceDistance(sys.environment(), end, x, ground_is_nearest);
+    const V d_surf = Select(hit, Dot(hit_n, x.p_W() - hit_p) - clearance, inf);
+    if (surface_is_nearest) *surface_is_nearest = hit && (d_surf <= d_end);
+    return Min(d_end, d_surf);
+  };
+
+  // end-surface crossings inside the step: regula falsi (Illinois) on the
   // distance along re-integrated partial steps of the same method.
-  MaskOf<V> ground_nearest;
-  const V g0 = EndSurfaceDistance(sys.environment(), end, L->x, nullptr);
-  const V g1 = EndSurfaceDistance(sys.environment(), end, att.x_new, &ground_nearest);
+  MaskOf<V> ground_nearest, surface_nearest;
+  const V g0 = distance(L->x, nullptr, nullptr);
+  const V g1 = distance(att.x_new, &ground_nearest, &surface_nearest);
   const MaskOf<V> crossed = accept && (g1 <= V(0.0));
   BodyState<V> x_end = att.x_new;
   V h_end = h;
@@ -204,7 +311,7 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
       const V s_try = Select(open, s_hi - G_hi * (s_hi - s_lo) / (G_hi - G_lo), h);
       const StepAttempt<V> part = AttemptStep(sys, s, L->t_s, L->x, s_try, k1);
       L->evals = Select(open, L->evals + V(part.evals), L->evals);
-      const V G = EndSurfaceDistance(sys.environment(), end, part.x_new, nullptr);
+      const V G = distance(part.x_new, nullptr, nullptr);
       const MaskOf<V> done = open && ((Abs(G) <= V(end.event_tolerance_m)) || (s_hi - s_lo <= V(1e-14) * h));
       x_end = Select(done, part.x_new, x_end);
       h_end = Select(done, s_try, h_end);
@@ -221,10 +328,16 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
       side = Select(upd_hi, V(-1.0), Select(upd_lo, V(1.0), side));
       open = open && !done;
     }
-    L->status = Select(crossed, Select(ground_nearest, V(double(LaneStatus::kGround)),
-                                       V(double(LaneStatus::kExitedDomain))),
+    // which surface the located point reached
+    distance(x_end, &ground_nearest, &surface_nearest);
+    L->status = Select(crossed && !surface_nearest,
+                       Select(ground_nearest, V(double(LaneStatus::kGround)), V(double(LaneStatus::kExitedDomain))),
                        L->status);
   }
+  const MaskOf<V> contact = crossed && surface_nearest;
+  if (AnyOf(contact))
+    RespondToContacts(*scene, sys.body().mass_kg, L->t_s + h_end, hit_n, hit_surface, contact, &x_end, &L->status,
+                      contacts);
 
   // commit
   L->x = Select(accept, x_end, L->x);
@@ -233,6 +346,8 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
   L->steps = Select(accept, L->steps + V(1.0), L->steps);
   if (fsal) L->k1 = Select(accept, att.k_new, L->k1);
   if (fsal) L->cell_m = Select(accept, cell_new, L->cell_m);
+  // a contact changed the state: its derivative is stale
+  L->k1_valid = Select(contact, V(0.0), L->k1_valid);
   L->status = Select(accept && hits_time_limit && !crossed && L->status == V(double(LaneStatus::kRunning)),
                      V(double(LaneStatus::kTimeLimit)), L->status);
   L->status = Select(accept && L->steps >= V(end.max_steps) && L->status == V(double(LaneStatus::kRunning)),

@@ -80,8 +80,9 @@ TrajectoryResult SimulateTrajectory(const SimulationModel& model, const BodyInit
   double last_recorded_step = 0;
   const Vec3d c_W = model.CrossRangeAxis();
   const Vec3d p0_W = L.x.p_W();
+  ContactList contacts(&r.contacts);
   while (L.status == double(LaneStatus::kRunning)) {
-    AdvanceTracked(sys, model, c_W, p0_W, &L, &r.max_cross_range_m, true);
+    AdvanceTracked(sys, model, c_W, p0_W, &L, &r.max_cross_range_m, true, &contacts);
     if (history.enabled && L.steps != last_recorded_step &&
         (static_cast<long long>(L.steps) % every == 0 || L.status != double(LaneStatus::kRunning))) {
       record();

@@ -46,15 +46,28 @@ struct TrajectoryResult {
   LaneIntegrator<double> lane;  // final state, time and counters
   double max_cross_range_m = 0.0;  // largest cross-range over the accepted steps [m]
   std::vector<HistoryRow> history;
+  std::vector<ContactEvent> contacts;  // facility-surface contacts, in time order
 };
 
-// One step of the lanes in `active` and the largest cross-range since release:
+// Collects the contacts of one scalar lane.
+class ContactList final : public ContactSink {
+ public:
+  explicit ContactList(std::vector<ContactEvent>* out) : out_(out) {}
+  void Record(int, const ContactEvent& e) override { out_->push_back(e); }
+
+ private:
+  std::vector<ContactEvent>* out_;
+};
+
+// One step of the lanes in `active` and the largest cross-range since release
+// (facility-surface contacts go to `contacts`, lane by lane):
 // the step every driver takes (scalar driver, batch sweep, scalar tail), so
 // that their outcomes agree bit for bit.
 template <class V>
 DTRAJ_HD void AdvanceTracked(BodySystem<V>& sys, const SimulationModel& m, const Vec3d& c_W, const Vec3<V>& p0_W,
-                             LaneIntegrator<V>* L, V* max_cross_range_m, MaskOf<V> active) {
-  AdvanceLanes(sys, m.integrator, m.end, m.dynamics.aero.out_of_table, L, active);
+                             LaneIntegrator<V>* L, V* max_cross_range_m, MaskOf<V> active,
+                             ContactSink* contacts = nullptr) {
+  AdvanceLanes(sys, m.integrator, m.end, m.dynamics.aero.out_of_table, L, active, contacts);
   *max_cross_range_m = Max(*max_cross_range_m, CrossRange(c_W, p0_W, L->x.p_W()));
 }
 

@@ -50,6 +50,7 @@ void CheckBatchEqualsScalar(const FlowField& field, Method method) {
   m.env.field = &field;
   m.integrator.method = method;
   m.integrator.steps_per_cell = method == Method::kRk4 ? 0.0 : 3.0;
+  test::SetTolerances(&m, 1e-8);
   const ListSampleSource src(Bodies(45));
   const EnsembleResult ref = RunEnsembleScalar(m, src);
   EnsembleOptions opt;
@@ -60,6 +61,8 @@ void CheckBatchEqualsScalar(const FlowField& field, Method method) {
   for (std::size_t k = 0; k < ref.outcomes.size(); ++k) {
     const SampleOutcome &a = r.outcomes[k], &b = ref.outcomes[k];
     CAPTURE(k);
+    CHECK(b.status == LaneStatus::kTimeLimit);  // flown to the end, through the field
+    CHECK(b.steps > 10);
     CHECK(a.status == b.status);
     CHECK(Same(a.t_s, b.t_s));
     CHECK(Same(a.steps, b.steps));

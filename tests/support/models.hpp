@@ -93,6 +93,12 @@ inline SimulationModel BaseModel(const Vec3d& g_W, double dt_s, double t_max_s) 
   return m;
 }
 
+// The same absolute and relative tolerance on every state component (the
+// adaptive methods need them; zero tolerances make every error infinite).
+inline void SetTolerances(SimulationModel* m, double tol) {
+  for (int i = 0; i < BodyState<double>::kSize; ++i) m->integrator.tol.abs[i] = m->integrator.tol.rel[i] = tol;
+}
+
 inline Mat3d Diag(double a, double b, double c) { return {{a, 0, 0, 0, b, 0, 0, 0, c}}; }
 
 inline BodyInit MakeBody(const BodyParams<double>& params, const Vec3d& p_W, const Vec3d& v_W, const Quatd& q_WB,

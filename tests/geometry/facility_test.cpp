@@ -1,0 +1,189 @@
+// Flights against facility surfaces: rebounds located and applied inside the
+// step, no tunnelling, the events of the batch path equal the scalar path's.
+#include "geometry/facility.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+
+#include "kernel/ensemble.hpp"
+#include "support/models.hpp"
+
+namespace dtraj {
+namespace {
+
+bool Same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TriangleMesh Square(double z, double h, const char* name = "deck") {
+  TriangleMesh m;
+  m.name = name;
+  m.vertices = {{-h, -h, z}, {h, -h, z}, {h, h, z}, {-h, h, z}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+
+TriangleMesh Box(Vec3d lo, Vec3d hi, const char* name) {
+  TriangleMesh m;
+  m.name = name;
+  for (int k = 0; k < 8; ++k) m.vertices.push_back({k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : q) {
+    m.triangles.push_back({f[0], f[1], f[2]});
+    m.triangles.push_back({f[0], f[2], f[3]});
+  }
+  return m;
+}
+
+SurfaceBehaviour Bounce(double e) {
+  SurfaceBehaviour b;
+  b.rebound = MakeGenericRebound(e);
+  return b;
+}
+
+// A drag-free ball (zero aero) in constant gravity, fixed-step RK4 (exact for
+// constant acceleration), no ground plane: only the facility stops it.
+SimulationModel FreeFall(const Facility& f, double dt_s, double t_max_s, Vec3d g = {0, 0, -kStandardGravity}) {
+  SimulationModel m = test::BaseModel(g, dt_s, t_max_s);
+  m.tables.Add(test::ZeroAero());
+  m.env.surfaces = &f;
+  return m;
+}
+
+BodyInit Ball(Vec3d p, Vec3d v) {
+  const BodyParams<double> prm = MakeBodyParams(0.5, test::Diag(5e-4, 5e-4, 5e-4), 0.00785, 0.1, {0, 0, 0}, 0, NAN);
+  return test::MakeBody(prm, p, v, test::kIdentity, {0, 0, 0});
+}
+
+TEST_CASE("facility: a ball dropped on a plane rebounds to e^2 of its height each bounce, then rests") {
+  const double e = 0.8, h0 = 10.0, g = kStandardGravity;
+  const Facility f({Square(0, 50)}, {Bounce(e)});
+  const TrajectoryResult r = SimulateTrajectory(FreeFall(f, 1e-3, 30), Ball({0, 0, h0}, {0, 0, 0}));
+  CHECK(r.status == LaneStatus::kAtRest);
+  REQUIRE(r.contacts.size() > 20);
+  // the contact is located to 1e-9 m, so a speed v is known to ~g 1e-9 / v
+  double worst_ratio = 0, worst_time = 0;
+  double t_expect = std::sqrt(2 * (h0 - f.Clearance()) / g);
+  for (std::size_t k = 0; k < r.contacts.size(); ++k) {
+    const ContactEvent& c = r.contacts[k];
+    CHECK(c.kind == (k + 1 < r.contacts.size() ? ContactKind::kRebound : ContactKind::kAtRest));
+    CHECK(c.surface == 0);
+    worst_time = std::max(worst_time, std::abs(c.t_s - t_expect));
+    t_expect += 2 * c.v_out_W.z / g;
+    if (k == 0) continue;
+    const double h_prev = r.contacts[k - 1].v_in_W.z * r.contacts[k - 1].v_in_W.z / (2 * g);
+    const double h_now = c.v_in_W.z * c.v_in_W.z / (2 * g);
+    // heights from speeds located to 1e-9 m: relative error <= 2 g 1e-9 / v^2 for each of the two
+    const double bound = 4 * g * 1e-9 / (c.v_in_W.z * c.v_in_W.z) + 1e-12;
+    if (k + 1 < r.contacts.size()) {
+      const double err = std::abs(h_now / h_prev / (e * e) - 1);
+      CHECK(err <= bound);
+      worst_ratio = std::max(worst_ratio, err / bound);
+    }
+  }
+  std::printf("bouncing ball: %zu contacts, height ratio error at most %.2f of its bound, contact time error %.2e s\n",
+              r.contacts.size(), worst_ratio, worst_time);
+  CHECK(worst_time < 1e-7);
+  CHECK(r.lane.x.p_W().z >= 0.0);
+  CHECK(r.lane.x.p_W().z <= 2 * f.Clearance());
+}
+
+TEST_CASE("facility: an oblique bounce keeps the tangential velocity under the generic model") {
+  const Facility f({Square(0, 50)}, {Bounce(0.6)});
+  const TrajectoryResult r = SimulateTrajectory(FreeFall(f, 1e-2, 1.0), Ball({-10, 0, 2}, {5, -1, 0}));
+  REQUIRE(r.contacts.size() >= 1);
+  const ContactEvent& c = r.contacts[0];
+  CHECK(c.kind == ContactKind::kRebound);
+  CHECK(Same(c.v_out_W.x, c.v_in_W.x));
+  CHECK(Same(c.v_out_W.y, c.v_in_W.y));
+  CHECK(c.v_out_W.z == doctest::Approx(-0.6 * c.v_in_W.z).epsilon(1e-14));
+  CHECK(c.normal_speed_mps == doctest::Approx(-c.v_in_W.z));
+  CHECK(c.incidence_deg == doctest::Approx(std::atan2(std::hypot(5.0, 1.0), -c.v_in_W.z) * kRadToDeg));
+  CHECK(c.kinetic_energy_J == doctest::Approx(0.5 * 0.5 * (26 + c.v_in_W.z * c.v_in_W.z)));
+}
+
+TEST_CASE("facility: a fast body never passes through a 1 mm plate, at any step size") {
+  SurfaceBehaviour absorb;
+  absorb.role = SurfaceRole::kAbsorb;
+  const Facility f({Box({10, -50, -50}, {10.001, 50, 50}, "plate")}, {absorb});
+  for (double speed : {1.0, 100.0, 1e4}) {
+    for (double dt : {1e-4, 1e-2, 1.0}) {
+      CAPTURE(speed);
+      CAPTURE(dt);
+      const TrajectoryResult r = SimulateTrajectory(FreeFall(f, dt, 100.0, {0, 0, 0}), Ball({0, 0.3, -0.2}, {speed, 0.01 * speed, 0}));
+      CHECK(r.status == LaneStatus::kImpact);
+      REQUIRE(r.contacts.size() == 1);
+      CHECK(r.contacts[0].kind == ContactKind::kImpact);
+      CHECK(r.lane.x.p_W().x <= 10.0);
+      CHECK(r.lane.x.p_W().x >= 10.0 - 2 * f.Clearance());
+    }
+  }
+}
+
+TEST_CASE("facility: targets record and end a flight or let it through; absorbing surfaces end it") {
+  SurfaceBehaviour pass, end, absorb;
+  pass.role = SurfaceRole::kTarget;
+  pass.target_ends = false;
+  end.role = SurfaceRole::kTarget;
+  absorb.role = SurfaceRole::kAbsorb;
+  {
+    const Facility f({Square(5, 50, "screen"), Square(0, 50, "deck")}, {pass, absorb});
+    const TrajectoryResult r = SimulateTrajectory(FreeFall(f, 1e-2, 10), Ball({0, 0, 10}, {0, 0, 0}));
+    REQUIRE(r.contacts.size() == 2);
+    CHECK(r.contacts[0].kind == ContactKind::kPass);
+    CHECK(r.contacts[0].surface == 0);
+    CHECK(r.contacts[1].kind == ContactKind::kImpact);
+    CHECK(r.contacts[1].surface == 1);
+    CHECK(r.status == LaneStatus::kImpact);
+  }
+  {
+    const Facility f({Square(5, 50, "screen"), Square(0, 50, "deck")}, {end, absorb});
+    const TrajectoryResult r = SimulateTrajectory(FreeFall(f, 1e-2, 10), Ball({0, 0, 10}, {0, 0, 0}));
+    REQUIRE(r.contacts.size() == 1);
+    CHECK(r.status == LaneStatus::kTarget);
+  }
+}
+
+TEST_CASE("facility: the batch engine gives the scalar path's outcomes and events, bit for bit") {
+  // a deck with a tower on it; tumbling bodies with aero, adaptive steps
+  const Facility f({Square(0, 200, "deck"), Box({-3, -3, 0}, {3, 3, 40}, "tower")}, {Bounce(0.5), Bounce(0.3)});
+  SimulationModel m = test::BaseModel({0, 0, -kStandardGravity}, 1e-3, 4.0);
+  m.tables.Add(test::TumblingBodyAero());
+  m.env.surfaces = &f;
+  m.integrator.method = Method::kDormandPrince54;
+  test::SetTolerances(&m, 1e-8);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<BodyInit> bodies;
+  const BodyParams<double> prm = MakeBodyParams(1.0, test::Diag(0.002, 0.006, 0.007), 0.02, 0.2, {0.01, 0, 0}, 0, NAN);
+  for (int i = 0; i < 37; ++i)
+    bodies.push_back(test::MakeBody(prm, {-10 + 3 * u(rng), 2 * u(rng), 20 + 10 * u(rng)},
+                                    {15 + 5 * u(rng), 3 * u(rng), 5 * u(rng)}, Normalized(Quatd{1, u(rng), u(rng), u(rng)}),
+                                    {3 * u(rng), 3 * u(rng), 3 * u(rng)}));
+  const ListSampleSource src(bodies);
+  const EnsembleResult ref = RunEnsembleScalar(m, src);
+  EnsembleOptions opt;
+  opt.threads = 2;
+  opt.tile_lanes = 16;
+  const EnsembleResult r = RunEnsemble(m, src, opt);
+  REQUIRE(r.contacts.size() == ref.contacts.size());
+  CHECK(ref.contacts.size() > 37);  // every body hits the tower or the deck, most bounce more than once
+  for (std::size_t k = 0; k < ref.contacts.size(); ++k) {
+    const ContactEvent &a = r.contacts[k].event, &b = ref.contacts[k].event;
+    CHECK(r.contacts[k].sample == ref.contacts[k].sample);
+    CHECK(a.kind == b.kind);
+    CHECK(a.surface == b.surface);
+    CHECK(Same(a.t_s, b.t_s));
+    CHECK(Same(a.p_W.x, b.p_W.x));
+    CHECK(Same(a.v_out_W.z, b.v_out_W.z));
+  }
+  for (std::size_t k = 0; k < ref.outcomes.size(); ++k) {
+    CHECK(r.outcomes[k].status == ref.outcomes[k].status);
+    for (int i = 0; i < BodyState<double>::kSize; ++i) CHECK(Same(r.outcomes[k].x.s[i], ref.outcomes[k].x.s[i]));
+  }
+}
+
+}  // namespace
+}  // namespace dtraj
