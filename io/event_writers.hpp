@@ -1,0 +1,45 @@
+// The events table of a run: one row per facility-surface contact (rebound,
+// target pass or hit, impact, coming to rest) of every finished sample,
+// written as CSV and as HDF5 beside the summary (io/ensemble_writers.hpp).
+// Both files are written atomically (NAME.tmp, then renamed), numbers with
+// the shortest text that reads back to the same double.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "kernel/ensemble.hpp"
+
+namespace dtraj {
+
+struct EventTable {
+  std::string case_name;
+  std::vector<std::string> surface_names;  // index = ContactEvent::surface
+  std::vector<std::string> sample_ids;     // index = sample (CaseSampleSource::SampleId)
+  std::vector<SampleContact> contacts;     // the rows, in order (EnsembleResult::contacts: by sample, then time)
+};
+
+// Events columns, in order: sample, id, t_s, surface (name), kind
+// (ContactKindName), contact point x_m y_m z_m, surface normal nx ny nz
+// (on the body's side), velocity before vx_in_mps vy_in_mps vz_in_mps and
+// after vx_out_mps vy_out_mps vz_out_mps (all in W), normal_speed_mps,
+// incidence_deg (0: head-on), kinetic_energy_J (translational, before).
+// id, surface and kind are text, the others numbers.
+const std::vector<std::string>& EventColumns();
+
+// The writers check the table first: every contact's sample must have an id
+// and its surface a name (std::runtime_error otherwise, naming the contact),
+// and for CSV no id or name may hold a comma, a double quote or a line break.
+void WriteEventsCsv(std::ostream& os, const EventTable& t);
+void WriteEventsCsvFile(const std::string& path, const EventTable& t);
+
+// HDF5 file: group /events holding one 1-D dataset per column (64-bit
+// floats; text as variable-length UTF-8 strings), each of contacts.size()
+// elements, created in column order (tracked), and the group's attributes:
+//   case (string), dtraj_version (string), columns (strings: the column
+//   order), surfaces (strings: surface_names).
+// Throws std::runtime_error naming the path on failure (no file is left).
+void WriteEventsHdf5(const std::string& path, const EventTable& t);
+
+}  // namespace dtraj
