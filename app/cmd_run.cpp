@@ -30,6 +30,7 @@
 #include "io/case_reader.hpp"
 #include "io/dispersions.hpp"
 #include "io/ensemble_writers.hpp"
+#include "io/event_writers.hpp"
 #include "io/output_writers.hpp"
 #include "kernel/ensemble.hpp"
 #include "kernel/euler.hpp"
@@ -206,6 +207,16 @@ std::string DescribeCase(const Case& c, std::size_t samples) {
   return s;
 }
 
+// The contacts of a run with facility surfaces, as the events table.
+EventTable MakeEventTable(const Case& c, const CaseSampleSource& source, std::vector<SampleContact> contacts) {
+  EventTable t;
+  t.case_name = c.name;
+  for (const SurfaceSpec& s : c.surface_specs) t.surface_names.push_back(s.name);
+  for (std::size_t k = 0; k < source.size(); ++k) t.sample_ids.push_back(source.SampleId(k));
+  t.contacts = std::move(contacts);
+  return t;
+}
+
 // --sample K: the engine's outcome of sample K alone (the same numbers as its
 // row of the ensemble summary) and its history from the scalar path.
 int ReplaySample(const Case& c, const CaseSampleSource& source, const RunOptions& opt, const fs::path& out,
@@ -233,6 +244,11 @@ int ReplaySample(const Case& c, const CaseSampleSource& source, const RunOptions
   const std::string id = source.SampleId(k);
   const fs::path summary = out / ("summary_" + id + ".csv");
   WriteEnsembleSummaryCsvFile(summary.string(), s);
+  if (c.facility) {
+    std::vector<SampleContact> contacts = r.contacts;
+    for (SampleContact& x : contacts) x.sample = static_cast<std::int64_t>(k);  // sample 0 of the one-sample run
+    WriteEventsCsvFile((out / ("events_" + id + ".csv")).string(), MakeEventTable(c, source, std::move(contacts)));
+  }
   if (history) WriteHistories(c, source, {k}, traj_dir, 1, nullptr);
 
   std::cout << DescribeCase(c, n) << "\n";
@@ -275,6 +291,12 @@ int RunCase(const RunOptions& opt) {
   const fs::path summary_csv = out / "summary.csv", summary_h5 = out / "summary.h5";
   WriteEnsembleSummaryCsvFile(summary_csv.string(), s);
   WriteEnsembleSummaryHdf5(summary_h5.string(), s);
+  const fs::path events_csv = out / "events.csv", events_h5 = out / "events.h5";
+  if (c.facility) {
+    const EventTable events = MakeEventTable(c, source, result.contacts);
+    WriteEventsCsvFile(events_csv.string(), events);
+    WriteEventsHdf5(events_h5.string(), events);
+  }
 
   std::size_t histories = 0;
   if (n_history > 0 && !g_cancel.load()) {
@@ -294,6 +316,9 @@ int RunCase(const RunOptions& opt) {
   std::cout << "end reasons:\n";
   for (const auto& [reason, count] : by_reason) std::cout << "  " << reason << ": " << count << "\n";
   std::cout << "summary: " << summary_csv.string() << ", " << summary_h5.string() << "\n";
+  if (c.facility)
+    std::cout << "events: " << events_csv.string() << ", " << events_h5.string() << " (" << result.contacts.size()
+              << " surface contacts)\n";
   if (histories > 0) {
     std::cout << "histories: " << traj_dir.string() << "/<id>.csv (" << histories
               << (histories == 1 ? " trajectory" : " trajectories") << ")\n";

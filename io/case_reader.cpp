@@ -338,7 +338,7 @@ class CaseParser {
   Case Run(const toml::table& root) {
     Section top(file_, root, "",
                 {"units", "name", "description", "debris", "environment", "integrator", "aero", "initial", "end",
-                 "monte_carlo", "dispersions", "output", "field"});
+                 "monte_carlo", "dispersions", "output", "field", "surfaces"});
     ReadUnits(top);
     c_.name = top.String("name").value_or(fs::path(file_).stem().string());
     if (!IsSafeName(c_.name)) {
@@ -358,6 +358,7 @@ class CaseParser {
     ReadDispersions(top);
     ReadOutput(top);
     ReadField(top);
+    ReadSurfaces(top, root);
 
     // the diagonal fast path only if every body a sample can fly has a diagonal tensor
     // (the dispersions' scale factors keep it so)
@@ -886,6 +887,108 @@ class CaseParser {
   }
 
   // [output]
+  // [[surfaces]]: the facility; built here so that its errors are load-time errors.
+  void ReadSurfaces(const Section& top, const toml::table& root) {
+    const toml::node* n = root.get("surfaces");
+    if (!n) return;
+    const toml::array* a = n->as_array();
+    if (!a || !a->is_array_of_tables() || a->empty())
+      top.Fail("surfaces", std::string("expected [[surfaces]] tables, got ") + TypeName(*n));
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const Section s(file_, *a->get(i)->as_table(), "surfaces[" + std::to_string(i + 1) + "]",
+                      {"name", "mesh", "grid_boundary", "grid_wall", "role", "target_ends", "scale", "rotate_deg",
+                       "translate", "rebound"});
+      SurfaceSpec spec;
+      spec.where = FileLoc{file_, s.TableLine()};
+      spec.name = s.String("name").value_or("surface" + std::to_string(i + 1));
+      for (const SurfaceSpec& other : c_.surface_specs)
+        if (other.name == spec.name) s.Fail("name", "surface name " + Quoted(spec.name) + " is used twice");
+      const int sources = int(s.Has("mesh")) + int(s.Has("grid_boundary")) + int(s.Has("grid_wall"));
+      if (sources != 1) s.FailTable("expected exactly one of mesh, grid_boundary, grid_wall");
+      if (s.Has("mesh")) {
+        spec.source = SurfaceSource::kMeshFile;
+        spec.mesh = ExistingFile(s, "mesh", *s.String("mesh"));
+        spec.scale = s.Positive("scale", 1.0);
+        spec.rotate_deg = s.Vector3("rotate_deg", "[yaw, pitch, roll] (deg)").value_or(Vec3d{0, 0, 0});
+        spec.translate_W = s.Vector3("translate", "[x, y, z] (m)").value_or(Vec3d{0, 0, 0});
+      } else {
+        for (const char* k : {"scale", "rotate_deg", "translate"})
+          s.Forbid(k, "only used with mesh (grid surfaces are placed as the [field] is)");
+        if (s.Has("grid_boundary")) {
+          spec.source = SurfaceSource::kLociBoundary;
+          spec.boundary = *s.String("grid_boundary");
+        } else {
+          spec.source = SurfaceSource::kPlot3dWall;
+          const toml::table* w = s.Table("grid_wall");
+          if (!w) s.Fail("grid_wall", "expected a table { block = B, axis = \"i\"|\"j\"|\"k\", index = N }");
+          const Section g(file_, *w, s.Key("grid_wall"), {"block", "axis", "index"});
+          const long long block = g.Integer("block").value_or(1);
+          if (block < 1) g.Fail("block", "expected a block number >= 1");
+          spec.block = static_cast<int>(block - 1);
+          spec.axis = "ijk"[g.Choice("axis", {"i", "j", "k"}, 2)];
+          spec.index = static_cast<int>(g.Integer("index").value_or(0));
+          if (spec.index < -1) g.Fail("index", "expected a plane index >= 0 (or -1: the last)");
+        }
+      }
+      const int role = s.Choice("role", {"rebound", "absorb", "target"}, 0);
+      spec.behaviour.role = role == 0 ? SurfaceRole::kRebound : role == 1 ? SurfaceRole::kAbsorb : SurfaceRole::kTarget;
+      if (spec.behaviour.role != SurfaceRole::kTarget) s.Forbid("target_ends", "only used with role = \"target\"");
+      spec.behaviour.target_ends = s.Bool("target_ends", true);
+      if (spec.behaviour.role != SurfaceRole::kRebound) s.Forbid("rebound", "only used with role = \"rebound\"");
+      else spec.behaviour.rebound = ReadRebound(s);
+      c_.surface_specs.push_back(std::move(spec));
+    }
+    LoadedFacility loaded = LoadFacility(c_.surface_specs, c_.field_spec ? &*c_.field_spec : nullptr);
+    c_.facility = std::move(loaded.facility);
+    c_.model.env.surfaces = c_.facility.get();
+    c_.warnings.insert(c_.warnings.end(), loaded.warnings.begin(), loaded.warnings.end());
+  }
+
+  // [surfaces.rebound]: the rebound model of one surface (default: generic, e = 0.5).
+  ReboundModel ReadRebound(const Section& surface) {
+    const toml::table* t = surface.Table("rebound");
+    const toml::table empty;
+    const Section s(file_, t ? *t : empty, surface.Key("rebound"),
+                    {"model", "e", "tangential", "e_t", "mu", "v_rest", "rates", "rate_scale", "body_modulus",
+                     "body_poisson", "body_density", "surface_modulus", "surface_poisson", "yield_stress",
+                     "yield_pressure"});
+    ReboundOptions o;
+    const int tang = s.Choice("tangential", {"keep", "restitution", "friction"}, 0);
+    o.tangential.rule = tang == 0 ? TangentialRule::kKeep : tang == 1 ? TangentialRule::kRestitution : TangentialRule::kCoulomb;
+    if (tang != 1) s.Forbid("e_t", "only used with tangential = \"restitution\"");
+    if (tang != 2) s.Forbid("mu", "only used with tangential = \"friction\"");
+    o.tangential.e_t = s.NonNegative("e_t", 1.0);
+    o.tangential.mu = s.NonNegative("mu", 0.0);
+    o.v_rest_m_s = s.NonNegative("v_rest", 0.05);
+    const int rates = s.Choice("rates", {"keep", "zero", "scale"}, 0);
+    o.rates.rule = rates == 0 ? RateRule::kKeep : rates == 1 ? RateRule::kZero : RateRule::kScale;
+    if (rates != 2) s.Forbid("rate_scale", "only used with rates = \"scale\"");
+    o.rates.factor = s.Number("rate_scale", 1.0);
+    const bool thornton = s.Choice("model", {"generic", "thornton"}, 0) == 1;
+    const std::vector<std::string> materials = {"body_modulus", "body_poisson", "body_density", "surface_modulus",
+                                                "surface_poisson", "yield_stress", "yield_pressure"};
+    try {
+      if (!thornton) {
+        for (const std::string& k : materials) s.Forbid(k, "only used with model = \"thornton\"");
+        return MakeGenericRebound(s.Number("e", 0.5), o);
+      }
+      s.Forbid("e", "not used with model = \"thornton\" (e follows from the materials and the impact speed)");
+      ThorntonMaterials m;
+      for (const char* k : {"body_modulus", "body_poisson", "body_density", "surface_modulus", "surface_poisson"}) s.Require(k);
+      if (s.Has("yield_stress") == s.Has("yield_pressure")) s.FailTable("expected one of yield_stress, yield_pressure [Pa]");
+      m.E_body_Pa = s.Positive("body_modulus", 0.0);
+      m.nu_body = s.Number("body_poisson", 0.3);
+      m.rho_body_kg_m3 = s.Positive("body_density", 0.0);
+      m.E_surface_Pa = s.Positive("surface_modulus", 0.0);
+      m.nu_surface = s.Number("surface_poisson", 0.3);
+      if (s.Has("yield_stress")) m.yield_stress_Pa = s.Positive("yield_stress", 0.0);
+      if (s.Has("yield_pressure")) m.p_y_Pa = s.Positive("yield_pressure", 0.0);
+      return MakeThorntonRebound(m, o);
+    } catch (const std::invalid_argument& e) {
+      s.FailTable(e.what());
+    }
+  }
+
   // [field]: a CFD flow field; loaded here so that its errors are load-time errors.
   void ReadField(const Section& top) {
     const toml::table* t = top.Table("field");

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "io/dispersions.hpp"
+#include "io/facility_loader.hpp"
 #include "io/field_loader.hpp"
 #include "io/input_error.hpp"
 #include "kernel/aero_database.hpp"
@@ -62,6 +63,8 @@ struct Case {
   OutputSpec output;
   std::optional<FieldSpec> field_spec;         // [field], when the case has a CFD field
   std::shared_ptr<const FlowField> field;      // loaded from it; model.env.field points here
+  std::vector<SurfaceSpec> surface_specs;      // [[surfaces]]
+  std::shared_ptr<const Facility> facility;    // built from them; model.env.surfaces points here
   std::vector<std::string> warnings;           // load-time findings for the user (not errors)
 };
 

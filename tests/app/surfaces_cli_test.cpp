@@ -1,0 +1,117 @@
+// Cases with [[surfaces]]: a drop onto a deck read from STL, a Loci grid's
+// boundary as a surface, the events table, and located errors.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "support/cli.hpp"
+#include "support/grids.hpp"
+#include "support/loci_fixture.hpp"
+#include "support/temp_dir.hpp"
+
+namespace dtraj::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSourceDir = DTRAJ_SOURCE_DIR;
+
+bool Has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+
+// A 100 m square deck at z = 0 as ASCII STL (two facets, normals up).
+const char* kDeckStl = R"(solid deck
+facet normal 0 0 1
+ outer loop
+  vertex -50 -50 0
+  vertex 50 -50 0
+  vertex 50 50 0
+ endloop
+endfacet
+facet normal 0 0 1
+ outer loop
+  vertex -50 -50 0
+  vertex 50 50 0
+  vertex -50 50 0
+ endloop
+endfacet
+endsolid deck
+)";
+
+std::string BallCase(const std::string& extra, const std::string& position = "[0.0, 0.0, 5.0]") {
+  const std::string ex = kSourceDir + "/examples/default/";
+  return "name = \"surf\"\n"
+         "[debris]\nname = \"ball\"\naero = \"" + ex + "sphere.aero\"\nmass = 0.5\ninertia = [5e-4, 5e-4, 5e-4]\n"
+         "[environment]\natmosphere = \"uniform\"\n"
+         "[integrator]\nmethod = \"rk4\"\ndt = 1e-3\n"
+         "[end]\nt_max = 20.0\nground = false\n"
+         "[initial]\nposition = " + position + "\nvelocity = [1.0, 0, 0]\n" + extra;
+}
+
+TEST_CASE("app run: a ball dropped on an STL deck bounces, comes to rest, and every contact is an event") {
+  TempDir tmp("dtraj-surf");
+  tmp.Write("deck.stl", kDeckStl);
+  const std::string surf = "[[surfaces]]\nname = \"deck\"\nmesh = \"deck.stl\"\nrole = \"rebound\"\n"
+                           "[surfaces.rebound]\nmodel = \"generic\"\ne = 0.7\nv_rest = 0.1\n";
+  const std::string path = tmp.Write("case.toml", BallCase(surf));
+  const Result r = Dtraj(tmp, "run " + Quote(path) + " --out " + Quote(tmp / "out"));
+  INFO("stdout: " << r.out << "\nstderr: " << r.err);
+  REQUIRE(r.status == 0);
+  CHECK(Has(r.out, "at_rest: 1"));
+  const std::vector<std::string> summary = Lines(ReadText(tmp / "out/summary.csv"));
+  REQUIRE(summary.size() == 2);
+  CHECK(Has(summary[1], ",at_rest,"));
+  const std::vector<std::string> events = Lines(ReadText(tmp / "out/events.csv"));
+  REQUIRE(events.size() > 10);
+  CHECK(events[0].rfind("sample,id,t_s,surface,kind,", 0) == 0);
+  CHECK(Has(events[1], ",deck,rebound,"));
+  CHECK(Has(events.back(), ",deck,at_rest,"));
+  CHECK(fs::exists(tmp / "out/events.h5"));
+}
+
+TEST_CASE("app run: a boundary of the case's Loci grid is a surface") {
+  TempDir tmp("dtraj-surf");
+  const PolyMesh mesh = MixedMesh(4, 5.0, false, 10.0);  // a 20 m box, every boundary face tag 1
+  loci::WriteVog(tmp / "box.vog", mesh);
+  loci::WriteLociOutput(tmp / "output", "box", "0", UniformGas(mesh.num_nodes(), 1.2, 101325, 294, 343.7, {0, 0, 0}),
+                        101325, 0.0);
+  const std::string extra = "[field]\nformat = \"loci\"\ngrid = \"box.vog\"\noutput = \"output\"\n"
+                            "[[surfaces]]\nname = \"walls\"\ngrid_boundary = \"BC_1\"\nrole = \"absorb\"\n";
+  const std::string path = tmp.Write("case.toml", BallCase(extra, "[10.0, 10.0, 10.0]"));
+  const Result r = Dtraj(tmp, "run " + Quote(path) + " --out " + Quote(tmp / "out"));
+  INFO("stdout: " << r.out << "\nstderr: " << r.err);
+  REQUIRE(r.status == 0);
+  CHECK(Has(r.out, "impact: 1"));
+  const std::vector<std::string> events = Lines(ReadText(tmp / "out/events.csv"));
+  REQUIRE(events.size() == 2);
+  CHECK(Has(events[1], ",walls,impact,"));
+}
+
+TEST_CASE("app run: bad [[surfaces]] entries are located errors") {
+  TempDir tmp("dtraj-surf");
+  tmp.Write("deck.stl", kDeckStl);
+  struct Bad {
+    std::string toml, what;
+  };
+  const Bad cases[] = {
+      {"[[surfaces]]\nmesh = \"deck.stl\"\ngrid_boundary = \"wall\"\n", "expected exactly one of mesh, grid_boundary, grid_wall"},
+      {"[[surfaces]]\nmesh = \"nothere.stl\"\n", "surfaces[1].mesh: file \"nothere.stl\" not found"},
+      {"[[surfaces]]\nmesh = \"deck.stl\"\nrole = \"absorb\"\n[surfaces.rebound]\ne = 0.5\n", "only used with role = \"rebound\""},
+      {"[[surfaces]]\nmesh = \"deck.stl\"\n[surfaces.rebound]\ne = 1.5\n", "e_n"},
+      {"[[surfaces]]\nmesh = \"deck.stl\"\n[surfaces.rebound]\nmodel = \"thornton\"\nbody_modulus = 2e11\n", "body_poisson"},
+      {"[[surfaces]]\ngrid_boundary = \"wall\"\n", "the case has no [field]"},
+      {"[[surfaces]]\nname = \"a\"\nmesh = \"deck.stl\"\n[[surfaces]]\nname = \"a\"\nmesh = \"deck.stl\"\n", "used twice"},
+  };
+  for (const Bad& b : cases) {
+    CAPTURE(b.toml);
+    const std::string path = tmp.Write("bad.toml", BallCase(b.toml));
+    const Result r = Dtraj(tmp, "run " + Quote(path) + " --out " + Quote(tmp / "out-bad"));
+    CHECK(r.status == 1);
+    CHECK(Has(r.err, "dtraj: error: " + path + ":"));
+    CHECK(Has(r.err, b.what));
+    CHECK_FALSE(fs::exists(tmp / "out-bad"));
+  }
+}
+
+}  // namespace
+}  // namespace dtraj::test
