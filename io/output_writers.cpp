@@ -88,7 +88,8 @@ const std::vector<std::string>& HistoryColumns() {
   static const std::vector<std::string> cols = {
       "t_s",     "x_m",     "y_m",       "z_m",       "vx_mps",    "vy_mps",  "vz_mps",  "q0",   "q1",      "q2",
       "q3",      "psi_deg", "theta_deg", "phi_deg",   "p_degps",   "q_degps", "r_degps", "alpha_deg", "beta_deg",
-      "mach",    "qbar_Pa", "Fx_N",      "Fy_N",      "Fz_N",      "Mx_Nm",   "My_Nm",   "Mz_Nm", "altitude_m"};
+      "mach",    "qbar_Pa", "Fx_N",      "Fy_N",      "Fz_N",      "Mx_Nm",   "My_Nm",   "Mz_Nm", "altitude_m",
+      "wall_distance_m"};
   return cols;
 }
 
@@ -119,6 +120,7 @@ void WriteHistoryCsv(std::ostream& os, const Environment& env, const std::vector
     Append(&line, a.M_B.y);
     Append(&line, a.M_B.z);
     Append(&line, r.altitude_m);
+    Append(&line, r.wall_distance_m);
     line.text.push_back('\n');
     os << line.text;
   }

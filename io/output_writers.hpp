@@ -27,7 +27,8 @@ void WriteFileAtomically(const std::string& path, const std::function<void(std::
 // body rates p_degps q_degps r_degps (w_B, deg/s like the input), alpha_deg,
 // beta_deg, mach, qbar_Pa, aero force Fx_N Fy_N Fz_N (body axes; world axes
 // in 3-DOF mode) and moment about the CM Mx_Nm My_Nm Mz_Nm (body axes), and
-// altitude_m above the datum.
+// altitude_m above the datum, wall_distance_m to the nearest facility surface
+// (NaN beyond kWallQueryRadius_m or without [[surfaces]]).
 const std::vector<std::string>& HistoryColumns();
 
 void WriteHistoryCsv(std::ostream& os, const Environment& env, const std::vector<HistoryRow>& rows);

@@ -73,6 +73,10 @@ TrajectoryResult SimulateTrajectory(const SimulationModel& model, const BodyInit
     row.x = L.x;
     sys.Evaluate(L.t_s, L.x, &row.aero);
     row.altitude_m = Altitude(model.env, L.x.p_W());
+    row.wall_distance_m = std::numeric_limits<double>::quiet_NaN();
+    SurfaceHit wall;
+    if (model.env.surfaces && model.env.surfaces->Nearest(L.x.p_W(), kWallQueryRadius_m, &wall))
+      row.wall_distance_m = wall.distance_m;
     r.history.push_back(row);
   };
   const int every = history.every_n_steps > 0 ? history.every_n_steps : 1;

@@ -34,7 +34,12 @@ struct HistoryRow {
   BodyState<double> x;
   AeroEval<double> aero;
   double altitude_m;
+  double wall_distance_m;  // to the nearest facility surface, NaN beyond kWallQueryRadius_m or without surfaces
 };
+
+// Wall distances are looked up within this radius only: far-point queries
+// are the slow ones, and beyond it a wall does not matter to a body [m].
+inline constexpr double kWallQueryRadius_m = 50.0;
 
 struct HistoryOptions {
   bool enabled = false;

@@ -71,7 +71,7 @@ TEST_CASE("app cli: run the default example") {
   // one history per release, with the documented header
   const std::string header =
       "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,q0,q1,q2,q3,psi_deg,theta_deg,phi_deg,p_degps,q_degps,r_degps,"
-      "alpha_deg,beta_deg,mach,qbar_Pa,Fx_N,Fy_N,Fz_N,Mx_Nm,My_Nm,Mz_Nm,altitude_m";
+      "alpha_deg,beta_deg,mach,qbar_Pa,Fx_N,Fy_N,Fz_N,Mx_Nm,My_Nm,Mz_Nm,altitude_m,wall_distance_m";
   CHECK(Join(HistoryColumns()) == header);
   for (const std::string& id : ids) {
     const std::vector<std::string> h = Lines(ReadText(out + "/trajectories/" + id + ".csv"));
