@@ -542,7 +542,7 @@ class CaseParser {
     const toml::table empty;
     const Section s(file_, t ? *t : empty, "integrator",
                     {"method", "dof", "dt", "dt_min", "dt_max", "safety", "min_factor", "max_factor", "abs_tol",
-                     "rel_tol", "steps_per_cell"});
+                     "rel_tol", "steps_per_cell", "wall_steps"});
     in.method = static_cast<Method>(s.Choice("method", {"rk4", "rk4_doubling", "dopri54"}, 0));
     const std::optional<long long> dof = s.Integer("dof");
     if (dof && *dof != 6 && *dof != 3) s.Fail("dof", "expected 6 or 3, got " + std::to_string(*dof));
@@ -570,6 +570,9 @@ class CaseParser {
     ReadTolerances(s, "abs_tol", kDefaultAbsTol, false, in.tol.abs);
     ReadTolerances(s, "rel_tol", kDefaultRelTol, true, in.tol.rel);
     in.steps_per_cell = s.NonNegative("steps_per_cell", 0.0);
+    in.wall_steps = s.NonNegative("wall_steps", 0.0);
+    if (in.wall_steps > 0.0 && in.wall_steps < 1.0)
+      s.Fail("wall_steps", "expected 0 (off) or a number >= 1, got " + Num(in.wall_steps));
     if (in.steps_per_cell > 0.0 && in.steps_per_cell < 1.0) {
       s.Fail("steps_per_cell", "expected 0 (off) or a number >= 1, got " + Num(in.steps_per_cell));
     }

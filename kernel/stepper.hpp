@@ -25,6 +25,7 @@ struct IntegratorSettings {
   double max_factor = 5.0;
   Tolerances tol{};          // adaptive: per-component tolerances
   double steps_per_cell = 0; // >= 1: at least this many steps per CFD cell crossed (0: off)
+  double wall_steps = 0;     // >= 1: at least this many steps over the distance to a facility surface (0: off)
 };
 
 struct EndConditions {
@@ -198,6 +199,29 @@ void RespondToContacts(const SurfaceScene& scene, const V& mass_kg, const V& t_s
   *status = LoadLanes<V>(stat);
 }
 
+// The largest step that keeps `wall_steps` steps over the distance d to the
+// nearest facility surface, h <= d / (wall_steps |v|), so that the straight
+// segments resolve a curved path near a wall. The query only reaches as far
+// as the body can fly in the proposed step h (capped: far-point queries are
+// the slow ones), and the limit never goes below the scene's clearance over
+// |v| (no Zeno steps at the wall: the crossing test takes over there).
+template <class V>
+V WallStepLimit(const SurfaceScene& scene, const BodyState<V>& x, const V& h, double wall_steps, MaskOf<V> active) {
+  constexpr int W = LaneTraits<V>::kWidth;
+  const V speed = Norm(x.v_W());
+  double px[W], py[W], pz[W], v[W], hh[W], on[W], out[W];
+  StoreLanes(x.s[0], px), StoreLanes(x.s[1], py), StoreLanes(x.s[2], pz);
+  StoreLanes(speed, v), StoreLanes(h, hh), StoreLanes(Select(active, V(1.0), V(0.0)), on);
+  for (int i = 0; i < W; ++i) {
+    out[i] = std::numeric_limits<double>::infinity();
+    if (on[i] == 0.0 || !(v[i] > 0.0) || !std::isfinite(hh[i])) continue;
+    SurfaceHit wall;
+    if (!scene.Nearest({px[i], py[i], pz[i]}, v[i] * hh[i] * wall_steps, &wall)) continue;
+    out[i] = std::max(wall.distance_m, scene.Clearance()) / (wall_steps * v[i]);
+  }
+  return LoadLanes<V>(out);
+}
+
 // Advances every running lane in `active` by one accepted step (or one
 // rejected attempt). Ends lanes at the time limit, at a located ground or box
 // crossing, on a non-finite state, on leaving the table under the stop policy
@@ -227,6 +251,8 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
   const V t_left = V(end.t_max_s) - L->t_s;
   V h = Min(L->h_s, t_left);
   if (s.steps_per_cell >= 1.0) h = Min(h, sys.StepLimit(L->x, L->cell_m, s.steps_per_cell));
+  if (s.wall_steps >= 1.0 && sys.environment().surfaces)
+    h = Min(h, WallStepLimit(*sys.environment().surfaces, L->x, h, s.wall_steps, active));
   if (adaptive) h = Max(h, Min(V(s.dt_min_s), t_left));
   const MaskOf<V> hits_time_limit = h >= t_left;
 

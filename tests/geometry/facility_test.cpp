@@ -187,3 +187,27 @@ TEST_CASE("facility: the batch engine gives the scalar path's outcomes and event
 
 }  // namespace
 }  // namespace dtraj
+
+namespace dtraj {
+namespace {
+
+TEST_CASE("facility: the wall-distance step limit shortens steps near a surface, without Zeno steps at it") {
+  const Facility f({Square(0, 50)}, {Bounce(0.6)});
+  SimulationModel m = FreeFall(f, 0.05, 3.0);
+  const TrajectoryResult free = SimulateTrajectory(m, Ball({0, 0, 5}, {1, 0, 0}));
+  m.integrator.wall_steps = 4;
+  const TrajectoryResult limited = SimulateTrajectory(m, Ball({0, 0, 5}, {1, 0, 0}));
+  CAPTURE(free.lane.steps);
+  CAPTURE(limited.lane.steps);
+  // the same bounces, located to the event tolerance whatever the steps
+  REQUIRE(limited.contacts.size() == free.contacts.size());
+  REQUIRE(free.contacts.size() >= 2);
+  for (std::size_t k = 0; k < free.contacts.size(); ++k)
+    CHECK(limited.contacts[k].t_s == doctest::Approx(free.contacts[k].t_s).epsilon(1e-9));
+  // more, shorter steps near the deck, but a bounded number (the limit stops at the clearance)
+  CHECK(limited.lane.steps > free.lane.steps);
+  CHECK(limited.lane.steps < 20 * free.lane.steps);
+}
+
+}  // namespace
+}  // namespace dtraj
