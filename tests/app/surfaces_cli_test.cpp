@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "geometry/rebound.hpp"
 #include "support/cli.hpp"
 #include "support/grids.hpp"
 #include "support/loci_fixture.hpp"
@@ -67,6 +68,30 @@ TEST_CASE("app run: a ball dropped on an STL deck bounces, comes to rest, and ev
   CHECK(Has(events[1], ",deck,rebound,"));
   CHECK(Has(events.back(), ",deck,at_rest,"));
   CHECK(fs::exists(tmp / "out/events.h5"));
+}
+
+TEST_CASE("app run: a steel ball on a steel deck rebounds with Thornton's e(V) of its materials") {
+  TempDir tmp("dtraj-surf");
+  tmp.Write("deck.stl", kDeckStl);
+  const std::string surf = "[[surfaces]]\nname = \"deck\"\nmesh = \"deck.stl\"\n"
+                           "[surfaces.rebound]\nmodel = \"thornton\"\nbody_modulus = 210e9\nbody_poisson = 0.3\n"
+                           "body_density = 7850.0\nsurface_modulus = 210e9\nsurface_poisson = 0.3\nyield_stress = 1e9\n";
+  const std::string path = tmp.Write("case.toml", BallCase(surf, "[0.0, 0.0, 1.0]"));
+  const Result r = Dtraj(tmp, "run " + Quote(path) + " --out " + Quote(tmp / "out"));
+  INFO("stdout: " << r.out << "\nstderr: " << r.err);
+  REQUIRE(r.status == 0);
+  const std::vector<std::string> events = Lines(ReadText(tmp / "out/events.csv"));
+  REQUIRE(events.size() >= 3);
+  // columns: ... vz_in_mps (13), ..., vz_out_mps (16)
+  auto col = [](const std::string& line, std::size_t c) {
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < c; ++k) at = line.find(',', at) + 1;
+    return std::stod(line.substr(at, line.find(',', at) - at));
+  };
+  const double v_in = -col(events[1], 13), v_out = col(events[1], 16);
+  const double V_y = ThorntonYieldVelocity(210e9, 0.3, 210e9, 0.3, 7850.0, 1.6e9);
+  CHECK(v_out / v_in == doctest::Approx(ThorntonRestitution(v_in, V_y)).epsilon(1e-12));
+  CHECK(v_out / v_in < 0.8);  // plastic at 4.4 m/s: well below 1
 }
 
 TEST_CASE("app run: a boundary of the case's Loci grid is a surface") {
