@@ -10,32 +10,15 @@
 #include <random>
 
 #include "kernel/ensemble.hpp"
+#include "support/meshes.hpp"
 #include "support/models.hpp"
 
 namespace dtraj {
 namespace {
 
+using test::Box;
+
 bool Same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-TriangleMesh Square(double z, double h, const char* name = "deck") {
-  TriangleMesh m;
-  m.name = name;
-  m.vertices = {{-h, -h, z}, {h, -h, z}, {h, h, z}, {-h, h, z}};
-  m.triangles = {{0, 1, 2}, {0, 2, 3}};
-  return m;
-}
-
-TriangleMesh Box(Vec3d lo, Vec3d hi, const char* name) {
-  TriangleMesh m;
-  m.name = name;
-  for (int k = 0; k < 8; ++k) m.vertices.push_back({k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
-  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : q) {
-    m.triangles.push_back({f[0], f[1], f[2]});
-    m.triangles.push_back({f[0], f[2], f[3]});
-  }
-  return m;
-}
 
 SurfaceBehaviour Bounce(double e) {
   SurfaceBehaviour b;
@@ -59,7 +42,7 @@ BodyInit Ball(Vec3d p, Vec3d v) {
 
 TEST_CASE("facility: a ball dropped on a plane rebounds to e^2 of its height each bounce, then rests") {
   const double e = 0.8, h0 = 10.0, g = kStandardGravity;
-  const Facility f({Square(0, 50)}, {Bounce(e)});
+  const Facility f({test::Square(0, 0, 0, 50)}, {Bounce(e)});
   const TrajectoryResult r = SimulateTrajectory(FreeFall(f, 1e-3, 30), Ball({0, 0, h0}, {0, 0, 0}));
   CHECK(r.status == LaneStatus::kAtRest);
   REQUIRE(r.contacts.size() > 20);
@@ -91,7 +74,7 @@ TEST_CASE("facility: a ball dropped on a plane rebounds to e^2 of its height eac
 }
 
 TEST_CASE("facility: an oblique bounce keeps the tangential velocity under the generic model") {
-  const Facility f({Square(0, 50)}, {Bounce(0.6)});
+  const Facility f({test::Square(0, 0, 0, 50)}, {Bounce(0.6)});
   const TrajectoryResult r = SimulateTrajectory(FreeFall(f, 1e-2, 1.0), Ball({-10, 0, 2}, {5, -1, 0}));
   REQUIRE(r.contacts.size() >= 1);
   const ContactEvent& c = r.contacts[0];
@@ -129,7 +112,7 @@ TEST_CASE("facility: targets record and end a flight or let it through; absorbin
   end.role = SurfaceRole::kTarget;
   absorb.role = SurfaceRole::kAbsorb;
   {
-    const Facility f({Square(5, 50, "screen"), Square(0, 50, "deck")}, {pass, absorb});
+    const Facility f({test::Square(0, 0, 5, 50, "screen"), test::Square(0, 0, 0, 50, "deck")}, {pass, absorb});
     const TrajectoryResult r = SimulateTrajectory(FreeFall(f, 1e-2, 10), Ball({0, 0, 10}, {0, 0, 0}));
     REQUIRE(r.contacts.size() == 2);
     CHECK(r.contacts[0].kind == ContactKind::kPass);
@@ -139,7 +122,7 @@ TEST_CASE("facility: targets record and end a flight or let it through; absorbin
     CHECK(r.status == LaneStatus::kImpact);
   }
   {
-    const Facility f({Square(5, 50, "screen"), Square(0, 50, "deck")}, {end, absorb});
+    const Facility f({test::Square(0, 0, 5, 50, "screen"), test::Square(0, 0, 0, 50, "deck")}, {end, absorb});
     const TrajectoryResult r = SimulateTrajectory(FreeFall(f, 1e-2, 10), Ball({0, 0, 10}, {0, 0, 0}));
     REQUIRE(r.contacts.size() == 1);
     CHECK(r.status == LaneStatus::kTarget);
@@ -148,7 +131,7 @@ TEST_CASE("facility: targets record and end a flight or let it through; absorbin
 
 TEST_CASE("facility: the batch engine gives the scalar path's outcomes and events, bit for bit") {
   // a deck with a tower on it; tumbling bodies with aero, adaptive steps
-  const Facility f({Square(0, 200, "deck"), Box({-3, -3, 0}, {3, 3, 40}, "tower")}, {Bounce(0.5), Bounce(0.3)});
+  const Facility f({test::Square(0, 0, 0, 200, "deck"), Box({-3, -3, 0}, {3, 3, 40}, "tower")}, {Bounce(0.5), Bounce(0.3)});
   SimulationModel m = test::BaseModel({0, 0, -kStandardGravity}, 1e-3, 4.0);
   m.tables.Add(test::TumblingBodyAero());
   m.env.surfaces = &f;
@@ -192,7 +175,7 @@ namespace dtraj {
 namespace {
 
 TEST_CASE("facility: the wall-distance step limit shortens steps near a surface, without Zeno steps at it") {
-  const Facility f({Square(0, 50)}, {Bounce(0.6)});
+  const Facility f({test::Square(0, 0, 0, 50)}, {Bounce(0.6)});
   SimulationModel m = FreeFall(f, 0.05, 3.0);
   const TrajectoryResult free = SimulateTrajectory(m, Ball({0, 0, 5}, {1, 0, 0}));
   m.integrator.wall_steps = 4;
