@@ -21,6 +21,7 @@
 
 #include "io/hdf5_util.hpp"
 #include "io/loci_reader.hpp"
+#include "support/errors.hpp"
 #include "support/loci_fixture.hpp"
 #include "support/temp_dir.hpp"
 
@@ -41,19 +42,6 @@ constexpr double kRealClosure = 2e-15;
 bool Near(double a, double b, double rel = kRel6, double abs = 1e-6) {
   return std::abs(a - b) <= std::max(abs, rel * std::abs(b));
 }
-
-// The message of the InputError `f` throws ("" when it does not throw, failing the check).
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  FAIL_CHECK("expected an InputError");
-  return "";
-}
-
-bool Has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // --- sample facts (FORMATS.md §4) ---------------------------------------------------
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "io/mesh_reader.hpp"
+#include "support/errors.hpp"
 #include "support/temp_dir.hpp"
 
 namespace dtraj::test {
@@ -25,17 +26,6 @@ namespace {
 // sums of 12 exact products of 0 and 1
 constexpr double kExact = 1e-12;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  FAIL_CHECK("expected an InputError");
-  return "";
-}
-
-bool Has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 double Area(const TriangleMesh& m) {
   double a = 0;

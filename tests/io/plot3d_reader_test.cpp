@@ -16,6 +16,7 @@
 
 #include "io/plot3d_detect.hpp"
 #include "io/plot3d_reader.hpp"
+#include "support/errors.hpp"
 #include "support/plot3d_fixture.hpp"
 #include "support/temp_dir.hpp"
 
@@ -105,7 +106,6 @@ std::string Message(const std::function<void()>& f) {
   }
   return "(no InputError)";
 }
-bool Has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // --- the public samples (§4) ------------------------------------------------------
 
