@@ -20,13 +20,12 @@ using V = SimdD;
 constexpr int kW = LaneTraits<V>::kWidth;
 constexpr int kMaxLaneValues = 64;  // more than any lane struct has
 
-// A group of kW lanes: integration state, body constants, cross-range
-// bookkeeping and the sample each lane flies (-1: empty, parked).
+// A group of kW lanes: integration state, body constants, ground track and
+// the sample each lane flies (-1: empty, parked).
 struct LaneGroup {
   LaneIntegrator<V> L;
   BodyParams<V> params;
-  Vec3<V> p0_W;
-  V max_xr_m;
+  Track<V> track;
   std::int64_t sample[kW];
   FieldHint hints[kW];
 };
@@ -60,19 +59,11 @@ void CopyLaneOut(GroupT& g, int lane, ScalarT* s) {
   int k = 0;
   ForEachLaneValue(*s, [&](double& x) { x = vals[k++]; });
 }
-void SetLane(V* v, int lane, double x) {
-  alignas(64) double t[kW];
-  StoreLanes(*v, t);
-  t[lane] = x;
-  *v = LoadLanes<V>(t);
-}
-
 // What one lane carries, in scalar form (for refill, compaction and the tail).
 struct ScalarLane {
   LaneIntegrator<double> L;
   BodyParams<double> params;
-  Vec3d p0_W;
-  double max_xr_m;
+  Track<double> track;
   std::int64_t sample;
   FieldHint hint;
 };
@@ -81,8 +72,7 @@ ScalarLane Extract(LaneGroup& g, int lane) {
   ScalarLane s;
   CopyLaneOut(g.L, lane, &s.L);
   CopyLaneOut(g.params, lane, &s.params);
-  s.p0_W = {GetLane(g.p0_W.x, lane), GetLane(g.p0_W.y, lane), GetLane(g.p0_W.z, lane)};
-  s.max_xr_m = GetLane(g.max_xr_m, lane);
+  CopyLaneOut(g.track, lane, &s.track);
   s.sample = g.sample[lane];
   s.hint = g.hints[lane];
   return s;
@@ -91,10 +81,7 @@ ScalarLane Extract(LaneGroup& g, int lane) {
 void Insert(const ScalarLane& s, LaneGroup* g, int lane) {
   CopyLaneIn(&g->L, lane, s.L);
   CopyLaneIn(&g->params, lane, s.params);
-  SetLane(&g->p0_W.x, lane, s.p0_W.x);
-  SetLane(&g->p0_W.y, lane, s.p0_W.y);
-  SetLane(&g->p0_W.z, lane, s.p0_W.z);
-  SetLane(&g->max_xr_m, lane, s.max_xr_m);
+  CopyLaneIn(&g->track, lane, s.track);
   g->sample[lane] = s.sample;
   g->hints[lane] = s.hint;
 }
@@ -104,7 +91,7 @@ struct RunContext {
   const SimulationModel& model;
   const SampleSource& source;
   const EnsembleOptions& opt;
-  Vec3d c_W;
+  TrackAxes axes;
   std::size_t n;
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> finished{0};
@@ -127,15 +114,14 @@ struct RunContext {
     const BodyInit init = source.Make(k);
     s->L = InitLane(model, init);
     s->params = init.params;
-    s->p0_W = s->L.x.p_W();
-    s->max_xr_m = 0.0;
+    s->track = StartTrack(s->L.x.p_W());
     s->sample = static_cast<std::int64_t>(k);
     s->hint = FieldHint{};
     return true;
   }
 
   void Retire(const ScalarLane& s) {
-    result->outcomes[static_cast<std::size_t>(s.sample)] = OutcomeOf(s.L, s.max_xr_m);
+    result->outcomes[static_cast<std::size_t>(s.sample)] = OutcomeOf(s.L, s.track.max_cross_range_m);
     const std::size_t done = finished.fetch_add(1, std::memory_order_relaxed) + 1;
     if (opt.progress) opt.progress(done, n);
   }
@@ -154,24 +140,52 @@ class TileContacts final : public ContactSink {
   const std::int64_t* samples_ = nullptr;
 };
 
+// Station values of a worker's lanes, written straight into the sample's row
+// of EnsembleResult::stations (each row has one writer: the worker flying it).
+class TileStations final : public StationSink {
+ public:
+  explicit TileStations(EnsembleResult* r) : r_(r) {}
+  void Bind(const std::int64_t* samples) { samples_ = samples; }
+  void Record(int lane, int station, double cross_range_m) override {
+    const std::size_t row = static_cast<std::size_t>(samples_[lane]) * static_cast<std::size_t>(r_->station_count);
+    r_->stations[row + static_cast<std::size_t>(station)] = static_cast<float>(cross_range_m);
+  }
+
+ private:
+  EnsembleResult* r_;
+  const std::int64_t* samples_ = nullptr;
+};
+
+// Where a worker's lanes report.
+struct TileSinks {
+  TileContacts contacts;
+  TileStations stations;
+
+  void Bind(const std::int64_t* samples) {
+    contacts.Bind(samples);
+    stations.Bind(samples);
+  }
+};
+
 // Up to `steps` steps of every running lane of a group.
-void Sweep(const RunContext& ctx, LaneGroup* g, int steps, TileContacts* contacts) {
+void Sweep(const RunContext& ctx, LaneGroup* g, int steps, TileSinks* sinks) {
   const SimulationModel& m = ctx.model;
   BodySystem<V> sys(m, g->params, g->hints);
-  contacts->Bind(g->sample);
+  sinks->Bind(g->sample);
   for (int s = 0; s < steps; ++s) {
     const MaskOf<V> running = g->L.status == V(double(LaneStatus::kRunning));
     if (NoneOf(running)) break;
-    AdvanceTracked(sys, m, ctx.c_W, g->p0_W, &g->L, &g->max_xr_m, running, contacts);
+    AdvanceTracked(sys, m, ctx.axes, &g->track, &g->L, running, &sinks->contacts, &sinks->stations);
   }
 }
 
 // The scalar path for one lane to its end: the same templates with V = double.
-void FinishScalar(const RunContext& ctx, ScalarLane* s, TileContacts* contacts) {
+void FinishScalar(const RunContext& ctx, ScalarLane* s, TileSinks* sinks) {
   const SimulationModel& m = ctx.model;
   BodySystem<double> sys(m, s->params, &s->hint);
-  contacts->Bind(&s->sample);
-  while (Running(s->L.status)) AdvanceTracked(sys, m, ctx.c_W, s->p0_W, &s->L, &s->max_xr_m, true, contacts);
+  sinks->Bind(&s->sample);
+  while (Running(s->L.status))
+    AdvanceTracked(sys, m, ctx.axes, &s->track, &s->L, true, &sinks->contacts, &sinks->stations);
 }
 
 void RunTile(RunContext& ctx) {
@@ -198,10 +212,10 @@ void RunTile(RunContext& ctx) {
       if ((pending = ctx.Take(&s))) Insert(s, &g, j);
     }
 
-  TileContacts contacts;
+  TileSinks sinks{{}, TileStations(ctx.result)};
   int active_groups = groups;
   while (true) {
-    for (int gi = 0; gi < active_groups; ++gi) Sweep(ctx, &tile[static_cast<std::size_t>(gi)], sweep, &contacts);
+    for (int gi = 0; gi < active_groups; ++gi) Sweep(ctx, &tile[static_cast<std::size_t>(gi)], sweep, &sinks);
 
     // retire finished lanes and refill them
     int live = 0;
@@ -241,7 +255,7 @@ void RunTile(RunContext& ctx) {
     }
     if (static_cast<int>(alive.size()) <= tail) {
       for (ScalarLane& s : alive) {
-        FinishScalar(ctx, &s, &contacts);
+        FinishScalar(ctx, &s, &sinks);
         ctx.Retire(s);
       }
       break;
@@ -250,15 +264,16 @@ void RunTile(RunContext& ctx) {
       Insert(alive[i], &tile[i / kW], static_cast<int>(i % kW));
     active_groups = static_cast<int>((alive.size() + kW - 1) / kW);
   }
-  ctx.AddContacts(std::move(contacts.out));
+  ctx.AddContacts(std::move(sinks.contacts.out));
 }
 
 }  // namespace
 
 EnsembleResult RunEnsemble(const SimulationModel& model, const SampleSource& source, const EnsembleOptions& opt) {
   EnsembleResult result;
-  RunContext ctx{model, source, opt, model.CrossRangeAxis(), source.size(), {}, {}, &result, {}};
+  RunContext ctx{model, source, opt, model.Axes(), source.size(), {}, {}, &result, {}};
   result.outcomes.resize(ctx.n);
+  StartStations(model, &result);
   const int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   arena.execute([&] {

@@ -8,6 +8,7 @@
 #include "kernel/flow_field.hpp"
 #include "kernel/rigid_body.hpp"
 #include "kernel/stepper.hpp"
+#include "kernel/track.hpp"
 
 namespace dtraj {
 
@@ -21,9 +22,12 @@ struct SimulationModel {
   IntegratorSettings integrator;
   EndConditions end;
   Vec3d downrange_W{1, 0, 0};  // reference direction of downrange and cross-range (made horizontal)
+  TrackStations stations;      // downrange stations of the cross-range envelope (none by default)
 
   // unit horizontal axis of the cross-range: up x downrange
   Vec3d CrossRangeAxis() const;
+  // horizontal unit axes of downrange and cross-range
+  TrackAxes Axes() const;
 };
 
 template <class V>

@@ -64,7 +64,17 @@ struct EnsembleResult {
   std::vector<SampleContact> contacts;  // every contact of the finished samples, by sample, then time
   std::size_t finished = 0;             // samples flown to their end
   bool cancelled = false;
+  // signed cross-range of sample k at downrange station j (SimulationModel::
+  // stations) in stations[k * station_count + j]; NaN where not reached [m]
+  int station_count = 0;
+  std::vector<float> stations;
+
+  // the station row of sample k (station_count values)
+  const float* StationsOf(std::size_t k) const { return stations.data() + k * static_cast<std::size_t>(station_count); }
 };
+
+// Sizes r->stations for the model's stations and the outcomes' count, all NaN.
+void StartStations(const SimulationModel& model, EnsembleResult* r);
 
 // Outcome of a finished lane (scalar driver result or batch lane).
 SampleOutcome OutcomeOf(const LaneIntegrator<double>& L, double max_cross_range_m);

@@ -40,6 +40,11 @@ Vec3d SimulationModel::CrossRangeAxis() const {
   return (1.0 / Norm(c)) * c;
 }
 
+TrackAxes SimulationModel::Axes() const {
+  const Vec3d c_W = CrossRangeAxis();
+  return {Cross(c_W, env.up_W()), c_W};
+}
+
 LaneIntegrator<double> InitLane(const SimulationModel& model, const BodyInit& init) {
   LaneIntegrator<double> L{};
   L.x = init.x0;
@@ -82,11 +87,14 @@ TrajectoryResult SimulateTrajectory(const SimulationModel& model, const BodyInit
   const int every = history.every_n_steps > 0 ? history.every_n_steps : 1;
   if (history.enabled) record();
   double last_recorded_step = 0;
-  const Vec3d c_W = model.CrossRangeAxis();
-  const Vec3d p0_W = L.x.p_W();
+  const TrackAxes axes = model.Axes();
+  Track<double> track = StartTrack(L.x.p_W());
   ContactList contacts(&r.contacts);
+  r.stations.assign(static_cast<std::size_t>(model.stations.enabled() ? model.stations.count : 0),
+                    std::numeric_limits<double>::quiet_NaN());
+  StationList stations(r.stations.data());
   while (L.status == double(LaneStatus::kRunning)) {
-    AdvanceTracked(sys, model, c_W, p0_W, &L, &r.max_cross_range_m, true, &contacts);
+    AdvanceTracked(sys, model, axes, &track, &L, true, &contacts, &stations);
     if (history.enabled && L.steps != last_recorded_step &&
         (static_cast<long long>(L.steps) % every == 0 || L.status != double(LaneStatus::kRunning))) {
       record();
@@ -94,6 +102,7 @@ TrajectoryResult SimulateTrajectory(const SimulationModel& model, const BodyInit
     }
   }
   r.status = static_cast<LaneStatus>(static_cast<int>(L.status));
+  r.max_cross_range_m = track.max_cross_range_m;
   return r;
 }
 

@@ -9,12 +9,6 @@
 
 namespace dtraj {
 
-// Distance of p_W from the release point p0_W along the cross-range axis c_W [m].
-template <class V>
-DTRAJ_HD V CrossRange(const Vec3d& c_W, const Vec3<V>& p0_W, const Vec3<V>& p_W) {
-  return Abs(Dot(p_W - p0_W, Splat<V>(c_W)));
-}
-
 // Per-body constants from the physical description; validates nothing (the
 // readers do), computes the inverse inertia.
 BodyParams<double> MakeBodyParams(double mass_kg, const Mat3d& I_B, double ref_area_m2, double ref_length_m,
@@ -50,6 +44,7 @@ struct TrajectoryResult {
   LaneStatus status = LaneStatus::kRunning;
   LaneIntegrator<double> lane;  // final state, time and counters
   double max_cross_range_m = 0.0;  // largest cross-range over the accepted steps [m]
+  std::vector<double> stations;    // signed cross-range at the model's downrange stations, NaN where not reached [m]
   std::vector<HistoryRow> history;
   std::vector<ContactEvent> contacts;  // facility-surface contacts, in time order
 };
@@ -64,17 +59,27 @@ class ContactList final : public ContactSink {
   std::vector<ContactEvent>* out_;
 };
 
-// One step of the lanes in `active` and the largest cross-range since release
-// (facility-surface contacts go to `contacts`, lane by lane):
+// One step of the lanes in `active` and their ground track (facility-surface
+// contacts go to `contacts`, station values to `stations`, lane by lane):
 // the step every driver takes (scalar driver, batch sweep, scalar tail), so
 // that their outcomes agree bit for bit.
 template <class V>
-DTRAJ_HD void AdvanceTracked(BodySystem<V>& sys, const SimulationModel& m, const Vec3d& c_W, const Vec3<V>& p0_W,
-                             LaneIntegrator<V>* L, V* max_cross_range_m, MaskOf<V> active,
-                             ContactSink* contacts = nullptr) {
+DTRAJ_HD void AdvanceTracked(BodySystem<V>& sys, const SimulationModel& m, const TrackAxes& axes, Track<V>* track,
+                             LaneIntegrator<V>* L, MaskOf<V> active, ContactSink* contacts = nullptr,
+                             StationSink* stations = nullptr) {
   AdvanceLanes(sys, m.integrator, m.end, m.dynamics.aero.out_of_table, L, active, contacts);
-  *max_cross_range_m = Max(*max_cross_range_m, CrossRange(c_W, p0_W, L->x.p_W()));
+  UpdateTrack(axes, m.stations, L->x.p_W(), active, track, stations);
 }
+
+// Writes the station values of one scalar lane into a row of doubles.
+class StationList final : public StationSink {
+ public:
+  explicit StationList(double* row) : row_(row) {}
+  void Record(int, int station, double cross_range_m) override { row_[station] = cross_range_m; }
+
+ private:
+  double* row_;
+};
 
 using ScalarBodySystem = BodySystem<double>;
 

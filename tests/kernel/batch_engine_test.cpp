@@ -45,6 +45,7 @@ SimulationModel PadModel(Method method) {
   m.end.ground = true;
   m.tables.Add(TumblingBodyAero());
   m.tables.Add(MakeSphereDatabase({0.0, 1.0}, {0.45, 0.9}, 0.01, 0.1, 15.0, 15.0, "test"));
+  m.stations = {4.0, 25};  // the envelope's stations, passed by most bodies
   return m;
 }
 
@@ -199,6 +200,9 @@ TEST_CASE("batch engine equals the scalar path bit for bit") {
         REQUIRE(r.finished == static_cast<std::size_t>(n));
         CHECK_FALSE(r.cancelled);
         for (int k = 0; k < n; ++k) CheckSame(r.outcomes[static_cast<std::size_t>(k)], ref.outcomes[static_cast<std::size_t>(k)]);
+        REQUIRE(r.stations.size() == ref.stations.size());
+        CHECK(r.station_count == 25);
+        CHECK(std::memcmp(r.stations.data(), ref.stations.data(), r.stations.size() * sizeof(float)) == 0);
       }
     }
   }
