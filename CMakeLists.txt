@@ -67,10 +67,11 @@ endif()
 # --- the engine -------------------------------------------------------------
 add_subdirectory(kernel)
 add_subdirectory(geometry)
+add_subdirectory(analysis)
 add_subdirectory(io)
 
 add_library(dtraj INTERFACE)
-target_link_libraries(dtraj INTERFACE dtraj::kernel dtraj::geometry dtraj::io)
+target_link_libraries(dtraj INTERFACE dtraj::kernel dtraj::geometry dtraj::analysis dtraj::io)
 add_library(dtraj::dtraj ALIAS dtraj)
 
 if(DTRAJ_BUILD_APP)

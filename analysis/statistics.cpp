@@ -1,0 +1,266 @@
+#include "analysis/statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace dtraj {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Largest bin count per axis of an impact density (keeps a stray far point
+// from making a huge, empty grid).
+constexpr int kMaxBins = 400;
+// Bins across the larger extent when the case does not set the bin size.
+constexpr int kAutoBins = 40;
+
+// The nice number (1, 2 or 5 times a power of ten) at or above x > 0.
+double NiceCeil(double x) {
+  const double p = std::pow(10.0, std::floor(std::log10(x)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= x * (1 - 1e-12)) return m * p;
+  return 10.0 * p;
+}
+
+Vec3d Unit(const Vec3d& v) { return (1.0 / Norm(v)) * v; }
+
+// The plane an impact density is drawn on: the plan view (downrange,
+// cross-range) for the ground and for surfaces hit from above or from all
+// sides; otherwise the wall's own plane, u horizontal along it and v up it.
+void ChoosePlane(const StatisticsInput& in, const std::vector<const ImpactRecord*>& pts, ImpactDensity* d) {
+  d->u_W = in.downrange_W;
+  d->v_W = in.cross_W;
+  d->normal_W = in.up_W;
+  if (pts.empty() || pts.front()->surface == kGroundSurface) return;
+  Vec3d n{0, 0, 0};
+  for (const ImpactRecord* p : pts) n = n + p->n_W;
+  n = (1.0 / static_cast<double>(pts.size())) * n;
+  if (Norm(n) < 0.5) return;  // hit from every side: no one plane shows it
+  n = Unit(n);
+  if (std::fabs(Dot(n, in.up_W)) > 0.9) return;  // a floor or a roof
+  d->u_W = Unit(Cross(in.up_W, n));
+  d->v_W = Cross(n, d->u_W);
+  d->normal_W = n;
+}
+
+ImpactDensity Bin(const StatisticsInput& in, const std::string& name, const std::vector<const ImpactRecord*>& pts) {
+  ImpactDensity d;
+  d.surface = name;
+  d.samples = in.samples;
+  ChoosePlane(in, pts, &d);
+  if (pts.empty()) return d;
+  double u_lo = std::numeric_limits<double>::infinity(), u_hi = -u_lo, v_lo = u_lo, v_hi = -u_lo;
+  for (const ImpactRecord* p : pts) {
+    const double u = Dot(p->p_W, d.u_W), v = Dot(p->p_W, d.v_W);
+    u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u);
+    v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
+  }
+  const double extent = std::max({u_hi - u_lo, v_hi - v_lo, 1e-3});
+  double bin = in.bin_m > 0 ? in.bin_m : NiceCeil(extent / kAutoBins);
+  if (extent / bin > kMaxBins - 1) bin = NiceCeil(extent / (kMaxBins - 1));
+  d.bin_m = bin;
+  d.u0_m = std::floor(u_lo / bin) * bin;
+  d.v0_m = std::floor(v_lo / bin) * bin;
+  d.nu = std::min(kMaxBins, static_cast<int>(std::floor((u_hi - d.u0_m) / bin)) + 1);
+  d.nv = std::min(kMaxBins, static_cast<int>(std::floor((v_hi - d.v0_m) / bin)) + 1);
+  d.counts.assign(static_cast<std::size_t>(d.nu) * static_cast<std::size_t>(d.nv), 0);
+  for (const ImpactRecord* p : pts) {
+    const int iu = std::clamp(static_cast<int>(std::floor((Dot(p->p_W, d.u_W) - d.u0_m) / bin)), 0, d.nu - 1);
+    const int iv = std::clamp(static_cast<int>(std::floor((Dot(p->p_W, d.v_W) - d.v0_m) / bin)), 0, d.nv - 1);
+    ++d.counts[static_cast<std::size_t>(iv) * static_cast<std::size_t>(d.nu) + static_cast<std::size_t>(iu)];
+    ++d.impacts;
+  }
+  return d;
+}
+
+bool InBox(const Zone& z, const Vec3d& p) {
+  return p.x >= z.min_W.x && p.x <= z.max_W.x && p.y >= z.min_W.y && p.y <= z.max_W.y && p.z >= z.min_W.z &&
+         p.z <= z.max_W.z;
+}
+
+// Per-sample event flags, then counted per group.
+struct Flags {
+  std::vector<char> hit;   // [record * (surfaces + 1) + 1 + surface]: 0 is the ground
+  std::vector<char> zone;  // [record * zones + z]
+};
+
+void AddGroupRows(const StatisticsInput& in, const Flags& f, const std::string& group, const std::string& name,
+                  const std::vector<std::size_t>& members, std::vector<ProbabilityRow>* out) {
+  const std::size_t ns = in.surface_names.size() + 1, nz = in.zones.size();
+  const std::uint64_t n = members.size();
+  auto add = [&](const std::string& event, const std::string& what, std::uint64_t k) {
+    out->push_back({group, name, event, what, WilsonInterval(k, n)});
+  };
+  for (std::size_t s = 0; s < ns; ++s) {
+    std::uint64_t k = 0;
+    for (std::size_t r : members) k += f.hit[r * ns + s] != 0;
+    add("hit", s == 0 ? "ground" : in.surface_names[s - 1], k);
+  }
+  for (std::size_t z = 0; z < nz; ++z) {
+    std::uint64_t k = 0;
+    for (std::size_t r : members) k += f.zone[r * nz + z] != 0;
+    add("zone", in.zones[z].name, k);
+  }
+  for (int st = 1; st < kNumLaneStatus; ++st) {
+    std::uint64_t k = 0;
+    for (std::size_t r : members) k += static_cast<int>(in.records[r].status) == st;
+    add("end", LaneStatusName(static_cast<LaneStatus>(st)), k);
+  }
+  std::uint64_t k = 0;
+  for (std::size_t r : members) k += in.records[r].out_of_table;
+  add("end", "out_of_table_excursion", k);
+}
+
+void Envelopes(const StatisticsInput& in, std::vector<EnvelopeRow>* out) {
+  const std::size_t nr = in.release_names.size();
+  if (in.station_count <= 0 || in.reference_stations.size() != nr) return;
+  std::vector<std::vector<double>> held(nr);
+  for (std::size_t r = 0; r < nr; ++r) held[r] = HeldReference(in.reference_stations[r]);
+  std::vector<std::vector<double>> dev(nr + 1);  // per release, then pooled
+  for (int j = 0; j < in.station_count; ++j) {
+    for (auto& v : dev) v.clear();
+    for (const SampleRecord& s : in.records) {
+      if (!s.stations) continue;
+      const double c = s.stations[j];
+      if (std::isnan(c)) continue;
+      const std::vector<double>& ref = held[static_cast<std::size_t>(s.release)];
+      const double x = c - (static_cast<std::size_t>(j) < ref.size() ? ref[static_cast<std::size_t>(j)] : 0.0);
+      dev[static_cast<std::size_t>(s.release)].push_back(x);
+      dev[nr].push_back(x);
+    }
+    for (std::size_t r = 0; r <= nr; ++r) {
+      if (r == nr && nr == 1) break;  // one release: the pooled rows would repeat it
+      std::vector<double>& v = dev[r];
+      std::sort(v.begin(), v.end());
+      EnvelopeRow row;
+      row.release = r < nr ? in.release_names[r] : "all";
+      row.station = j;
+      row.downrange_m = (j + 1) * in.station_step_m;
+      row.reference_m = r < nr && static_cast<std::size_t>(j) < held[r].size() ? held[r][static_cast<std::size_t>(j)] : kNaN;
+      row.reached = v.size();
+      for (int i = 0; i < 7; ++i) row.q[i] = Quantile(v, kEnvelopeQuantiles[i]);
+      out->push_back(row);
+    }
+  }
+}
+
+}  // namespace
+
+Proportion WilsonInterval(std::uint64_t k, std::uint64_t n, double z) {
+  Proportion r;
+  r.k = k;
+  r.n = n;
+  if (n == 0) {
+    r.p = r.lo = r.hi = kNaN;
+    return r;
+  }
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
+  const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
+  const double half = z / (1 + z2 / nn) * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
+  r.p = p;
+  // at k = 0 (or n) the interval ends exactly at 0 (or 1); clamp the round-off
+  r.lo = k == 0 ? 0.0 : std::max(0.0, centre - half);
+  r.hi = k == n ? 1.0 : std::min(1.0, centre + half);
+  return r;
+}
+
+double Quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return kNaN;
+  const double h = q * static_cast<double>(sorted.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(std::floor(h));
+  if (i + 1 >= sorted.size()) return sorted.back();
+  return sorted[i] + (h - static_cast<double>(i)) * (sorted[i + 1] - sorted[i]);
+}
+
+double ImpactDensity::Density(int iu, int iv) const {
+  const std::uint64_t c = counts[static_cast<std::size_t>(iv) * static_cast<std::size_t>(nu) + static_cast<std::size_t>(iu)];
+  return samples > 0 ? static_cast<double>(c) / (static_cast<double>(samples) * bin_m * bin_m) : kNaN;
+}
+
+std::vector<double> HeldReference(const std::vector<double>& reference) {
+  std::vector<double> held(reference.size());
+  double last = 0.0;
+  for (std::size_t j = 0; j < reference.size(); ++j) {
+    if (!std::isnan(reference[j])) last = reference[j];
+    held[j] = last;
+  }
+  return held;
+}
+
+EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
+  const std::size_t ns = in.surface_names.size() + 1, nz = in.zones.size(), nrec = in.records.size();
+  // sample number -> record
+  std::vector<std::int64_t> record_of(static_cast<std::size_t>(in.samples), -1);
+  for (std::size_t r = 0; r < nrec; ++r) {
+    const SampleRecord& s = in.records[r];
+    if (s.sample < 0 || static_cast<std::uint64_t>(s.sample) >= in.samples)
+      throw std::invalid_argument("statistics: record of sample " + std::to_string(s.sample) + " outside the ensemble of " +
+                                  std::to_string(in.samples));
+    if (s.release < 0 || static_cast<std::size_t>(s.release) >= in.release_names.size() || s.debris < 0 ||
+        static_cast<std::size_t>(s.debris) >= in.debris_names.size())
+      throw std::invalid_argument("statistics: sample " + std::to_string(s.sample) +
+                                  " names a release or debris class that does not exist");
+    record_of[static_cast<std::size_t>(s.sample)] = static_cast<std::int64_t>(r);
+  }
+  for (const Zone& z : in.zones)
+    if (z.surface < kGroundSurface || z.surface >= static_cast<int>(in.surface_names.size()))
+      throw std::invalid_argument("statistics: zone '" + z.name + "' names a surface that does not exist");
+
+  // every impact point: the contacts, and the ends on the ground
+  std::vector<ImpactRecord> points;
+  points.reserve(in.contacts.size() + nrec);
+  for (const ImpactRecord& c : in.contacts) {
+    if (c.surface < 0 || c.surface >= static_cast<int>(in.surface_names.size()))
+      throw std::invalid_argument("statistics: contact of sample " + std::to_string(c.sample) +
+                                  " on a surface that does not exist");
+    points.push_back(c);
+  }
+  for (const SampleRecord& s : in.records)
+    if (s.status == LaneStatus::kGround) points.push_back({s.sample, kGroundSurface, ContactKind::kImpact, s.p_end_W, in.up_W});
+
+  Flags f;
+  f.hit.assign(nrec * ns, 0);
+  f.zone.assign(nrec * nz, 0);
+  std::vector<std::vector<const ImpactRecord*>> by_surface(ns);
+  for (const ImpactRecord& p : points) {
+    const std::int64_t r = p.sample >= 0 && static_cast<std::uint64_t>(p.sample) < in.samples
+                               ? record_of[static_cast<std::size_t>(p.sample)]
+                               : -1;
+    if (r < 0) continue;  // a sample that did not finish
+    const std::size_t s = static_cast<std::size_t>(p.surface + 1);
+    f.hit[static_cast<std::size_t>(r) * ns + s] = 1;
+    by_surface[s].push_back(&p);
+    for (std::size_t z = 0; z < nz; ++z)
+      if (in.zones[z].surface == p.surface && InBox(in.zones[z], p.p_W)) f.zone[static_cast<std::size_t>(r) * nz + z] = 1;
+  }
+
+  EnsembleStatistics out;
+  out.samples = in.samples;
+  out.finished = nrec;
+  std::vector<std::size_t> all(nrec);
+  for (std::size_t r = 0; r < nrec; ++r) all[r] = r;
+  AddGroupRows(in, f, "all", "all", all, &out.probabilities);
+  for (std::size_t d = 0; d < in.debris_names.size(); ++d) {
+    std::vector<std::size_t> m;
+    for (std::size_t r = 0; r < nrec; ++r)
+      if (static_cast<std::size_t>(in.records[r].debris) == d) m.push_back(r);
+    AddGroupRows(in, f, "debris", in.debris_names[d], m, &out.probabilities);
+  }
+  for (std::size_t q = 0; q < in.release_names.size(); ++q) {
+    std::vector<std::size_t> m;
+    for (std::size_t r = 0; r < nrec; ++r)
+      if (static_cast<std::size_t>(in.records[r].release) == q) m.push_back(r);
+    AddGroupRows(in, f, "release", in.release_names[q], m, &out.probabilities);
+  }
+
+  for (std::size_t s = 0; s < ns; ++s) {
+    if (s > 0 && by_surface[s].empty()) continue;
+    out.densities.push_back(Bin(in, s == 0 ? "ground" : in.surface_names[s - 1], by_surface[s]));
+  }
+  Envelopes(in, &out.envelopes);
+  return out;
+}
+
+}  // namespace dtraj

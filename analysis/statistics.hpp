@@ -1,0 +1,136 @@
+// Ensemble statistics an analyst acts on: event probabilities with their
+// confidence intervals, impact densities on each surface and on the ground,
+// and cross-range envelopes about the nominal 3-DOF reference trajectory.
+// Pure functions of the ensemble's records: no I/O, no engine state.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kernel/lane_status.hpp"
+#include "kernel/surface_scene.hpp"
+
+namespace dtraj {
+
+// --- building blocks -------------------------------------------------------------
+
+// k successes in n trials: the estimate k/n and the Wilson score interval
+// (Wilson 1927) at normal quantile z (1.959963984540054: 95 %). Unlike the
+// normal approximation it stays inside [0, 1] and is sound at k = 0 or n.
+struct Proportion {
+  std::uint64_t k = 0, n = 0;
+  double p = 0, lo = 0, hi = 0;  // n = 0: all NaN
+};
+inline constexpr double kZ95 = 1.959963984540054;
+Proportion WilsonInterval(std::uint64_t k, std::uint64_t n, double z = kZ95);
+
+// The q-quantile (q in [0, 1]) of sorted values by linear interpolation
+// between order statistics (Hyndman and Fan type 7, numpy's default);
+// NaN for no values.
+double Quantile(const std::vector<double>& sorted, double q);
+
+// --- what the statistics are computed from ----------------------------------------
+
+// Index of the ground in ImpactRecord::surface and Zone::surface.
+inline constexpr int kGroundSurface = -1;
+
+// A named region of one surface (or of the ground): the contacts (ground:
+// end points) inside the axis-aligned box of W.
+struct Zone {
+  std::string name;
+  int surface = kGroundSurface;
+  Vec3d min_W{0, 0, 0}, max_W{0, 0, 0};  // [m]
+};
+
+// One finished sample.
+struct SampleRecord {
+  std::int64_t sample = 0;
+  int release = 0;  // index into StatisticsInput::release_names
+  int debris = 0;   // index into StatisticsInput::debris_names
+  LaneStatus status = LaneStatus::kTimeLimit;
+  Vec3d p_end_W{0, 0, 0};
+  bool out_of_table = false;  // spent a step outside its aero table's range
+  const float* stations = nullptr;  // station_count signed cross-ranges (NaN where not reached) or null
+};
+
+// One point where a sample reached a surface (contacts and ground ends).
+struct ImpactRecord {
+  std::int64_t sample = 0;
+  int surface = kGroundSurface;
+  ContactKind kind = ContactKind::kImpact;
+  Vec3d p_W{0, 0, 0};
+  Vec3d n_W{0, 0, 1};  // surface normal on the body's side
+};
+
+struct StatisticsInput {
+  std::vector<std::string> release_names, debris_names, surface_names;
+  std::uint64_t samples = 0;           // the ensemble's size (records may be fewer: an interrupted run)
+  std::vector<SampleRecord> records;   // finished samples
+  std::vector<ImpactRecord> contacts;  // facility-surface contacts of those samples (ground ends are added)
+  std::vector<Zone> zones;
+  Vec3d up_W{0, 0, 1};                 // against gravity
+  Vec3d downrange_W{1, 0, 0}, cross_W{0, 1, 0};  // horizontal axes (SimulationModel::Axes)
+  double ground_z_m = 0.0;             // height of the ground plane along up
+  // envelopes: station j at downrange (j + 1) station_step_m; the reference's
+  // signed cross-range at each station for every release (NaN: not reached)
+  double station_step_m = 0.0;
+  int station_count = 0;
+  std::vector<std::vector<double>> reference_stations;
+  double bin_m = 0.0;                  // impact-density bin; 0: chosen from the spread of the points
+};
+
+// --- results ------------------------------------------------------------------------
+
+// One probability: an event in a group of samples ("all", a debris class or
+// a release).
+struct ProbabilityRow {
+  std::string group;       // "all", "debris" or "release"
+  std::string group_name;  // "all", the class name or the release id
+  std::string event;       // "hit" (a surface or "ground"), "zone" or "end" (an end reason, or "out_of_table")
+  std::string name;        // the surface, zone or end reason
+  Proportion prob;
+};
+
+// Impacts on one surface binned on a plane: axes u, v in W (coordinates are
+// u . p and v . p), nu x nv bins of bin_m from (u0, v0).
+struct ImpactDensity {
+  std::string surface;     // surface name or "ground"
+  Vec3d u_W{1, 0, 0}, v_W{0, 1, 0}, normal_W{0, 0, 1};
+  double u0_m = 0, v0_m = 0, bin_m = 1;
+  int nu = 0, nv = 0;
+  std::vector<std::uint64_t> counts;  // [iv * nu + iu]
+  std::uint64_t impacts = 0;          // points binned
+  std::uint64_t samples = 0;          // ensemble samples the density is per
+  // expected impacts per m^2 per released body in bin (iu, iv)
+  double Density(int iu, int iv) const;
+};
+
+// Percentiles of the deviation from the reference at one station.
+struct EnvelopeRow {
+  std::string release;     // release id, or "all" for the pooled deviations
+  int station = 0;
+  double downrange_m = 0;
+  double reference_m = 0;  // reference cross-range (held at its last value past its end)
+  std::uint64_t reached = 0;  // samples that reached the station
+  // deviation percentiles 0.5, 5, 25, 50, 75, 95, 99.5: bands 50/90/99 %
+  double q[7] = {0, 0, 0, 0, 0, 0, 0};
+};
+inline constexpr double kEnvelopeQuantiles[7] = {0.005, 0.05, 0.25, 0.5, 0.75, 0.95, 0.995};
+
+struct EnsembleStatistics {
+  std::uint64_t samples = 0, finished = 0;
+  std::vector<ProbabilityRow> probabilities;
+  std::vector<ImpactDensity> densities;  // the ground first, then each surface with impacts
+  std::vector<EnvelopeRow> envelopes;
+};
+
+// Computes every statistic. Throws std::invalid_argument for records that
+// name releases, debris classes or surfaces out of range.
+EnsembleStatistics ComputeStatistics(const StatisticsInput& in);
+
+// The reference values at each station, with values past the reference's
+// end held at its last reached station (0, the release point, before any).
+std::vector<double> HeldReference(const std::vector<double>& reference);
+
+}  // namespace dtraj
