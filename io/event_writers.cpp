@@ -1,13 +1,10 @@
 #include "io/event_writers.hpp"
 
-#include <hdf5.h>
-
 #include <cstdint>
 #include <ostream>
 #include <stdexcept>
 
-#include "io/hdf5_util.hpp"
-#include "io/output_writers.hpp"
+#include "io/column_table.hpp"
 
 namespace dtraj {
 
@@ -74,106 +71,23 @@ void CheckTable(const EventTable& t, bool csv, const std::string& where) {
   }
 }
 
-void WriteRows(std::ostream& os, const EventTable& t) {
-  const std::vector<Column>& cols = Columns();
-  std::string line;
-  for (const Column& c : cols) {
-    if (!line.empty()) line.push_back(',');
-    line += c.name;
-  }
-  line.push_back('\n');
-  os << line;
-  for (const SampleContact& r : t.contacts) {
-    line.clear();
-    for (std::size_t i = 0; i < cols.size(); ++i) {
-      if (i > 0) line.push_back(',');
-      line += cols[i].text ? cols[i].text(t, r) : FormatNumber(cols[i].number(r));
+// The events as a table of columns, in the order of Columns().
+ColumnTable ToColumns(const EventTable& t) {
+  ColumnTable out;
+  for (const Column& c : Columns()) {
+    if (c.text) {
+      std::vector<std::string> v;
+      v.reserve(t.contacts.size());
+      for (const SampleContact& r : t.contacts) v.push_back(c.text(t, r));
+      out.AddText(c.name, std::move(v));
+    } else {
+      std::vector<double> v;
+      v.reserve(t.contacts.size());
+      for (const SampleContact& r : t.contacts) v.push_back(c.number(r));
+      out.AddNumbers(c.name, std::move(v));
     }
-    line.push_back('\n');
-    os << line;
   }
-}
-
-// --- HDF5 --------------------------------------------------------------------
-
-hid_t Checked(hid_t id, const std::string& what) {
-  if (id < 0) throw std::runtime_error("HDF5: cannot " + what + ": " + h5::ErrorStackText());
-  return id;
-}
-
-void CheckedRc(herr_t rc, const std::string& what) { Checked(static_cast<hid_t>(rc), what); }
-
-// variable-length UTF-8 string type
-h5::Id StringType() {
-  h5::Id t(Checked(H5Tcopy(H5T_C_S1), "copy the string type"), H5Tclose);
-  CheckedRc(H5Tset_size(t.get(), H5T_VARIABLE), "make a variable-length string type");
-  CheckedRc(H5Tset_cset(t.get(), H5T_CSET_UTF8), "make a UTF-8 string type");
-  return t;
-}
-
-// A 1-D string dataset (`attribute`: a 1-D attribute) of obj.
-void Strings(hid_t obj, const std::string& name, const std::vector<std::string>& v, bool attribute) {
-  const h5::Id type = StringType();
-  std::vector<const char*> p;
-  p.reserve(v.size());
-  for (const std::string& s : v) p.push_back(s.c_str());
-  if (attribute) {
-    const char* none = nullptr;  // H5Awrite wants a buffer even for no elements
-    h5::write::Attribute(obj, name, type.get(), type.get(), p.size(), p.empty() ? &none : p.data());
-  } else {
-    h5::write::Dataset(obj, name, type.get(), type.get(), p.size(), p.data());
-  }
-}
-
-// A scalar string attribute of obj.
-void StringAttribute(hid_t obj, const char* name, const std::string& value) {
-  const h5::Id type = StringType();
-  const h5::Id space(Checked(H5Screate(H5S_SCALAR), "create a dataspace"), H5Sclose);
-  const h5::Id a(Checked(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                         std::string("create attribute ") + name),
-                 H5Aclose);
-  const char* p = value.c_str();
-  CheckedRc(H5Awrite(a.get(), type.get(), &p), "write a string attribute");
-}
-
-// The whole events file, built in memory (HDF5's core driver, no backing
-// file), so that it reaches the disk through WriteFileAtomically.
-std::vector<char> Hdf5Image(const EventTable& t) {
-  const h5::Quiet quiet;
-  const h5::Id fapl(Checked(H5Pcreate(H5P_FILE_ACCESS), "create a property list"), H5Pclose);
-  CheckedRc(H5Pset_fapl_core(fapl.get(), 1 << 20, 0), "select the in-memory driver");
-  const h5::Id f(Checked(H5Fcreate("events.h5", H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "create the file"),
-                 H5Fclose);
-  {
-    const h5::Id gcpl(Checked(H5Pcreate(H5P_GROUP_CREATE), "create a property list"), H5Pclose);
-    CheckedRc(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
-            "track the creation order");
-    const h5::Id g(Checked(H5Gcreate2(f.get(), "events", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), "create /events"),
-                   H5Gclose);
-    for (const Column& c : Columns()) {
-      if (c.text) {
-        std::vector<std::string> v;
-        v.reserve(t.contacts.size());
-        for (const SampleContact& r : t.contacts) v.push_back(c.text(t, r));
-        Strings(g.get(), c.name, v, false);
-      } else {
-        std::vector<double> v;
-        v.reserve(t.contacts.size());
-        for (const SampleContact& r : t.contacts) v.push_back(c.number(r));
-        h5::write::Dataset(g.get(), c.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.size(), v.data());
-      }
-    }
-    StringAttribute(g.get(), "case", t.case_name);
-    StringAttribute(g.get(), "dtraj_version", DTRAJ_VERSION);
-    Strings(g.get(), "columns", EventColumns(), true);
-    Strings(g.get(), "surfaces", t.surface_names, true);
-  }
-  CheckedRc(H5Fflush(f.get(), H5F_SCOPE_GLOBAL), "flush the file");
-  const ssize_t n = H5Fget_file_image(f.get(), nullptr, 0);
-  if (n < 0) Checked(static_cast<hid_t>(n), "take the file image");
-  std::vector<char> image(static_cast<std::size_t>(n));
-  Checked(static_cast<hid_t>(H5Fget_file_image(f.get(), image.data(), image.size())), "take the file image");
-  return image;
+  return out;
 }
 
 }  // namespace
@@ -189,23 +103,27 @@ const std::vector<std::string>& EventColumns() {
 
 void WriteEventsCsv(std::ostream& os, const EventTable& t) {
   CheckTable(t, true, "");
-  WriteRows(os, t);
+  WriteCsv(os, ToColumns(t));
 }
 
 void WriteEventsCsvFile(const std::string& path, const EventTable& t) {
   CheckTable(t, true, path + ": ");
-  WriteFileAtomically(path, [&](std::ostream& os) { WriteRows(os, t); });
+  WriteCsvFile(path, ToColumns(t));
 }
 
 void WriteEventsHdf5(const std::string& path, const EventTable& t) {
   CheckTable(t, false, path + ": ");
-  std::vector<char> image;
   try {
-    image = Hdf5Image(t);
+    Hdf5Builder h5;
+    h5.AddTable("/events", ToColumns(t));
+    h5.SetText("/events", "case", t.case_name);
+    h5.SetText("/events", "dtraj_version", DTRAJ_VERSION);
+    h5.SetTexts("/events", "surfaces", t.surface_names);
+    h5.Write(path);
   } catch (const std::runtime_error& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    const std::string what = e.what();
+    throw std::runtime_error(what.rfind(path, 0) == 0 ? what : path + ": " + what);
   }
-  WriteFileAtomically(path, [&](std::ostream& os) { os.write(image.data(), static_cast<std::streamsize>(image.size())); });
 }
 
 }  // namespace dtraj

@@ -69,7 +69,7 @@ TEST_CASE("The interpolation error on a curved track is second order in the step
     REQUIRE(rows.station.size() == 20);
     double worst = 0;
     for (std::size_t j = 0; j < 20; ++j) {
-      const double d = (j + 1) * std::sqrt(2.0);
+      const double d = static_cast<double>(j + 1) * std::sqrt(2.0);
       worst = std::max(worst, std::fabs(rows.value[j] - 0.01 * d * d));
     }
     CHECK(worst <= 0.01 * h * h / 4 * (1 + 1e-9));
