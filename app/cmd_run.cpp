@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -27,11 +28,14 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/run_statistics.hpp"
 #include "io/case_reader.hpp"
 #include "io/dispersions.hpp"
 #include "io/ensemble_writers.hpp"
 #include "io/event_writers.hpp"
 #include "io/output_writers.hpp"
+#include "io/statistics_writers.hpp"
+#include "io/vtk_writers.hpp"
 #include "kernel/ensemble.hpp"
 #include "kernel/euler.hpp"
 
@@ -158,10 +162,12 @@ std::string HistoryPath(const fs::path& traj_dir, const CaseSampleSource& source
 }
 
 // Replays the samples `ks` on the scalar path with histories and writes
-// trajectories/<id>.csv for each, on `threads` threads. Stops early when
-// `cancel` is set; returns how many were written.
+// trajectories/<id>.csv for each, on `threads` threads; with `tracks`, keeps
+// the histories too (in sample order). Stops early when `cancel` is set;
+// returns how many were written.
 std::size_t WriteHistories(const Case& c, const CaseSampleSource& source, const std::vector<std::size_t>& ks,
-                           const fs::path& traj_dir, int threads, const std::atomic<bool>* cancel) {
+                           const fs::path& traj_dir, int threads, const std::atomic<bool>* cancel,
+                           std::vector<TrackHistory>* tracks = nullptr) {
   HistoryOptions hopt;
   hopt.enabled = true;
   hopt.every_n_steps = c.output.history_every;
@@ -172,9 +178,13 @@ std::size_t WriteHistories(const Case& c, const CaseSampleSource& source, const 
     for (std::size_t i = next++; i < ks.size(); i = next++) {
       if (cancel && cancel->load()) return;
       try {
-        const TrajectoryResult t = SimulateTrajectory(c.model, source.Make(ks[i]), hopt);
+        TrajectoryResult t = SimulateTrajectory(c.model, source.Make(ks[i]), hopt);
         WriteHistoryFile(HistoryPath(traj_dir, source, ks[i]), c.model.env, t.history);
         ++written;
+        if (tracks) {
+          const std::lock_guard<std::mutex> lock(error_mutex);
+          tracks->push_back({static_cast<std::int64_t>(ks[i]), std::move(t.history)});
+        }
       } catch (...) {
         const std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
@@ -190,6 +200,10 @@ std::size_t WriteHistories(const Case& c, const CaseSampleSource& source, const 
   if (n > 0) work();
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+  if (tracks) {
+    std::sort(tracks->begin(), tracks->end(),
+              [](const TrackHistory& a, const TrackHistory& b) { return a.sample < b.sample; });
+  }
   return written.load();
 }
 
@@ -260,16 +274,64 @@ int ReplaySample(const Case& c, const CaseSampleSource& source, const RunOptions
   return 0;
 }
 
+// The probabilities an analyst looks for first: every surface and zone hit,
+// over all samples, with the 95 % Wilson interval.
+void PrintProbabilities(const EnsembleStatistics& st, std::ostream& os) {
+  bool header = false;
+  for (const ProbabilityRow& r : st.probabilities) {
+    if (r.group != "all" || (r.event != "hit" && r.event != "zone")) continue;
+    if (!header) {
+      os << "probabilities (95 % Wilson intervals, " << r.prob.n << " samples):\n";
+      header = true;
+    }
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-5s %-24s %9.5f  [%.5f, %.5f]  (%llu)\n", r.event.c_str(), r.name.c_str(),
+                  r.prob.p, r.prob.lo, r.prob.hi, static_cast<unsigned long long>(r.prob.k));
+    os << line;
+  }
+}
+
+// scene.vtp, impacts.vtp (contacts and ground ends), trajectories.vtp and
+// the bodies.pvd time series of the histories.
+void WriteParaView(const Case& c, const EnsembleResult& r, const std::vector<TrackHistory>& tracks, const fs::path& dir) {
+  MakeDirs(dir);
+  if (c.facility) WriteVtpFile((dir / "scene.vtp").string(), ScenePolyData(c.facility->scene().surfaces()));
+  std::vector<ImpactPoint> points;
+  for (const SampleContact& x : r.contacts)
+    points.push_back({x.event.p_W, x.sample, x.event.surface, static_cast<int>(x.event.kind), x.event.normal_speed_mps,
+                      x.event.kinetic_energy_J});
+  for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
+    const SampleOutcome& o = r.outcomes[k];
+    if (o.status != LaneStatus::kGround) continue;
+    const Vec3d v = o.x.v_W();
+    const Vec3d up = c.model.env.up_W();
+    // the body's mass is not in the outcome: the ground points carry the normal speed only
+    points.push_back({o.x.p_W(), static_cast<std::int64_t>(k), -1, static_cast<int>(ContactKind::kImpact),
+                      std::fabs(Dot(v, up)), std::nan("")});
+  }
+  WriteVtpFile((dir / "impacts.vtp").string(), ImpactsPolyData(points));
+  WriteVtpFile((dir / "trajectories.vtp").string(), TrajectoriesPolyData(tracks));
+  WriteBodiesSeries(dir.string(), "bodies", tracks, c.output.animation_dt_s);
+}
+
 }  // namespace
 
 int RunCase(const RunOptions& opt) {
   // everything is read and checked before anything is written
-  const Case c = ReadCase(opt.case_path);
+  Case c = ReadCase(opt.case_path);
   for (const std::string& w : c.warnings) std::cerr << "dtraj: warning: " << w << "\n";
-  const CaseSampleSource source(c);
+  if (opt.samples > 0) {
+    if (!c.monte_carlo.enabled) throw std::runtime_error("--samples: the case has no [monte_carlo] ensemble");
+    c.monte_carlo.samples = static_cast<std::uint64_t>(opt.samples);
+  }
   const fs::path out = opt.out_dir.empty() ? fs::path(c.output.dir) : fs::path(opt.out_dir);
   const bool history = c.output.history && !opt.no_history;
-  if (opt.sample >= 0) return ReplaySample(c, source, opt, out, history);
+  if (opt.sample >= 0) {
+    const CaseSampleSource source(c);
+    return ReplaySample(c, source, opt, out, history);
+  }
+  const std::vector<std::vector<double>> references = PrepareEnvelopes(&c);
+  const CaseSampleSource source(c);
 
   const std::size_t n = source.size();
   const std::size_t n_history = history ? static_cast<std::size_t>(std::min<std::uint64_t>(c.output.history_samples, n)) : 0;
@@ -299,14 +361,25 @@ int RunCase(const RunOptions& opt) {
   }
 
   std::size_t histories = 0;
+  std::vector<TrackHistory> tracks;
   if (n_history > 0 && !g_cancel.load()) {
     std::vector<std::size_t> ks;
     for (std::size_t k = 0; k < n_history; ++k) {
       if (result.outcomes[k].status != LaneStatus::kRunning) ks.push_back(k);
     }
     MakeDirs(traj_dir);
-    histories = WriteHistories(c, source, ks, traj_dir, opt.threads, &g_cancel);
+    histories = WriteHistories(c, source, ks, traj_dir, opt.threads, &g_cancel, c.output.paraview ? &tracks : nullptr);
   }
+
+  std::optional<EnsembleStatistics> stats;
+  const fs::path stats_dir = out / "statistics";
+  if (c.statistics.enabled) {
+    stats = RunStatistics(c, source, result, references);
+    MakeDirs(stats_dir);
+    WriteStatistics(stats_dir.string(), c.name, *stats);
+  }
+  const fs::path vtk_dir = out / "paraview";
+  if (c.output.paraview) WriteParaView(c, result, tracks, vtk_dir);
 
   std::map<std::string, std::size_t> by_reason;
   for (const EnsembleRow& r : s.rows) ++by_reason[LaneStatusName(r.outcome.status)];
@@ -315,6 +388,7 @@ int RunCase(const RunOptions& opt) {
             << " s\n";
   std::cout << "end reasons:\n";
   for (const auto& [reason, count] : by_reason) std::cout << "  " << reason << ": " << count << "\n";
+  if (stats) PrintProbabilities(*stats, std::cout);
   std::cout << "summary: " << summary_csv.string() << ", " << summary_h5.string() << "\n";
   if (c.facility)
     std::cout << "events: " << events_csv.string() << ", " << events_h5.string() << " (" << result.contacts.size()
@@ -323,6 +397,9 @@ int RunCase(const RunOptions& opt) {
     std::cout << "histories: " << traj_dir.string() << "/<id>.csv (" << histories
               << (histories == 1 ? " trajectory" : " trajectories") << ")\n";
   }
+  if (stats) std::cout << "statistics: " << stats_dir.string() << "/ (probabilities, envelopes, impact densities)\n";
+  if (c.output.paraview) std::cout << "ParaView: " << vtk_dir.string() << "/ (scene.vtp, impacts.vtp, trajectories.vtp, bodies.pvd)\n";
+  std::cout << "plots: dtraj report " << out.string() << "\n";
   if (g_cancel.load()) {
     std::cerr << "dtraj: interrupted: " << s.rows.size() << " of " << n << " samples finished; the summary lists those"
               << (histories < n_history ? " (histories were not all written)" : "") << "\n";

@@ -15,8 +15,17 @@ struct RunOptions {
   bool no_history = false;  // skip trajectories/<id>.csv whatever the case says
   long long sample = -1;    // >= 0: replay this sample alone (summary_<id>.csv and its history)
   int threads = 0;          // ensemble worker threads; 0: all cores
+  long long samples = -1;   // >= 1: replaces [monte_carlo] samples (a quick look at a big case)
 };
 int RunCase(const RunOptions& opt);
+
+// `dtraj report OUTDIR`: PNG plots and an HTML page of a finished run's
+// outputs, drawn by report/dtraj_report.py (matplotlib).
+struct ReportOptions {
+  std::string out_dir;
+  std::string python = "python3";
+};
+int Report(const ReportOptions& opt);
 
 struct SphereOptions {
   double cd = -1.0;          // constant CD (when cd_table is empty)

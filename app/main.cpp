@@ -48,6 +48,14 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--threads", run.threads, "Worker threads of the ensemble (default: all cores)")
       ->check(CLI::PositiveNumber);
   run_cmd->add_flag("--no-history", run.no_history, "Write the summary only, no per-trajectory histories");
+  run_cmd->add_option("--samples", run.samples, "Ensemble size, replacing the case's [monte_carlo] samples")
+      ->check(CLI::PositiveNumber);
+
+  dtraj::cli::ReportOptions report;
+  CLI::App* report_cmd =
+      app.add_subcommand("report", "Draw the plots and the HTML page of a run's outputs (OUTDIR/report/)");
+  report_cmd->add_option("outdir", report.out_dir, "The run's output folder (with summary.csv)")->required();
+  report_cmd->add_option("--python", report.python, "Python 3 interpreter with matplotlib (default: python3)");
 
   CLI::App* aero_cmd = app.add_subcommand("aero", "Aero coefficient databases (docs/aero_format.md)");
   aero_cmd->require_subcommand(1);
@@ -98,6 +106,7 @@ int main(int argc, char** argv) {
 
   try {
     if (run_cmd->parsed()) return dtraj::cli::RunCase(run);
+    if (report_cmd->parsed()) return dtraj::cli::Report(report);
     if (sphere_cmd->parsed()) return dtraj::cli::AeroSphere(sphere);
     if (info_cmd->parsed()) return dtraj::cli::AeroInfo(info_path);
     if (field_info_cmd->parsed()) return dtraj::cli::FieldInfo(field_info);

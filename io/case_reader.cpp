@@ -338,7 +338,7 @@ class CaseParser {
   Case Run(const toml::table& root) {
     Section top(file_, root, "",
                 {"units", "name", "description", "debris", "environment", "integrator", "aero", "initial", "end",
-                 "monte_carlo", "dispersions", "output", "field", "surfaces"});
+                 "monte_carlo", "dispersions", "output", "field", "surfaces", "statistics"});
     ReadUnits(top);
     c_.name = top.String("name").value_or(fs::path(file_).stem().string());
     if (!IsSafeName(c_.name)) {
@@ -359,6 +359,7 @@ class CaseParser {
     ReadOutput(top);
     ReadField(top);
     ReadSurfaces(top, root);
+    ReadStatistics(top);
 
     // the diagonal fast path only if every body a sample can fly has a diagonal tensor
     // (the dispersions' scale factors keep it so)
@@ -1115,7 +1116,8 @@ class CaseParser {
   void ReadOutput(const Section& top) {
     const toml::table* t = top.Table("output");
     const toml::table empty;
-    const Section s(file_, t ? *t : empty, "output", {"dir", "history", "history_every", "history_samples"});
+    const Section s(file_, t ? *t : empty, "output",
+                    {"dir", "history", "history_every", "history_samples", "paraview", "animation_dt"});
     if (const std::optional<std::string> dir = s.String("dir")) {
       if (dir->empty()) s.Fail("dir", "expected a folder name, got an empty string");
       c_.output.dir = Resolve(*dir).string();
@@ -1134,6 +1136,55 @@ class CaseParser {
     if (const std::optional<long long> n = s.Integer("history_samples")) {
       if (*n < 0) s.Fail("history_samples", "expected an integer >= 0, got " + std::to_string(*n));
       c_.output.history_samples = static_cast<std::uint64_t>(*n);
+    }
+    c_.output.paraview = s.Bool("paraview", true);
+    c_.output.animation_dt_s = s.Positive("animation_dt", 0.1);
+  }
+
+  // --- [statistics] ------------------------------------------------------------
+
+  void ReadStatistics(const Section& top) {
+    const toml::table* t = top.Table("statistics");
+    if (!t) return;
+    const Section s(file_, *t, "statistics", {"enabled", "bin", "envelope", "envelope_step", "envelope_stations", "zones"});
+    StatisticsSpec& st = c_.statistics;
+    st.enabled = s.Bool("enabled", true);
+    st.bin_m = s.Has("bin") ? s.Positive("bin", 1.0) : 0.0;
+    st.envelope = s.Bool("envelope", true);
+    st.envelope_step_m = s.Has("envelope_step") ? s.Positive("envelope_step", 1.0) : 0.0;
+    if (const std::optional<long long> n = s.Integer("envelope_stations")) {
+      if (*n < 1 || *n > 100000) s.Fail("envelope_stations", "expected an integer from 1 to 100000, got " + std::to_string(*n));
+      st.envelope_stations = static_cast<int>(*n);
+    }
+    const toml::node* z = t->get("zones");
+    if (!z) return;
+    const toml::array* a = z->as_array();
+    if (!a || !a->is_array_of_tables())
+      s.Fail("zones", std::string("expected [[statistics.zones]] tables, got ") + TypeName(*z));
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const Section zs(file_, *a->get(i)->as_table(), "statistics.zones[" + std::to_string(i + 1) + "]",
+                       {"name", "surface", "min", "max"});
+      ZoneSpec zone;
+      zs.Require("name");
+      zone.name = *zs.String("name");
+      if (zone.name.empty() || zone.name.find_first_of(",\"\r\n") != std::string::npos)
+        zs.Fail("name", "expected a non-empty name without commas, quotes or line breaks");
+      for (const ZoneSpec& other : st.zones)
+        if (other.name == zone.name) zs.Fail("name", "zone name " + Quoted(zone.name) + " is used twice");
+      zs.Require("surface");
+      const std::string surface = *zs.String("surface");
+      std::vector<std::string> names = {"ground"};
+      for (const SurfaceSpec& sp : c_.surface_specs) names.push_back(sp.name);
+      const auto it = std::find(names.begin(), names.end(), surface);
+      if (it == names.end()) zs.Fail("surface", "unknown surface " + Quoted(surface) + "; expected one of " + JoinQuoted(names));
+      zone.surface = static_cast<int>(it - names.begin()) - 1;
+      zs.Require("min");
+      zs.Require("max");
+      zone.min_W = *zs.Vector3("min", "[x, y, z] (m)");
+      zone.max_W = *zs.Vector3("max", "[x, y, z] (m)");
+      if (!(zone.min_W.x <= zone.max_W.x && zone.min_W.y <= zone.max_W.y && zone.min_W.z <= zone.max_W.z))
+        zs.Fail("max", "expected max >= min on every axis");
+      st.zones.push_back(std::move(zone));
     }
   }
 

@@ -49,6 +49,26 @@ struct OutputSpec {
   int history_every = 1;  // record every n-th accepted step (and always the first and last)
   std::uint64_t history_samples = 0;  // histories of samples 0 .. history_samples - 1 (resolved default:
                                       // every release without [monte_carlo], none with it)
+  bool paraview = true;          // write paraview/: scene, impacts, trajectories, the bodies' time series
+  double animation_dt_s = 0.1;   // frame interval of paraview/bodies.pvd [s]
+};
+
+// A named region for the statistics: contacts with `surface` (ground: the
+// ends on the ground) inside an axis-aligned box of W, as in [[statistics.zones]].
+struct ZoneSpec {
+  std::string name;
+  int surface = -1;  // index into Case::surface_specs; -1: the ground
+  Vec3d min_W{0, 0, 0}, max_W{0, 0, 0};  // [m]
+};
+
+// [statistics]: what the run's statistics/ folder holds (analysis/statistics.hpp).
+struct StatisticsSpec {
+  bool enabled = true;
+  double bin_m = 0.0;             // impact-density bin [m]; 0: from the spread of the points
+  bool envelope = true;           // cross-range envelopes about 3-DOF reference trajectories
+  double envelope_step_m = 0.0;   // station spacing [m]; 0: twice the longest reference's range over the stations
+  int envelope_stations = 50;
+  std::vector<ZoneSpec> zones;
 };
 
 struct Case {
@@ -61,6 +81,7 @@ struct Case {
   MonteCarloSpec monte_carlo;  // [monte_carlo]; enabled = false without the section
   DispersionSpec dispersions;  // [dispersions] (only with [monte_carlo])
   OutputSpec output;
+  StatisticsSpec statistics;  // [statistics]
   std::optional<FieldSpec> field_spec;         // [field], when the case has a CFD field
   std::shared_ptr<const FlowField> field;      // loaded from it; model.env.field points here
   std::vector<SurfaceSpec> surface_specs;      // [[surfaces]]

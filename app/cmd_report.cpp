@@ -1,0 +1,62 @@
+// `dtraj report OUTDIR`: the plots and the HTML page of a run, drawn by the
+// matplotlib script report/dtraj_report.py from the run's tables (summary,
+// events, statistics/, trajectories/, paraview/scene.vtp). The script lives
+// in the source tree (DTRAJ_REPORT_SCRIPT, or the environment variable of
+// that name) and runs as a child process without a shell.
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+
+extern char** environ;
+
+namespace dtraj::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string ScriptPath() {
+  if (const char* env = std::getenv("DTRAJ_REPORT_SCRIPT"); env && *env) return env;
+  return DTRAJ_REPORT_SCRIPT;
+}
+
+}  // namespace
+
+int Report(const ReportOptions& opt) {
+  const fs::path out(opt.out_dir);
+  std::error_code ec;
+  if (!fs::is_directory(out, ec)) throw std::runtime_error(opt.out_dir + ": not a folder (expected a run's output folder)");
+  if (!fs::is_regular_file(out / "summary.csv", ec))
+    throw std::runtime_error(opt.out_dir + ": no summary.csv here; run `dtraj run CASE` first (its output folder)");
+  const std::string script = ScriptPath();
+  if (!fs::is_regular_file(script, ec))
+    throw std::runtime_error(script + ": the report script is missing (set DTRAJ_REPORT_SCRIPT to report/dtraj_report.py)");
+
+  std::vector<std::string> args = {opt.python, script, opt.out_dir};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, opt.python.c_str(), nullptr, nullptr, argv.data(), environ);
+  if (rc != 0)
+    throw std::runtime_error("cannot start " + opt.python + ": " + std::strerror(rc) +
+                             " (the report needs Python 3 with matplotlib: scripts/setup.sh installs python3-matplotlib)");
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw std::runtime_error(std::string("waiting for the report script: ") + std::strerror(errno));
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status) == 0 ? 0 : 1;
+  std::cerr << "dtraj: error: the report script ended abnormally\n";
+  return 1;
+}
+
+}  // namespace dtraj::cli

@@ -1,0 +1,145 @@
+#include "io/statistics_writers.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "io/column_table.hpp"
+
+namespace dtraj {
+namespace {
+
+namespace fs = std::filesystem;
+
+ColumnTable Probabilities(const EnsembleStatistics& s) {
+  ColumnTable t;
+  std::vector<std::string> group, group_name, event, name;
+  std::vector<double> k, n, p, lo, hi;
+  for (const ProbabilityRow& r : s.probabilities) {
+    group.push_back(r.group), group_name.push_back(r.group_name), event.push_back(r.event), name.push_back(r.name);
+    k.push_back(static_cast<double>(r.prob.k)), n.push_back(static_cast<double>(r.prob.n));
+    p.push_back(r.prob.p), lo.push_back(r.prob.lo), hi.push_back(r.prob.hi);
+  }
+  t.AddText("group", group);
+  t.AddText("group_name", group_name);
+  t.AddText("event", event);
+  t.AddText("name", name);
+  t.AddNumbers("count", k);
+  t.AddNumbers("samples", n);
+  t.AddNumbers("p", p);
+  t.AddNumbers("lo95", lo);
+  t.AddNumbers("hi95", hi);
+  return t;
+}
+
+ColumnTable Envelope(const EnsembleStatistics& s) {
+  static const char* kNames[7] = {"q0.5_m", "q5_m", "q25_m", "q50_m", "q75_m", "q95_m", "q99.5_m"};
+  ColumnTable t;
+  std::vector<std::string> release;
+  std::vector<double> station, d, ref, reached, q[7];
+  for (const EnvelopeRow& r : s.envelopes) {
+    release.push_back(r.release);
+    station.push_back(r.station), d.push_back(r.downrange_m), ref.push_back(r.reference_m);
+    reached.push_back(static_cast<double>(r.reached));
+    for (int i = 0; i < 7; ++i) q[i].push_back(r.q[i]);
+  }
+  t.AddText("release", release);
+  t.AddNumbers("station", station);
+  t.AddNumbers("downrange_m", d);
+  t.AddNumbers("reference_m", ref);
+  t.AddNumbers("reached", reached);
+  for (int i = 0; i < 7; ++i) t.AddNumbers(kNames[i], q[i]);
+  return t;
+}
+
+ColumnTable Planes(const EnsembleStatistics& s) {
+  ColumnTable t;
+  std::vector<std::string> surface;
+  std::vector<double> v[17];
+  for (const ImpactDensity& d : s.densities) {
+    surface.push_back(d.surface);
+    const double x[17] = {d.u_W.x, d.u_W.y, d.u_W.z, d.v_W.x, d.v_W.y, d.v_W.z, d.normal_W.x, d.normal_W.y,
+                          d.normal_W.z, d.u0_m, d.v0_m, d.bin_m, double(d.nu), double(d.nv),
+                          static_cast<double>(d.impacts), static_cast<double>(d.samples), 0};
+    for (int i = 0; i < 16; ++i) v[i].push_back(x[i]);
+  }
+  static const char* kNames[16] = {"ux", "uy", "uz", "vx", "vy", "vz", "nx", "ny", "nz", "u0_m", "v0_m", "bin_m",
+                                   "nu", "nv", "impacts", "samples"};
+  t.AddText("surface", surface);
+  for (int i = 0; i < 16; ++i) t.AddNumbers(kNames[i], v[i]);
+  return t;
+}
+
+ColumnTable Bins(const ImpactDensity& d) {
+  ColumnTable t;
+  std::vector<double> iu, iv, u, v, count, density;
+  for (int j = 0; j < d.nv; ++j)
+    for (int i = 0; i < d.nu; ++i) {
+      iu.push_back(i), iv.push_back(j);
+      u.push_back(d.u0_m + (i + 0.5) * d.bin_m), v.push_back(d.v0_m + (j + 0.5) * d.bin_m);
+      count.push_back(static_cast<double>(d.counts[static_cast<std::size_t>(j * d.nu + i)]));
+      density.push_back(d.Density(i, j));
+    }
+  t.AddNumbers("iu", iu);
+  t.AddNumbers("iv", iv);
+  t.AddNumbers("u_m", u);
+  t.AddNumbers("v_m", v);
+  t.AddNumbers("count", count);
+  t.AddNumbers("density_per_m2", density);
+  return t;
+}
+
+}  // namespace
+
+std::string SafeName(const std::string& surface) {
+  std::string s = surface;
+  for (char& c : s)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-')) c = '_';
+  return s;
+}
+
+std::string ImpactTableName(const std::string& surface) { return "impacts_" + SafeName(surface) + ".csv"; }
+
+std::vector<std::string> WriteStatistics(const std::string& dir, const std::string& case_name,
+                                         const EnsembleStatistics& s) {
+  std::vector<std::string> written;
+  auto csv = [&](const std::string& name, const ColumnTable& t) {
+    const std::string path = (fs::path(dir) / name).string();
+    WriteCsvFile(path, t);
+    written.push_back(path);
+  };
+  csv("probabilities.csv", Probabilities(s));
+  csv("envelope.csv", Envelope(s));
+  csv("impact_planes.csv", Planes(s));
+  for (const ImpactDensity& d : s.densities) csv(ImpactTableName(d.surface), Bins(d));
+
+  const std::string h5_path = (fs::path(dir) / "statistics.h5").string();
+  try {
+    Hdf5Builder h5;
+    h5.SetText("/", "case", case_name);
+    h5.SetText("/", "dtraj_version", DTRAJ_VERSION);
+    h5.SetCount("/", "samples", s.samples);
+    h5.SetCount("/", "samples_finished", s.finished);
+    h5.AddTable("/probabilities", Probabilities(s));
+    h5.AddTable("/envelope", Envelope(s));
+    h5.AddGroup("/impacts");
+    for (const ImpactDensity& d : s.densities) {
+      const std::string g = "/impacts/" + SafeName(d.surface);
+      h5.AddTable(g, Bins(d));
+      h5.SetNumbers(g, "u_W", {d.u_W.x, d.u_W.y, d.u_W.z});
+      h5.SetNumbers(g, "v_W", {d.v_W.x, d.v_W.y, d.v_W.z});
+      h5.SetNumbers(g, "normal_W", {d.normal_W.x, d.normal_W.y, d.normal_W.z});
+      h5.SetNumbers(g, "origin_bin_m", {d.u0_m, d.v0_m, d.bin_m});
+      h5.SetCount(g, "nu", static_cast<std::uint64_t>(d.nu));
+      h5.SetCount(g, "nv", static_cast<std::uint64_t>(d.nv));
+      h5.SetCount(g, "impacts", d.impacts);
+    }
+    h5.Write(h5_path);
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    throw std::runtime_error(what.rfind(h5_path, 0) == 0 ? what : h5_path + ": " + what);
+  }
+  written.push_back(h5_path);
+  return written;
+}
+
+}  // namespace dtraj
