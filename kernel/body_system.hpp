@@ -46,7 +46,7 @@ class BodySystem {
   // Derivative plus the aero quantities (for history rows).
   BodyState<V> Evaluate(const V& t_s, const BodyState<V>& x, AeroEval<V>* e) {
     const LocalAir<V> air = AirAt(t_s, x.p_W());
-    const BodyState<V> dx = Derivatives(model_.tables, model_.dynamics, body_, x, air, e);
+    const BodyState<V> dx = Derivatives(model_.tables, model_.dynamics, body_, x, air, model_.env.earth, e);
     out_of_table_ = out_of_table_ || e->out_of_table;
     rate_clamped_ = rate_clamped_ || e->rate_clamped;
     return dx;

@@ -1,12 +1,17 @@
 // Ambient environment without CFD: atmosphere, wind and gravity models, all
 // lane-generic (PHYSICS.md §6, §7). A CFD field, where the case has one,
 // overrides the ambient air inside its domain (kernel/flow_field.hpp).
+// With the optional Earth model (kernel/earth.hpp, Environment::earth on),
+// altitude is the geodetic height, gravity is the model's gravitation, and W
+// rotates with the Earth (the rotating-frame terms are in kernel/rigid_body.hpp).
 #pragma once
 
 #include <limits>
 #include <vector>
 
 #include "kernel/atmosphere_us76.hpp"
+#include "kernel/earth.hpp"
+#include "kernel/euler.hpp"
 #include "kernel/interp.hpp"
 #include "kernel/quat.hpp"
 
@@ -17,6 +22,9 @@ class SurfaceScene;
 
 enum class AtmosphereKind { kUniform, kUs76 };
 enum class WindKind { kNone, kConstant, kPowerLaw, kLinearShear, kTable };
+// The axes the wind vectors are given in: W, or the local north-east-down
+// frame at each point (Earth model only; with the flat Earth they are W).
+enum class WindFrame { kWorld, kNed };
 enum class GravityKind { kConstant, kInverseSquare };
 
 struct UniformAir {
@@ -33,8 +41,12 @@ struct UniformAir {
 //   power law:    v = v_ref_W (max(h_s, 0)/ref_height_m)^exponent   (boundary layer)
 //   linear shear: v = v_ref_W + shear_W (h_s - ref_height_m)
 //   table:        linear in h between rows, held constant beyond the ends
+// The vectors (v_ref_W, shear_W, the table's) are in W, or in local NED
+// (components north, east, down) when frame is kNed and the Earth model is on;
+// the names keep _W either way.
 struct WindModel {
   WindKind kind = WindKind::kNone;
+  WindFrame frame = WindFrame::kWorld;
   Vec3d v_ref_W{0, 0, 0};     // [m/s]
   double ref_height_m = 10.0; // [m]
   double exponent = 1.0 / 7.0;
@@ -54,13 +66,16 @@ struct Environment {
   AtmosphereKind atmosphere = AtmosphereKind::kUs76;
   UniformAir uniform;
   WindModel wind;
-  GravityModel gravity;
-  double origin_altitude_m = 0.0;  // altitude of the world origin [m]
+  GravityModel gravity;            // flat Earth only (ignored when earth.on)
+  double origin_altitude_m = 0.0;  // altitude of the world origin [m] (flat Earth only; else the anchor height)
+  EarthModel earth;                // default: flat (off); build with MakeEarthModel
   const FlowField* field = nullptr;  // optional CFD field (not owned)
   const SurfaceScene* surfaces = nullptr;  // optional facility surfaces (not owned)
 
-  // unit vector opposite to gravity; +z_W when there is no gravity
+  // unit vector opposite to gravity; +z_W when there is no gravity. With the
+  // Earth model: z_W, the geodetic up at the anchor.
   Vec3d up_W() const {
+    if (earth.on) return {0.0, 0.0, 1.0};
     const double g = Norm(gravity.g_W);
     return g > 0.0 ? (-1.0 / g) * gravity.g_W : Vec3d{0.0, 0.0, 1.0};
   }
@@ -75,9 +90,11 @@ struct Ambient {
   MaskOf<V> atmosphere_clamped;  // altitude outside the atmosphere model's range
 };
 
-// altitude of p_W above the datum [m]
+// altitude of p_W above the datum [m]: flat Earth, along up_W() from the
+// origin's altitude; with the Earth model, the geodetic height
 template <class V>
 DTRAJ_HD V Altitude(const Environment& env, const Vec3<V>& p_W) {
+  if (env.earth.on) return GeodeticPointFromWorld(env.earth, p_W).h_m;
   return V(env.origin_altitude_m) + Dot(p_W, Splat<V>(env.up_W()));
 }
 
@@ -106,9 +123,10 @@ DTRAJ_HD Vec3<V> WindAt(const WindModel& w, const V& h_m) {
   return {V(0.0), V(0.0), V(0.0)};
 }
 
+// The ambient air (atmosphere and wind, wind vectors as the model gives them)
+// at altitude h.
 template <class V>
-DTRAJ_HD Ambient<V> SampleAmbient(const Environment& env, const Vec3<V>& p_W) {
-  const V h = Altitude(env, p_W);
+DTRAJ_HD Ambient<V> AmbientAtAltitude(const Environment& env, const V& h) {
   Ambient<V> out;
   out.atmosphere_clamped = NoLanes<V>();
   if (env.atmosphere == AtmosphereKind::kUs76) {
@@ -123,14 +141,39 @@ DTRAJ_HD Ambient<V> SampleAmbient(const Environment& env, const Vec3<V>& p_W) {
   return out;
 }
 
+// The ambient air at p_W; with the Earth model, at its geodetic height, and
+// NED wind vectors turned into W at the point.
+template <class V>
+DTRAJ_HD Ambient<V> SampleAmbient(const Environment& env, const Vec3<V>& p_W) {
+  if (env.earth.on) {
+    // one geodetic solution for the altitude and the NED axes of the wind
+    const GeodeticPoint<V> g = GeodeticPointFromWorld(env.earth, p_W);
+    Ambient<V> out = AmbientAtAltitude<V>(env, g.h_m);
+    if (env.wind.frame == WindFrame::kNed && env.wind.kind != WindKind::kNone)
+      out.v_air_W = NedAxesW(env.earth, g) * out.v_air_W;
+    return out;
+  }
+  return AmbientAtAltitude<V>(env, Altitude(env, p_W));
+}
+
 // Gravity at p_W: constant, or scaled by (r0/(r0 + h))^2 with the altitude.
+// With the Earth model: its gravitation (inverse-square or J2; the
+// centrifugal term is a rotating-frame term, kernel/rigid_body.hpp).
 template <class V>
 DTRAJ_HD Vec3<V> GravityAt(const Environment& env, const Vec3<V>& p_W) {
+  if (env.earth.on) return EarthGravitationW(env.earth, p_W);
   const Vec3<V> g0 = Splat<V>(env.gravity.g_W);
   if (env.gravity.kind == GravityKind::kConstant) return g0;
   const V r0(env.gravity.r0_m);
   const V ratio = r0 / (r0 + Altitude(env, p_W));
   return (ratio * ratio) * g0;
+}
+
+// q_WL: the level frame L of DESIGN.md §3 at p_W (for Euler angles): from
+// the gravity vector on the flat Earth (the same everywhere), local geodetic
+// NED with the Earth model. Set-up and output code only.
+inline Quatd LevelFrameAt(const Environment& env, const Vec3d& p_W) {
+  return env.earth.on ? NedFrameAt(env.earth, p_W) : LevelFrameFromGravity(env.gravity.g_W);
 }
 
 }  // namespace dtraj
