@@ -16,14 +16,6 @@ constexpr int kMaxBins = 400;
 // Bins across the larger extent when the case does not set the bin size.
 constexpr int kAutoBins = 40;
 
-// The nice number (1, 2 or 5 times a power of ten) at or above x > 0.
-double NiceCeil(double x) {
-  const double p = std::pow(10.0, std::floor(std::log10(x)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= x * (1 - 1e-12)) return m * p;
-  return 10.0 * p;
-}
-
 Vec3d Unit(const Vec3d& v) { return (1.0 / Norm(v)) * v; }
 
 // The plane an impact density is drawn on: the plan view (downrange,
@@ -164,6 +156,13 @@ Proportion WilsonInterval(std::uint64_t k, std::uint64_t n, double z) {
   r.lo = k == 0 ? 0.0 : std::max(0.0, centre - half);
   r.hi = k == n ? 1.0 : std::min(1.0, centre + half);
   return r;
+}
+
+double NiceCeil(double x) {
+  const double p = std::pow(10.0, std::floor(std::log10(x)));
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * p >= x * (1 - 1e-12)) return m * p;
+  return 10.0 * p;
 }
 
 double Quantile(const std::vector<double>& sorted, double q) {

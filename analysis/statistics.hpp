@@ -30,6 +30,10 @@ Proportion WilsonInterval(std::uint64_t k, std::uint64_t n, double z = kZ95);
 // NaN for no values.
 double Quantile(const std::vector<double>& sorted, double q);
 
+// The 1-2-5 number (1, 2 or 5 times a power of ten) at or above x > 0: bin
+// sizes and station spacings people can read.
+double NiceCeil(double x);
+
 // --- what the statistics are computed from ----------------------------------------
 
 // Index of the ground in ImpactRecord::surface and Zone::surface.
@@ -71,7 +75,6 @@ struct StatisticsInput {
   std::vector<Zone> zones;
   Vec3d up_W{0, 0, 1};                 // against gravity
   Vec3d downrange_W{1, 0, 0}, cross_W{0, 1, 0};  // horizontal axes (SimulationModel::Axes)
-  double ground_z_m = 0.0;             // height of the ground plane along up
   // envelopes: station j at downrange (j + 1) station_step_m; the reference's
   // signed cross-range at each station for every release (NaN: not reached)
   double station_step_m = 0.0;
