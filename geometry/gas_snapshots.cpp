@@ -8,19 +8,23 @@
 namespace dtraj {
 
 void GasSnapshots::Add(double t_s, const NodalGas& gas, std::size_t node_offset, std::size_t num_nodes_total) {
-  // A block-by-block build adds the same time repeatedly, filling one packed array.
+  // A block-by-block build adds the same time repeatedly, filling one snapshot.
   if (times_.empty() || times_.back() != t_s) {
     if (!times_.empty() && !(t_s > times_.back()))
       throw std::invalid_argument("field snapshots must be given in increasing time (" + std::to_string(t_s) +
                                   " after " + std::to_string(times_.back()) + ")");
+    if (!times_.empty() && num_nodes_total != num_nodes_)
+      throw std::invalid_argument("field snapshot at t = " + std::to_string(t_s) + " has " +
+                                  std::to_string(num_nodes_total) + " nodes, the first " + std::to_string(num_nodes_));
     times_.push_back(t_s);
-    packed_.emplace_back(num_nodes_total * kStride, 0.0);
+    num_nodes_ = num_nodes_total;
+    packed_.resize(times_.size() * num_nodes_, CacheRow{});
   }
-  std::vector<double>& dst = packed_.back();
   if (node_offset + gas.size() > num_nodes_total)
     throw std::invalid_argument("gas state has more nodes than the grid");
+  CacheRow* dst = &packed_[(times_.size() - 1) * num_nodes_];
   for (std::size_t n = 0; n < gas.size(); ++n) {
-    double* d = &dst[(node_offset + n) * kStride];
+    double* d = dst[node_offset + n].v;
     d[0] = gas.rho_kgpm3[n];
     d[1] = gas.p_Pa[n];
     d[2] = gas.T_K[n];
@@ -31,21 +35,30 @@ void GasSnapshots::Add(double t_s, const NodalGas& gas, std::size_t node_offset,
   }
 }
 
-void GasSnapshots::Blend(double t_s, const std::int64_t* nodes, const double* w, int count, GasSample* out) const {
-  // Bracket t between snapshots k0 and k0 + 1 with weight w1 on the later one.
-  std::size_t k0 = 0;
-  double w1 = 0.0;
+void GasSnapshots::Bracket(double t_s, std::size_t* k0, double* w1) const {
+  *k0 = 0;
+  *w1 = 0.0;
   const std::size_t ns = times_.size();
   if (ns > 1 && t_s > times_.front()) {
     if (t_s >= times_.back()) {
-      k0 = ns - 1;
+      *k0 = ns - 1;
     } else {
-      k0 = static_cast<std::size_t>(std::upper_bound(times_.begin(), times_.end(), t_s) - times_.begin()) - 1;
-      w1 = (t_s - times_[k0]) / (times_[k0 + 1] - times_[k0]);
+      *k0 = static_cast<std::size_t>(std::upper_bound(times_.begin(), times_.end(), t_s) - times_.begin()) - 1;
+      *w1 = (t_s - times_[*k0]) / (times_[*k0 + 1] - times_[*k0]);
     }
   }
-  // A node's values fill one cache line: accumulate them as whole vectors
-  // (Mul then Add, never fused, so every build rounds the same way).
+}
+
+// A node's values fill one cache line: accumulate them as whole vectors
+// (Mul then Add, never fused, so every build rounds the same way). Node k
+// and its weight are nodes[k * stride], w[k * stride].
+template <class Node>
+void GasSnapshots::Accumulate(double t_s, const Node* nodes, const double* w, int count, int stride,
+                              GasSample* out) const {
+  // Bracket t between snapshots k0 and k0 + 1 with weight w1 on the later one.
+  std::size_t k0 = 0;
+  double w1 = 0.0;
+  Bracket(t_s, &k0, &w1);
   namespace hn = hwy::HWY_NAMESPACE;
   const hn::CappedTag<double, kStride> d;  // at most one node per vector
   const std::size_t lanes = hn::Lanes(d), nvec = kStride / lanes;
@@ -54,11 +67,11 @@ void GasSnapshots::Blend(double t_s, const std::int64_t* nodes, const double* w,
   for (std::size_t v = 0; v < nvec; ++v) sum[v] = hn::Zero(d);
   for (int s = 0; s < (w1 > 0 ? 2 : 1); ++s) {
     const double ws = s == 0 ? 1.0 - w1 : w1;
-    const double* base = packed_[k0 + static_cast<std::size_t>(s)].data();
+    const double* base = packed(k0 + static_cast<std::size_t>(s));
     for (int n = 0; n < count; ++n) {
-      const double* g = base + nodes[n] * kStride;
-      const auto wn = hn::Set(d, ws * w[n]);
-      for (std::size_t v = 0; v < nvec; ++v) sum[v] = hn::Add(sum[v], hn::Mul(wn, hn::LoadU(d, g + v * lanes)));
+      const double* g = base + static_cast<std::int64_t>(nodes[n * stride]) * kStride;
+      const auto wn = hn::Set(d, ws * w[n * stride]);
+      for (std::size_t v = 0; v < nvec; ++v) sum[v] = hn::Add(sum[v], hn::Mul(wn, hn::Load(d, g + v * lanes)));
     }
   }
   for (std::size_t v = 0; v < nvec; ++v) hn::Store(sum[v], d, acc + v * lanes);
@@ -67,6 +80,18 @@ void GasSnapshots::Blend(double t_s, const std::int64_t* nodes, const double* w,
   out->T_K = acc[2];
   out->a_mps = acc[3];
   out->v_air_W = {acc[4], acc[5], acc[6]};
+}
+
+void GasSnapshots::Blend(double t_s, const std::int64_t* nodes, const double* w, int count, GasSample* out) const {
+  Accumulate(t_s, nodes, w, count, 1, out);
+}
+
+// Lane by lane: a node's row is one vector already, so summing rows per lane
+// costs fewer operations than transposing them across lanes would.
+void GasSnapshots::BlendLanes(int width, const double* t_s, const int* count, const double* nodes, const double* w,
+                              GasSample* out) const {
+  for (int l = 0; l < width; ++l)
+    if (count[l] > 0) Accumulate(t_s[l], nodes + l, w + l, count[l], width, &out[l]);
 }
 
 }  // namespace dtraj

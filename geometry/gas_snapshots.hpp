@@ -14,6 +14,14 @@
 
 namespace dtraj {
 
+// Eight doubles on one 64-byte cache line: the unit of packed tables, so
+// that a node's gas state (or a batch cell's record, which a lane group
+// loads as transposed rows, LoadRows8) costs one line, never two.
+struct alignas(64) CacheRow {
+  double v[8];
+};
+static_assert(sizeof(CacheRow) == 8 * sizeof(double));
+
 class GasSnapshots {
  public:
   // Node values in one cache line: rho, p, T, a, vx, vy, vz, (unused).
@@ -27,17 +35,31 @@ class GasSnapshots {
 
   std::size_t num_snapshots() const { return times_.size(); }
   const std::vector<double>& times() const { return times_; }
-  std::size_t num_nodes() const { return packed_.empty() ? 0 : packed_[0].size() / kStride; }
-  // The packed node values of one snapshot (kStride doubles per node).
-  const double* packed(std::size_t snapshot) const { return packed_[snapshot].data(); }
+  std::size_t num_nodes() const { return num_nodes_; }
+  // The packed node values of one snapshot (kStride doubles per node); the
+  // snapshots follow each other in one array.
+  const double* packed(std::size_t snapshot) const { return packed_[snapshot * num_nodes_].v; }
 
   // sum_n w[n] g(node[n]) at time t (held constant before the first and after
   // the last snapshot); fills every GasSample member but cell_size_m.
   void Blend(double t_s, const std::int64_t* nodes, const double* w, int count, GasSample* out) const;
 
+  // Blend for a lane group of `width` lanes (the batch paths' layout): lane
+  // l blends nodes[k * width + l] (node ids as doubles) with weights
+  // w[k * width + l] for k < count[l] at time t_s[l], rounding exactly as
+  // Blend does; lanes with count 0 are left untouched. Fills what Blend fills.
+  void BlendLanes(int width, const double* t_s, const int* count, const double* nodes, const double* w,
+                  GasSample* out) const;
+
  private:
+  // The snapshots around t: k0 and the weight w1 of snapshot k0 + 1 (0: k0 alone).
+  void Bracket(double t_s, std::size_t* k0, double* w1) const;
+  template <class Node>
+  void Accumulate(double t_s, const Node* nodes, const double* w, int count, int stride, GasSample* out) const;
+
   std::vector<double> times_;
-  std::vector<std::vector<double>> packed_;  // per snapshot, kStride doubles per node
+  std::size_t num_nodes_ = 0;
+  std::vector<CacheRow> packed_;  // snapshot-major, one row per node
 };
 
 }  // namespace dtraj

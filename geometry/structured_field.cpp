@@ -244,21 +244,18 @@ void StructuredField::Serve(const StructuredLocation& loc, double t_s, GasSample
   out->cell_size_m = loc.cell_size_m;
 }
 
-// The interpolation of a lane group at its locations (served[l]): with one
-// snapshot, the corner values of all lanes are loaded as transposed rows and
-// summed in SIMD, in the scalar Blend's order.
+// The interpolation of a lane group at its locations (served[l]): the
+// corner weights of CornerNodes computed in SIMD, in its order of products,
+// then blended lane by lane (GasSnapshots::BlendLanes: a node's values are
+// one vector, so per-lane sums beat transposing the rows).
 void StructuredField::ServeLanes(const StructuredLocation* locs, const bool* served, const double* t_s,
                                  GasSample* out) const {
   using V = SimdD;
   constexpr int W = LaneTraits<V>::kWidth;
-  if (gas_.num_snapshots() != 1) {
-    for (int l = 0; l < W; ++l)
-      if (served[l]) Serve(locs[l], t_s[l], &out[l]);
-    return;
-  }
   // Per lane: local coordinates, first corner node, the node strides in j
-  // and k, planar or not; unserved lanes read node 0 with weight 0.
-  double xs[W], ys[W], zs[W], n0[W], dj[W], dk[W], planar_d[W], served_d[W];
+  // and k, planar or not; unserved lanes blend nothing.
+  double xs[W], ys[W], zs[W], n0[W], dj[W], dk[W], planar_d[W];
+  int count[W];
   for (int l = 0; l < W; ++l) {
     const StructuredLocation& loc = locs[l];
     const StructuredBlock& B = blocks_[static_cast<std::size_t>(served[l] ? loc.block : 0)];
@@ -269,38 +266,24 @@ void StructuredField::ServeLanes(const StructuredLocation* locs, const bool* ser
     dj[l] = static_cast<double>(B.ni);
     dk[l] = B.planar ? 0.0 : static_cast<double>(B.ni) * B.nj;
     planar_d[l] = B.planar ? 1.0 : 0.0;
-    served_d[l] = served[l] ? 1.0 : 0.0;
+    count[l] = served[l] ? (B.planar ? 4 : 8) : 0;
   }
   const V sxv = LoadLanes<V>(xs), syv = LoadLanes<V>(ys), szv = LoadLanes<V>(zs);
   const V n0v = LoadLanes<V>(n0), djv = LoadLanes<V>(dj), dkv = LoadLanes<V>(dk);
-  const MaskOf<V> planar = LoadLanes<V>(planar_d) > V(0.0), use = LoadLanes<V>(served_d) > V(0.0);
-  V acc[GasSnapshots::kStride];
-  for (V& a : acc) a = V(0.0);
+  const MaskOf<V> planar = LoadLanes<V>(planar_d) > V(0.0);
+  double nodes[8 * W], w[8 * W];
   for (int c = 0; c < 8; ++c) {
     const int ia = c & 1, ib = (c >> 1) & 1, id = (c >> 2) & 1;
-    // the weights of CornerNodes, in its order of products
     const V wx = ia ? sxv : V(1.0) - sxv, wy = ib ? syv : V(1.0) - syv, wz = id ? szv : V(1.0) - szv;
-    const V wc = (wx * wy) * Select(planar, V(1.0), wz);
-    // a planar cell has corners 0-3 only: the others leave the sums untouched
-    const MaskOf<V> add = use && (id == 0 ? !NoLanes<V>() : !planar);
     V node = n0v + V(static_cast<double>(ia));
     if (ib) node = node + djv;
     if (id) node = node + dkv;
-    V g[GasSnapshots::kStride];
-    LoadRows8(gas_.packed(0), ToIndex(Select(add, node, V(0.0)) * V(double(GasSnapshots::kStride))), g);
-    for (int v = 0; v < 7; ++v) acc[v] = Select(add, acc[v] + wc * g[v], acc[v]);
+    StoreLanes((wx * wy) * Select(planar, V(1.0), wz), w + c * W);  // a planar cell blends corners 0-3 alone
+    StoreLanes(node, nodes + c * W);
   }
-  double a[7][W];
-  for (int v = 0; v < 7; ++v) StoreLanes(acc[v], a[v]);
-  for (int l = 0; l < W; ++l) {
-    if (!served[l]) continue;
-    out[l].rho_kgpm3 = a[0][l];
-    out[l].p_Pa = a[1][l];
-    out[l].T_K = a[2][l];
-    out[l].a_mps = a[3][l];
-    out[l].v_air_W = {a[4][l], a[5][l], a[6][l]};
-    out[l].cell_size_m = locs[l].cell_size_m;
-  }
+  gas_.BlendLanes(W, t_s, count, nodes, w, out);
+  for (int l = 0; l < W; ++l)
+    if (served[l]) out[l].cell_size_m = locs[l].cell_size_m;
 }
 
 bool StructuredField::Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const {

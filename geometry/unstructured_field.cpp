@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+
+#include "kernel/simd_lanes.hpp"
 
 namespace dtraj {
 
@@ -13,6 +16,34 @@ namespace {
 // counts as inside: round-off at shared faces.
 constexpr double kRelTol = 1e-9;
 constexpr int kMaxWalkSteps = 1000;
+
+// The arithmetic the scalar and the batch paths share (V = double or SimdD),
+// written once so that both round alike.
+
+// How far p lies outside a face's mean plane, seen from a cell (rev: the
+// cell is the face's cr, the normal points into it).
+template <class V>
+V PlaneDistance(const Vec3<V>& n, const V& offset, const MaskOf<V>& rev, const Vec3<V>& p) {
+  const V d = Dot(n, p) - offset;
+  return Select(rev, -d, d);
+}
+
+// Barycentric coordinates (apex, face centre, A, B) of p in a fan
+// tetrahedron, all relative to the apex (p_ = p - X, f_ = F - X, ...); `ok`
+// is false where the tetrahedron is flat or inverted. Returns the smallest
+// coordinate (the first of equals, as std::min does).
+template <class V>
+V FanLambdas(const Vec3<V>& p_, const Vec3<V>& f_, const Vec3<V>& a_, const Vec3<V>& b_, V l[4], MaskOf<V>* ok) {
+  const Vec3<V> ab = Cross(a_, b_);
+  const V vol = Dot(f_, ab);
+  *ok = vol > V(0.0);
+  const V inv = V(1.0) / Select(*ok, vol, V(1.0));
+  l[1] = Dot(p_, ab) * inv, l[2] = Dot(p_, Cross(b_, f_)) * inv, l[3] = Dot(p_, Cross(f_, a_)) * inv;
+  l[0] = V(1.0) - l[1] - l[2] - l[3];
+  V m = l[0];
+  for (int k = 1; k < 4; ++k) m = Select(l[k] < m, l[k], m);
+  return m;
+}
 
 
 }  // namespace
@@ -40,20 +71,17 @@ UnstructuredField::UnstructuredField(PolyMesh mesh, GasSnapshots gas) : mesh_(st
       cell_faces_[static_cast<std::size_t>(count[static_cast<std::size_t>(mesh_.face_cr[f])]++)] = (id << 1) | 1;
   }
   // face centres, cell nodes, apexes, boxes, sizes
-  face_mid_W_.resize(nf);
+  face_plane_.resize(nf);
   for (std::size_t f = 0; f < nf; ++f) {
+    FacePlane& fp = face_plane_[f];
     Vec3d c{0, 0, 0};
     const std::int64_t b = mesh_.face_offsets[f], e = mesh_.face_offsets[f + 1];
     for (std::int64_t k = b; k < e; ++k) c = c + mesh_.p_W[static_cast<std::size_t>(mesh_.face_nodes[static_cast<std::size_t>(k)])];
-    face_mid_W_[f] = c * (1.0 / static_cast<double>(e - b));
-  }
-  face_plane_.resize(nf);
-  for (std::size_t f = 0; f < nf; ++f) {
+    fp.mid = c * (1.0 / static_cast<double>(e - b));
     const Vec3d A = FaceAreaVector(mesh_, f);
     const double area = Norm(A);
-    FacePlane& fp = face_plane_[f];
     fp.n = area > 0 ? A * (1.0 / area) : Vec3d{0, 0, 0};
-    fp.offset = Dot(fp.n, face_mid_W_[f]);
+    fp.offset = Dot(fp.n, fp.mid);
     for (std::int64_t k = mesh_.face_offsets[f]; k < mesh_.face_offsets[f + 1]; ++k)
       fp.warp = std::max(fp.warp, std::abs(Dot(fp.n, mesh_.p_W[static_cast<std::size_t>(mesh_.face_nodes[static_cast<std::size_t>(k)])]) - fp.offset));
   }
@@ -86,6 +114,36 @@ UnstructuredField::UnstructuredField(PolyMesh mesh, GasSnapshots gas) : mesh_(st
     cell_size_m_[c] = std::cbrt(std::max(metrics.volume_m3[c], 0.0));
   }
   tree_ = BoxTree(std::move(boxes));
+
+  // The batch path's packed copy of the cells it handles (see the header).
+  face_quad_.assign(4 * nf, -1.0);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const std::int64_t b = mesh_.face_offsets[f], e = mesh_.face_offsets[f + 1];
+    for (std::int64_t k = b; k < e && k < b + 4; ++k)
+      face_quad_[4 * f + static_cast<std::size_t>(k - b)] = mesh_.face_nodes[static_cast<std::size_t>(k)];
+  }
+  lane_cells_.assign(kLaneRows * nc, CacheRow{});
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::int64_t fb = cell_face_offsets_[c], fe = cell_face_offsets_[c + 1];
+    const std::int64_t nb = cell_node_offsets_[c], ne = cell_node_offsets_[c + 1];
+    bool lane = fe - fb <= kLaneFaces && ne - nb <= kLaneNodes;
+    for (std::int64_t q = fb; q < fe && lane; ++q) {
+      const std::size_t f = static_cast<std::size_t>(cell_faces_[static_cast<std::size_t>(q)] >> 1);
+      const std::int64_t b = mesh_.face_offsets[f], e = mesh_.face_offsets[f + 1];
+      lane = e - b == 3 || e - b == 4;
+      for (std::int64_t i = b; i < e && lane; ++i)
+        for (std::int64_t j = b; j < i; ++j)
+          lane = lane && mesh_.face_nodes[static_cast<std::size_t>(i)] != mesh_.face_nodes[static_cast<std::size_t>(j)];
+    }
+    double* row = lane_cells_[kLaneRows * c].v;
+    row[0] = apex_W_[c].x, row[1] = apex_W_[c].y, row[2] = apex_W_[c].z;
+    row[3] = kRelTol * cell_size_m_[c];  // Test's tolerance
+    row[4] = lane ? static_cast<double>(fe - fb) : 0.0;
+    row[5] = static_cast<double>(ne - nb);
+    if (!lane) continue;
+    for (std::int64_t q = fb; q < fe; ++q) row[8 + (q - fb)] = static_cast<double>(cell_faces_[static_cast<std::size_t>(q)]);
+    for (std::int64_t k = nb; k < ne; ++k) row[16 + (k - nb)] = cell_nodes_[static_cast<std::size_t>(k)];
+  }
 }
 
 double UnstructuredField::BestTet(const Vec3d& p, std::size_t cell, std::int64_t face, double lambda[4],
@@ -97,17 +155,12 @@ double UnstructuredField::BestTet(const Vec3d& p, std::size_t cell, std::int64_t
       cell,
       [&](std::size_t f, std::int32_t na, std::int32_t nb, const Vec3d& F, const Vec3d& A, const Vec3d& B) {
         if (best >= 0) return;  // p is inside a tetrahedron already: they do not overlap
-        const Vec3d f_ = F - X, a_ = A - X, b_ = B - X;
-        const Vec3d ab = Cross(a_, b_);
-        const double V = Dot(f_, ab);
-        if (!(V > 0)) return;
-        const double inv = 1.0 / V;
-        const double l1 = Dot(p_, ab) * inv, l2 = Dot(p_, Cross(b_, f_)) * inv, l3 = Dot(p_, Cross(f_, a_)) * inv;
-        const double l0 = 1.0 - l1 - l2 - l3;
-        const double m = std::min({l0, l1, l2, l3});
-        if (m > best) {
+        double l[4];
+        bool ok = false;
+        const double m = FanLambdas(p_, F - X, A - X, B - X, l, &ok);
+        if (ok && m > best) {
           best = m;
-          lambda[0] = l0, lambda[1] = l1, lambda[2] = l2, lambda[3] = l3;
+          lambda[0] = l[0], lambda[1] = l[1], lambda[2] = l[2], lambda[3] = l[3];
           *best_face = f, *best_a = na, *best_b = nb;
         }
       },
@@ -124,8 +177,7 @@ UnstructuredField::Probe UnstructuredField::Test(const Vec3d& p, std::int64_t ce
   for (std::int64_t q = cell_face_offsets_[c]; q < cell_face_offsets_[c + 1]; ++q) {
     const std::int64_t code = cell_faces_[static_cast<std::size_t>(q)];
     const FacePlane& fp = face_plane_[static_cast<std::size_t>(code >> 1)];
-    double d = Dot(fp.n, p) - fp.offset;
-    if (code & 1) d = -d;
+    const double d = PlaneDistance(fp.n, fp.offset, (code & 1) != 0, p);
     if (d > worst) worst = d, worst_warp = fp.warp, out.exit_face = code >> 1;
     clear = clear && d < -fp.warp - tol;
   }
@@ -152,8 +204,8 @@ void UnstructuredField::Weights(const Vec3d& p, std::int64_t cell, std::int64_t*
   for (std::int64_t q = cell_face_offsets_[c]; q < cell_face_offsets_[c + 1]; ++q) {
     const std::int64_t code = cell_faces_[static_cast<std::size_t>(q)];
     const FacePlane& fp = face_plane_[static_cast<std::size_t>(code >> 1)];
-    const double sign = (code & 1) ? -1.0 : 1.0;
-    const double dX = sign * (Dot(fp.n, X) - fp.offset), dp = sign * (Dot(fp.n, p) - fp.offset);
+    const bool rev = (code & 1) != 0;
+    const double dX = PlaneDistance(fp.n, fp.offset, rev, X), dp = PlaneDistance(fp.n, fp.offset, rev, p);
     if (dp > dX) {
       const double t = -dX / (dp - dX);
       if (t < t_min) t_min = t, exit_face = code >> 1;
@@ -184,8 +236,8 @@ void UnstructuredField::Weights(const Vec3d& p, std::int64_t cell, std::int64_t*
   *count = static_cast<int>(nn);
 }
 
-std::int64_t UnstructuredField::Walk(const Vec3d& p, std::int64_t cell) const {
-  for (int step = 0; step < kMaxWalkSteps; ++step) {
+std::int64_t UnstructuredField::Walk(const Vec3d& p, std::int64_t cell, int steps) const {
+  for (int step = 0; step < steps; ++step) {
     const Probe pr = Test(p, cell);
     if (pr.inside) return cell;
     if (pr.exit_face < 0) return -1;
@@ -210,7 +262,12 @@ std::int64_t UnstructuredField::Search(const Vec3d& p) const {
 std::int64_t UnstructuredField::Locate(const Vec3d& p_W, FieldHint* hint, std::int64_t* nodes, double* w,
                                        int* count) const {
   std::int64_t cell = -1;
-  if (hint->cell >= 0 && hint->cell < mesh_.num_cells) cell = Walk(p_W, hint->cell);
+  if (hint->cell >= 0 && hint->cell < mesh_.num_cells) cell = Walk(p_W, hint->cell, kMaxWalkSteps);
+  return Settle(p_W, cell, hint, nodes, w, count);
+}
+
+std::int64_t UnstructuredField::Settle(const Vec3d& p_W, std::int64_t cell, FieldHint* hint, std::int64_t* nodes,
+                                       double* w, int* count) const {
   if (cell < 0) cell = Search(p_W);
   if (cell < 0) return -1;
   hint->block = 0;
@@ -220,10 +277,17 @@ std::int64_t UnstructuredField::Locate(const Vec3d& p_W, FieldHint* hint, std::i
 }
 
 bool UnstructuredField::Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const {
+  std::int64_t cell = -1;
+  if (hint->cell >= 0 && hint->cell < mesh_.num_cells) cell = Walk(p_W, hint->cell, kMaxWalkSteps);
+  return SampleFrom(p_W, t_s, cell, hint, out);
+}
+
+bool UnstructuredField::SampleFrom(const Vec3d& p_W, double t_s, std::int64_t walked, FieldHint* hint,
+                                   GasSample* out) const {
   std::int64_t nodes[kMaxCellNodes];
   double w[kMaxCellNodes];
   int count = 0;
-  const std::int64_t cell = Locate(p_W, hint, nodes, w, &count);
+  const std::int64_t cell = Settle(p_W, walked, hint, nodes, w, &count);
   if (cell < 0) return false;
   gas_.Blend(t_s, nodes, w, count, out);
   out->cell_size_m = cell_size_m_[static_cast<std::size_t>(cell)];
@@ -232,8 +296,196 @@ bool UnstructuredField::Sample(const Vec3d& p_W, double t_s, FieldHint* hint, Ga
 
 void UnstructuredField::SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
                                     FieldHint* hints, GasSample* out, bool* inside) const {
-  for (int i = 0; i < n; ++i)
+  constexpr int W = LaneTraits<SimdD>::kWidth;
+  int first = 0;
+  for (; W > 1 && first + W <= n; first += W)
+    SampleGroup(x_W + first, y_W + first, z_W + first, t_s + first, hints + first, out + first, inside + first);
+  for (int i = first; i < n; ++i)
     inside[i] = UnstructuredField::Sample({x_W[i], y_W[i], z_W[i]}, t_s[i], &hints[i], &out[i]);
 }
 
+// The batch path for one lane group. Each round tests every walking lane
+// against its cell's face planes in SIMD (Test's arithmetic, face by face in
+// the cell's order): a lane plainly inside is found, one plainly outside
+// moves across the face it violates most, as Walk moves; for found lanes
+// the same loop finds the face Weights' ray leaves by. The weights (the fan
+// tetrahedra of that face, spread over the cell's nodes) and the blend run
+// in SIMD too. Lanes that need more (a warped face's slab, the boundary, a
+// larger cell, more rounds, the all-faces tetrahedron search) go on where
+// they are on the scalar path, which continues exactly as Sample would.
+void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const double* z_W, const double* t_s,
+                                    FieldHint* hints, GasSample* out, bool* inside) const {
+  using V = SimdD;
+  using M = MaskOf<V>;
+  constexpr int W = LaneTraits<V>::kWidth;
+  constexpr int kRounds = 3;
+  const double* cells = lane_cells_[0].v;
+  const double* planes = &face_plane_[0].n.x;
+  static_assert(sizeof(FacePlane) == 8 * sizeof(double) && offsetof(FacePlane, mid) == 5 * sizeof(double));
+  static_assert(sizeof(Vec3d) == 3 * sizeof(double));
+  constexpr double kRow = 8.0 * kLaneRows, kPlane = 8.0;
+
+  // A lane's state: walking (in a batch cell), found, or handed to the scalar path
+  // (`resume`: the walk's cell and steps left there; -1: the whole lookup).
+  std::int64_t cell[W], resume[W];
+  int steps_left[W];
+  bool walking[W], found[W] = {};
+  double cell_d[W], walk_d[W];
+  bool any = false;
+  for (int l = 0; l < W; ++l) {
+    const std::int64_t c = hints[l].cell;
+    const bool hinted = c >= 0 && c < mesh_.num_cells;
+    walking[l] = hinted && std::isfinite(x_W[l]) && std::isfinite(y_W[l]) && std::isfinite(z_W[l]) &&
+                 lane_cells_[kLaneRows * static_cast<std::size_t>(c)].v[4] > 0;
+    cell[l] = walking[l] ? c : 0;
+    resume[l] = hinted ? c : -1;
+    steps_left[l] = kMaxWalkSteps;
+    any = any || walking[l];
+  }
+  const Vec3<V> p{LoadLanes<V>(x_W), LoadLanes<V>(y_W), LoadLanes<V>(z_W)};
+  // kept from the round a lane is found in: its cell, apex, and Weights' exit face
+  V cell_f(0.0), ray_code(-1.0);
+  Vec3<V> X_f{V(0.0), V(0.0), V(0.0)}, F_f{V(0.0), V(0.0), V(0.0)};
+  M found_m = NoLanes<V>();
+  for (int round = 0; round < kRounds && any; ++round) {
+    for (int l = 0; l < W; ++l) cell_d[l] = static_cast<double>(cell[l]), walk_d[l] = walking[l] ? 1.0 : 0.0;
+    const V cv = LoadLanes<V>(cell_d);
+    const M active = LoadLanes<V>(walk_d) > V(0.0);
+    V head[8], codes[8];
+    LoadRows8(cells, ToIndex(cv * V(kRow)), head);
+    LoadRows8(cells, ToIndex(cv * V(kRow) + V(8.0)), codes);
+    const Vec3<V> X{head[0], head[1], head[2]};
+    const V tol = head[3], nf = head[4];
+    // Test, and Weights' ray from the apex through p
+    V worst(-1e300), worst_warp(0.0), worst_code(0.0), t_min(1e300), exit_code(-1.0);
+    Vec3<V> F{V(0.0), V(0.0), V(0.0)};
+    M clear = active;
+    for (int q = 0; q < kLaneFaces; ++q) {
+      const M valid = active && V(static_cast<double>(q)) < nf;
+      const V code = Select(valid, codes[q], V(0.0));
+      const V face = Floor(code * V(0.5));
+      const M rev = code - face - face > V(0.0);
+      V fp[8];
+      LoadRows8(planes, ToIndex(face * V(kPlane)), fp);
+      const Vec3<V> n{fp[0], fp[1], fp[2]};
+      const V d = PlaneDistance(n, fp[3], rev, p);
+      const M worse = valid && d > worst;
+      worst = Select(worse, d, worst), worst_warp = Select(worse, fp[4], worst_warp);
+      worst_code = Select(worse, code, worst_code);
+      clear = clear && (!valid || d < -fp[4] - tol);
+      const V dX = PlaneDistance(n, fp[3], rev, X);
+      const M ahead = valid && d > dX;
+      const V t = -dX / Select(ahead, d - dX, V(1.0));
+      const M first = ahead && t < t_min;
+      t_min = Select(first, t, t_min), exit_code = Select(first, code, exit_code);
+      F = Select(first, Vec3<V>{fp[5], fp[6], fp[7]}, F);
+    }
+    const M in = clear, out_plain = active && !clear && worst > worst_warp + tol;
+    cell_f = Select(in, cv, cell_f), ray_code = Select(in, exit_code, ray_code);
+    X_f = Select(in, X, X_f), F_f = Select(in, F, F_f);
+    found_m = found_m || in;
+    double in_d[W], out_d[W], worst_d[W];
+    StoreLanes(Select(in, V(1.0), V(0.0)), in_d);
+    StoreLanes(Select(out_plain, V(1.0), V(0.0)), out_d);
+    StoreLanes(worst_code, worst_d);
+    any = false;
+    for (int l = 0; l < W; ++l) {
+      if (!walking[l]) continue;
+      walking[l] = false;
+      if (in_d[l] != 0.0) {
+        found[l] = true;
+        continue;
+      }
+      resume[l] = cell[l];  // a warped face's slab: Test's tetrahedra decide
+      if (out_d[l] == 0.0) continue;
+      // Walk's move
+      const std::size_t f = static_cast<std::size_t>(static_cast<std::int64_t>(worst_d[l]) >> 1);
+      const std::int64_t next = mesh_.face_cl[f] == cell[l] ? mesh_.face_cr[f] : mesh_.face_cl[f];
+      --steps_left[l];
+      resume[l] = next;  // -1 at the boundary: the search decides
+      if (next < 0) continue;
+      cell[l] = next;
+      walking[l] = round + 1 < kRounds && lane_cells_[kLaneRows * static_cast<std::size_t>(next)].v[4] > 0;
+      any = any || walking[l];
+    }
+  }
+
+  // Weights for the found lanes: the fan tetrahedra of the exit face (BestTet
+  // on one face), then the spread over the cell's nodes.
+  M ok = found_m && ray_code >= V(0.0);  // else BestTet over every face: the scalar Weights
+  const V exit_code = Select(ok, ray_code, V(0.0)), face = Floor(exit_code * V(0.5));
+  const M rev = exit_code - face - face > V(0.0);
+  V quad[4];
+  Vec3<V> rel[4];  // the face's nodes relative to the apex
+  for (int j = 0; j < 4; ++j) {
+    quad[j] = Gather(face_quad_.data(), ToIndex(face * V(4.0) + V(static_cast<double>(j))));
+    const IndexOf<V> at = ToIndex(Select(quad[j] >= V(0.0), quad[j], quad[0]) * V(3.0));
+    const Vec3<V> P{Gather(&mesh_.p_W[0].x, at), Gather(&mesh_.p_W[0].y, at), Gather(&mesh_.p_W[0].z, at)};
+    rel[j] = P - X_f;
+  }
+  const M quad4 = quad[3] >= V(0.0);
+  const V nfn = Select(quad4, V(4.0), V(3.0));
+  const Vec3<V> p_ = p - X_f, f_ = F_f - X_f;
+  V best(-1e300), bl[4] = {V(1.0), V(0.0), V(0.0), V(0.0)}, best_a(-1.0), best_b(-1.0);
+  for (int t = 0; t < 4; ++t) {
+    // fan t: edge node t -> node t + 1 (cyclic) of the face, reversed for its cr
+    const M fan = ok && (t < 3 ? !NoLanes<V>() : quad4);
+    V na = quad[t], nb;
+    Vec3<V> A = rel[t], B;
+    if (t == 2) {
+      nb = Select(quad4, quad[3], quad[0]), B = Select(quad4, rel[3], rel[0]);
+    } else {
+      nb = quad[(t + 1) % 4], B = rel[(t + 1) % 4];
+    }
+    const V sa = na;
+    const Vec3<V> sA = A;
+    na = Select(rev, nb, na), nb = Select(rev, sa, nb);
+    A = Select(rev, B, A), B = Select(rev, sA, B);
+    V l[4];
+    M vol_ok = NoLanes<V>();
+    const V m = FanLambdas(p_, f_, A, B, l, &vol_ok);
+    const M better = fan && !(best >= V(0.0)) && vol_ok && m > best;
+    best = Select(better, m, best);
+    for (int k = 0; k < 4; ++k) bl[k] = Select(better, l[k], bl[k]);
+    best_a = Select(better, na, best_a), best_b = Select(better, nb, best_b);
+  }
+  ok = ok && best >= V(-kRelTol);  // else BestTet over every face, as above
+  V cell_nodes[8];
+  LoadRows8(cells, ToIndex(cell_f * V(kRow) + V(16.0)), cell_nodes);
+  V head[8];
+  LoadRows8(cells, ToIndex(cell_f * V(kRow)), head);
+  const V nn = head[5], w_apex = bl[0] / nn, w_mid = bl[1] / nfn;
+  double nodes[kLaneNodes * W], w[kLaneNodes * W];
+  for (int k = 0; k < kLaneNodes; ++k) {
+    const V id = cell_nodes[k];
+    const M on_face = id == quad[0] || id == quad[1] || id == quad[2] || id == quad[3];
+    V wk = w_apex;
+    wk = Select(on_face, wk + w_mid, wk);
+    wk = Select(id == best_a, wk + bl[2], wk);
+    wk = Select(id == best_b, wk + bl[3], wk);
+    StoreLanes(Select(ok, id, V(0.0)), nodes + k * W);
+    StoreLanes(Select(ok, wk, V(0.0)), w + k * W);
+  }
+  double ok_d[W], nn_d[W];
+  StoreLanes(Select(ok, V(1.0), V(0.0)), ok_d);
+  StoreLanes(nn, nn_d);
+  int count[W];
+  for (int l = 0; l < W; ++l) count[l] = ok_d[l] != 0.0 ? static_cast<int>(nn_d[l]) : 0;
+  gas_.BlendLanes(W, t_s, count, nodes, w, out);
+  for (int l = 0; l < W; ++l) {
+    const Vec3d pl{x_W[l], y_W[l], z_W[l]};
+    if (count[l] > 0) {
+      hints[l].block = 0;
+      hints[l].cell = cell[l];
+      out[l].cell_size_m = cell_size_m_[static_cast<std::size_t>(cell[l])];
+      inside[l] = true;
+    } else if (found[l]) {
+      inside[l] = SampleFrom(pl, t_s[l], cell[l], &hints[l], &out[l]);
+    } else if (resume[l] >= 0) {
+      inside[l] = SampleFrom(pl, t_s[l], Walk(pl, resume[l], steps_left[l]), &hints[l], &out[l]);
+    } else {
+      inside[l] = SampleFrom(pl, t_s[l], -1, &hints[l], &out[l]);
+    }
+  }
+}
 }  // namespace dtraj

@@ -15,6 +15,13 @@
 // warp (how far its nodes stray from that plane), and a point farther than
 // the warp from every plane is decided by the planes alone; only points in
 // a warped face's slab are decided by the exact tetrahedra.
+//
+// The batch interface (SampleLanes) runs that test, the walk's moves and the
+// interpolation weights for a lane group in SIMD, on a packed copy of the
+// cells of at most kLaneFaces faces (every Loci element shape), with the
+// scalar path's arithmetic (the same templates), so every lane gets the bits
+// Sample gives it; lanes that reach a warped face's slab, the boundary or a
+// larger cell finish on the scalar path.
 #pragma once
 
 #include <cstdint>
@@ -53,11 +60,18 @@ class UnstructuredField final : public FlowField {
     bool inside = false;
     std::int64_t exit_face = -1;  // outside: the face to walk across
   };
-  // Mean plane of a face: unit normal (right-hand, out of cl), offset, warp.
-  struct FacePlane {
+  // Mean plane of a face: unit normal (right-hand, out of cl), offset, warp;
+  // and the mean of its nodes (the fan centre). One cache line, which the
+  // batch path loads as a row of 8 doubles.
+  struct alignas(64) FacePlane {
     Vec3d n;
     double offset = 0, warp = 0;
+    Vec3d mid;
   };
+  // The batch path's cells: at most kLaneFaces faces of 3 or 4 distinct
+  // nodes, at most kLaneNodes nodes.
+  static constexpr int kLaneFaces = 6, kLaneNodes = 8;
+  static constexpr int kLaneRows = 3;  // CacheRows per cell in lane_cells_
   // The barycentric coordinates (apex, face centre, A, B) of p in the best
   // tetrahedron of the given face (or of every face with face = -1); returns
   // the smallest of the four.
@@ -79,13 +93,22 @@ class UnstructuredField final : public FlowField {
         std::int32_t na = mesh_.face_nodes[static_cast<std::size_t>(k)];
         std::int32_t nb = mesh_.face_nodes[static_cast<std::size_t>(k + 1 < e ? k + 1 : b)];
         if (reversed) std::swap(na, nb);
-        fn(f, na, nb, face_mid_W_[f], mesh_.p_W[static_cast<std::size_t>(na)], mesh_.p_W[static_cast<std::size_t>(nb)]);
+        fn(f, na, nb, face_plane_[f].mid, mesh_.p_W[static_cast<std::size_t>(na)], mesh_.p_W[static_cast<std::size_t>(nb)]);
       }
     }
   }
   void Weights(const Vec3d& p, std::int64_t cell, std::int64_t* nodes, double* w, int* count) const;
-  std::int64_t Walk(const Vec3d& p, std::int64_t cell) const;
+  // The walk from `cell`, at most `steps` cells; -1 where it leaves the mesh or does not settle.
+  std::int64_t Walk(const Vec3d& p, std::int64_t cell, int steps) const;
   std::int64_t Search(const Vec3d& p) const;
+  // Locate's end: the walk's cell, or the search's where the walk failed.
+  std::int64_t Settle(const Vec3d& p, std::int64_t cell, FieldHint* hint, std::int64_t* nodes, double* w,
+                      int* count) const;
+  // Sample from the walk's result `cell` (-1: it failed).
+  bool SampleFrom(const Vec3d& p, double t_s, std::int64_t cell, FieldHint* hint, GasSample* out) const;
+  // One lane group of the batch path (SimdD's width).
+  void SampleGroup(const double* x_W, const double* y_W, const double* z_W, const double* t_s, FieldHint* hints,
+                   GasSample* out, bool* inside) const;
 
   PolyMesh mesh_;
   std::vector<std::int64_t> cell_face_offsets_;
@@ -93,9 +116,13 @@ class UnstructuredField final : public FlowField {
   std::vector<std::int64_t> cell_node_offsets_;
   std::vector<std::int32_t> cell_nodes_;
   std::vector<Vec3d> apex_W_;     // mean of each cell's nodes
-  std::vector<Vec3d> face_mid_W_; // mean of each face's nodes
   std::vector<FacePlane> face_plane_;
   std::vector<double> cell_size_m_;
+  // The batch path's packed cells, kLaneRows rows each: (apex x, y, z, test
+  // tolerance, faces (0: not a batch cell), nodes, -, -), (face codes of
+  // cell_faces_ as doubles, in its order), (node ids of cell_nodes_ as doubles).
+  std::vector<CacheRow> lane_cells_;
+  std::vector<double> face_quad_;  // per face: its 3 or 4 node ids (-1 after a triangle's), as doubles
   BoxTree tree_;
   GasSnapshots gas_;
 };

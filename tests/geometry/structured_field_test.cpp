@@ -271,6 +271,47 @@ TEST_CASE("structured field: snapshots are interpolated linearly in time and hel
   CHECK(g.T_K == doctest::Approx(400.0).epsilon(1e-14));
 }
 
+TEST_CASE("structured field: the batch interface blends snapshots at each lane's time with the scalar bits") {
+  StructuredBlock b = DistortedBlock(7, 7, 7, 0.35);
+  const std::size_t n = b.num_nodes();
+  GasSnapshots s;
+  for (int k = 0; k < 3; ++k) {
+    LinearGas lin;
+    lin.rho0 += 0.2 * k, lin.v0.y += 3.0 * k, lin.grad_p.x -= 10.0 * k;
+    s.Add(0.5 * k, lin.At(b.p_W), 0, n);
+  }
+  const StructuredField f({std::move(b)}, std::move(s));
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(0.05, 2.0), time(-0.3, 1.4), step(-0.03, 0.03);
+  constexpr int kN = 21;
+  double x[kN], y[kN], z[kN], t[kN];
+  FieldHint hb[kN], hs[kN];
+  for (int i = 0; i < kN; ++i) {
+    const Vec3d p = test::Distort(u(rng), u(rng), u(rng));
+    x[i] = p.x, y[i] = p.y, z[i] = p.z;
+  }
+  int served = 0;
+  for (int pass = 0; pass < 20; ++pass) {
+    for (int i = 0; i < kN; ++i) t[i] = i % 4 == 0 ? 0.5 : time(rng);  // some at a snapshot, some outside the span
+    GasSample gb[kN], gs[kN];
+    bool ib[kN];
+    f.SampleLanes(kN, x, y, z, t, hb, gb, ib);
+    for (int i = 0; i < kN; ++i) {
+      REQUIRE(ib[i] == f.Sample({x[i], y[i], z[i]}, t[i], &hs[i], &gs[i]));
+      if (!ib[i]) continue;
+      ++served;
+      CHECK(gb[i].rho_kgpm3 == gs[i].rho_kgpm3);
+      CHECK(gb[i].p_Pa == gs[i].p_Pa);
+      CHECK(gb[i].T_K == gs[i].T_K);
+      CHECK(gb[i].a_mps == gs[i].a_mps);
+      CHECK(gb[i].v_air_W.y == gs[i].v_air_W.y);
+      CHECK(gb[i].cell_size_m == gs[i].cell_size_m);
+    }
+    for (int i = 0; i < kN; ++i) x[i] += step(rng), y[i] += step(rng), z[i] += step(rng);
+  }
+  CHECK(served > 300);
+}
+
 TEST_CASE("structured field: the cell size follows the local grid spacing") {
   const StructuredField f = LinearField(LinearGas{}, 9, 0.25);
   FieldHint h;

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <random>
 
 #include "support/grids.hpp"
@@ -101,6 +103,126 @@ TEST_CASE("unstructured field: a non-convex domain is searched past its boundary
   REQUIRE(f.Sample({1.8, 0.2, 1.0}, 0, &h, &g));  // one arm
   REQUIRE(f.Sample({0.2, 1.8, 1.0}, 0, &h, &g));  // the other: the straight walk exits the mesh
   CHECK_FALSE(f.Sample({1.5, 1.5, 1.0}, 0, &h, &g));  // the missing quadrant
+}
+
+bool SameBits(const GasSample& a, const GasSample& b) {
+  const double va[] = {a.rho_kgpm3, a.p_Pa, a.T_K, a.a_mps, a.v_air_W.x, a.v_air_W.y, a.v_air_W.z, a.cell_size_m};
+  const double vb[] = {b.rho_kgpm3, b.p_Pa, b.T_K, b.a_mps, b.v_air_W.x, b.v_air_W.y, b.v_air_W.z, b.cell_size_m};
+  return std::memcmp(va, vb, sizeof va) == 0;
+}
+
+// Lanes moving through `f` by steps of `step` (most stay in their cell when
+// it is small, they cross cells when it is not, some leave the mesh and
+// come back), asked through the batch interface and one by one with hints
+// of their own: every lane must get the same answer, bits and hint.
+// Returns the number of lookups served.
+int CheckBatchEqualsScalar(const UnstructuredField& f, double step, int passes, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-0.2, 2.2), v(-1, 1), t01(-0.5, 2.5);
+  std::uniform_int_distribution<std::int64_t> cell(0, f.mesh().num_cells - 1);
+  constexpr int kN = 43;  // a few SIMD groups and a scalar tail
+  double x[kN], y[kN], z[kN], t[kN];
+  FieldHint hb[kN], hs[kN];
+  for (int i = 0; i < kN; ++i) {
+    const Vec3d p = test::Distort(u(rng), u(rng), u(rng));
+    x[i] = p.x, y[i] = p.y, z[i] = p.z, t[i] = t01(rng);
+  }
+  int served = 0;
+  for (int pass = 0; pass < passes; ++pass) {
+    if (pass % 7 == 3) {
+      // wrong and empty hints, for both paths alike
+      for (int i = 0; i < kN; i += 3) hb[i] = hs[i] = FieldHint{0, cell(rng)};
+      for (int i = 1; i < kN; i += 5) hb[i] = hs[i] = FieldHint{};
+      hb[2] = hs[2] = FieldHint{0, f.mesh().num_cells + 5};  // out of range
+    }
+    if (pass == passes / 2) x[5] = std::numeric_limits<double>::quiet_NaN();  // a lane gone bad
+    GasSample gb[kN], gs[kN];
+    bool ib[kN], is[kN];
+    f.SampleLanes(kN, x, y, z, t, hb, gb, ib);
+    for (int i = 0; i < kN; ++i) is[i] = f.Sample({x[i], y[i], z[i]}, t[i], &hs[i], &gs[i]);
+    for (int i = 0; i < kN; ++i) {
+      CAPTURE(pass);
+      CAPTURE(i);
+      REQUIRE(ib[i] == is[i]);
+      CHECK(hb[i].cell == hs[i].cell);
+      served += ib[i];
+      if (ib[i]) CHECK(SameBits(gb[i], gs[i]));
+    }
+    // a step, reflected back into the mesh's neighbourhood
+    auto move = [&](double& c) {
+      c += step * v(rng);
+      if (!std::isfinite(c)) c = 1.0;
+      if (c < -0.3) c = -0.6 - c;
+      if (c > 2.3) c = 4.6 - c;
+    };
+    for (int i = 0; i < kN; ++i) move(x[i]), move(y[i]), move(z[i]), t[i] += 0.05;
+  }
+  return served;
+}
+
+TEST_CASE("unstructured field: the batch interface gives every lane the bits of the scalar lookup") {
+  const LinearGas lin;
+  for (const bool tets : {false, true}) {
+    CAPTURE(tets);
+    PolyMesh m = test::MixedMesh(4, 0.5, tets);
+    // three snapshots: lanes at different times blend different pairs
+    GasSnapshots s;
+    for (int k = 0; k < 3; ++k) {
+      LinearGas at = lin;
+      at.rho0 += 0.1 * k, at.v0.x -= 2.0 * k, at.grad_T.z += 0.5 * k;
+      const NodalGas g = at.At(m.p_W);
+      s.Add(1.0 * k, g, 0, g.size());
+    }
+    const UnstructuredField f(std::move(m), std::move(s));
+    const int stay = CheckBatchEqualsScalar(f, 0.01, 60, 31);  // most lanes stay in their cell
+    const int cross = CheckBatchEqualsScalar(f, 0.3, 60, 32);  // most cross one or more cells
+    std::printf("unstructured batch (%s): %d and %d lookups served\n", tets ? "tets" : "mixed", stay, cross);
+    CHECK(stay > 1000);
+    CHECK(cross > 1000);
+  }
+}
+
+TEST_CASE("unstructured field: cells too large for the batch path are served by its scalar fallback") {
+  // One polyhedron of 10 faces (a hexagonal prism: 12 nodes) amid hexahedra.
+  std::vector<Vec3d> nodes;
+  std::vector<test::Element> hexes;
+  auto id = [](int i, int j, int k) { return i + 4 * (j + 4 * k); };
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) nodes.push_back(test::Distort(i * 0.5, j * 0.5, k * 0.5));
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i)
+        hexes.push_back({test::Shape::kHex,
+                         {id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
+                          id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)}});
+  PolyMesh m = test::BuildPolyMesh(nodes, hexes);
+  // Merge the two hexahedra at the centre column (cells 13 and 22) into one cell of 10 faces.
+  const std::int32_t keep = 13, gone = 22;
+  std::vector<std::int64_t> offsets{0};
+  std::vector<std::int32_t> fnodes, cl, cr;
+  for (std::size_t f = 0; f < m.num_faces(); ++f) {
+    std::int32_t a = m.face_cl[f], b = m.face_cr[f];
+    if ((a == keep && b == gone) || (a == gone && b == keep)) continue;  // the shared face disappears
+    if (a == gone) a = keep;
+    if (b == gone) b = keep;
+    for (std::int64_t k = m.face_offsets[f]; k < m.face_offsets[f + 1]; ++k) fnodes.push_back(m.face_nodes[static_cast<std::size_t>(k)]);
+    offsets.push_back(static_cast<std::int64_t>(fnodes.size()));
+    cl.push_back(a > gone ? a - 1 : a);
+    cr.push_back(b > gone ? b - 1 : b);
+  }
+  m.face_offsets = offsets, m.face_nodes = fnodes, m.face_cl = cl, m.face_cr = cr;
+  m.num_cells -= 1;
+  const UnstructuredField f = MakeField(std::move(m), LinearGas{});
+  const int served = CheckBatchEqualsScalar(f, 0.05, 40, 33);
+  CHECK(served > 300);
+  // the merged cell serves the linear field exactly
+  FieldHint h;
+  GasSample g;
+  const Vec3d x = test::Distort(0.75, 0.75, 1.0);
+  REQUIRE(f.Sample(x, 0, &h, &g));
+  CHECK(h.cell == keep);
+  CHECK(LinearGas{}.Error(g, x) < 1e-10);
 }
 
 }  // namespace
