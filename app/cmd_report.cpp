@@ -41,14 +41,16 @@ int Report(const ReportOptions& opt) {
   if (!fs::is_regular_file(script, ec))
     throw std::runtime_error(script + ": the report script is missing (set DTRAJ_REPORT_SCRIPT to report/dtraj_report.py)");
 
-  std::vector<std::string> args = {opt.python, script, opt.out_dir};
+  std::string python = opt.python;
+  if (python.empty()) python = fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3";
+  std::vector<std::string> args = {python, script, opt.out_dir};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, opt.python.c_str(), nullptr, nullptr, argv.data(), environ);
+  const int rc = posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ);
   if (rc != 0)
-    throw std::runtime_error("cannot start " + opt.python + ": " + std::strerror(rc) +
+    throw std::runtime_error("cannot start " + python + ": " + std::strerror(rc) +
                              " (the report needs Python 3 with matplotlib: scripts/setup.sh installs python3-matplotlib)");
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {

@@ -23,7 +23,7 @@ int RunCase(const RunOptions& opt);
 // outputs, drawn by report/dtraj_report.py (matplotlib).
 struct ReportOptions {
   std::string out_dir;
-  std::string python = "python3";
+  std::string python;  // empty: Debian's /usr/bin/python3 (where python3-matplotlib installs), else python3 on PATH
 };
 int Report(const ReportOptions& opt);
 

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   CLI::App* report_cmd =
       app.add_subcommand("report", "Draw the plots and the HTML page of a run's outputs (OUTDIR/report/)");
   report_cmd->add_option("outdir", report.out_dir, "The run's output folder (with summary.csv)")->required();
-  report_cmd->add_option("--python", report.python, "Python 3 interpreter with matplotlib (default: python3)");
+  report_cmd->add_option("--python", report.python, "Python 3 interpreter with matplotlib (default: /usr/bin/python3, else python3)");
 
   CLI::App* aero_cmd = app.add_subcommand("aero", "Aero coefficient databases (docs/aero_format.md)");
   aero_cmd->require_subcommand(1);

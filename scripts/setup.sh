@@ -18,6 +18,7 @@ packages=(
   doctest-dev                         # unit tests
   libhdf5-dev                         # HDF5 C library: Loci grids/solutions, the ensemble summary
   nlohmann-json3-dev                  # JSON: ParaView .p3d meta files of Plot3D time series
+  python3-matplotlib python3-numpy    # `dtraj report` plots; the launch-pad demo's generator
 )
 
 missing=()
