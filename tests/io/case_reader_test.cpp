@@ -640,4 +640,34 @@ TEST_CASE("io case: several debris classes share one aero file") {
              {"debris[2].name", "already exists"});
 }
 
+TEST_CASE("io case: [statistics] zones, bins and envelope stations") {
+  const Fixture f;
+  const std::string base = kDebris + kInitial;
+  const Case c = f.Read(base + "[statistics]\nbin = 2.5\nenvelope_step = 4.0\nenvelope_stations = 12\n"
+                               "[[statistics.zones]]\nname = \"far\"\nsurface = \"ground\"\n"
+                               "min = [10.0, -5.0, -1.0]\nmax = [50.0, 5.0, 1.0]\n");
+  CHECK(c.statistics.enabled);
+  CHECK(c.statistics.bin_m == 2.5);
+  CHECK(c.statistics.envelope_step_m == 4.0);
+  CHECK(c.statistics.envelope_stations == 12);
+  REQUIRE(c.statistics.zones.size() == 1);
+  CHECK(c.statistics.zones[0].surface == -1);
+  CHECK(c.statistics.zones[0].max_W.x == 50.0);
+  const Case d = f.Read(base);  // defaults: on, automatic bins and spacing
+  CHECK(d.statistics.enabled);
+  CHECK(d.statistics.bin_m == 0.0);
+  CHECK(d.statistics.envelope_stations == 50);
+  CHECK(d.output.paraview);
+  CHECK(d.output.animation_dt_s == 0.1);
+
+  const std::string zone = "[[statistics.zones]]\nname = \"z\"\n";
+  CheckError(f, base + "[statistics]\n" + zone + "surface = \"deck\"\nmin = [0, 0, 0]\nmax = [1, 1, 1]\n",
+             "surface = \"deck\"", {"unknown surface", "deck", "ground"});
+  CheckError(f, base + "[statistics]\n" + zone + "surface = \"ground\"\nmin = [0, 0, 0]\nmax = [1, -1, 1]\n",
+             "max = [1, -1, 1]", {"max >= min"});
+  CheckError(f, base + "[statistics]\nenvelope_stations = 0\n", "envelope_stations", {"from 1 to 100000"});
+  CheckError(f, base + "[statistics]\nbins = 2\n", "bins", {"bins"});
+  CheckError(f, base + "[output]\nanimation_dt = -1\n", "animation_dt", {"> 0"});
+}
+
 }  // namespace dtraj::test

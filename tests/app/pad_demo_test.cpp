@@ -1,0 +1,81 @@
+// The launch-pad demo (examples/pad, what scripts/run.sh runs) at reduced
+// size: the run, its statistics and ParaView files; and its generator
+// reproduces the bundled files byte for byte.
+#include <doctest/doctest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "io/csv_table.hpp"
+#include "support/cli.hpp"
+#include "support/temp_dir.hpp"
+#include "support/vtp.hpp"
+
+namespace dtraj::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kPad = std::string(DTRAJ_SOURCE_DIR) + "/examples/pad";
+
+bool Has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+
+TEST_CASE("app pad demo: 300 samples give statistics, events and ParaView files that read back") {
+  TempDir dir;
+  const Result r = Dtraj(dir, "run " + Quote(kPad + "/case.toml") + " --samples 300 --out " + Quote(dir / "out"));
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  CHECK_FALSE(Has(r.err, "warning"));  // the generated field passes the free-stream check
+  CHECK(Has(r.out, "300 samples of 3 releases"));
+  CHECK(Has(r.out, "probabilities (95 % Wilson intervals, 300 samples)"));
+  CHECK(Has(r.out, "zone  launch_mount"));
+
+  // every sample is accounted for once in the end reasons, and the vehicle
+  // strikes of the probabilities are the target ends of the summary
+  const CsvTable summary = CsvTable::Read(dir / "out/summary.csv");
+  CHECK(summary.rows().size() == 300);
+  const int reason = summary.Find("end_reason");
+  std::size_t strikes = 0;
+  for (const CsvTable::Row& row : summary.rows()) strikes += row.fields[static_cast<std::size_t>(reason)] == "target";
+  const CsvTable p = CsvTable::Read(dir / "out/statistics/probabilities.csv");
+  bool found = false;
+  for (const CsvTable::Row& row : p.rows()) {
+    if (row.fields[0] == "all" && row.fields[2] == "hit" && row.fields[3] == "vehicle") {
+      found = true;
+      CHECK(*p.Number(row, 4) == static_cast<double>(strikes));
+      CHECK(*p.Number(row, 7) <= *p.Number(row, 6));
+      CHECK(*p.Number(row, 6) <= *p.Number(row, 8));
+    }
+  }
+  CHECK(found);
+  for (const char* f : {"envelope.csv", "impact_planes.csv", "impacts_ground.csv", "impacts_deck.csv", "statistics.h5"})
+    CHECK_MESSAGE(fs::exists(dir / (std::string("out/statistics/") + f)), f);
+
+  const Vtp scene = ParseVtp(ReadText(dir / "out/paraview/scene.vtp"));
+  CHECK(scene.polys > 100);
+  const Vtp tracks = ParseVtp(ReadText(dir / "out/paraview/trajectories.vtp"));
+  CHECK(tracks.lines == 30);  // [output] history_samples
+  CHECK(tracks.at("Points/Points").size() == static_cast<std::size_t>(3 * tracks.points));
+  for (double i : tracks.at("Lines/connectivity")) CHECK(i < static_cast<double>(tracks.points));
+  const Vtp impacts = ParseVtp(ReadText(dir / "out/paraview/impacts.vtp"));
+  CHECK(impacts.verts > 0);
+  CHECK(Has(ReadText(dir / "out/paraview/bodies.pvd"), "bodies/bodies_0000.vtp"));
+}
+
+TEST_CASE("app pad demo: make_pad.py reproduces the bundled scene, field and aero files") {
+  if (!fs::exists("/usr/bin/python3")) {
+    MESSAGE("no /usr/bin/python3: skipped (scripts/setup.sh installs it)");
+    return;
+  }
+  TempDir dir;
+  const std::string cmd = "/usr/bin/python3 " + Quote(kPad + "/make_pad.py") + " " + Quote(dir.path().string()) +
+                          " >" + Quote(dir / "log.txt") + " 2>&1";
+  REQUIRE_MESSAGE(std::system(cmd.c_str()) == 0, ReadText(dir / "log.txt"));
+  for (const char* f : {"deck.obj", "tower.obj", "vehicle.obj", "flow.xyz", "flow.q", "foam_plate.aero"}) {
+    CAPTURE(f);
+    CHECK(ReadText(dir / f) == ReadText(kPad + "/" + f));
+  }
+}
+
+}  // namespace
+}  // namespace dtraj::test
