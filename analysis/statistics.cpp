@@ -49,7 +49,8 @@ ImpactDensity Bin(const StatisticsInput& in, const std::string& name, const std:
     u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u);
     v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
   }
-  const double extent = std::max({u_hi - u_lo, v_hi - v_lo, 1e-3});
+  // at least 1 m across: a lone impact gets a readable bin, not a point
+  const double extent = std::max({u_hi - u_lo, v_hi - v_lo, 1.0});
   double bin = in.bin_m > 0 ? in.bin_m : NiceCeil(extent / kAutoBins);
   if (extent / bin > kMaxBins - 1) bin = NiceCeil(extent / (kMaxBins - 1));
   d.bin_m = bin;
