@@ -239,6 +239,8 @@ EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
   EnsembleStatistics out;
   out.samples = in.samples;
   out.finished = nrec;
+  out.surface_names = in.surface_names;
+  out.zones = in.zones;
   std::vector<std::size_t> all(nrec);
   for (std::size_t r = 0; r < nrec; ++r) all[r] = r;
   AddGroupRows(in, f, "all", "all", all, &out.probabilities);

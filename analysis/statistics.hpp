@@ -123,6 +123,8 @@ inline constexpr double kEnvelopeQuantiles[7] = {0.005, 0.05, 0.25, 0.5, 0.75, 0
 
 struct EnsembleStatistics {
   std::uint64_t samples = 0, finished = 0;
+  std::vector<std::string> surface_names;  // of the input, for the zones' surfaces
+  std::vector<Zone> zones;                 // as given
   std::vector<ProbabilityRow> probabilities;
   std::vector<ImpactDensity> densities;  // the ground first, then each surface with impacts
   std::vector<EnvelopeRow> envelopes;

@@ -69,6 +69,23 @@ ColumnTable Planes(const EnsembleStatistics& s) {
   return t;
 }
 
+ColumnTable Zones(const EnsembleStatistics& s) {
+  ColumnTable t;
+  std::vector<std::string> name, surface;
+  std::vector<double> v[6];
+  for (const Zone& z : s.zones) {
+    name.push_back(z.name);
+    surface.push_back(z.surface < 0 ? "ground" : s.surface_names[static_cast<std::size_t>(z.surface)]);
+    const double x[6] = {z.min_W.x, z.min_W.y, z.min_W.z, z.max_W.x, z.max_W.y, z.max_W.z};
+    for (int i = 0; i < 6; ++i) v[i].push_back(x[i]);
+  }
+  static const char* kNames[6] = {"min_x_m", "min_y_m", "min_z_m", "max_x_m", "max_y_m", "max_z_m"};
+  t.AddText("name", name);
+  t.AddText("surface", surface);
+  for (int i = 0; i < 6; ++i) t.AddNumbers(kNames[i], v[i]);
+  return t;
+}
+
 ColumnTable Bins(const ImpactDensity& d) {
   ColumnTable t;
   std::vector<double> iu, iv, u, v, count, density;
@@ -110,6 +127,7 @@ std::vector<std::string> WriteStatistics(const std::string& dir, const std::stri
   csv("probabilities.csv", Probabilities(s));
   csv("envelope.csv", Envelope(s));
   csv("impact_planes.csv", Planes(s));
+  csv("zones.csv", Zones(s));
   for (const ImpactDensity& d : s.densities) csv(ImpactTableName(d.surface), Bins(d));
 
   const std::string h5_path = (fs::path(dir) / "statistics.h5").string();
@@ -121,6 +139,7 @@ std::vector<std::string> WriteStatistics(const std::string& dir, const std::stri
     h5.SetCount("/", "samples_finished", s.finished);
     h5.AddTable("/probabilities", Probabilities(s));
     h5.AddTable("/envelope", Envelope(s));
+    h5.AddTable("/zones", Zones(s));
     h5.AddGroup("/impacts");
     for (const ImpactDensity& d : s.densities) {
       const std::string g = "/impacts/" + SafeName(d.surface);

@@ -6,7 +6,8 @@
 //   impact_planes.csv   surface, the plane's axes u, v and normal (W), u0_m, v0_m, bin_m, nu, nv,
 //                       impacts, samples
 //   impacts_<surface>.csv  iu, iv, u_m, v_m (bin centre), count, density_per_m2 (per released body)
-//   statistics.h5       the same tables: /probabilities, /envelope, /impacts/<surface> (the bins,
+//   zones.csv           name, surface, min_x_m min_y_m min_z_m max_x_m max_y_m max_z_m (as [statistics] gives them)
+//   statistics.h5       the same tables: /probabilities, /envelope, /zones, /impacts/<surface> (the bins,
 //                       with the plane as attributes), and the case name and sample counts on the root
 // Columns and meanings are documented in docs/case_format.md, "Statistics".
 #pragma once

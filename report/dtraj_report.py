@@ -374,6 +374,27 @@ def impact_points(run, surface):
     return np.stack([e.num("x_m"), e.num("y_m"), e.num("z_m")], axis=1)[m]
 
 
+def draw_zones(ax, run, surface, u, v):
+    """The zones of `surface` as dashed rectangles: their boxes' extent on the map's plane."""
+    zones = read_table(in_out(run.out, "statistics", "zones.csv"),
+                       need=("name", "surface", "min_x_m", "min_y_m", "min_z_m", "max_x_m", "max_y_m", "max_z_m"))
+    if zones is None:
+        return
+    for z in zones.records():
+        if z["surface"] != surface:
+            continue
+        lo = np.array([fnum(z["min_x_m"]), fnum(z["min_y_m"]), fnum(z["min_z_m"])])
+        hi = np.array([fnum(z["max_x_m"]), fnum(z["max_y_m"]), fnum(z["max_z_m"])])
+        if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
+            continue
+        corners = np.array([[x, y, w] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for w in (lo[2], hi[2])])
+        cu, cv = corners @ u, corners @ v
+        ax.add_patch(plt.Rectangle((cu.min(), cv.min()), cu.max() - cu.min(), cv.max() - cv.min(), fill=False,
+                                   ls="--", lw=1.2, ec="tab:red", zorder=4))
+        ax.annotate("zone " + z["name"], (cu.min(), cv.max()), xytext=(2, 2), textcoords="offset points",
+                    fontsize=8, color="tab:red", zorder=5)
+
+
 def plot_impacts(run, rep):
     sec = "Impact maps"
     if run.planes is None:
@@ -420,6 +441,7 @@ def plot_impacts(run, rep):
             cb = fig.colorbar(mesh, ax=ax, shrink=0.85, pad=0.02)
             cb.set_label("impacts per m² per body")
         draw_outline(ax, run.scene, u, v, own=None if name == "ground" else run.surface_index(name))
+        draw_zones(ax, run, name, u, v)
         if len(pts):
             k = thin(len(pts), MAX_IMPACT_DOTS)
             many = len(pts) > 300

@@ -35,7 +35,7 @@ TEST_CASE("Statistics tables are written as CSV and HDF5 with the documented col
   TempDir dir;
   const EnsembleStatistics s = Small();
   const std::vector<std::string> files = WriteStatistics(dir.path().string(), "pad", s);
-  CHECK(files.size() == 6);  // probabilities, envelope, planes, two density tables, statistics.h5
+  CHECK(files.size() == 7);  // probabilities, envelope, planes, zones, two density tables, statistics.h5
   for (const std::string& f : files) CHECK(std::filesystem::exists(f));
   CHECK_FALSE(std::filesystem::exists(dir / "probabilities.csv.tmp"));
 
