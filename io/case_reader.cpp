@@ -22,6 +22,7 @@
 
 #include "io/aero_db_io.hpp"
 #include "io/csv_table.hpp"
+#include "io/units.hpp"
 #include "kernel/euler.hpp"
 
 namespace dtraj {
@@ -325,6 +326,8 @@ struct InitialDefaults {
   Vec3d euler_deg{0, 0, 0};  // psi, theta, phi
   Vec3d rates_deg{0, 0, 0};  // p, q, r
   int debris_index = 0;
+  bool velocity_ned = false;             // velocity is Earth-relative NED at the position (Earth model)
+  bool rates_relative_to_earth = false;  // rates_deg are of B relative to the Earth (else to inertial space)
 };
 
 class CaseParser {
@@ -337,9 +340,9 @@ class CaseParser {
 
   Case Run(const toml::table& root) {
     Section top(file_, root, "",
-                {"units", "name", "description", "debris", "environment", "integrator", "aero", "initial", "end",
-                 "monte_carlo", "dispersions", "output", "field", "surfaces", "statistics"});
-    ReadUnits(top);
+                {"units", "name", "description", "debris", "earth", "environment", "integrator", "aero", "initial",
+                 "end", "monte_carlo", "dispersions", "output", "field", "surfaces", "statistics"});
+    ReadUnits(top, root);
     c_.name = top.String("name").value_or(fs::path(file_).stem().string());
     if (!IsSafeName(c_.name)) {
       if (top.Has("name")) top.Fail("name", "invalid case name " + Quoted(c_.name) + ": " + kSafeNameRule);
@@ -348,6 +351,7 @@ class CaseParser {
     }
     top.String("description");
 
+    ReadEarth(top);
     ReadEnvironment(top);
     ReadIntegrator(top);
     ReadAero(top);
@@ -387,13 +391,69 @@ class CaseParser {
     return p.string();
   }
 
-  void ReadUnits(const Section& top) {
+  // units = "SI" | "US": every dimensional value of the case (and of its
+  // release and wind CSV files) is in these units, converted to SI here with
+  // the factors of io/units.hpp; the outputs are written in them too.
+  void ReadUnits(const Section& top, const toml::table& root) {
     const std::optional<std::string> units = top.String("units");
     if (!units || *units == "SI") return;
-    if (*units == "US") {
-      top.Fail("units", "US customary units are not supported yet; write the case in SI units (units = \"SI\")");
+    if (*units != "US") top.Fail("units", "unknown value " + Quoted(*units) + "; expected \"SI\" or \"US\"");
+    u_ = UnitsOf(UnitSystem::kUS);
+    c_.units = UnitSystem::kUS;
+    // sections whose dimensional values are not converted yet
+    for (const char* k : {"field", "surfaces", "dispersions", "statistics"}) {
+      if (const toml::node* n = root.get(k)) {
+        throw InputError(FileLoc{file_, LineOf(*n)},
+                         std::string("[") + k + "] is not supported with units = \"US\" yet; write the case in SI "
+                         "units (units = \"SI\")");
+      }
     }
-    top.Fail("units", "unknown value " + Quoted(*units) + "; expected \"SI\" (US customary units are not supported yet)");
+  }
+
+  // A dimensional value in the case's units, as SI: `unit` times the file's
+  // value, or the SI default `def` itself when the key is absent.
+  static double PositiveIn(const Section& s, std::string_view key, double def, double unit) {
+    return s.Has(key) ? unit * s.Positive(key, def) : def;
+  }
+  static double NonNegativeIn(const Section& s, std::string_view key, double def, double unit) {
+    return s.Has(key) ? unit * s.NonNegative(key, def) : def;
+  }
+  static double NumberIn(const Section& s, std::string_view key, double def, double unit) {
+    return s.Has(key) ? unit * s.Number(key, def) : def;
+  }
+
+  // [earth]: the optional Earth model (kernel/earth.hpp), default the flat Earth.
+  void ReadEarth(const Section& top) {
+    const toml::table* t = top.Table("earth");
+    if (!t) return;
+    const Section s(file_, *t, "earth",
+                    {"model", "rotating", "gravity", "latitude_deg", "longitude_deg", "height", "azimuth_deg",
+                     "radius"});
+    EarthSpec spec;
+    const int model = s.Choice("model", {"flat", "wgs84", "round"}, 0);
+    spec.shape = model == 0 ? EarthShape::kFlat : model == 1 ? EarthShape::kWgs84 : EarthShape::kRound;
+    if (spec.shape == EarthShape::kFlat) {
+      for (const char* k : {"rotating", "gravity", "latitude_deg", "longitude_deg", "height", "azimuth_deg", "radius"})
+        s.Forbid(k, "not used with model = \"flat\" (the flat Earth of [environment])");
+      return;
+    }
+    if (spec.shape != EarthShape::kRound) s.Forbid("radius", "only used with model = \"round\"");
+    spec.rotating = s.Bool("rotating", true);
+    spec.gravity = s.Choice("gravity", {"j2", "inverse_square"}, 0) == 0 ? EarthGravity::kJ2 : EarthGravity::kInverseSquare;
+    const double lat = s.Number("latitude_deg", 0.0);
+    if (!(std::fabs(lat) <= 90.0)) s.Fail("latitude_deg", "expected a latitude in [-90, 90] deg, got " + Num(lat));
+    const double lon = s.Number("longitude_deg", 0.0);
+    if (!(std::fabs(lon) <= 360.0)) s.Fail("longitude_deg", "expected a longitude in [-360, 360] deg, got " + Num(lon));
+    spec.anchor.lat_rad = lat * kDegToRad;
+    spec.anchor.lon_rad = std::remainder(lon, 360.0) * kDegToRad;
+    spec.anchor.h_m = u_.length * s.Number("height", 0.0);
+    spec.azimuth_rad = s.Number("azimuth_deg", 0.0) * kDegToRad;
+    spec.round_radius_m = PositiveIn(s, "radius", spec.round_radius_m, u_.length);
+    try {
+      c_.model.env.earth = MakeEarthModel(spec);
+    } catch (const std::invalid_argument& e) {
+      s.FailTable(e.what());
+    }
   }
 
   // [environment], [environment.wind], [environment.gravity]
@@ -407,17 +467,21 @@ class CaseParser {
     env.atmosphere = s.Choice("atmosphere", {"us76", "uniform"}, 0) == 0 ? AtmosphereKind::kUs76
                                                                          : AtmosphereKind::kUniform;
     if (env.atmosphere == AtmosphereKind::kUniform) {
-      env.uniform.rho_kgpm3 = s.Positive("density", env.uniform.rho_kgpm3);
-      env.uniform.p_Pa = s.Positive("pressure", env.uniform.p_Pa);
-      env.uniform.T_K = s.Positive("temperature", env.uniform.T_K);
-      env.uniform.a_mps = s.Positive("speed_of_sound", env.uniform.a_mps);
-      env.uniform.mu_Pas = s.Positive("viscosity", env.uniform.mu_Pas);
+      env.uniform.rho_kgpm3 = PositiveIn(s, "density", env.uniform.rho_kgpm3, u_.density);
+      env.uniform.p_Pa = PositiveIn(s, "pressure", env.uniform.p_Pa, u_.pressure);
+      env.uniform.T_K = PositiveIn(s, "temperature", env.uniform.T_K, u_.temperature);
+      env.uniform.a_mps = PositiveIn(s, "speed_of_sound", env.uniform.a_mps, u_.velocity);
+      env.uniform.mu_Pas = PositiveIn(s, "viscosity", env.uniform.mu_Pas, u_.viscosity);
     } else {
       for (const char* k : {"density", "pressure", "temperature", "speed_of_sound", "viscosity"}) {
         s.Forbid(k, "only used with atmosphere = \"uniform\" (the atmosphere is \"us76\")");
       }
     }
-    env.origin_altitude_m = s.Number("origin_altitude", 0.0);
+    if (env.earth.on) {
+      s.Forbid("origin_altitude", "not used with the Earth model (the world origin is [earth]'s anchor: height)");
+      s.Forbid("gravity", "not used with the Earth model ([earth] gravity = \"j2\" or \"inverse_square\")");
+    }
+    env.origin_altitude_m = u_.length * s.Number("origin_altitude", 0.0);
     ReadGravity(s);
     ReadWind(s);
   }
@@ -429,9 +493,10 @@ class CaseParser {
     const Section s(file_, t ? *t : empty, "environment.gravity", {"model", "vector", "radius"});
     g.kind = s.Choice("model", {"constant", "inverse_square"}, 0) == 0 ? GravityKind::kConstant
                                                                        : GravityKind::kInverseSquare;
-    g.g_W = s.Vector3("vector", "[gx, gy, gz] (m/s^2)").value_or(g.g_W);
+    if (const std::optional<Vec3d> v = s.Vector3("vector", "[gx, gy, gz] (m/s^2, or ft/s^2 in US units)"))
+      g.g_W = u_.acceleration * *v;
     if (g.kind == GravityKind::kInverseSquare) {
-      g.r0_m = s.Positive("radius", g.r0_m);
+      g.r0_m = PositiveIn(s, "radius", g.r0_m, u_.length);
       if (!(Norm(g.g_W) > 0.0)) s.Fail("vector", "inverse_square gravity needs a nonzero vector");
     } else {
       s.Forbid("radius", "only used with model = \"inverse_square\"");
@@ -444,9 +509,19 @@ class CaseParser {
     const toml::table empty;
     const std::vector<std::string> kinds = {"none", "constant", "power_law", "linear_shear", "table"};
     const Section s(file_, t ? *t : empty, "environment.wind",
-                    {"model", "velocity", "ref_height", "exponent", "surface_altitude", "shear", "altitude", "vx",
-                     "vy", "vz", "file"});
+                    {"model", "frame", "velocity", "ref_height", "exponent", "surface_altitude", "shear", "altitude",
+                     "vx", "vy", "vz", "file"});
     const int kind = s.Choice("model", kinds, 0);
+    // frame = "world" (default) | "ned": the wind vectors' axes; NED needs the Earth model
+    w.frame = s.Choice("frame", {"world", "ned"}, 0) == 0 ? WindFrame::kWorld : WindFrame::kNed;
+    const bool ned = w.frame == WindFrame::kNed;
+    if (ned && !c_.model.env.earth.on) {
+      s.Fail("frame", "\"ned\" winds need the Earth model ([earth] with model = \"wgs84\" or \"round\"); with "
+                      "the flat Earth give the wind in world axes (frame = \"world\")");
+    }
+    if (ned && kind == 0) s.Fail("frame", "not used with model = \"none\"");
+    const std::string vel_text = std::string(ned ? "[north, east, down]" : "[vx, vy, vz]") + " (" + u_.velocity_text + ")";
+    const char* vel = vel_text.c_str();
     w.kind = static_cast<WindKind>(kind);  // the list follows the enum's order
     // which keys each model uses; any other given key is a mistake
     const std::map<std::string, std::vector<int>> users = {
@@ -465,22 +540,23 @@ class CaseParser {
       case WindKind::kNone: break;
       case WindKind::kConstant:
         s.Require("velocity");
-        w.v_ref_W = *s.Vector3("velocity", "[vx, vy, vz] (m/s)");
+        w.v_ref_W = u_.velocity * *s.Vector3("velocity", vel);
         break;
       case WindKind::kPowerLaw:
         s.Require("velocity");
-        w.v_ref_W = *s.Vector3("velocity", "[vx, vy, vz] (m/s)");
-        w.ref_height_m = s.Positive("ref_height", w.ref_height_m);
+        w.v_ref_W = u_.velocity * *s.Vector3("velocity", vel);
+        w.ref_height_m = PositiveIn(s, "ref_height", w.ref_height_m, u_.length);
         w.exponent = s.Positive("exponent", w.exponent);
-        w.surface_altitude_m = s.Number("surface_altitude", 0.0);
+        w.surface_altitude_m = u_.length * s.Number("surface_altitude", 0.0);
         break;
       case WindKind::kLinearShear:
         s.Require("velocity");
         s.Require("shear");
-        w.v_ref_W = *s.Vector3("velocity", "[vx, vy, vz] (m/s)");
-        w.shear_W = *s.Vector3("shear", "[dvx/dh, dvy/dh, dvz/dh] (1/s)");
-        w.ref_height_m = s.Number("ref_height", w.ref_height_m);
-        w.surface_altitude_m = s.Number("surface_altitude", 0.0);
+        w.v_ref_W = u_.velocity * *s.Vector3("velocity", vel);
+        w.shear_W = *s.Vector3("shear", ned ? "[dv_north/dh, dv_east/dh, dv_down/dh] (1/s)"
+                                            : "[dvx/dh, dvy/dh, dvz/dh] (1/s)");
+        w.ref_height_m = NumberIn(s, "ref_height", w.ref_height_m, u_.length);
+        w.surface_altitude_m = u_.length * s.Number("surface_altitude", 0.0);
         break;
       case WindKind::kTable: ReadWindTable(s, &w); break;
     }
@@ -509,10 +585,11 @@ class CaseParser {
         for (int k = 0; k < 3; ++k) {
           const std::optional<double> v = csv.Number(row, cols[k]);
           if (cols[k] >= 0 && !v) csv.Fail(row.line, "column '" + csv.columns()[static_cast<std::size_t>(cols[k])] + "': empty field");
-          outs[k]->push_back(v.value_or(0.0));
+          outs[k]->push_back(u_.velocity * v.value_or(0.0));
         }
       }
       if (w->table_h_m.size() < 2) csv.Fail(0, "a wind table needs at least 2 rows, got " + std::to_string(w->table_h_m.size()));
+      for (double& h : w->table_h_m) h *= u_.length;
       return;
     }
     s.Require("altitude");
@@ -533,7 +610,9 @@ class CaseParser {
         s.Fail(keys[k], "expected " + std::to_string(n) + " values (one per altitude), got " +
                             std::to_string(outs[k]->size()));
       }
+      for (double& v : *outs[k]) v *= u_.velocity;
     }
+    for (double& h : w->table_h_m) h *= u_.length;
   }
 
   // [integrator]
@@ -570,6 +649,11 @@ class CaseParser {
     if (in.max_factor < 1.0) s.Fail("max_factor", "expected a number >= 1, got " + Num(in.max_factor));
     ReadTolerances(s, "abs_tol", kDefaultAbsTol, false, in.tol.abs);
     ReadTolerances(s, "rel_tol", kDefaultRelTol, true, in.tol.rel);
+    // absolute tolerances of positions and velocities are in the case's units (given ones only)
+    if (s.Has("abs_tol")) {
+      for (int i = BodyState<double>::kPos; i < BodyState<double>::kPos + 3; ++i) in.tol.abs[i] *= u_.length;
+      for (int i = BodyState<double>::kVel; i < BodyState<double>::kVel + 3; ++i) in.tol.abs[i] *= u_.velocity;
+    }
     in.steps_per_cell = s.NonNegative("steps_per_cell", 0.0);
     in.wall_steps = s.NonNegative("wall_steps", 0.0);
     if (in.wall_steps > 0.0 && in.wall_steps < 1.0)
@@ -622,8 +706,8 @@ class CaseParser {
     const Section s(file_, t ? *t : empty, "aero", {"out_of_table", "v_min_damping", "v_zero"});
     a.out_of_table = s.Choice("out_of_table", {"clamp", "stop"}, 0) == 0 ? OutOfTablePolicy::kClamp
                                                                          : OutOfTablePolicy::kStop;
-    a.v_min_damping_mps = s.Positive("v_min_damping", a.v_min_damping_mps);
-    a.v_zero_mps = s.NonNegative("v_zero", a.v_zero_mps);
+    a.v_min_damping_mps = PositiveIn(s, "v_min_damping", a.v_min_damping_mps, u_.velocity);
+    a.v_zero_mps = NonNegativeIn(s, "v_zero", a.v_zero_mps, u_.velocity);
   }
 
   // [end]
@@ -636,14 +720,14 @@ class CaseParser {
     e.t_max_s = s.Positive("t_max", e.t_max_s);
     e.ground = s.Bool("ground", e.ground);
     if (!e.ground) s.Forbid("ground_altitude", "has no effect with ground = false");
-    e.ground_altitude_m = s.Number("ground_altitude", e.ground_altitude_m);
+    e.ground_altitude_m = NumberIn(s, "ground_altitude", e.ground_altitude_m, u_.length);
     if (s.Has("box_min") != s.Has("box_max")) {
       s.FailTable("box_min and box_max must be given together (the box is [box_min, box_max])");
     }
     if (s.Has("box_min")) {
       e.box = true;
-      e.box_min_W = *s.Vector3("box_min", "[x, y, z] (m)");
-      e.box_max_W = *s.Vector3("box_max", "[x, y, z] (m)");
+      e.box_min_W = u_.length * *s.Vector3("box_min", "[x, y, z] (m)");
+      e.box_max_W = u_.length * *s.Vector3("box_max", "[x, y, z] (m)");
       const double lo[3] = {e.box_min_W.x, e.box_min_W.y, e.box_min_W.z};
       const double hi[3] = {e.box_max_W.x, e.box_max_W.y, e.box_max_W.z};
       for (int k = 0; k < 3; ++k) {
@@ -658,7 +742,7 @@ class CaseParser {
       if (!(*m >= 1.0) || std::floor(*m) != *m) s.Fail("max_steps", "expected a whole number >= 1, got " + Num(*m));
       e.max_steps = *m;
     }
-    e.event_tolerance_m = s.Positive("event_tolerance", e.event_tolerance_m);
+    e.event_tolerance_m = PositiveIn(s, "event_tolerance", e.event_tolerance_m, u_.length);
   }
 
   // [debris] or [[debris]]
@@ -678,7 +762,8 @@ class CaseParser {
   }
 
   static std::vector<std::string> DebrisKeys() {
-    return {"name", "aero", "mass", "inertia", "products", "ref_area", "ref_length", "cm_offset", "cd_3dof"};
+    return {"name", "aero", "mass", "inertia", "products", "ref_area", "ref_length", "ref_lengths", "cm_offset",
+            "cd_3dof"};
   }
 
   void ReadOneDebris(const Section& s, const std::string& default_name) {
@@ -704,12 +789,25 @@ class CaseParser {
     }
     const AeroDatabase& db = c_.databases[static_cast<std::size_t>(d.aero_id)];
 
-    d.mass_kg = s.RequiredPositive("mass");
+    d.mass_kg = u_.mass * s.RequiredPositive("mass");
     s.Require("inertia");
     d.I_B = ReadInertia(s);
-    d.ref_area_m2 = s.Positive("ref_area", db.ref_area_m2);
-    d.ref_length_m = s.Positive("ref_length", db.ref_length_m);
-    d.cm_offset_B_m = s.Vector3("cm_offset", "[x, y, z] (m)").value_or(Vec3d{0, 0, 0});
+    for (double& e : d.I_B.m) e *= u_.inertia;
+    d.ref_area_m2 = PositiveIn(s, "ref_area", db.ref_area_m2, u_.area);
+    d.ref_length_m = PositiveIn(s, "ref_length", db.ref_length_m, u_.length);
+    d.ref_lengths_m = {d.ref_length_m, d.ref_length_m, d.ref_length_m};
+    // per-axis lengths (roll, pitch, yaw): moments and damping of each axis use its own
+    if (const std::optional<Vec3d> l = s.Vector3("ref_lengths", "[roll, pitch, yaw] (e.g. [span, chord, span])")) {
+      s.Forbid("ref_length", "give one reference length (ref_length) or one per axis (ref_lengths), not both");
+      for (int k = 0; k < 3; ++k) {
+        const double v = k == 0 ? l->x : k == 1 ? l->y : l->z;
+        if (!(v > 0.0)) s.Fail("ref_lengths", "expected lengths > 0, got " + Num(v) + " (element " + std::to_string(k + 1) + ")");
+      }
+      d.ref_lengths_m = u_.length * *l;
+      d.ref_length_m = d.ref_lengths_m.y;  // L: the pitch length (unused by the moments then)
+      if (!(l->x == l->y && l->y == l->z)) c_.model.dynamics.aero.axis_lengths = true;
+    }
+    d.cm_offset_B_m = u_.length * s.Vector3("cm_offset", "[x, y, z] (m)").value_or(Vec3d{0, 0, 0});
     d.cd_3dof = s.Has("cd_3dof") ? s.NonNegative("cd_3dof", 0.0) : kNaN;
     c_.debris.push_back(std::move(d));
   }
@@ -748,16 +846,46 @@ class CaseParser {
     const toml::table* t = top.Table("initial");
     if (!t) top.FailTable("missing required section [initial]");
     const Section s(file_, *t, "initial",
-                    {"id", "debris", "position", "velocity", "euler_deg", "body_rates_deg", "releases"});
+                    {"id", "debris", "position", "latitude_deg", "longitude_deg", "altitude", "velocity",
+                     "velocity_ned", "euler_deg", "body_rates_deg", "body_rates_frame", "releases"});
     InitialDefaults d;
     if (const std::optional<std::string> name = s.String("debris")) {
       d.debris_index = DebrisIndex(*name);
       if (d.debris_index < 0) s.Fail("debris", "no debris class named " + Quoted(*name) + "; defined: " + DebrisNames());
     }
-    d.position = s.Vector3("position", "[x, y, z] (m)");
-    d.velocity = s.Vector3("velocity", "[vx, vy, vz] (m/s)").value_or(d.velocity);
+    const EarthModel& earth = c_.model.env.earth;
+    const bool geodetic = s.Has("latitude_deg") || s.Has("longitude_deg") || s.Has("altitude");
+    if (geodetic || s.Has("velocity_ned") || s.Has("body_rates_frame")) {
+      const char* key = geodetic ? (s.Has("latitude_deg") ? "latitude_deg" : s.Has("longitude_deg") ? "longitude_deg" : "altitude")
+                                 : s.Has("velocity_ned") ? "velocity_ned" : "body_rates_frame";
+      if (!earth.on) s.Fail(key, "needs the Earth model ([earth] with model = \"wgs84\" or \"round\")");
+    }
+    if (geodetic) {
+      s.Forbid("position", "give the position in W (position) or geodetic (latitude_deg, longitude_deg, altitude), not both");
+      s.Forbid("releases", "a geodetic position is for a single release (a release CSV gives x, y, z in W)");
+      if (!s.Has("altitude")) s.FailTable("missing required key \"initial.altitude\" (the height of the geodetic position)");
+      Geodetic g = earth.spec.anchor;
+      if (s.Has("latitude_deg")) {
+        const double lat = *s.Number("latitude_deg");
+        if (!(std::fabs(lat) <= 90.0)) s.Fail("latitude_deg", "expected a latitude in [-90, 90] deg, got " + Num(lat));
+        g.lat_rad = lat * kDegToRad;
+      }
+      if (s.Has("longitude_deg")) g.lon_rad = std::remainder(*s.Number("longitude_deg"), 360.0) * kDegToRad;
+      g.h_m = u_.length * *s.Number("altitude");
+      d.position = WorldFromGeodetic(earth, g);
+    } else if (const std::optional<Vec3d> p = s.Vector3("position", "[x, y, z] (m)")) {
+      d.position = u_.length * *p;
+    }
+    d.velocity = u_.velocity * s.Vector3("velocity", "[vx, vy, vz] (m/s)").value_or(d.velocity);
+    if (const std::optional<Vec3d> v = s.Vector3("velocity_ned", "[north, east, down] (velocity relative to the Earth)")) {
+      s.Forbid("velocity", "give the velocity in W (velocity) or in local NED (velocity_ned), not both");
+      s.Forbid("releases", "velocity_ned is for a single release (a release CSV gives vx, vy, vz in W)");
+      d.velocity_ned = true;
+      d.velocity = u_.velocity * *v;
+    }
     d.euler_deg = s.Vector3("euler_deg", "[psi, theta, phi] (deg)").value_or(d.euler_deg);
     d.rates_deg = s.Vector3("body_rates_deg", "[p, q, r] (deg/s)").value_or(d.rates_deg);
+    d.rates_relative_to_earth = s.Choice("body_rates_frame", {"inertial", "earth"}, 0) == 1;
 
     if (s.Has("releases")) {
       s.Forbid("id", "not used with releases (give ids in the CSV file's id column)");
@@ -769,7 +897,7 @@ class CaseParser {
     if (!IsSafeName(id)) s.Fail("id", "invalid id " + Quoted(id) + ": " + kSafeNameRule);
     const DebrisSpec& deb = c_.debris[static_cast<std::size_t>(d.debris_index)];
     AddRelease(id, d.debris_index, FileLoc{file_, s.TableLine()}, *d.position, d, deb.mass_kg, deb.I_B,
-               deb.ref_area_m2, deb.ref_length_m, deb.cm_offset_B_m, deb.cd_3dof);
+               deb.ref_area_m2, deb.ref_length_m, deb.ref_lengths_m, deb.cm_offset_B_m, deb.cd_3dof);
   }
 
   void ReadReleaseCsv(const InitialDefaults& d, const std::string& path) {
@@ -815,13 +943,15 @@ class CaseParser {
 
       // state: the row's value, else [initial]'s
       const Vec3d p0 = d.position.value_or(Vec3d{kNaN, kNaN, kNaN});
-      const Vec3d position{num("x").value_or(p0.x), num("y").value_or(p0.y), num("z").value_or(p0.z)};
+      const double ul = u_.length, uv = u_.velocity;
+      const Vec3d position{num("x") ? ul * *num("x") : p0.x, num("y") ? ul * *num("y") : p0.y,
+                           num("z") ? ul * *num("z") : p0.z};
       if (!std::isfinite(position.x) || !std::isfinite(position.y) || !std::isfinite(position.z)) {
         fail("empty position field (and no initial.position to fall back on)");
       }
       InitialDefaults row_d = d;
-      row_d.velocity = {num("vx").value_or(d.velocity.x), num("vy").value_or(d.velocity.y),
-                        num("vz").value_or(d.velocity.z)};
+      row_d.velocity = {num("vx") ? uv * *num("vx") : d.velocity.x, num("vy") ? uv * *num("vy") : d.velocity.y,
+                        num("vz") ? uv * *num("vz") : d.velocity.z};
       row_d.euler_deg = {num("psi").value_or(d.euler_deg.x), num("theta").value_or(d.euler_deg.y),
                          num("phi").value_or(d.euler_deg.z)};
       row_d.rates_deg = {num("p").value_or(d.rates_deg.x), num("q").value_or(d.rates_deg.y),
@@ -833,35 +963,45 @@ class CaseParser {
         if (v && !(*v > 0.0)) fail(std::string("column '") + name + "': expected a number > 0, got " + Num(*v));
         return v.value_or(def);
       };
-      const double mass = positive("mass", deb.mass_kg);
+      auto positive_in = [&](const char* name, double def, double unit) {
+        return num(name) ? unit * positive(name, def) : def;
+      };
+      const double mass = positive_in("mass", deb.mass_kg, u_.mass);
       Mat3d I = deb.I_B;
-      if (auto v = num("Ixx")) I.m[0] = *v;
-      if (auto v = num("Iyy")) I.m[4] = *v;
-      if (auto v = num("Izz")) I.m[8] = *v;
-      SetProducts(&I, num("Ixy"), num("Ixz"), num("Iyz"));
+      const double ui = u_.inertia;
+      auto scaled = [](std::optional<double> v, double unit) { return v ? std::optional<double>(unit * *v) : v; };
+      if (auto v = num("Ixx")) I.m[0] = ui * *v;
+      if (auto v = num("Iyy")) I.m[4] = ui * *v;
+      if (auto v = num("Izz")) I.m[8] = ui * *v;
+      SetProducts(&I, scaled(num("Ixy"), ui), scaled(num("Ixz"), ui), scaled(num("Iyz"), ui));
       if (const std::string why = CheckInertia(&I); !why.empty()) fail(why);
-      const double area = positive("ref_area", deb.ref_area_m2);
-      const double length = positive("ref_length", deb.ref_length_m);
-      const Vec3d cm{num("cm_x").value_or(deb.cm_offset_B_m.x), num("cm_y").value_or(deb.cm_offset_B_m.y),
-                     num("cm_z").value_or(deb.cm_offset_B_m.z)};
+      const double area = positive_in("ref_area", deb.ref_area_m2, u_.area);
+      if (num("ref_length") && deb.axis_lengths())
+        fail("column 'ref_length': debris class '" + deb.name + "' has per-axis ref_lengths, which one length cannot override");
+      const double length = positive_in("ref_length", deb.ref_length_m, u_.length);
+      const Vec3d cm{num("cm_x") ? ul * *num("cm_x") : deb.cm_offset_B_m.x,
+                     num("cm_y") ? ul * *num("cm_y") : deb.cm_offset_B_m.y,
+                     num("cm_z") ? ul * *num("cm_z") : deb.cm_offset_B_m.z};
       const std::optional<double> cd = num("cd_3dof");
       if (cd && !(*cd >= 0.0)) fail("column 'cd_3dof': expected a number >= 0, got " + Num(*cd));
-      AddRelease(id, deb_index, FileLoc{path, row.line}, position, row_d, mass, I, area, length, cm,
+      const Vec3d lengths = deb.axis_lengths() ? deb.ref_lengths_m : Vec3d{length, length, length};
+      AddRelease(id, deb_index, FileLoc{path, row.line}, position, row_d, mass, I, area, length, lengths, cm,
                  cd.value_or(deb.cd_3dof));
     }
   }
 
   void AddRelease(const std::string& id, int debris_index, const FileLoc& where, const Vec3d& position,
                   const InitialDefaults& d, double mass_kg, const Mat3d& I_B, double area_m2, double length_m,
-                  const Vec3d& cm_offset_B_m, double cd_3dof) {
+                  const Vec3d& lengths_m, const Vec3d& cm_offset_B_m, double cd_3dof) {
     const Environment& env = c_.model.env;
     const EndConditions& end = c_.model.end;
     // a release that would end before it starts is a mistake in the input
     if (end.ground) {
       const double h = Altitude(env, position);
       if (h < end.ground_altitude_m) {
-        throw InputError(where, "release '" + id + "' starts below the ground: altitude " + Num(h) +
-                                    " m < end.ground_altitude = " + Num(end.ground_altitude_m) + " m");
+        throw InputError(where, "release '" + id + "' starts below the ground: altitude " + Num(h / u_.length) +
+                                    " " + u_.length_text + " < end.ground_altitude = " +
+                                    Num(end.ground_altitude_m / u_.length) + " " + u_.length_text);
       }
     }
     if (end.box) {
@@ -879,14 +1019,20 @@ class CaseParser {
     r.euler_deg = d.euler_deg;
     BodyState<double>& x = r.init.x0;
     x.set_p_W(position);
-    x.set_v_W(d.velocity);
+    // Euler angles relative to the level frame at the release: local NED with the Earth model
+    const Quatd q_WL = LevelFrameAt(env, position);
+    x.set_v_W(d.velocity_ned ? Rotate(ToMatrix(q_WL), d.velocity) : d.velocity);
     const Euler321 e{d.euler_deg.x * kDegToRad, d.euler_deg.y * kDegToRad, d.euler_deg.z * kDegToRad};
-    x.set_q_WB(Normalized(LevelFrameFromGravity(env.gravity.g_W) * QuatFromEuler321(e)));
-    x.set_w_B(kDegToRad * d.rates_deg);
+    x.set_q_WB(Normalized(q_WL * QuatFromEuler321(e)));
+    // body rates of B relative to inertial space: w_B = w_rel + R_WB^T w_E for Earth-relative ones
+    Vec3d w_B = kDegToRad * d.rates_deg;
+    if (d.rates_relative_to_earth) w_B = w_B + RotateInv(ToMatrix(x.q_WB()), EarthRateW(env.earth));
+    x.set_w_B(w_B);
     r.init.t0_s = 0.0;
     const int aero_id = c_.debris[static_cast<std::size_t>(debris_index)].aero_id;
     // BodyParams holds the reference point seen from the CM: the negated offset
     r.init.params = MakeBodyParams(mass_kg, I_B, area_m2, length_m, -cm_offset_B_m, aero_id, cd_3dof);
+    r.init.params.ref_lengths_B = lengths_m;
     c_.releases.push_back(std::move(r));
   }
 
@@ -1463,6 +1609,7 @@ class CaseParser {
   std::string file_;
   fs::path dir_;
   Case c_;
+  Units u_;  // the case's units (ReadUnits); SI factors of 1 by default
   std::map<std::string, int> aero_ids_;  // canonical aero path -> table id
 };
 

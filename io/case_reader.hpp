@@ -16,6 +16,7 @@
 #include "io/facility_loader.hpp"
 #include "io/field_loader.hpp"
 #include "io/input_error.hpp"
+#include "io/units.hpp"
 #include "kernel/aero_database.hpp"
 #include "kernel/trajectory.hpp"
 
@@ -30,8 +31,11 @@ struct DebrisSpec {
   Mat3d I_B{};               // inertia tensor about the CM, body axes [kg m^2]
   double ref_area_m2 = 0.0;  // S [m^2]
   double ref_length_m = 0.0; // L [m]
+  Vec3d ref_lengths_m{0, 0, 0};  // per-axis lengths (roll, pitch, yaw) [m]; all ref_length_m without `ref_lengths`
   Vec3d cm_offset_B_m{0, 0, 0};  // CM position relative to the aero reference point, body axes [m]
   double cd_3dof = 0.0;      // 3-DOF drag coefficient; NaN: -CX(0, 0, M) of the table
+  // per-axis lengths that differ from one another ([debris] ref_lengths)
+  bool axis_lengths() const { return !(ref_lengths_m.x == ref_lengths_m.y && ref_lengths_m.y == ref_lengths_m.z); }
 };
 
 // One trajectory to fly: where it starts and the body it flies.
@@ -74,6 +78,7 @@ struct StatisticsSpec {
 struct Case {
   std::string path;  // the case file as given
   std::string name;  // the case name (default: the file's stem)
+  UnitSystem units = UnitSystem::kSI;  // of the case file and its histories (the engine is SI)
   SimulationModel model;
   std::vector<AeroDatabase> databases;  // one per distinct aero file, index = table id
   std::vector<DebrisSpec> debris;

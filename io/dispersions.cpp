@@ -131,6 +131,7 @@ CaseSampleSource::CaseSampleSource(const Case& c) : c_(c) {
     // BodyParams holds the reference point seen from the CM: the negated offset
     class_params_.push_back(
         MakeBodyParams(d.mass_kg, d.I_B, d.ref_area_m2, d.ref_length_m, -d.cm_offset_B_m, d.aero_id, d.cd_3dof));
+    class_params_.back().ref_lengths_B = d.ref_lengths_m;
   }
 }
 
@@ -223,7 +224,8 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
   x.set_p_W(p);
   x.set_v_W(v);
 
-  const Quatd q_WL = LevelFrameFromGravity(c_.model.env.gravity.g_W);
+  // the level frame at the release (local NED with the Earth model), as the case reader composes it
+  const Quatd q_WL = LevelFrameAt(c_.model.env, rel.init.x0.p_W());
   if (d.attitude == AttitudeDispersion::kUniform) {
     SampleRng rng(seed, sample, kStreamAttitude);
     const Quatd q_WB = UniformRotation(&rng);
@@ -284,7 +286,9 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
       ref = s * ref;
       put(s);
     }
+    const Vec3d lengths = b.ref_lengths_B;
     b = MakeBodyParams(mass, I, b.ref_area_m2, b.ref_length_m, ref, static_cast<int>(b.aero_id), b.cd_3dof);
+    b.ref_lengths_B = lengths;
   }
 }
 

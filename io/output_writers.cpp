@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "io/units.hpp"
 #include "kernel/euler.hpp"
 
 namespace dtraj {
@@ -85,24 +86,55 @@ void WriteFileAtomically(const std::string& path, const std::function<void(std::
 }
 
 const std::vector<std::string>& HistoryColumns() {
-  static const std::vector<std::string> cols = {
-      "t_s",     "x_m",     "y_m",       "z_m",       "vx_mps",    "vy_mps",  "vz_mps",  "q0",   "q1",      "q2",
-      "q3",      "psi_deg", "theta_deg", "phi_deg",   "p_degps",   "q_degps", "r_degps", "alpha_deg", "beta_deg",
-      "mach",    "qbar_Pa", "Fx_N",      "Fy_N",      "Fz_N",      "Mx_Nm",   "My_Nm",   "Mz_Nm", "altitude_m",
-      "wall_distance_m"};
+  static const std::vector<std::string> cols = HistoryColumns(Environment{});
   return cols;
 }
 
-void WriteHistoryCsv(std::ostream& os, const Environment& env, const std::vector<HistoryRow>& rows) {
-  WriteHeader(os, HistoryColumns());
-  // Euler angles of B relative to the level frame: q_LB = conj(q_WL) (x) q_WB
-  const Quatd q_LW = Conj(LevelFrameFromGravity(env.gravity.g_W));
+std::vector<std::string> HistoryColumns(const Environment& env, UnitSystem units) {
+  const Units u = UnitsOf(units);
+  const std::string L = u.length_name, V = u.velocity_name, A = u.acceleration_name;
+  std::vector<std::string> cols = {"t_s", "x_" + L, "y_" + L, "z_" + L, "vx_" + V, "vy_" + V, "vz_" + V,
+                                   "q0", "q1", "q2", "q3", "psi_deg", "theta_deg", "phi_deg", "p_degps", "q_degps",
+                                   "r_degps", "alpha_deg", "beta_deg", "mach", std::string("qbar_") + u.pressure_name,
+                                   std::string("Fx_") + u.force_name, std::string("Fy_") + u.force_name,
+                                   std::string("Fz_") + u.force_name, std::string("Mx_") + u.moment_name,
+                                   std::string("My_") + u.moment_name, std::string("Mz_") + u.moment_name,
+                                   "altitude_" + L, "wall_distance_" + L};
+  if (env.earth.on) {
+    for (const std::string& c :
+         {std::string("lat_deg"), std::string("lon_deg"), "vn_" + V, "ve_" + V, "vd_" + V, "eci_x_" + L,
+          "eci_y_" + L, "eci_z_" + L, "eci_vx_" + V, "eci_vy_" + V, "eci_vz_" + V, "gn_" + A, "ge_" + A, "gd_" + A,
+          "g_" + A, "tas_" + V, std::string("density_") + u.density_name, std::string("pressure_") + u.pressure_name,
+          std::string("temperature_") + u.temperature_name, "sound_speed_" + V}) {
+      cols.push_back(c);
+    }
+  }
+  return cols;
+}
+
+void WriteHistoryCsv(std::ostream& os, const Environment& env, const std::vector<HistoryRow>& rows,
+                     UnitSystem units) {
+  WriteHeader(os, HistoryColumns(env, units));
+  const Units u = UnitsOf(units);
+  const bool earth = env.earth.on;
+  // Euler angles of B relative to the level frame: q_LB = conj(q_WL) (x) q_WB; on
+  // the flat Earth L is the same everywhere, with the Earth model it is local NED
+  const Quatd q_LW_flat = Conj(LevelFrameFromGravity(env.gravity.g_W));
   Line line;
+  auto vec = [&](const Vec3d& v, double unit) {
+    Append(&line, v.x / unit);
+    Append(&line, v.y / unit);
+    Append(&line, v.z / unit);
+  };
   for (const HistoryRow& r : rows) {
     line.Clear();
     const BodyState<double>& x = r.x;
+    const Vec3d p_W = x.p_W(), v_W = x.v_W();
+    const Quatd q_LW = earth ? Conj(NedFrameAt(env.earth, p_W)) : q_LW_flat;
     Append(&line, r.t_s);
-    for (int i = 0; i < 10; ++i) Append(&line, x.s[i]);
+    vec(p_W, u.length);
+    vec(v_W, u.velocity);
+    for (int i = BodyState<double>::kQuat; i < BodyState<double>::kQuat + 4; ++i) Append(&line, x.s[i]);
     const Euler321 e = Euler321FromQuat(q_LW * x.q_WB());
     Append(&line, e.psi * kRadToDeg);
     Append(&line, e.theta * kRadToDeg);
@@ -112,22 +144,39 @@ void WriteHistoryCsv(std::ostream& os, const Environment& env, const std::vector
     Append(&line, a.alpha_rad * kRadToDeg);
     Append(&line, a.beta_rad * kRadToDeg);
     Append(&line, a.mach);
-    Append(&line, a.qbar_Pa);
-    Append(&line, a.F_B.x);
-    Append(&line, a.F_B.y);
-    Append(&line, a.F_B.z);
-    Append(&line, a.M_B.x);
-    Append(&line, a.M_B.y);
-    Append(&line, a.M_B.z);
-    Append(&line, r.altitude_m);
-    Append(&line, r.wall_distance_m);
+    Append(&line, a.qbar_Pa / u.pressure);
+    vec(a.F_B, u.force);
+    vec(a.M_B, u.moment);
+    Append(&line, r.altitude_m / u.length);
+    Append(&line, r.wall_distance_m / u.length);
+    if (earth) {
+      const Geodetic g = GeodeticFromWorld(env.earth, p_W);
+      Append(&line, g.lat_rad * kRadToDeg);
+      Append(&line, g.lon_rad * kRadToDeg);
+      // W is Earth-fixed: v_W is the Earth-relative velocity; its NED components
+      const Mat3d R_WN = ToMatrix(Conj(q_LW));
+      vec(RotateInv(R_WN, v_W), u.velocity);
+      const InertialState in = InertialFromWorld(env.earth, r.t_s, p_W, v_W);
+      vec(in.p_I, u.length);
+      vec(in.v_I, u.velocity);
+      const Vec3d g_W = GravityAt(env, p_W);  // the gravitation the equations use (no centrifugal term)
+      vec(RotateInv(R_WN, g_W), u.acceleration);
+      Append(&line, Norm(g_W) / u.acceleration);
+      Append(&line, a.airspeed_mps / u.velocity);
+      const Ambient<double> amb = SampleAmbient(env, p_W);
+      Append(&line, amb.air.rho / u.density);
+      Append(&line, amb.air.p / u.pressure);
+      Append(&line, amb.air.T / u.temperature);
+      Append(&line, amb.air.a / u.velocity);
+    }
     line.text.push_back('\n');
     os << line.text;
   }
 }
 
-void WriteHistoryFile(const std::string& path, const Environment& env, const std::vector<HistoryRow>& rows) {
-  WriteFileAtomically(path, [&](std::ostream& os) { WriteHistoryCsv(os, env, rows); });
+void WriteHistoryFile(const std::string& path, const Environment& env, const std::vector<HistoryRow>& rows,
+                      UnitSystem units) {
+  WriteFileAtomically(path, [&](std::ostream& os) { WriteHistoryCsv(os, env, rows, units); });
 }
 
 }  // namespace dtraj

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "io/units.hpp"
 #include "kernel/trajectory.hpp"
 
 namespace dtraj {
@@ -28,10 +29,23 @@ void WriteFileAtomically(const std::string& path, const std::function<void(std::
 // beta_deg, mach, qbar_Pa, aero force Fx_N Fy_N Fz_N (body axes; world axes
 // in 3-DOF mode) and moment about the CM Mx_Nm My_Nm Mz_Nm (body axes), and
 // altitude_m above the datum, wall_distance_m to the nearest facility surface
-// (NaN beyond kWallQueryRadius_m or without [[surfaces]]).
+// (NaN beyond kWallQueryRadius_m or without [[surfaces]]). These are the SI
+// columns of the flat Earth.
 const std::vector<std::string>& HistoryColumns();
+// The columns for `env` in `units`: the same in those units (x_ft,
+// vx_ftps, qbar_psf, Fx_lbf, Mx_ftlbf, altitude_ft, ... with units = "US"),
+// and with the Earth model (env.earth.on) Euler angles relative to local NED
+// and, after wall_distance, lat_deg lon_deg (geodetic), vn ve vd (velocity
+// relative to the Earth in local NED), eci_x eci_y eci_z eci_vx eci_vy eci_vz
+// (inertial position and velocity; ECI = ECEF at t = 0), gn ge gd g (the
+// gravitation in local NED and its magnitude), tas (true airspeed), density,
+// pressure, temperature, sound_speed (ambient atmosphere), each name ending
+// in its unit (docs/case_format.md).
+std::vector<std::string> HistoryColumns(const Environment& env, UnitSystem units = UnitSystem::kSI);
 
-void WriteHistoryCsv(std::ostream& os, const Environment& env, const std::vector<HistoryRow>& rows);
-void WriteHistoryFile(const std::string& path, const Environment& env, const std::vector<HistoryRow>& rows);
+void WriteHistoryCsv(std::ostream& os, const Environment& env, const std::vector<HistoryRow>& rows,
+                     UnitSystem units = UnitSystem::kSI);
+void WriteHistoryFile(const std::string& path, const Environment& env, const std::vector<HistoryRow>& rows,
+                      UnitSystem units = UnitSystem::kSI);
 
 }  // namespace dtraj

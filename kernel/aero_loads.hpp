@@ -14,6 +14,10 @@ struct AeroSettings {
   double v_zero_mps = 1e-6;         // below this airspeed the aero loads are zero (V_0)
   double v_min_damping_mps = 1.0;   // damping uses V_d = max(V, V_min) (PHYSICS.md §2.3)
   OutOfTablePolicy out_of_table = OutOfTablePolicy::kClamp;
+  // Some body has per-axis reference lengths (BodyParams::ref_lengths_B: roll,
+  // pitch, yaw, e.g. span, chord, span): M = qbar S (L_x Cl, L_y Cm, L_z Cn) and
+  // p^ = p L_x / 2V, q^ = q L_y / 2V, r^ = r L_z / 2V. Off: L for all three.
+  bool axis_lengths = false;
 };
 
 // Everything a load evaluation knows; also the diagnostic outputs of a history row.
@@ -61,11 +65,24 @@ DTRAJ_HD AeroEval<V> AeroLoads(const AeroTableSet& tables, const AeroSettings& s
   e.out_of_table = c.out_of_table && moving;
 
   // damping with the low-speed guard: p^ = p L / (2 max(V, V_min)), clamped to the data range.
+  // With per-axis lengths (s.axis_lengths, uniform over lanes) roll, pitch and yaw use
+  // their own L_x, L_y, L_z in p^, q^, r^ and in the moments, each formed as the single
+  // length would be (L_x / (2 V_d) etc.), so lengths all equal to L give the same bits.
   const V L = body.ref_length_m;
   const V rate_max = Gather(tables.desc(), ToIndex(body.aero_id * V(double(AeroTableSet::kDescSize)) +
                                                    V(double(AeroTableSet::kRateHatMax))));
-  const V scale = L / (V(2.0) * Max(e.airspeed_mps, V(s.v_min_damping_mps)));
-  const V p_hat_raw = w_rel_B.x * scale, q_hat_raw = w_rel_B.y * scale, r_hat_raw = w_rel_B.z * scale;
+  const V two_vd = V(2.0) * Max(e.airspeed_mps, V(s.v_min_damping_mps));
+  V p_hat_raw, q_hat_raw, r_hat_raw;
+  if (s.axis_lengths) {
+    p_hat_raw = w_rel_B.x * (body.ref_lengths_B.x / two_vd);
+    q_hat_raw = w_rel_B.y * (body.ref_lengths_B.y / two_vd);
+    r_hat_raw = w_rel_B.z * (body.ref_lengths_B.z / two_vd);
+  } else {
+    const V scale = L / two_vd;
+    p_hat_raw = w_rel_B.x * scale;
+    q_hat_raw = w_rel_B.y * scale;
+    r_hat_raw = w_rel_B.z * scale;
+  }
   const V p_hat = Clamp(p_hat_raw, -rate_max, rate_max);
   const V q_hat = Clamp(q_hat_raw, -rate_max, rate_max);
   const V r_hat = Clamp(r_hat_raw, -rate_max, rate_max);
@@ -77,8 +94,13 @@ DTRAJ_HD AeroEval<V> AeroLoads(const AeroTableSet& tables, const AeroSettings& s
   // loads about the reference point, then transferred to the CM (PHYSICS.md §2.4)
   const V qS = Select(moving, e.qbar_Pa * body.ref_area_m2, V(0.0));
   const Vec3<V> F_B{qS * c.c[kCX], qS * c.c[kCY], qS * c.c[kCZ]};
-  const V qSL = qS * L;
-  const Vec3<V> M_ref_B{qSL * Cl, qSL * Cm, qSL * Cn};
+  Vec3<V> M_ref_B;
+  if (s.axis_lengths) {
+    M_ref_B = {(qS * body.ref_lengths_B.x) * Cl, (qS * body.ref_lengths_B.y) * Cm, (qS * body.ref_lengths_B.z) * Cn};
+  } else {
+    const V qSL = qS * L;
+    M_ref_B = {qSL * Cl, qSL * Cm, qSL * Cn};
+  }
   e.F_B = F_B;
   e.M_B = M_ref_B + Cross(body.p_BcmRef_B, F_B);
   return e;

@@ -60,6 +60,8 @@ struct BodyParams {
   Mat3<V> I_inv_B;      // its inverse [1/(kg m^2)]
   V ref_area_m2;        // aerodynamic reference area S [m^2]
   V ref_length_m;       // aerodynamic reference length L [m]
+  Vec3<V> ref_lengths_B;  // per-axis reference lengths (roll, pitch, yaw), e.g. (b, c, b) [m]; read only
+                          // when AeroSettings::axis_lengths is set (else L serves all three axes)
   Vec3<V> p_BcmRef_B;   // aero reference point from the CM, in B [m]
   V aero_id;            // table of the AeroTableSet (an exact small integer)
   V cd_3dof;            // drag coefficient of the 3-DOF mode; NaN: -CX(0, 0, M) of the table
@@ -76,7 +78,7 @@ DTRAJ_HD void ForEachLaneValue(BodyParams<V>& b, F&& f) {
   for (V& m : b.I_inv_B.m) f(m);
   f(b.ref_area_m2);
   f(b.ref_length_m);
-  for (Vec3<V>* v : {&b.p_BcmRef_B, &b.F_extra_B, &b.M_extra_B}) {
+  for (Vec3<V>* v : {&b.ref_lengths_B, &b.p_BcmRef_B, &b.F_extra_B, &b.M_extra_B}) {
     f(v->x);
     f(v->y);
     f(v->z);

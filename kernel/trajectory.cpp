@@ -25,6 +25,7 @@ BodyParams<double> MakeBodyParams(double mass_kg, const Mat3d& I_B, double ref_a
   if (!InvertMatrix(I_B, &b.I_inv_B)) b.I_inv_B = {{0, 0, 0, 0, 0, 0, 0, 0, 0}};
   b.ref_area_m2 = ref_area_m2;
   b.ref_length_m = ref_length_m;
+  b.ref_lengths_B = {ref_length_m, ref_length_m, ref_length_m};
   b.p_BcmRef_B = p_BcmRef_B;
   b.aero_id = aero_id;
   b.cd_3dof = cd_3dof;

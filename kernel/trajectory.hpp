@@ -10,7 +10,8 @@
 namespace dtraj {
 
 // Per-body constants from the physical description; validates nothing (the
-// readers do), computes the inverse inertia.
+// readers do), computes the inverse inertia. The per-axis reference lengths
+// are all ref_length_m (set ref_lengths_B afterwards for per-axis ones).
 BodyParams<double> MakeBodyParams(double mass_kg, const Mat3d& I_B, double ref_area_m2, double ref_length_m,
                                   const Vec3d& p_BcmRef_B, int aero_id, double cd_3dof);
 

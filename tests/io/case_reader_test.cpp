@@ -436,7 +436,8 @@ TEST_CASE("io case: every validation error names the file, the line and the key"
     check(base + "[gravity]\nmodel = \"constant\"\n", "[gravity]", {"unknown key \"gravity\""});
   }
   SUBCASE("units") {
-    check("units = \"US\"\n" + base, "units", {"units", "US customary units are not supported yet"});
+    check("units = \"US\"\n" + base + "[statistics]\nbin = 1\n", "[statistics]",
+          {"[statistics] is not supported with units = \"US\" yet"});
     check("units = \"furlongs\"\n" + base, "units", {"units", "\"furlongs\"", "\"SI\""});
   }
   SUBCASE("TOML syntax") { check(base + "[end]\nt_max = = 3\n", "t_max", {"invalid TOML"}); }
@@ -668,6 +669,86 @@ TEST_CASE("io case: [statistics] zones, bins and envelope stations") {
   CheckError(f, base + "[statistics]\nenvelope_stations = 0\n", "envelope_stations", {"from 1 to 100000"});
   CheckError(f, base + "[statistics]\nbins = 2\n", "bins", {"bins"});
   CheckError(f, base + "[output]\nanimation_dt = -1\n", "animation_dt", {"> 0"});
+}
+
+}  // namespace dtraj::test
+
+namespace dtraj::test {
+
+TEST_CASE("io case: units = \"US\" converts every dimensional input to SI with exact factors") {
+  const Fixture f;
+  const Case c = f.Read("units = \"US\"\n"
+                        "[debris]\naero = \"block.aero\"\nmass = 2.0\ninertia = [0.01, 0.02, 0.025]\n"
+                        "ref_area = 0.5\nref_lengths = [0.25, 0.5, 0.25]\n"
+                        "[environment.wind]\nmodel = \"constant\"\nvelocity = [10, 0, 0]\n"
+                        "[end]\nground_altitude = 100\n"
+                        "[initial]\nposition = [0.0, 0.0, 1000.0]\nvelocity = [1, 2, 3]\n");
+  CHECK(c.units == UnitSystem::kUS);
+  const BodyParams<double>& b = c.releases[0].init.params;
+  CHECK(b.mass_kg == 2.0 * 14.59390293720636);
+  CHECK(b.I_B.m[4] == 0.02 * (14.59390293720636 * (0.3048 * 0.3048)));
+  CHECK(b.ref_area_m2 == 0.5 * (0.3048 * 0.3048));
+  CheckVec(b.ref_lengths_B, {0.25 * 0.3048, 0.5 * 0.3048, 0.25 * 0.3048});
+  CHECK(b.ref_length_m == 0.5 * 0.3048);
+  CHECK(c.model.dynamics.aero.axis_lengths);
+  CheckVec(c.model.env.wind.v_ref_W, {10 * 0.3048, 0, 0});
+  CHECK(c.model.end.ground_altitude_m == 100 * 0.3048);
+  CheckVec(c.releases[0].init.x0.p_W(), {0, 0, 1000 * 0.3048});
+  CheckVec(c.releases[0].init.x0.v_W(), {0.3048, 2 * 0.3048, 3 * 0.3048});
+  // an SI default stays exactly itself
+  CHECK(c.model.dynamics.aero.v_min_damping_mps == 1.0);
+  // equal per-axis lengths leave the one-length path on
+  const Case same = f.Read(kDebris + "ref_lengths = [0.1, 0.1, 0.1]\n" + kInitial);
+  CHECK_FALSE(same.model.dynamics.aero.axis_lengths);
+}
+
+TEST_CASE("io case: [earth] anchors W; geodetic release, NED velocity and Earth-relative rates") {
+  const Fixture f;
+  const Case c = f.Read(kDebris +
+                        "[earth]\nmodel = \"wgs84\"\nlatitude_deg = 28.5\nlongitude_deg = -80.6\nheight = 3\n"
+                        "azimuth_deg = 90\n"
+                        "[environment.wind]\nmodel = \"constant\"\nframe = \"ned\"\nvelocity = [0, 5, 0]\n"
+                        "[initial]\nlatitude_deg = 28.5\nlongitude_deg = -80.6\naltitude = 103\n"
+                        "velocity_ned = [1, 2, 3]\neuler_deg = [30, 0, 0]\nbody_rates_frame = \"earth\"\n");
+  const Environment& env = c.model.env;
+  REQUIRE(env.earth.on);
+  CHECK(env.earth.rotating);
+  CHECK(env.wind.frame == WindFrame::kNed);
+  const BodyState<double>& x = c.releases[0].init.x0;
+  // 100 m straight above the anchor along its normal: W's z axis
+  CHECK(std::fabs(x.p_W().x) < 1e-8);
+  CHECK(std::fabs(x.p_W().y) < 1e-8);
+  CHECK(x.p_W().z == doctest::Approx(100.0).epsilon(1e-10));  // the ECEF round trip: ulp(6.4e6 m) = 9e-10 m
+  // velocity_ned (1, 2, 3) in W = east-north-up: (east, north, up) = (2, 1, -3)
+  CHECK(x.v_W().x == doctest::Approx(2.0).epsilon(1e-12));
+  CHECK(x.v_W().y == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(x.v_W().z == doctest::Approx(-3.0).epsilon(1e-12));
+  // Euler angles relative to NED: yaw 30 from north
+  const Quatd q_NB = Conj(NedFrameAt(env.earth, x.p_W())) * x.q_WB();
+  CHECK(Euler321FromQuat(q_NB).psi * kRadToDeg == doctest::Approx(30.0).epsilon(1e-12));
+  // zero rates relative to the Earth: w_B is the Earth rate in body axes
+  const Vec3d w_E_B = RotateInv(ToMatrix(x.q_WB()), EarthRateW(env.earth));
+  CHECK(Norm(x.w_B() - w_E_B) < 1e-20);
+}
+
+TEST_CASE("io case: Earth-model key errors") {
+  const Fixture f;
+  const std::string earth = "[earth]\nmodel = \"wgs84\"\n";
+  CheckError(f, kDebris + "[environment.wind]\nmodel = \"constant\"\nframe = \"ned\"\nvelocity = [1, 0, 0]\n" + kInitial,
+             "frame", {"environment.wind.frame", "Earth model"});
+  CheckError(f, kDebris + "[initial]\nvelocity_ned = [1, 0, 0]\nposition = [0, 0, 1]\n", "velocity_ned",
+             {"initial.velocity_ned", "needs the Earth model"});
+  CheckError(f, kDebris + earth + "[environment]\norigin_altitude = 3\n" + kInitial, "origin_altitude",
+             {"environment.origin_altitude", "not used with the Earth model"});
+  CheckError(f, kDebris + earth + "latitude_deg = 95\n" + kInitial, "latitude_deg", {"earth.latitude_deg", "[-90, 90]"});
+  CheckError(f, kDebris + earth + "radius = 6e6\n" + kInitial, "radius", {"earth.radius", "only used with model = \"round\""});
+  CheckError(f, kDebris + earth + "[initial]\nposition = [0, 0, 1]\naltitude = 3\n", "position",
+             {"initial.position", "not both"});
+  CheckError(f, kDebris + earth + "[initial]\nposition = [0, 0, 1]\nvelocity = [1, 0, 0]\nvelocity_ned = [1, 0, 0]\n",
+             "velocity =", {"initial.velocity", "not both"});
+  CheckError(f, kDebris + "ref_lengths = [0.1, 0, 0.1]\n" + kInitial, "ref_lengths", {"debris.ref_lengths", "> 0"});
+  CheckError(f, kDebris + "ref_length = 0.1\nref_lengths = [0.1, 0.2, 0.1]\n" + kInitial, "ref_length =",
+             {"debris.ref_length", "not both"});
 }
 
 }  // namespace dtraj::test
