@@ -253,6 +253,8 @@ int ReplaySample(const Case& c, const CaseSampleSource& source, const RunOptions
   s.seed = c.monte_carlo.seed;
   s.samples = 1;
   s.q_WL = LevelFrameFromGravity(c.model.env.gravity.g_W);
+  s.earth = c.model.env.earth;
+  s.units = c.units;
   s.parameter_names = source.ParameterNames();
   s.rows.push_back(MakeEnsembleRow(c, source, k, r.outcomes[0]));
   const std::string id = source.SampleId(k);

@@ -189,6 +189,16 @@ void Hdf5Builder::SetCount(const std::string& path, const std::string& name, std
   h5::write::Attribute(obj.get(), name, H5T_STD_U64LE, H5T_NATIVE_UINT64, 1, &value);
 }
 
+void Hdf5Builder::SetFlag(const std::string& path, const std::string& name, bool value) {
+  const h5::Id obj = impl_->Open(path);
+  const h5::Id space(Checked(H5Screate(H5S_SCALAR), "create a dataspace"), H5Sclose);
+  const h5::Id a(Checked(H5Acreate2(obj.get(), name.c_str(), H5T_STD_U8LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                         "create attribute " + name),
+                 H5Aclose);
+  const unsigned char v = value ? 1 : 0;
+  CheckedRc(H5Awrite(a.get(), H5T_NATIVE_UCHAR, &v), "write attribute " + name);
+}
+
 std::vector<char> Hdf5Builder::Image() {
   CheckedRc(H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL), "flush the file");
   const ssize_t n = H5Fget_file_image(impl_->file.get(), nullptr, 0);

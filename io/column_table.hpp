@@ -63,6 +63,7 @@ class Hdf5Builder {
   void SetTexts(const std::string& path, const std::string& name, const std::vector<std::string>& values);
   void SetNumbers(const std::string& path, const std::string& name, const std::vector<double>& values);
   void SetCount(const std::string& path, const std::string& name, std::uint64_t value);
+  void SetFlag(const std::string& path, const std::string& name, bool value);  // uint8 0/1
 
   // The file's bytes, and the file written to PATH (std::runtime_error naming it).
   std::vector<char> Image();

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "io/dispersions.hpp"
+#include "io/units.hpp"
+#include "kernel/earth.hpp"
 #include "kernel/ensemble.hpp"
 
 namespace dtraj {
@@ -32,7 +34,9 @@ struct EnsembleSummary {
   bool monte_carlo = false;
   std::uint64_t seed = 0;        // with monte_carlo
   std::uint64_t samples = 0;     // samples in the ensemble (rows.size() of them finished)
-  Quatd q_WL{1.0, 0.0, 0.0, 0.0};  // level frame of the case: end Euler angles are of B relative to L
+  Quatd q_WL{1.0, 0.0, 0.0, 0.0};  // level frame of the flat Earth: end Euler angles are of B relative to L
+  EarthModel earth;                // with the Earth model on, L is local NED at the end point instead
+  UnitSystem units = UnitSystem::kSI;  // of the position, velocity and cross-range columns
   std::vector<std::string> parameter_names;
   std::vector<EnsembleRow> rows;  // the finished samples, in sample order
 

@@ -14,6 +14,7 @@
 #include "io/output_writers.hpp"
 #include "io/units.hpp"
 #include "kernel/atmosphere_us76.hpp"
+#include "support/cli.hpp"
 
 namespace dtraj::test {
 namespace {
@@ -247,6 +248,21 @@ TEST_CASE("checkcases 9 and 10: the launches start at latitude 0, longitude 0 wi
     CHECK(col("eci_vz_ftps") == doctest::Approx(x.v_ned_ftps.x).epsilon(1e-9));   // north is +z_I
     CHECK(col("eci_x_ft") == doctest::Approx(kWgs84A_m / kFoot_m).epsilon(1e-12));
   }
+}
+
+TEST_CASE("checkcases: dtraj run writes the summary in the case's units, Euler angles relative to local NED") {
+  TempDir dir;
+  const Result r = Dtraj(dir, "run " + Quote(kCaseDir + "09_sphere_eastward.toml") + " --out " + Quote(dir / "out"));
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  const std::vector<std::string> lines = Lines(ReadText(dir / "out/summary.csv"));
+  REQUIRE(lines.size() == 2);
+  CHECK(lines[0].find(",x_ft,y_ft,z_ft,vx_ftps,vy_ftps,vz_ftps,") != std::string::npos);
+  CHECK(lines[0].find(",max_cross_range_ft") != std::string::npos);
+  // the summary's end state is the history's last row, in the same units
+  const std::vector<std::string> hist = Lines(ReadText(dir / "out/trajectories/" + Split(lines[1])[0] + ".csv"));
+  const std::vector<std::string> last = Split(hist.back()), end = Split(lines[1]);
+  CHECK(std::stod(end[4]) == doctest::Approx(std::stod(last[1])).epsilon(1e-12));  // x_ft
+  CHECK(std::stod(end[9]) == doctest::Approx(std::stod(last[6])).epsilon(1e-12));  // vz_ftps
 }
 
 }  // namespace dtraj::test

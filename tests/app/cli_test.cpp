@@ -26,13 +26,6 @@ namespace fs = std::filesystem;
 const std::string kSourceDir = DTRAJ_SOURCE_DIR;
 
 
-std::vector<std::string> Split(const std::string& line) {
-  std::vector<std::string> f;
-  std::istringstream in(line);
-  for (std::string x; std::getline(in, x, ',');) f.push_back(x);
-  return f;
-}
-
 }  // namespace
 
 TEST_CASE("app cli: run the default example") {

@@ -45,6 +45,14 @@ inline std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
+// The comma-separated fields of a CSV line (dtraj's outputs quote nothing).
+inline std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> f;
+  std::istringstream in(line);
+  for (std::string x; std::getline(in, x, ',');) f.push_back(x);
+  return f;
+}
+
 inline std::string Join(const std::vector<std::string>& cols) {
   std::string s;
   for (const std::string& c : cols) s += (s.empty() ? "" : ",") + c;
