@@ -49,22 +49,6 @@ SimulationModel PadModel(Method method) {
   return m;
 }
 
-std::vector<BodyInit> RandomBodies(int n, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<BodyInit> out;
-  for (int i = 0; i < n; ++i) {
-    const int id = i % 2;
-    const double s = 1.0 + 0.3 * u(rng);
-    const BodyParams<double> p = MakeBodyParams(2.0 * s, Diag(0.01 * s, 0.03 * s, 0.035 * s), 0.05, 0.2,
-                                                {0.01 * u(rng), 0.0, 0.002}, id, NAN);
-    const Quatd q = Normalized(Quatd{u(rng), u(rng), u(rng), u(rng) + 0.1});
-    out.push_back(MakeBody(p, {5 * u(rng), 5 * u(rng), 30 + 40 * (u(rng) + 1)}, {20 * u(rng), 5 * u(rng), 10 * u(rng)}, q,
-                           {3 * u(rng), 3 * u(rng), 3 * u(rng)}));
-  }
-  return out;
-}
-
 bool Same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 void CheckSame(const SampleOutcome& a, const SampleOutcome& b) {

@@ -288,22 +288,6 @@ SimulationModel EarthPadModel(Method method, EarthShape shape) {
   return m;
 }
 
-std::vector<BodyInit> EarthBodies(int n, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<BodyInit> out;
-  for (int i = 0; i < n; ++i) {
-    const int id = i % 2;
-    const double s = 1.0 + 0.3 * u(rng);
-    const BodyParams<double> p = MakeBodyParams(2.0 * s, Diag(0.01 * s, 0.03 * s, 0.035 * s), 0.05, 0.2,
-                                                {0.01 * u(rng), 0.0, 0.002}, id, NAN);
-    const Quatd q = Normalized(Quatd{u(rng), u(rng), u(rng), u(rng) + 0.1});
-    out.push_back(MakeBody(p, {5 * u(rng), 5 * u(rng), 30 + 40 * (u(rng) + 1)}, {20 * u(rng), 5 * u(rng), 10 * u(rng)}, q,
-                           {3 * u(rng), 3 * u(rng), 3 * u(rng)}));
-  }
-  return out;
-}
-
 // one body per lane of a group of lane type V, flown to the end of every lane
 template <class V>
 std::vector<LaneIntegrator<double>> FlyEarthGroup(const SimulationModel& m, const std::vector<BodyInit>& bodies) {
@@ -345,7 +329,7 @@ TEST_CASE_TEMPLATE("Earth model on: every lane width flies each body exactly lik
   for (EarthShape shape : {EarthShape::kWgs84, EarthShape::kRound})
     for (Method method : {Method::kRk4, Method::kRk4Doubling, Method::kDormandPrince54}) {
       const SimulationModel m = EarthPadModel(method, shape);
-      const std::vector<BodyInit> bodies = EarthBodies(W, 31u + static_cast<unsigned>(W));
+      const std::vector<BodyInit> bodies = RandomBodies(W, 31u + static_cast<unsigned>(W));
       const std::vector<LaneIntegrator<double>> lanes = FlyEarthGroup<V>(m, bodies);
       for (int j = 0; j < W; ++j) {
         LaneIntegrator<double> a = lanes[static_cast<std::size_t>(j)];
@@ -365,7 +349,7 @@ TEST_CASE("Earth model on: the batch engine equals the scalar path bit for bit")
     const SimulationModel m = EarthPadModel(method, EarthShape::kWgs84);
     for (int n : {1, W + 1, 3 * W + 5}) {
       CAPTURE(n);
-      const ListSampleSource src(EarthBodies(n, 5u + static_cast<unsigned>(n)));
+      const ListSampleSource src(RandomBodies(n, 5u + static_cast<unsigned>(n)));
       const EnsembleResult ref = RunEnsembleScalar(m, src);
       EnsembleOptions opt;
       opt.threads = 2;

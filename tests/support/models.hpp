@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <random>
 #include <vector>
 
 #include "kernel/aero_sphere.hpp"
@@ -110,6 +111,25 @@ inline BodyInit MakeBody(const BodyParams<double>& params, const Vec3d& p_W, con
   b.x0.set_q_WB(q_WB);
   b.x0.set_w_B(w_B);
   return b;
+}
+
+// n tumbling bodies of the two tables of the batch tests (TumblingBodyAero,
+// then a sphere), with random mass, inertia, CM offset, position 30-110 m up,
+// velocity, attitude and rates: the lanes of the batch-vs-scalar tests.
+inline std::vector<BodyInit> RandomBodies(int n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<BodyInit> out;
+  for (int i = 0; i < n; ++i) {
+    const int id = i % 2;
+    const double s = 1.0 + 0.3 * u(rng);
+    const BodyParams<double> p = MakeBodyParams(2.0 * s, Diag(0.01 * s, 0.03 * s, 0.035 * s), 0.05, 0.2,
+                                                {0.01 * u(rng), 0.0, 0.002}, id, NAN);
+    const Quatd q = Normalized(Quatd{u(rng), u(rng), u(rng), u(rng) + 0.1});
+    out.push_back(MakeBody(p, {5 * u(rng), 5 * u(rng), 30 + 40 * (u(rng) + 1)}, {20 * u(rng), 5 * u(rng), 10 * u(rng)}, q,
+                           {3 * u(rng), 3 * u(rng), 3 * u(rng)}));
+  }
+  return out;
 }
 
 inline const Quatd kIdentity{1.0, 0.0, 0.0, 0.0};
