@@ -703,11 +703,12 @@ class CaseParser {
     AeroSettings& a = c_.model.dynamics.aero;
     const toml::table* t = top.Table("aero");
     const toml::table empty;
-    const Section s(file_, t ? *t : empty, "aero", {"out_of_table", "v_min_damping", "v_zero"});
+    const Section s(file_, t ? *t : empty, "aero", {"out_of_table", "v_min_damping", "v_zero", "forces"});
     a.out_of_table = s.Choice("out_of_table", {"clamp", "stop"}, 0) == 0 ? OutOfTablePolicy::kClamp
                                                                          : OutOfTablePolicy::kStop;
     a.v_min_damping_mps = PositiveIn(s, "v_min_damping", a.v_min_damping_mps, u_.velocity);
     a.v_zero_mps = NonNegativeIn(s, "v_zero", a.v_zero_mps, u_.velocity);
+    a.drag_along_wind = s.Choice("forces", {"table", "drag"}, 0) == 1;
   }
 
   // [end]

@@ -18,6 +18,12 @@ struct AeroSettings {
   // pitch, yaw, e.g. span, chord, span): M = qbar S (L_x Cl, L_y Cm, L_z Cn) and
   // p^ = p L_x / 2V, q^ = q L_y / 2V, r^ = r L_z / 2V. Off: L for all three.
   bool axis_lengths = false;
+  // The force of a sphere in 6-DOF: drag exactly along the relative wind,
+  // -qbar S CD v_rel/|v_rel| with CD the body's cd_3dof or -CX(0, 0, M) of its
+  // table, instead of the table's body-axis forces (whose interpolation
+  // between alpha/beta nodes bends the drag by up to ~1e-3 of CD); moments as
+  // usual. Uniform over lanes: one branch per call.
+  bool drag_along_wind = false;
 };
 
 // Everything a load evaluation knows; also the diagnostic outputs of a history row.
@@ -93,7 +99,13 @@ DTRAJ_HD AeroEval<V> AeroLoads(const AeroTableSet& tables, const AeroSettings& s
 
   // loads about the reference point, then transferred to the CM (PHYSICS.md §2.4)
   const V qS = Select(moving, e.qbar_Pa * body.ref_area_m2, V(0.0));
-  const Vec3<V> F_B{qS * c.c[kCX], qS * c.c[kCY], qS * c.c[kCZ]};
+  Vec3<V> F_B{qS * c.c[kCX], qS * c.c[kCY], qS * c.c[kCZ]};
+  if (s.drag_along_wind) {
+    const AeroCoefs<V> c0 = LookupAero(tables, body.aero_id, V(0.0), V(0.0), e.mach);
+    const V cd = Select(body.cd_3dof == body.cd_3dof, body.cd_3dof, -c0.c[kCX]);
+    // qS is 0 where not moving, and the speed is then at most v_zero: no 0/0
+    F_B = (-qS * cd / Max(e.airspeed_mps, V(s.v_zero_mps))) * v_rel_B;
+  }
   Vec3<V> M_ref_B;
   if (s.axis_lengths) {
     M_ref_B = {(qS * body.ref_lengths_B.x) * Cl, (qS * body.ref_lengths_B.y) * Cm, (qS * body.ref_lengths_B.z) * Cn};

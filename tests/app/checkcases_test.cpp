@@ -188,13 +188,13 @@ TEST_CASE("checkcases 4: the sphere on a round non-rotating Earth falls as a 1-D
   MESSAGE("case 4: vs the 1-D drop: max |dh| = " << worst_h << " m, max |dv| = " << worst_v
                                                  << " m/s, max lateral drift = " << worst_lateral
                                                  << " m; final h = " << h / kFoot_m << " ft");
-  // the tumbling sphere's drag comes from its (alpha, beta) table at 5 deg steps:
-  // bilinear interpolation of cos(alpha) cos(beta) is within h^2/8 = 1e-3 of it, so
-  // the drag (~12 % of g at the end) is within 1e-3 relative of the 1-D one
-  // (measured: 0.21 m, 0.03 m/s, 6 mm)
-  CHECK(worst_h < 0.5);
-  CHECK(worst_v < 0.1);
-  CHECK(worst_lateral < 0.05);
+  // [aero] forces = "drag": the same drag along the relative wind, the same RK4
+  // steps, so the two agree to round-off of positions ~6.4e6 m from the Earth's
+  // centre (1e-9 m per ulp) accumulated over 3000 steps (measured: 6.4e-9 m,
+  // 8.7e-10 m/s, 1.6e-9 m)
+  CHECK(worst_h < 1e-6);
+  CHECK(worst_v < 1e-7);
+  CHECK(worst_lateral < 1e-6);
 }
 
 TEST_CASE("checkcases 9 and 10: the launches start at latitude 0, longitude 0 with the given NED velocity") {

@@ -123,4 +123,29 @@ TEST_CASE("3-DOF drag uses cd_3dof or -CX at zero incidence") {
   CHECK(G.z == doctest::Approx(0.5 * 1.2 * 170.0 * 170.0 * 0.01 * 1.1).epsilon(1e-14));
 }
 
+TEST_CASE("forces = drag: the 6-DOF force is the sphere's drag along the relative wind at any incidence") {
+  AeroTableSet set;
+  // a coarse 30 deg table: its interpolated body-axis forces bend the drag between nodes
+  set.Add(MakeSphereDatabase({0.0, 1.0}, {0.4, 0.8}, 0.01, 0.1, 30.0, 30.0, "test"));
+  const AirState<double> air = Air();
+  const BodyParams<double> b = MakeBodyParams(1, Diag(1, 1, 1), 0.01, 0.1, {0, 0, 0}, 0, NAN);
+  AeroSettings drag;
+  drag.drag_along_wind = true;
+  const Vec3d v_rel_B = Vec3d{120.0, -60.0, 75.0};  // between the table's alpha and beta nodes
+  const double V = Norm(v_rel_B), qS = 0.5 * 1.2 * V * V * 0.01;
+  const double cd = 0.4 + (0.8 - 0.4) * (V / 340.0);  // CD(M) linear between the Mach nodes
+  const AeroEval<double> e = AeroLoads(set, drag, b, v_rel_B, Vec3d{0, 0, 0}, air);
+  for (int i = 0; i < 3; ++i) {
+    const double want = -qS * cd * (&v_rel_B.x)[i] / V;
+    CHECK((&e.F_B.x)[i] == doctest::Approx(want).epsilon(1e-14));
+  }
+  // the table's own forces differ there (the reason for the option)
+  const AeroEval<double> t = AeroLoads(set, AeroSettings{}, b, v_rel_B, Vec3d{0, 0, 0}, air);
+  CHECK(std::fabs(Dot(t.F_B, Vec3d{-v_rel_B.y, v_rel_B.x, 0.0})) > 1e-3 * qS * cd * V);
+  // at rest: no force, no NaN
+  const AeroEval<double> z = AeroLoads(set, drag, b, Vec3d{0, 0, 0}, Vec3d{0, 0, 0}, air);
+  CHECK(z.F_B.x == 0.0);
+  CHECK(z.F_B.z == 0.0);
+}
+
 }  // namespace dtraj::test
