@@ -3,6 +3,7 @@
 // stderr and exit status 1. They return the exit status otherwise.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,36 @@ struct SphereOptions {
 int AeroSphere(const SphereOptions& opt);
 
 int AeroInfo(const std::string& path);
+
+// `dtraj aero expand CSV`: CFD forces/moments or coefficients of one octant
+// or an alpha sweep to the full database (aero/symmetry.hpp). Numbers left
+// at NaN and empty strings were not given (then --config, then defaults).
+struct ExpandCliOptions {
+  std::string csv, config, out;
+  std::string symmetry, axes, moment_ref, out_ref, shape, provenance;
+  double ref_area = std::numeric_limits<double>::quiet_NaN(), ref_length = std::numeric_limits<double>::quiet_NaN();
+  double qbar = std::numeric_limits<double>::quiet_NaN(), tolerance = std::numeric_limits<double>::quiet_NaN();
+  double alpha_step = std::numeric_limits<double>::quiet_NaN(), beta_step = std::numeric_limits<double>::quiet_NaN();
+};
+int AeroExpand(const ExpandCliOptions& opt);
+
+// `dtraj aero newtonian MESH`: modified Newtonian tables (aero/newtonian.hpp).
+struct NewtonianCliOptions {
+  std::string mesh, out, ref_point, shape, provenance;
+  double alpha_step = 10.0, beta_step = 10.0;
+  std::vector<double> mach;
+  double cp_max = 0.0;                       // 0: Cp_max(M)
+  double ref_area = 0.0, ref_length = 0.0;   // 0: from the mesh
+  bool no_damping = false;
+};
+int AeroNewtonian(const NewtonianCliOptions& opt);
+
+// `dtraj aero check FILE`: prints the findings; returns 1 when a check fails.
+struct CheckCliOptions {
+  std::string file, symmetry;
+  double tolerance = 1e-6;
+};
+int AeroCheck(const CheckCliOptions& opt);
 
 // `dtraj field info GRID [Q|FUNCTION...]`, `field info META.p3d`, or
 // `field info GRID.vog [OUTPUT_DIR...]`.

@@ -80,6 +80,47 @@ int main(int argc, char** argv) {
   CLI::App* info_cmd = aero_cmd->add_subcommand("info", "Describe and check a database file");
   info_cmd->add_option("file", info_path, "Database file")->required();
 
+  dtraj::cli::ExpandCliOptions expand;
+  CLI::App* expand_cmd = aero_cmd->add_subcommand(
+      "expand", "Full database from CFD loads of one octant or an alpha sweep, by symmetry (docs/aero_tools.md)");
+  expand_cmd->add_option("csv", expand.csv, "CSV: alpha, beta, mach, Fx Fy Fz Mx My Mz or CX..Cn [, qbar, Clp..Cnp]")->required();
+  expand_cmd->add_option("--symmetry", expand.symmetry, "octant (three mirror planes) or revolution (axis x)");
+  expand_cmd->add_option("--config", expand.config, "TOML file with the options below (the command line wins)");
+  expand_cmd->add_option("--ref-area", expand.ref_area, "Reference area S [m^2]");
+  expand_cmd->add_option("--ref-length", expand.ref_length, "Reference length L [m]");
+  expand_cmd->add_option("--qbar", expand.qbar, "Dynamic pressure of the runs [Pa] (else a qbar column)");
+  expand_cmd->add_option("--moment-ref", expand.moment_ref, "x,y,z: point the moments are about, file axes [m] (default 0,0,0)");
+  expand_cmd->add_option("--axes", expand.axes, "Axes of the data: body, cfd (x aft, y right, z up) or e.g. -x,+y,-z");
+  expand_cmd->add_option("--out-ref", expand.out_ref, "x,y,z: moment reference point of the output, body axes [m]");
+  expand_cmd->add_option("--tolerance", expand.tolerance, "Largest accepted violation of the symmetry (default 1e-6)");
+  expand_cmd->add_option("--alpha-step", expand.alpha_step, "revolution: output alpha step [deg], divides 90 (default 5)");
+  expand_cmd->add_option("--beta-step", expand.beta_step, "revolution: output beta step [deg], divides 90 (default 5)");
+  expand_cmd->add_option("--shape", expand.shape, "Shape name (default: the CSV's stem)");
+  expand_cmd->add_option("--provenance", expand.provenance, "Provenance text (default: from the command)");
+  expand_cmd->add_option("-o,--out", expand.out, "Database file to write")->required();
+
+  dtraj::cli::NewtonianCliOptions newt;
+  CLI::App* newt_cmd = aero_cmd->add_subcommand(
+      "newtonian", "Approximate database of a closed mesh by modified Newtonian theory (docs/aero_tools.md)");
+  newt_cmd->add_option("mesh", newt.mesh, "Closed triangle mesh, STL or OBJ, in body axes (x forward, y right, z down) [m]")->required();
+  newt_cmd->add_option("--alpha-step", newt.alpha_step, "Alpha step [deg], divides 90")->capture_default_str();
+  newt_cmd->add_option("--beta-step", newt.beta_step, "Beta step [deg], divides 90")->capture_default_str();
+  newt_cmd->add_option("--mach", newt.mach, "Mach numbers, comma-separated, increasing")->delimiter(',')->required();
+  newt_cmd->add_option("--cp-max", newt.cp_max, "Stagnation Cp for every Mach (classical Newtonian: 2; default Cp_max(M))");
+  newt_cmd->add_option("--ref-area", newt.ref_area, "Reference area [m^2] (default: surface area / 4)");
+  newt_cmd->add_option("--ref-length", newt.ref_length, "Reference length [m] (default: largest bounding-box extent)");
+  newt_cmd->add_option("--ref-point", newt.ref_point, "x,y,z: moment reference point [m] (default 0,0,0)");
+  newt_cmd->add_flag("--no-damping", newt.no_damping, "Leave out the damping derivatives");
+  newt_cmd->add_option("--shape", newt.shape, "Shape name (default: the mesh's name)");
+  newt_cmd->add_option("--provenance", newt.provenance, "Provenance text (default: the command)");
+  newt_cmd->add_option("-o,--out", newt.out, "Database file to write")->required();
+
+  dtraj::cli::CheckCliOptions check;
+  CLI::App* check_cmd = aero_cmd->add_subcommand("check", "Consistency checks of a database; exit status 1 when one fails");
+  check_cmd->add_option("file", check.file, "Database file")->required();
+  check_cmd->add_option("--symmetry", check.symmetry, "octant or revolution: also check the symmetry and its seams");
+  check_cmd->add_option("--tolerance", check.tolerance, "Largest accepted deviation of a coefficient")->capture_default_str();
+
   CLI::App* field_cmd = app.add_subcommand("field", "CFD flow fields (Plot3D, Loci)");
   field_cmd->require_subcommand(1);
   dtraj::cli::FieldInfoOptions field_info;
@@ -109,6 +150,9 @@ int main(int argc, char** argv) {
     if (report_cmd->parsed()) return dtraj::cli::Report(report);
     if (sphere_cmd->parsed()) return dtraj::cli::AeroSphere(sphere);
     if (info_cmd->parsed()) return dtraj::cli::AeroInfo(info_path);
+    if (expand_cmd->parsed()) return dtraj::cli::AeroExpand(expand);
+    if (newt_cmd->parsed()) return dtraj::cli::AeroNewtonian(newt);
+    if (check_cmd->parsed()) return dtraj::cli::AeroCheck(check);
     if (field_info_cmd->parsed()) return dtraj::cli::FieldInfo(field_info);
   } catch (const std::exception& e) {
     return Fail(e.what());
