@@ -1,16 +1,19 @@
 // `dtraj aero sphere` (build a sphere database from CD or CD(M)),
 // `dtraj aero info` (describe and check a database), `dtraj aero expand`
 // (symmetry expansion of CFD data), `dtraj aero newtonian` (tables from a
-// mesh) and `dtraj aero check` (consistency checks).
+// mesh), `dtraj aero check` (consistency checks) and `dtraj aero estimate`
+// (coefficients estimated from a trajectory history, against the table).
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <iostream>
 #include <stdexcept>
 #include <vector>
 
 #include "aero/check.hpp"
+#include "aero/estimate.hpp"
 #include "aero/expand_config.hpp"
 #include "aero/forces_to_coefficients.hpp"
 #include "aero/newtonian.hpp"
@@ -244,6 +247,43 @@ int AeroCheck(const CheckCliOptions& o) {
   const std::vector<aero::CheckResult> r = aero::CheckDatabase(db, c);
   std::cout << aero::FormatCheckReport(o.file, r);
   return aero::AnyFailed(r) ? 1 : 0;
+}
+
+int AeroEstimate(const EstimateCliOptions& o) {
+  const std::string cmd = "aero estimate";
+  auto vec = [&](const std::string& text, const std::string& flag, const Vec3d& def) {
+    return text.empty() ? def : ParseVec3(text, cmd + ": " + flag);
+  };
+  aero::EstimateOptions e;
+  e.mass_kg = o.mass;
+  const Vec3d I = vec(o.inertia, "--inertia", {0, 0, 0});
+  const Vec3d P = vec(o.products, "--products", {0, 0, 0});
+  // the case file's convention: products are the integrals, which enter negated
+  e.I_B = {{I.x, -P.x, -P.y, -P.x, I.y, -P.z, -P.y, -P.z, I.z}};
+  if (o.ref_area < 0.0 || o.ref_length < 0.0) throw std::invalid_argument(cmd + ": --ref-area and --ref-length must be > 0");
+  e.ref_area_m2 = o.ref_area;
+  e.ref_length_m = o.ref_length;
+  e.cm_offset_B_m = vec(o.cm_offset, "--cm-offset", {0, 0, 0});
+  e.g_W_mps2 = vec(o.gravity, "--gravity", {0, 0, -9.80665});
+  e.wind_W_mps = vec(o.wind, "--wind", {0, 0, 0});
+  if (!std::isfinite(o.min_qbar) || o.min_qbar < 0.0) throw std::invalid_argument(cmd + ": --min-qbar: expected a number >= 0 [Pa]");
+  e.min_qbar_Pa = o.min_qbar;
+  if (!std::isfinite(o.axisymmetry_tolerance) || !(o.axisymmetry_tolerance >= 0.0)) {
+    throw std::invalid_argument(cmd + ": --axisymmetry-tolerance: expected a number >= 0");
+  }
+  e.axisymmetry_tolerance = o.axisymmetry_tolerance;
+  if (!std::isfinite(o.v_min) || !(o.v_min > 0.0)) throw std::invalid_argument(cmd + ": --v-min: expected a number > 0 [m/s]");
+  e.v_min_damping_mps = o.v_min;
+
+  const AeroDatabase db = ReadAeroDatabase(o.db);
+  const aero::HistorySamples h = aero::ReadHistoryCsv(o.history);
+  const aero::EstimateResult r = aero::EstimateCoefficients(h, db, e);
+  std::cout << aero::FormatEstimateReport(h, db, r, o.every);
+  if (!o.out.empty()) {
+    WriteFileAtomically(o.out, [&](std::ostream& os) { aero::WriteEstimateCsv(os, r); });
+    std::cout << "dtraj: wrote " << o.out << " (" << r.rows.size() << " rows)\n";
+  }
+  return 0;
 }
 
 }  // namespace dtraj::cli

@@ -3,6 +3,7 @@
 // stderr and exit status 1. They return the exit status otherwise.
 #pragma once
 
+#include <cstddef>
 #include <limits>
 #include <optional>
 #include <string>
@@ -69,6 +70,19 @@ struct CheckCliOptions {
   double tolerance = 1e-6;
 };
 int AeroCheck(const CheckCliOptions& opt);
+
+// `dtraj aero estimate HISTORY.csv --db FILE`: coefficients of a body of
+// revolution estimated from its 6-DOF history, against the table
+// (aero/estimate.hpp). Empty strings and NaN numbers were not given.
+struct EstimateCliOptions {
+  std::string history, db, out;
+  std::string inertia, products, cm_offset, gravity, wind;  // "a,b,c"
+  double mass = std::numeric_limits<double>::quiet_NaN();
+  double ref_area = 0.0, ref_length = 0.0;                   // 0: the database's
+  double min_qbar = 0.0, axisymmetry_tolerance = 1e-3, v_min = 1.0;
+  std::size_t every = 0;                                     // rows printed: every n-th (0: about 40)
+};
+int AeroEstimate(const EstimateCliOptions& opt);
 
 // `dtraj field info GRID [Q|FUNCTION...]`, `field info META.p3d`, or
 // `field info GRID.vog [OUTPUT_DIR...]`.

@@ -121,6 +121,26 @@ int main(int argc, char** argv) {
   check_cmd->add_option("--symmetry", check.symmetry, "octant or revolution: also check the symmetry and its seams");
   check_cmd->add_option("--tolerance", check.tolerance, "Largest accepted deviation of a coefficient")->capture_default_str();
 
+  dtraj::cli::EstimateCliOptions est;
+  CLI::App* est_cmd = aero_cmd->add_subcommand(
+      "estimate", "Coefficients of a body of revolution estimated from a 6-DOF history, against the table (docs/aero_tools.md)");
+  est_cmd->add_option("history", est.history, "History CSV of dtraj run (trajectories/<id>.csv)")->required();
+  est_cmd->add_option("--db", est.db, "Database the trajectory was flown with (.aero)")->required();
+  est_cmd->add_option("--mass", est.mass, "Mass [kg]")->required();
+  est_cmd->add_option("--inertia", est.inertia, "Ixx,Iyy,Izz: principal moments about the CM, body axes [kg m^2]")->required();
+  est_cmd->add_option("--products", est.products, "Ixy,Ixz,Iyz: products of inertia (integrals, as in the case file) [kg m^2]");
+  est_cmd->add_option("--ref-area", est.ref_area, "Reference area S [m^2] (default: the database's)");
+  est_cmd->add_option("--ref-length", est.ref_length, "Reference length L [m] (default: the database's)");
+  est_cmd->add_option("--cm-offset", est.cm_offset, "x,0,0: CM relative to the aero reference point, body axes [m] (default 0,0,0)");
+  est_cmd->add_option("--gravity", est.gravity, "gx,gy,gz: gravity in W [m/s^2] (default 0,0,-9.80665)");
+  est_cmd->add_option("--wind", est.wind, "vx,vy,vz: uniform wind in W [m/s], for the airspeed of the damping terms (default 0,0,0)");
+  est_cmd->add_option("--min-qbar", est.min_qbar, "Skip rows with qbar <= this [Pa]")->capture_default_str();
+  est_cmd->add_option("--axisymmetry-tolerance", est.axisymmetry_tolerance,
+                      "Largest accepted deviation of the table from rotational symmetry")->capture_default_str();
+  est_cmd->add_option("--v-min", est.v_min, "V_min of the damping guard [m/s], as the case's")->capture_default_str();
+  est_cmd->add_option("--every", est.every, "Print every n-th estimated row (default: about 40 rows)");
+  est_cmd->add_option("--out", est.out, "CSV file of every estimated row");
+
   CLI::App* field_cmd = app.add_subcommand("field", "CFD flow fields (Plot3D, Loci)");
   field_cmd->require_subcommand(1);
   dtraj::cli::FieldInfoOptions field_info;
@@ -153,6 +173,7 @@ int main(int argc, char** argv) {
     if (expand_cmd->parsed()) return dtraj::cli::AeroExpand(expand);
     if (newt_cmd->parsed()) return dtraj::cli::AeroNewtonian(newt);
     if (check_cmd->parsed()) return dtraj::cli::AeroCheck(check);
+    if (est_cmd->parsed()) return dtraj::cli::AeroEstimate(est);
     if (field_info_cmd->parsed()) return dtraj::cli::FieldInfo(field_info);
   } catch (const std::exception& e) {
     return Fail(e.what());
