@@ -390,6 +390,11 @@ int RunCase(const RunOptions& opt) {
             << " s\n";
   std::cout << "end reasons:\n";
   for (const auto& [reason, count] : by_reason) std::cout << "  " << reason << ": " << count << "\n";
+  std::size_t out_of_table = 0;
+  for (const EnsembleRow& r : s.rows) out_of_table += r.outcome.out_of_table_steps > 0;
+  if (out_of_table > 0)
+    std::cout << "out of table: " << out_of_table << (out_of_table == 1 ? " sample" : " samples")
+              << " left the aero table's range (clamped; summary column out_of_table_steps)\n";
   if (stats) PrintProbabilities(*stats, std::cout);
   std::cout << "summary: " << summary_csv.string() << ", " << summary_h5.string() << "\n";
   if (c.facility)

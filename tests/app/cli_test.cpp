@@ -112,6 +112,24 @@ TEST_CASE("app cli: a bad case ends with one line, exit status 1 and nothing wri
   CHECK(r3.err == "dtraj: error: " + (tmp / "nothere.toml") + ": case file not found\n");
 }
 
+TEST_CASE("app cli: the run says how many samples left their aero table's range") {
+  TempDir tmp("dtraj-cli");
+  // a sphere table up to Mach 0.05 (17 m/s): a 100 m drop leaves it, a 1 m drop does not
+  REQUIRE(Dtraj(tmp, "aero sphere --diameter 0.1 --alpha-step 90 --beta-step 90 --out " +
+                         Quote(tmp / "slow.aero") + " --cd-table " + Quote(tmp.Write("cd.csv", "mach,cd\n0,0.47\n0.05,0.47\n")))
+              .status == 0);
+  const std::string body = "[debris]\naero = \"slow.aero\"\nmass = 0.5\ninertia = [5e-4, 5e-4, 5e-4]\n"
+                           "[environment]\natmosphere = \"us76\"\n[end]\nground = true\n";
+  const Result high = Dtraj(tmp, "run " + Quote(tmp.Write("high.toml", body + "[initial]\nposition = [0, 0, 100]\n")) +
+                                     " --out " + Quote(tmp / "high"));
+  REQUIRE_MESSAGE(high.status == 0, high.err);
+  CHECK(high.out.find("out of table: 1 sample left the aero table's range") != std::string::npos);
+  const Result low = Dtraj(tmp, "run " + Quote(tmp.Write("low.toml", body + "[initial]\nposition = [0, 0, 1]\n")) +
+                                    " --out " + Quote(tmp / "low"));
+  REQUIRE_MESSAGE(low.status == 0, low.err);
+  CHECK(low.out.find("out of table") == std::string::npos);
+}
+
 TEST_CASE("app cli: aero sphere then aero info") {
   TempDir tmp("dtraj-cli");
   const std::string db_path = tmp / "ball.aero";
