@@ -244,46 +244,34 @@ void StructuredField::Serve(const StructuredLocation& loc, double t_s, GasSample
   out->cell_size_m = loc.cell_size_m;
 }
 
-// The interpolation of a lane group at its locations (served[l]): the
-// corner weights of CornerNodes computed in SIMD, in its order of products,
-// then blended lane by lane (GasSnapshots::BlendLanes: a node's values are
-// one vector, so per-lane sums beat transposing the rows).
-void StructuredField::ServeLanes(const StructuredLocation* locs, const bool* served, const double* t_s,
-                                 GasSample* out) const {
+// The interpolation of a lane group at its locations (lanes `served`:
+// local coordinates s, first corner node n0, the node strides dj and dk of
+// their blocks): the corner weights of CornerNodes computed in SIMD, in its
+// order of products, then blended lane by lane (GasSnapshots::BlendLanes: a
+// node's values are one vector, so per-lane sums beat transposing the rows).
+void StructuredField::ServeLanes(const MaskOf<SimdD>& served, const Vec3<SimdD>& s, const SimdD& n0,
+                                 const SimdD& dj, const SimdD& dk, const MaskOf<SimdD>& planar,
+                                 const SimdD& cell_size, const double* t_s, GasSample* out) const {
   using V = SimdD;
   constexpr int W = LaneTraits<V>::kWidth;
-  // Per lane: local coordinates, first corner node, the node strides in j
-  // and k, planar or not; unserved lanes blend nothing.
-  double xs[W], ys[W], zs[W], n0[W], dj[W], dk[W], planar_d[W];
-  int count[W];
-  for (int l = 0; l < W; ++l) {
-    const StructuredLocation& loc = locs[l];
-    const StructuredBlock& B = blocks_[static_cast<std::size_t>(served[l] ? loc.block : 0)];
-    xs[l] = loc.xi.x, ys[l] = loc.xi.y, zs[l] = loc.xi.z;
-    n0[l] = served[l] ? static_cast<double>(node_offset_[static_cast<std::size_t>(loc.block)] +
-                                            static_cast<std::int64_t>(B.Index(loc.i, loc.j, loc.k)))
-                      : 0.0;
-    dj[l] = static_cast<double>(B.ni);
-    dk[l] = B.planar ? 0.0 : static_cast<double>(B.ni) * B.nj;
-    planar_d[l] = B.planar ? 1.0 : 0.0;
-    count[l] = served[l] ? (B.planar ? 4 : 8) : 0;
-  }
-  const V sxv = LoadLanes<V>(xs), syv = LoadLanes<V>(ys), szv = LoadLanes<V>(zs);
-  const V n0v = LoadLanes<V>(n0), djv = LoadLanes<V>(dj), dkv = LoadLanes<V>(dk);
-  const MaskOf<V> planar = LoadLanes<V>(planar_d) > V(0.0);
-  double nodes[8 * W], w[8 * W];
+  double nodes[8 * W], w[8 * W], count_d[W], size_d[W];
   for (int c = 0; c < 8; ++c) {
     const int ia = c & 1, ib = (c >> 1) & 1, id = (c >> 2) & 1;
-    const V wx = ia ? sxv : V(1.0) - sxv, wy = ib ? syv : V(1.0) - syv, wz = id ? szv : V(1.0) - szv;
-    V node = n0v + V(static_cast<double>(ia));
-    if (ib) node = node + djv;
-    if (id) node = node + dkv;
+    const V wx = ia ? s.x : V(1.0) - s.x, wy = ib ? s.y : V(1.0) - s.y, wz = id ? s.z : V(1.0) - s.z;
+    V node = n0 + V(static_cast<double>(ia));
+    if (ib) node = node + dj;
+    if (id) node = node + dk;
     StoreLanes((wx * wy) * Select(planar, V(1.0), wz), w + c * W);  // a planar cell blends corners 0-3 alone
     StoreLanes(node, nodes + c * W);
   }
+  // unserved lanes blend nothing
+  StoreLanes(Select(served, Select(planar, V(4.0), V(8.0)), V(0.0)), count_d);
+  StoreLanes(cell_size, size_d);
+  int count[W];
+  for (int l = 0; l < W; ++l) count[l] = static_cast<int>(count_d[l]);
   gas_.BlendLanes(W, t_s, count, nodes, w, out);
   for (int l = 0; l < W; ++l)
-    if (served[l]) out[l].cell_size_m = locs[l].cell_size_m;
+    if (count[l] > 0) out[l].cell_size_m = size_d[l];
 }
 
 bool StructuredField::Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const {
@@ -300,53 +288,71 @@ bool StructuredField::Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasS
 // walk would. Lanes that leave the block, do not converge, or land in a cell
 // that needs the overlap policy or is hidden take the scalar path. Both run
 // the same template, so every lane gets the bits the scalar path gives it.
+// The walk's index arithmetic (node and cell indices, WalkStep, the clamps
+// to the block) runs in SIMD too, on exact integers held in doubles; only
+// the hints, the blocks' strides and the overlap flags are read per lane.
 void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
                                   FieldHint* hints, GasSample* out, bool* inside) const {
   using V = SimdD;
+  using M = MaskOf<V>;
   constexpr int W = LaneTraits<V>::kWidth;
   constexpr int kRounds = 3;
   int first = 0;
   for (; W > 1 && first + W <= n; first += W) {
-    int blk[W], ci[W], cj[W], ck[W];
-    bool active[W], scalar[W], served[W] = {};
-    StructuredLocation locs[W];
-    double sx[W], sy[W], sz[W];
+    // Per lane: the hinted cell and its block's node strides (dj, dk: 0 for
+    // a planar block), first node, cell strides and last cell indices.
+    int blk[W];
+    bool scalar[W];
+    double hinted_d[W], i_d[W], j_d[W], k_d[W], n_off[W], dj_d[W], nij_d[W], dk_d[W], planar_d[W], imax_d[W],
+        jmax_d[W], kmax_d[W], cj_d[W], cij_d[W];
     for (int l = 0; l < W; ++l) {
       const FieldHint& h = hints[first + l];
       const bool hinted = h.block >= 0 && h.block < static_cast<std::int64_t>(blocks_.size()) && h.cell >= 0 &&
                           h.cell < cell_offset_[static_cast<std::size_t>(h.block) + 1] -
                                        cell_offset_[static_cast<std::size_t>(h.block)];
-      active[l] = hinted;
       scalar[l] = !hinted;
+      hinted_d[l] = hinted ? 1.0 : 0.0;
       blk[l] = hinted ? static_cast<int>(h.block) : 0;
+      const StructuredBlock& B = blocks_[static_cast<std::size_t>(blk[l])];
       const BlockCells& C = cells_[static_cast<std::size_t>(blk[l])];
       const std::int64_t cell = hinted ? h.cell : 0;
       if (hinted && h.ijk[0] >= 0) {
-        ci[l] = h.ijk[0], cj[l] = h.ijk[1], ck[l] = h.ijk[2];
+        i_d[l] = h.ijk[0], j_d[l] = h.ijk[1], k_d[l] = h.ijk[2];
       } else {
-        ci[l] = static_cast<int>(cell % C.ci), cj[l] = static_cast<int>((cell / C.ci) % C.cj),
-        ck[l] = static_cast<int>(cell / (static_cast<std::int64_t>(C.ci) * C.cj));
+        i_d[l] = static_cast<double>(cell % C.ci), j_d[l] = static_cast<double>((cell / C.ci) % C.cj),
+        k_d[l] = static_cast<double>(cell / (static_cast<std::int64_t>(C.ci) * C.cj));
       }
+      n_off[l] = static_cast<double>(node_offset_[static_cast<std::size_t>(blk[l])]);
+      dj_d[l] = B.ni;
+      nij_d[l] = static_cast<double>(B.ni) * B.nj;
+      dk_d[l] = B.planar ? 0.0 : nij_d[l];
+      planar_d[l] = B.planar ? 1.0 : 0.0;
+      imax_d[l] = C.ci - 1, jmax_d[l] = C.cj - 1, kmax_d[l] = C.ck - 1;
+      cj_d[l] = C.ci, cij_d[l] = static_cast<double>(C.ci) * C.cj;
     }
-    for (int round = 0; round < kRounds; ++round) {
+    V ci = LoadLanes<V>(i_d), cj = LoadLanes<V>(j_d), ck = LoadLanes<V>(k_d);
+    const V noff = LoadLanes<V>(n_off), dj = LoadLanes<V>(dj_d), nij = LoadLanes<V>(nij_d), dk = LoadLanes<V>(dk_d);
+    const V imax = LoadLanes<V>(imax_d), jmax = LoadLanes<V>(jmax_d), kmax = LoadLanes<V>(kmax_d);
+    const V cell_j = LoadLanes<V>(cj_d), cell_k = LoadLanes<V>(cij_d);
+    const M planar = LoadLanes<V>(planar_d) > V(0.0);
+    M active = LoadLanes<V>(hinted_d) > V(0.0), served = NoLanes<V>();
+    // a planar cell is a unit extrusion in z
+    const Vec3<V> target{LoadLanes<V>(x_W + first), LoadLanes<V>(y_W + first),
+                         Select(planar, V(0.5), LoadLanes<V>(z_W + first))};
+    const V lo(-kXiTol), hi(1.0 + kXiTol);
+    // the served lanes' local coordinates, first corner node and cell size
+    Vec3<V> s_served{V(0.5), V(0.5), V(0.5)};
+    V n0_served(0.0), size_served(0.0);
+    for (int round = 0; round < kRounds && AnyOf(active); ++round) {
       // Corner pairs (i, i+1) of each lane's cell: one transposed 8-double row each.
-      double row[4][W], planar_d[W], tx[W], ty[W], tz[W];
-      for (int l = 0; l < W; ++l) {
-        const int g = first + l;
-        const StructuredBlock& B = blocks_[static_cast<std::size_t>(blk[l])];
-        const std::int64_t n0 =
-            node_offset_[static_cast<std::size_t>(blk[l])] + static_cast<std::int64_t>(B.Index(ci[l], cj[l], ck[l]));
-        const std::int64_t dj = B.ni, dk = B.planar ? 0 : static_cast<std::int64_t>(B.ni) * B.nj;
-        for (int q = 0; q < 4; ++q) row[q][l] = static_cast<double>(4 * (n0 + ((q & 1) ? dj : 0) + ((q & 2) ? dk : 0)));
-        planar_d[l] = B.planar ? 1.0 : 0.0;
-        tx[l] = x_W[g], ty[l] = y_W[g], tz[l] = B.planar ? 0.5 : z_W[g];
-      }
-      const MaskOf<V> planar = LoadLanes<V>(planar_d) > V(0.0);
+      const V n0 = noff + (ci + dj * cj + nij * ck);
       Vec3<V> corners[8];
       for (int q = 0; q < 4; ++q) {
         V r[8];
-        LoadRows8(xyz4_.data(), ToIndex(LoadLanes<V>(row[q])), r);
-        // a planar cell is a unit extrusion in z
+        V node = n0;
+        if (q & 1) node = node + dj;
+        if (q & 2) node = node + dk;
+        LoadRows8(xyz4_.data(), ToIndex(V(4.0) * node), r);
         const V z0 = Select(planar, V(static_cast<double>(q >> 1)), r[2]), z1 = Select(planar, V(static_cast<double>(q >> 1)), r[6]);
         corners[2 * q] = {r[0], r[1], z0};
         corners[2 * q + 1] = {r[4], r[5], z1};
@@ -354,61 +360,65 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
       const TrilinearMap<V> map(corners);
       Vec3<V> s{V(0.5), V(0.5), V(0.5)}, J[3];  // from the cell centre, as the scalar walk
       for (Vec3<V>& Jc : J) Jc = {V(0.0), V(0.0), V(0.0)};
-      const MaskOf<V> done = InvertTrilinear(map, {LoadLanes<V>(tx), LoadLanes<V>(ty), LoadLanes<V>(tz)}, &s, J);
-      const V lo(-kXiTol), hi(1.0 + kXiTol);
-      const MaskOf<V> in = s.x >= lo && s.x <= hi && s.y >= lo && s.y <= hi && s.z >= lo && s.z <= hi;
-      double in_d[W], done_d[W], len[3][W];
-      StoreLanes(Select(in, V(1.0), V(0.0)), in_d);
-      StoreLanes(Select(done, V(1.0), V(0.0)), done_d);
-      StoreLanes(s.x, sx);
-      StoreLanes(s.y, sy);
-      StoreLanes(s.z, sz);
-      for (int c = 0; c < 3; ++c) StoreLanes(Norm(J[c]), len[c]);
-      bool more = false;
-      for (int l = 0; l < W; ++l) {
-        if (!active[l]) continue;
-        active[l] = false;
-        if (done_d[l] == 0.0) {
-          scalar[l] = true;
-          continue;
-        }
-        const int b = blk[l];
-        const BlockCells& C = cells_[static_cast<std::size_t>(b)];
-        if (in_d[l] == 0.0) {
-          // the scalar walk's next step
-          const int ni = std::clamp(ci[l] + WalkStep(sx[l], true), 0, C.ci - 1);
-          const int nj = std::clamp(cj[l] + WalkStep(sy[l], true), 0, C.cj - 1);
-          const int nk = std::clamp(ck[l] + WalkStep(sz[l], true), 0, C.ck - 1);
-          if (round + 1 == kRounds || (ni == ci[l] && nj == cj[l] && nk == ck[l])) {
+      const M done = InvertTrilinear(map, target, &s, J);
+      const M in = s.x >= lo && s.x <= hi && s.y >= lo && s.y <= hi && s.z >= lo && s.z <= hi;
+      // the scalar walk's next cell (WalkStep of a converged lane, clamped to the block)
+      auto next = [&](const V& si, const V& c, const V& c_max) {
+        const V step = Select(si >= lo && si <= hi, V(0.0), Clamp(Floor(si), V(-8.0), V(8.0)));
+        return Clamp(c + step, V(0.0), c_max);
+      };
+      const V ni = next(s.x, ci, imax), nj = next(s.y, cj, jmax), nk = next(s.z, ck, kmax);
+      const M at_cell = active && done && in;
+      const M moves = active && done && !in && !(ni == ci && nj == cj && nk == ck) &&
+                      (round + 1 < kRounds ? !NoLanes<V>() : NoLanes<V>());
+      const M give_up = active && !at_cell && !moves;
+      M now = NoLanes<V>();
+      if (AnyOf(at_cell)) {
+        // the overlap policy's flags decide, per lane
+        double at_d[W], cell_d[W], now_d[W];
+        StoreLanes(Select(at_cell, V(1.0), V(0.0)), at_d);
+        StoreLanes(ci + cell_j * cj + cell_k * ck, cell_d);
+        double ci_d[W], cj_l[W], ck_d[W];
+        StoreLanes(ci, ci_d);
+        StoreLanes(cj, cj_l);
+        StoreLanes(ck, ck_d);
+        for (int l = 0; l < W; ++l) {
+          now_d[l] = 0.0;
+          if (at_d[l] == 0.0) continue;
+          const std::int64_t cell = static_cast<std::int64_t>(cell_d[l]);
+          if (cells_[static_cast<std::size_t>(blk[l])].flags[static_cast<std::size_t>(cell)] & (kShared | kHidden)) {
             scalar[l] = true;
             continue;
           }
-          ci[l] = ni, cj[l] = nj, ck[l] = nk;
-          active[l] = more = true;
-          continue;
+          FieldHint& h = hints[first + l];
+          h.cell = cell;
+          h.ijk[0] = static_cast<std::int32_t>(ci_d[l]), h.ijk[1] = static_cast<std::int32_t>(cj_l[l]),
+          h.ijk[2] = static_cast<std::int32_t>(ck_d[l]);
+          now_d[l] = 1.0;
         }
-        const std::int64_t cell = CellIndex(b, ci[l], cj[l], ck[l]);
-        StructuredLocation loc;
-        loc.flags = C.flags[static_cast<std::size_t>(cell)];
-        if (loc.flags & (kShared | kHidden)) {
-          scalar[l] = true;
-          continue;
-        }
-        loc.block = b, loc.i = ci[l], loc.j = cj[l], loc.k = ck[l];
-        loc.xi = {sx[l], sy[l], sz[l]};
-        loc.cell_size_m = blocks_[static_cast<std::size_t>(b)].planar ? std::min(len[0][l], len[1][l])
-                                                                      : std::min({len[0][l], len[1][l], len[2][l]});
-        FieldHint& h = hints[first + l];
-        h.cell = cell;
-        h.ijk[0] = ci[l], h.ijk[1] = cj[l], h.ijk[2] = ck[l];
-        locs[l] = loc;
-        served[l] = true;
+        now = LoadLanes<V>(now_d) > V(0.0);
+        // InCell's cell size: the smallest edge length of the map at s (std::min's order)
+        const V len0 = Norm(J[0]), len1 = Norm(J[1]), len2 = Norm(J[2]);
+        const V min01 = Select(len1 < len0, len1, len0);
+        const V size = Select(planar, min01, Select(len2 < min01, len2, min01));
+        s_served = Select(now, s, s_served);
+        n0_served = Select(now, n0, n0_served);
+        size_served = Select(now, size, size_served);
+        served = served || now;
       }
-      if (!more) break;
+      if (AnyOf(give_up)) {
+        double up_d[W];
+        StoreLanes(Select(give_up, V(1.0), V(0.0)), up_d);
+        for (int l = 0; l < W; ++l) scalar[l] = scalar[l] || up_d[l] != 0.0;
+      }
+      ci = Select(moves, ni, ci), cj = Select(moves, nj, cj), ck = Select(moves, nk, ck);
+      active = moves;
     }
-    ServeLanes(locs, served, t_s + first, out + first);
+    ServeLanes(served, s_served, n0_served, dj, dk, planar, size_served, t_s + first, out + first);
+    double served_d[W];
+    StoreLanes(Select(served, V(1.0), V(0.0)), served_d);
     for (int l = 0; l < W; ++l)
-      if (served[l]) inside[first + l] = true;
+      if (served_d[l] != 0.0) inside[first + l] = true;
     for (int l = 0; l < W; ++l) {
       const int g = first + l;
       if (scalar[l]) inside[g] = StructuredField::Sample({x_W[g], y_W[g], z_W[g]}, t_s[g], &hints[g], &out[g]);

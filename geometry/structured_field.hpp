@@ -19,6 +19,7 @@
 #include "geometry/gas_snapshots.hpp"
 #include "geometry/structured_grid.hpp"
 #include "kernel/flow_field.hpp"
+#include "kernel/simd_lanes.hpp"
 
 namespace dtraj {
 
@@ -66,7 +67,8 @@ class StructuredField final : public FlowField {
   std::int64_t CellIndex(int block, int i, int j, int k) const;
   void CornerNodes(const StructuredLocation& loc, std::int64_t nodes[8], double w[8], int* count) const;
   void Serve(const StructuredLocation& loc, double t_s, GasSample* out) const;  // interpolate at a location
-  void ServeLanes(const StructuredLocation* locs, const bool* served, const double* t_s, GasSample* out) const;
+  void ServeLanes(const MaskOf<SimdD>& served, const Vec3<SimdD>& s, const SimdD& n0, const SimdD& dj, const SimdD& dk,
+                  const MaskOf<SimdD>& planar, const SimdD& cell_size, const double* t_s, GasSample* out) const;
 
   std::vector<StructuredBlock> blocks_;
   std::vector<BlockCells> cells_;

@@ -33,7 +33,12 @@ struct Interval {
 // - otherwise a branchless binary search.
 // The last two give the exact answer: the largest i <= n-2 with ord[i] <= x.
 // `shared` says all lanes use the same ordinates (then read once, not gathered:
-// the same numbers either way).
+// the same numbers either way). Shared non-uniform ordinates of at most
+// kSmallOrdinates values take a third exact way, which needs no memory
+// gathers: i counts the inner ordinates ord[1..n-2] <= x (broadcast compares),
+// and the interval's ends come from register permutes (GatherSmall).
+inline constexpr int kSmallOrdinates = 16;
+
 template <class V>
 DTRAJ_HD Interval<V> Locate(const double* ord, const V& offset, const V& n, const V& x, double slack,
                             const V& inv_step = V(0.0), const double* buckets = nullptr,
@@ -51,6 +56,17 @@ DTRAJ_HD Interval<V> Locate(const double* ord, const V& offset, const V& n, cons
   // (xc - lo) * inv_step: the interval of uniform ordinates, the bucket of bucketed ones
   const V position = Max(Floor((xc - lo) * inv_step), V(0.0));
   V i = Min(position, i_max);
+  const int n0 = shared ? static_cast<int>(FirstLane(n)) : 0;
+  const bool small = shared && n0 > 1 && n0 <= kSmallOrdinates && !AnyOf(uniform);
+  if (small) {
+    // the same interval as the bucket index or the search (ordinates increase)
+    const double* o = ord + off0;
+    V count(0.0);
+    for (int k = 1; k + 1 < n0; ++k) count = Select(V(o[k]) <= xc, count + V(1.0), count);
+    const V x0 = GatherSmall(o, n0, ToIndex(count));
+    const V x1 = GatherSmall(o, n0, ToIndex(count + V(1.0)));
+    return {count, (xc - x0) / (x1 - x0), outside};
+  }
   if (AnyOf(bucketed)) {
     const V guess = Gather(buckets, ToIndex(Select(bucketed, bucket_off + position, V(0.0))));
     V j = Select(bucketed, guess, V(0.0));

@@ -2,8 +2,12 @@
 // clamped with a count outside, single-ordinate axes, several tables.
 #include <doctest/doctest.h>
 
+#include <cstring>
 #include <random>
+#include <vector>
 
+#include "kernel/interp.hpp"
+#include "kernel/simd_lanes.hpp"
 #include "support/models.hpp"
 
 namespace dtraj::test {
@@ -65,6 +69,40 @@ TEST_CASE("single-ordinate axes hold the coefficient constant along them") {
   const AeroCoefs<double> d = LookupAero(set, double(id), 0.5, 0.0, 3.0);
   CHECK_FALSE(d.out_of_table);
   CHECK(d.c[0] == c.c[0]);
+}
+
+// Shared non-uniform ordinates of at most kSmallOrdinates values are located
+// by counting (kernel/interp.hpp); the interval and weight must be the binary
+// search's, bit for bit, for a single lane and a SIMD lane group, inside, at
+// the ordinates and outside.
+TEST_CASE("interval location: the small shared path equals the binary search") {
+  std::mt19937_64 rng(11);
+  for (const std::vector<double>& ord : {std::vector<double>{0.0, 0.3, 0.6, 0.9, 1.2, 2.0}, std::vector<double>{-1.0, 2.5},
+                                         std::vector<double>{0, 0.1, 0.15, 0.4, 0.5, 0.9, 1.0, 1.3, 1.35, 1.7, 2.0, 2.2, 2.6,
+                                                             3.0, 3.1, 4.0}}) {
+    const double n = static_cast<double>(ord.size());
+    std::uniform_real_distribution<double> u(ord.front() - 0.5, ord.back() + 0.5);
+    std::vector<double> xs(ord.begin(), ord.end());
+    for (int k = 0; k < 2000; ++k) xs.push_back(u(rng));
+    using V = FixedLanes<4>;
+    for (std::size_t k = 0; k + 4 <= xs.size(); k += 4) {
+      const V x = LoadLanes<V>(&xs[k]);
+      const Interval<V> small = Locate(ord.data(), V(0.0), V(n), x, 1e-12, V(0.0), nullptr, V(-1.0), true);
+      const Interval<V> search = Locate(ord.data(), V(0.0), V(n), x, 1e-12, V(0.0), nullptr, V(-1.0), false);
+      for (int l = 0; l < 4; ++l) {
+        const Interval<double> one = Locate(ord.data(), 0.0, n, xs[k + l], 1e-12, 0.0, nullptr, -1.0, true);
+        const Interval<double> ref = Locate(ord.data(), 0.0, n, xs[k + l], 1e-12, 0.0, nullptr, -1.0, false);
+        CHECK(one.i == ref.i);
+        CHECK(std::memcmp(&one.w, &ref.w, sizeof(double)) == 0);
+        CHECK(one.outside == ref.outside);
+        CHECK(GetLane(small.i, l) == ref.i);
+        CHECK(GetLane(search.i, l) == ref.i);
+        const double ws = GetLane(small.w, l);
+        CHECK(std::memcmp(&ws, &ref.w, sizeof(double)) == 0);
+        CHECK(GetLane(Select(small.outside, V(1.0), V(0.0)), l) == (ref.outside ? 1.0 : 0.0));
+      }
+    }
+  }
 }
 
 }  // namespace dtraj::test
