@@ -186,7 +186,9 @@ TEST_CASE("batch engine equals the scalar path bit for bit") {
         for (int k = 0; k < n; ++k) CheckSame(r.outcomes[static_cast<std::size_t>(k)], ref.outcomes[static_cast<std::size_t>(k)]);
         REQUIRE(r.stations.size() == ref.stations.size());
         CHECK(r.station_count == 25);
-        CHECK(std::memcmp(r.stations.data(), ref.stations.data(), r.stations.size() * sizeof(float)) == 0);
+        // (memcmp must not see the null data() of an empty ensemble's rows)
+        CHECK((r.stations.empty() ||
+               std::memcmp(r.stations.data(), ref.stations.data(), r.stations.size() * sizeof(float)) == 0));
       }
     }
   }
