@@ -14,6 +14,7 @@
 #include "aero/symmetry.hpp"
 #include "kernel/euler.hpp"
 #include "kernel/trajectory.hpp"
+#include "support/aero_meshes.hpp"
 #include "support/models.hpp"
 
 namespace dtraj::test::cylinder {
@@ -34,19 +35,7 @@ inline double CpOf(double mach) { return 1.0 + 0.2 * mach; }
 // Cp (4/3) r l |u_perp| u_perp against the crossflow, at the centre; moments
 // about (kXRef, 0, 0). u: unit (u, v, w)/V in body axes.
 inline std::array<double, 6> Coefs(const Vec3d& u, double cp) {
-  Vec3d F{0, 0, 0}, M{0, 0, 0};
-  const double cap = kPi * kR * kR;
-  if (u.x != 0.0) {
-    const double side = u.x > 0 ? 1.0 : -1.0;
-    const Vec3d f{-cp * u.x * u.x * cap * side, 0, 0};
-    F = F + f;
-    M = M + Cross(Vec3d{side * 0.5 * kLen - kXRef, 0, 0}, f);
-  }
-  const double m = std::hypot(u.y, u.z);
-  const Vec3d f{0, -cp * 4.0 / 3.0 * kR * kLen * m * u.y, -cp * 4.0 / 3.0 * kR * kLen * m * u.z};
-  F = F + f;
-  M = M + Cross(Vec3d{-kXRef, 0, 0}, f);
-  return {F.x / kS, F.y / kS, F.z / kS, M.x / (kS * kL), M.y / (kS * kL), M.z / (kS * kL)};
+  return CylinderCoefs(u, cp, kR, kLen, kXRef, kS, kL);
 }
 
 // The full database (alpha -180..180, beta -90..90 deg in 5 deg steps, Mach 0 and 1.5).

@@ -10,6 +10,7 @@
 
 #include "kernel/ensemble.hpp"
 #include "kernel/simd_lanes.hpp"
+#include "support/lane_groups.hpp"
 #include "support/models.hpp"
 
 namespace dtraj::test {
@@ -288,39 +289,6 @@ SimulationModel EarthPadModel(Method method, EarthShape shape) {
   return m;
 }
 
-// one body per lane of a group of lane type V, flown to the end of every lane
-template <class V>
-std::vector<LaneIntegrator<double>> FlyEarthGroup(const SimulationModel& m, const std::vector<BodyInit>& bodies) {
-  constexpr int W = LaneTraits<V>::kWidth;
-  double lanes_L[64][W], lanes_P[64][W];
-  for (int j = 0; j < W; ++j) {
-    LaneIntegrator<double> l = InitLane(m, bodies[static_cast<std::size_t>(j)]);
-    BodyParams<double> p = bodies[static_cast<std::size_t>(j)].params;
-    int k = 0;
-    ForEachLaneValue(l, [&](double& x) { lanes_L[k++][j] = x; });
-    k = 0;
-    ForEachLaneValue(p, [&](double& x) { lanes_P[k++][j] = x; });
-  }
-  LaneIntegrator<V> L{};
-  BodyParams<V> P{};
-  int k = 0;
-  ForEachLaneValue(L, [&](V& v) { v = LoadLanes<V>(lanes_L[k++]); });
-  k = 0;
-  ForEachLaneValue(P, [&](V& v) { v = LoadLanes<V>(lanes_P[k++]); });
-  FieldHint hints[W];
-  BodySystem<V> sys(m, P, hints);
-  for (int s = 0; s < 100000 && AnyOf(L.status == V(0.0)); ++s)
-    AdvanceLanes(sys, m.integrator, m.end, m.dynamics.aero.out_of_table, &L, L.status == V(0.0));
-  k = 0;
-  ForEachLaneValue(L, [&](V& v) { StoreLanes(v, lanes_L[k++]); });
-  std::vector<LaneIntegrator<double>> out(static_cast<std::size_t>(W));
-  for (int j = 0; j < W; ++j) {
-    k = 0;
-    ForEachLaneValue(out[static_cast<std::size_t>(j)], [&](double& x) { x = lanes_L[k++][j]; });
-  }
-  return out;
-}
-
 }  // namespace
 
 TEST_CASE_TEMPLATE("Earth model on: every lane width flies each body exactly like the scalar path", V, FixedLanes<2>,
@@ -330,7 +298,7 @@ TEST_CASE_TEMPLATE("Earth model on: every lane width flies each body exactly lik
     for (Method method : {Method::kRk4, Method::kRk4Doubling, Method::kDormandPrince54}) {
       const SimulationModel m = EarthPadModel(method, shape);
       const std::vector<BodyInit> bodies = RandomBodies(W, 31u + static_cast<unsigned>(W));
-      const std::vector<LaneIntegrator<double>> lanes = FlyEarthGroup<V>(m, bodies);
+      const std::vector<LaneIntegrator<double>> lanes = FlyGroup<V>(m, bodies);
       for (int j = 0; j < W; ++j) {
         LaneIntegrator<double> a = lanes[static_cast<std::size_t>(j)];
         LaneIntegrator<double> b = SimulateTrajectory(m, bodies[static_cast<std::size_t>(j)]).lane;

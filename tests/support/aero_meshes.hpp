@@ -15,6 +15,7 @@
 
 #include "geometry/triangle_mesh.hpp"
 #include "kernel/config.hpp"
+#include "kernel/quat.hpp"
 
 namespace dtraj::test {
 
@@ -120,6 +121,27 @@ inline TriangleMesh Icosphere(double r, int levels) {
   for (const Vec3d& p : v) mesh.vertices.push_back({r * p.x, r * p.y, r * p.z});
   mesh.triangles = f;
   return mesh;
+}
+
+// Analytic modified Newtonian loads of a right circular cylinder (radius r, length l,
+// axis x, centred on the origin) in the flow direction u: the windward end cap takes
+// Cp u_x^2 pi r^2 along its normal at its centre; the lateral surface takes
+// Cp (4/3) r l |u_perp| u_perp against the crossflow u_perp = (0, u_y, u_z), at the centre
+// (the integral of cos^3 over the windward half). Moments about (x_ref, 0, 0).
+inline std::array<double, 6> CylinderCoefs(const Vec3d& u, double cp, double r, double l, double x_ref, double S, double L) {
+  Vec3d F{0, 0, 0}, M{0, 0, 0};
+  const double cap = kPi * r * r;
+  if (u.x != 0.0) {
+    const double side = u.x > 0 ? 1.0 : -1.0;
+    const Vec3d f{-cp * u.x * u.x * cap * side, 0, 0};
+    F = F + f;
+    M = M + Cross(Vec3d{side * 0.5 * l - x_ref, 0, 0}, f);
+  }
+  const double m = std::hypot(u.y, u.z);
+  const Vec3d f{0, -cp * 4.0 / 3.0 * r * l * m * u.y, -cp * 4.0 / 3.0 * r * l * m * u.z};
+  F = F + f;
+  M = M + Cross(Vec3d{-x_ref, 0, 0}, f);
+  return {F.x / S, F.y / S, F.z / S, M.x / (S * L), M.y / (S * L), M.z / (S * L)};
 }
 
 }  // namespace dtraj::test
