@@ -15,10 +15,11 @@ namespace dtraj {
 // derivatives (absent ones are zero).
 inline constexpr int kAeroValuesPerNode = int(kNumStaticCoefs) + int(kNumDampingCoefs);
 // Doubles per grid node in storage: the values padded to two rows of eight,
-// so a lane loads a node's values as rows (LoadRows8) rather than by gathers.
+// so a lane blends a node's values as rows (BlendCornerRows) rather than by gathers.
 inline constexpr int kAeroNodeStride = 16;
 // Offset of the damping derivatives within a node's values.
 inline constexpr int kDampingOffset = int(kNumStaticCoefs);
+static_assert(kAeroValuesPerNode > 8 && kAeroValuesPerNode <= 12, "a node's values fill a row and half a row");
 
 template <class V>
 struct AeroCoefs {
@@ -84,7 +85,7 @@ DTRAJ_HD AeroCoefs<V> LookupAero(const AeroTableSet& set, const V& id, const V& 
                                 field(AeroTableSet::kMachInv), bk, field(AeroTableSet::kMachBuckets), one_table);
 
   // node strides (alpha fastest); a single-ordinate axis has stride 0, so its
-  // upper corners repeat the lower ones exactly and may be skipped
+  // upper corners repeat the lower ones exactly and need not be read
   const V sa = Select(na > V(1.5), V(1.0), V(0.0));
   const V sb = Select(nb > V(1.5), na, V(0.0));
   const V sm = Select(nm > V(1.5), na * nb, V(0.0));
@@ -95,44 +96,31 @@ DTRAJ_HD AeroCoefs<V> LookupAero(const AeroTableSet& set, const V& id, const V& 
 
   AeroCoefs<V> out;
   out.out_of_table = ia.outside || ib.outside || im.outside;
-  const V wa1 = ia.w, wa0 = V(1.0) - ia.w;
-  const V wb1 = ib.w, wb0 = V(1.0) - ib.w;
-  const V wm1 = im.w, wm0 = V(1.0) - im.w;
+  const V w[6] = {V(1.0) - ia.w, ia.w, V(1.0) - ib.w, ib.w, V(1.0) - im.w, im.w};
 
-  // interpolate the values of node row `row` (0: values 0-7, 1: 8-15) along
-  // alpha on the four (beta, Mach) edges, then beta, then Mach
+  // the node rows of the cell's corners k = a + 2b + 4c; values 0-7 are
+  // one row, 8-10 the first half of the next
+  IndexOf<V> corner[8];
+  for (int k = 0; k < 8; ++k) {
+    V o = base;
+    if (k & 1) o = o + stride * sa;
+    if (k & 2) o = o + stride * sb;
+    if (k & 4) o = o + stride * sm;
+    corner[k] = ToIndex(o);
+  }
   V res[8];
-  auto interpolate_row = [&](int half) {
-    const V off = base + V(8.0 * half);
-    auto edge = [&](const V& o, V* e) {
-      V r0[8], r1[8];
-      LoadRows8(val, ToIndex(o), r0);
-      LoadRows8(val, ToIndex(o + stride * sa), r1);
-      for (int c = 0; c < 8; ++c) e[c] = wa0 * r0[c] + wa1 * r1[c];
-    };
-    V c00[8], c10[8], c0[8];
-    edge(off, c00);
-    if (beta_varies) edge(off + stride * sb, c10);
-    for (int c = 0; c < 8; ++c) c0[c] = wb0 * c00[c] + wb1 * (beta_varies ? c10[c] : c00[c]);
-    if (!mach_varies) {
-      for (int c = 0; c < 8; ++c) res[c] = wm0 * c0[c] + wm1 * c0[c];
-      return;
-    }
-    V c01[8], c11[8];
-    edge(off + stride * sm, c01);
-    if (beta_varies) edge(off + stride * (sm + sb), c11);
-    for (int c = 0; c < 8; ++c) res[c] = wm0 * c0[c] + wm1 * (wb0 * c01[c] + wb1 * (beta_varies ? c11[c] : c01[c]));
-  };
   for (int half = 0; half < 2; ++half) {
     const int n = half == 0 ? 8 : kAeroValuesPerNode - 8;
     // a constant is used as it is (interpolating it would round)
     MaskOf<V> any_table = NoLanes<V>();
     for (int j = 0; j < n; ++j) any_table = any_table || (field(AeroTableSet::kIsTable + 8 * half + j) > V(0.5));
-    if (AnyOf(any_table)) interpolate_row(half);
+    const bool interpolate = AnyOf(any_table);
+    if (interpolate && half == 0) BlendCornerRows<8>(val, corner, w, beta_varies, mach_varies, res);
+    if (interpolate && half == 1) BlendCornerRows<4>(val + 8, corner, w, beta_varies, mach_varies, res);
     for (int j = 0; j < n; ++j) {
       const int c = 8 * half + j;
       const V constant = field(AeroTableSet::kConstant + c);
-      out.c[c] = AnyOf(any_table) ? Select(field(AeroTableSet::kIsTable + c) > V(0.5), res[j], constant) : constant;
+      out.c[c] = interpolate ? Select(field(AeroTableSet::kIsTable + c) > V(0.5), res[j], constant) : constant;
     }
   }
   return out;

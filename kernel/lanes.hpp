@@ -136,6 +136,32 @@ DTRAJ_HD double ToDouble(std::int64_t i) { return static_cast<double>(i); }
 DTRAJ_HD void LoadRows8(const double* base, std::int64_t offset, double* out) {
   for (int j = 0; j < 8; ++j) out[j] = base[offset + j];
 }
+// The trilinear blend of a cell's eight corner values r(k), k = a + 2b + 4c,
+// nested as the tables interpolate: along a on the four (b, c) edges, then
+// b, then c, with w = {wa0, wa1, wb0, wb1, wm0, wm1}. R is what a corner
+// holds: one value (V, or a lane's row of values in the SIMD path); one
+// formula for every instantiation, so all round alike. !vary_b (!vary_m)
+// says the corners with b = 1 (c = 1) equal those with b = 0 (c = 0): they
+// are not read, and the formula is evaluated with the equal values.
+template <class R, class W, class Corner>
+DTRAJ_HD R TrilinearBlend(Corner r, const W w[6], bool vary_b, bool vary_m) {
+  const R e00 = w[0] * r(0) + w[1] * r(1);
+  const R e10 = vary_b ? R(w[0] * r(2) + w[1] * r(3)) : e00;
+  const R c0 = w[2] * e00 + w[3] * e10;
+  if (!vary_m) return w[4] * c0 + w[5] * c0;
+  const R e01 = w[0] * r(4) + w[1] * r(5);
+  const R e11 = vary_b ? R(w[0] * r(6) + w[1] * r(7)) : e01;
+  return w[4] * c0 + w[5] * (w[2] * e01 + w[3] * e11);
+}
+// out[j] = TrilinearBlend of the corner rows base[corner[k] + j], j < kRow
+// (4 or 8): the values stored at a table node, interpolated together (SIMD
+// lane types blend each lane's rows as vectors, then transpose).
+template <int kRow>
+DTRAJ_HD void BlendCornerRows(const double* base, const std::int64_t corner[8], const double w[6], bool vary_b,
+                              bool vary_m, double* out) {
+  for (int j = 0; j < kRow; ++j)
+    out[j] = TrilinearBlend<double>([&](int k) { return base[corner[k] + j]; }, w, vary_b, vary_m);
+}
 // Gather from a small table of at most 16 values (0 <= i < n); SIMD lane
 // types permute registers instead of gathering from memory.
 DTRAJ_HD double GatherSmall(const double* table, int n, std::int64_t i) {

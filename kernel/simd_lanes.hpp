@@ -131,40 +131,83 @@ inline Lanes<D> ToDouble(LanesIndex<D> i) { return Lanes<D>(hn::ConvertTo(D(), i
 template <class D>
 inline void StoreLanes(Lanes<D> x, double* p) { hn::StoreU(x.v, D(), p); }
 
+#if HWY_TARGET <= HWY_AVX3
+// out[j] lane i = r[i][j]: eight rows of eight doubles transposed (24 shuffles).
+inline void Transpose8x8(const __m512d r[8], __m512d out[8]) {
+  // pairs within 128-bit blocks, then blocks across registers
+  const __m512d t0 = _mm512_unpacklo_pd(r[0], r[1]), t1 = _mm512_unpackhi_pd(r[0], r[1]);
+  const __m512d t2 = _mm512_unpacklo_pd(r[2], r[3]), t3 = _mm512_unpackhi_pd(r[2], r[3]);
+  const __m512d t4 = _mm512_unpacklo_pd(r[4], r[5]), t5 = _mm512_unpackhi_pd(r[4], r[5]);
+  const __m512d t6 = _mm512_unpacklo_pd(r[6], r[7]), t7 = _mm512_unpackhi_pd(r[6], r[7]);
+  const __m512d u0 = _mm512_shuffle_f64x2(t0, t2, 0x88), u2 = _mm512_shuffle_f64x2(t0, t2, 0xdd);
+  const __m512d u1 = _mm512_shuffle_f64x2(t1, t3, 0x88), u3 = _mm512_shuffle_f64x2(t1, t3, 0xdd);
+  const __m512d u4 = _mm512_shuffle_f64x2(t4, t6, 0x88), u6 = _mm512_shuffle_f64x2(t4, t6, 0xdd);
+  const __m512d u5 = _mm512_shuffle_f64x2(t5, t7, 0x88), u7 = _mm512_shuffle_f64x2(t5, t7, 0xdd);
+  out[0] = _mm512_shuffle_f64x2(u0, u4, 0x88);
+  out[4] = _mm512_shuffle_f64x2(u0, u4, 0xdd);
+  out[1] = _mm512_shuffle_f64x2(u1, u5, 0x88);
+  out[5] = _mm512_shuffle_f64x2(u1, u5, 0xdd);
+  out[2] = _mm512_shuffle_f64x2(u2, u6, 0x88);
+  out[6] = _mm512_shuffle_f64x2(u2, u6, 0xdd);
+  out[3] = _mm512_shuffle_f64x2(u3, u7, 0x88);
+  out[7] = _mm512_shuffle_f64x2(u3, u7, 0xdd);
+}
+#endif
+
 // out[j] lane i = base[offset_i + j]: with eight AVX-512 lanes, eight rows
-// loaded and transposed (24 shuffles) where a gather per j costs far more.
+// loaded and transposed where a gather per j costs far more.
 template <class D>
 inline void LoadRows8(const double* base, LanesIndex<D> offset, Lanes<D>* out) {
 #if HWY_TARGET <= HWY_AVX3
   if constexpr (Lanes<D>::kCount == 8) {
     alignas(64) std::int64_t o[8];
     hn::Store(offset.v, hn::RebindToSigned<D>(), o);
-    const __m512d r0 = _mm512_loadu_pd(base + o[0]), r1 = _mm512_loadu_pd(base + o[1]);
-    const __m512d r2 = _mm512_loadu_pd(base + o[2]), r3 = _mm512_loadu_pd(base + o[3]);
-    const __m512d r4 = _mm512_loadu_pd(base + o[4]), r5 = _mm512_loadu_pd(base + o[5]);
-    const __m512d r6 = _mm512_loadu_pd(base + o[6]), r7 = _mm512_loadu_pd(base + o[7]);
-    // pairs within 128-bit blocks, then blocks across registers
-    const __m512d t0 = _mm512_unpacklo_pd(r0, r1), t1 = _mm512_unpackhi_pd(r0, r1);
-    const __m512d t2 = _mm512_unpacklo_pd(r2, r3), t3 = _mm512_unpackhi_pd(r2, r3);
-    const __m512d t4 = _mm512_unpacklo_pd(r4, r5), t5 = _mm512_unpackhi_pd(r4, r5);
-    const __m512d t6 = _mm512_unpacklo_pd(r6, r7), t7 = _mm512_unpackhi_pd(r6, r7);
-    const __m512d u0 = _mm512_shuffle_f64x2(t0, t2, 0x88), u2 = _mm512_shuffle_f64x2(t0, t2, 0xdd);
-    const __m512d u1 = _mm512_shuffle_f64x2(t1, t3, 0x88), u3 = _mm512_shuffle_f64x2(t1, t3, 0xdd);
-    const __m512d u4 = _mm512_shuffle_f64x2(t4, t6, 0x88), u6 = _mm512_shuffle_f64x2(t4, t6, 0xdd);
-    const __m512d u5 = _mm512_shuffle_f64x2(t5, t7, 0x88), u7 = _mm512_shuffle_f64x2(t5, t7, 0xdd);
-    using V512 = hn::Vec512<double>;
-    out[0] = Lanes<D>(V512{_mm512_shuffle_f64x2(u0, u4, 0x88)});
-    out[4] = Lanes<D>(V512{_mm512_shuffle_f64x2(u0, u4, 0xdd)});
-    out[1] = Lanes<D>(V512{_mm512_shuffle_f64x2(u1, u5, 0x88)});
-    out[5] = Lanes<D>(V512{_mm512_shuffle_f64x2(u1, u5, 0xdd)});
-    out[2] = Lanes<D>(V512{_mm512_shuffle_f64x2(u2, u6, 0x88)});
-    out[6] = Lanes<D>(V512{_mm512_shuffle_f64x2(u2, u6, 0xdd)});
-    out[3] = Lanes<D>(V512{_mm512_shuffle_f64x2(u3, u7, 0x88)});
-    out[7] = Lanes<D>(V512{_mm512_shuffle_f64x2(u3, u7, 0xdd)});
+    __m512d r[8], t[8];
+    for (int i = 0; i < 8; ++i) r[i] = _mm512_loadu_pd(base + o[i]);
+    Transpose8x8(r, t);
+    for (int j = 0; j < 8; ++j) out[j] = Lanes<D>(hn::Vec512<double>{t[j]});
     return;
   }
 #endif
   for (int j = 0; j < 8; ++j) out[j] = Lanes<D>(hn::GatherIndex(D(), base + j, offset.v));
+}
+
+// BlendCornerRows (kernel/lanes.hpp) for a lane group: with eight AVX-512
+// lanes each lane blends its corner rows as vectors of kRow values (the
+// products and sums of the transposed form, one lane at a time, without
+// transposing the 8 x 2 x kRow corner values), and only the kRow results
+// are transposed. Elsewhere the transposed form on gathers.
+template <int kRow, class D>
+inline void BlendCornerRows(const double* base, const LanesIndex<D> corner[8], const Lanes<D> w[6], bool vary_b,
+                            bool vary_m, Lanes<D>* out) {
+  static_assert(kRow == 4 || kRow == 8);
+#if HWY_TARGET <= HWY_AVX3
+  if constexpr (Lanes<D>::kCount == 8) {
+    const hn::RebindToSigned<D> di;
+    alignas(64) std::int64_t o[8][8];
+    alignas(64) double wl[6][8];
+    for (int k = 0; k < 8; ++k) hn::Store(corner[k].v, di, o[k]);
+    for (int k = 0; k < 6; ++k) hn::Store(w[k].v, D(), wl[k]);
+    const hn::FixedTag<double, kRow> dr;
+    using Row = hn::Vec<decltype(dr)>;
+    __m512d rows[8], t[8];
+    for (int l = 0; l < 8; ++l) {
+      Row wr[6];
+      for (int k = 0; k < 6; ++k) wr[k] = hn::Set(dr, wl[k][l]);
+      const Row r = TrilinearBlend<Row>([&](int k) { return hn::LoadU(dr, base + o[k][l]); }, wr, vary_b, vary_m);
+      if constexpr (kRow == 8) {
+        rows[l] = r.raw;
+      } else {
+        rows[l] = _mm512_castpd256_pd512(r.raw);  // the upper half is never read
+      }
+    }
+    Transpose8x8(rows, t);
+    for (int j = 0; j < kRow; ++j) out[j] = Lanes<D>(hn::Vec512<double>{t[j]});
+    return;
+  }
+#endif
+  for (int j = 0; j < kRow; ++j)
+    out[j] = TrilinearBlend<Lanes<D>>([&](int k) { return Gather(base + j, corner[k]); }, w, vary_b, vary_m);
 }
 
 // a gather from a table of at most 16 values, by register permutes
