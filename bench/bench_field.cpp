@@ -145,19 +145,24 @@ void FieldLookup(benchmark::State& state, const FlowField& f, bool batch) {
     for (int k = 0; k < kPoints; ++k) {
       for (int p0 = 0; p0 < kPaths; p0 += kGroup) {
         double x[kGroup], y[kGroup], z[kGroup], t[kGroup] = {};
-        GasSample g[kGroup];
+        double gas[GasLanes::kQuantities * kGroup];
         bool in[kGroup];
+        const GasLanes g{gas, kGroup, in};
         for (int l = 0; l < kGroup; ++l) {
           const Vec3d q = start[p0 + l] + dir[p0 + l] * static_cast<double>(k);
           x[l] = q.x, y[l] = q.y, z[l] = q.z;
         }
         if (batch) {
-          f.SampleLanes(kGroup, x, y, z, t, &hints[p0], g, in);
+          f.SampleLanes(kGroup, x, y, z, t, &hints[p0], g);
         } else {
-          for (int l = 0; l < kGroup; ++l) in[l] = f.Sample({x[l], y[l], z[l]}, t[l], &hints[p0 + l], &g[l]);
+          for (int l = 0; l < kGroup; ++l) {
+            GasSample s;
+            in[l] = f.Sample({x[l], y[l], z[l]}, t[l], &hints[p0 + l], &s);
+            gas[l] = s.rho_kgpm3;
+          }
         }
         for (int l = 0; l < kGroup; ++l) inside += in[l];
-        benchmark::DoNotOptimize(g);
+        benchmark::DoNotOptimize(gas);
       }
     }
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

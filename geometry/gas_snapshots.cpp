@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include <hwy/highway.h>
+#include "kernel/simd_lanes.hpp"
 
 namespace dtraj {
+
+namespace hn = hwy::HWY_NAMESPACE;
 
 void GasSnapshots::Add(double t_s, const NodalGas& gas, std::size_t node_offset, std::size_t num_nodes_total) {
   // A block-by-block build adds the same time repeatedly, filling one snapshot.
@@ -54,15 +56,13 @@ void GasSnapshots::Bracket(double t_s, std::size_t* k0, double* w1) const {
 // and its weight are nodes[k * stride], w[k * stride].
 template <class Node>
 void GasSnapshots::Accumulate(double t_s, const Node* nodes, const double* w, int count, int stride,
-                              GasSample* out) const {
+                              double* row) const {
   // Bracket t between snapshots k0 and k0 + 1 with weight w1 on the later one.
   std::size_t k0 = 0;
   double w1 = 0.0;
   Bracket(t_s, &k0, &w1);
-  namespace hn = hwy::HWY_NAMESPACE;
   const hn::CappedTag<double, kStride> d;  // at most one node per vector
   const std::size_t lanes = hn::Lanes(d), nvec = kStride / lanes;
-  HWY_ALIGN double acc[kStride];
   hn::Vec<decltype(d)> sum[kStride];
   for (std::size_t v = 0; v < nvec; ++v) sum[v] = hn::Zero(d);
   for (int s = 0; s < (w1 > 0 ? 2 : 1); ++s) {
@@ -74,24 +74,48 @@ void GasSnapshots::Accumulate(double t_s, const Node* nodes, const double* w, in
       for (std::size_t v = 0; v < nvec; ++v) sum[v] = hn::Add(sum[v], hn::Mul(wn, hn::Load(d, g + v * lanes)));
     }
   }
-  for (std::size_t v = 0; v < nvec; ++v) hn::Store(sum[v], d, acc + v * lanes);
-  out->rho_kgpm3 = acc[0];
-  out->p_Pa = acc[1];
-  out->T_K = acc[2];
-  out->a_mps = acc[3];
-  out->v_air_W = {acc[4], acc[5], acc[6]};
+  for (std::size_t v = 0; v < nvec; ++v) hn::StoreU(sum[v], d, row + v * lanes);
 }
 
 void GasSnapshots::Blend(double t_s, const std::int64_t* nodes, const double* w, int count, GasSample* out) const {
-  Accumulate(t_s, nodes, w, count, 1, out);
+  HWY_ALIGN double row[kStride];
+  Accumulate(t_s, nodes, w, count, 1, row);
+  out->rho_kgpm3 = row[0];
+  out->p_Pa = row[1];
+  out->T_K = row[2];
+  out->a_mps = row[3];
+  out->v_air_W = {row[4], row[5], row[6]};
 }
 
 // Lane by lane: a node's row is one vector already, so summing rows per lane
-// costs fewer operations than transposing them across lanes would.
+// costs fewer operations than transposing them across lanes would; the
+// lanes' result rows are transposed once, into the quantities' arrays.
 void GasSnapshots::BlendLanes(int width, const double* t_s, const int* count, const double* nodes, const double* w,
-                              GasSample* out) const {
-  for (int l = 0; l < width; ++l)
-    if (count[l] > 0) Accumulate(t_s[l], nodes + l, w + l, count[l], width, &out[l]);
+                              const GasLanes& out, int first) const {
+  static_assert(kStride == 8 && GasLanes::kVz < kStride);
+  constexpr int kMaxWidth = 16;
+  HWY_ALIGN double rows[kMaxWidth][kStride];
+  for (int l0 = 0; l0 < width; l0 += kMaxWidth) {
+    const int m = std::min(kMaxWidth, width - l0);
+    for (int l = 0; l < m; ++l) {
+      if (count[l0 + l] > 0) {
+        Accumulate(t_s[l0 + l], nodes + l0 + l, w + l0 + l, count[l0 + l], width, rows[l]);
+      } else {
+        std::fill(rows[l], rows[l] + kStride, 0.0);
+      }
+    }
+#if HWY_TARGET <= HWY_AVX3
+    if (m == 8) {
+      __m512d r[8], t[8];
+      for (int l = 0; l < 8; ++l) r[l] = _mm512_loadu_pd(rows[l]);
+      simd::Transpose8x8(r, t);
+      for (int q = 0; q <= GasLanes::kVz; ++q) _mm512_storeu_pd(out.row(q) + first + l0, t[q]);
+      continue;
+    }
+#endif
+    for (int q = 0; q <= GasLanes::kVz; ++q)
+      for (int l = 0; l < m; ++l) out.at(q, first + l0 + l) = rows[l][q];
+  }
 }
 
 }  // namespace dtraj

@@ -47,15 +47,17 @@ class GasSnapshots {
   // Blend for a lane group of `width` lanes (the batch paths' layout): lane
   // l blends nodes[k * width + l] (node ids as doubles) with weights
   // w[k * width + l] for k < count[l] at time t_s[l], rounding exactly as
-  // Blend does; lanes with count 0 are left untouched. Fills what Blend fills.
+  // Blend does, into lane first + l of `out` (rho to vz); lanes with count 0
+  // get zeros.
   void BlendLanes(int width, const double* t_s, const int* count, const double* nodes, const double* w,
-                  GasSample* out) const;
+                  const GasLanes& out, int first) const;
 
  private:
   // The snapshots around t: k0 and the weight w1 of snapshot k0 + 1 (0: k0 alone).
   void Bracket(double t_s, std::size_t* k0, double* w1) const;
+  // The blended row of kStride values (rho, p, T, a, vx, vy, vz, 0).
   template <class Node>
-  void Accumulate(double t_s, const Node* nodes, const double* w, int count, int stride, GasSample* out) const;
+  void Accumulate(double t_s, const Node* nodes, const double* w, int count, int stride, double* row) const;
 
   std::vector<double> times_;
   std::size_t num_nodes_ = 0;

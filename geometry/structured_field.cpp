@@ -251,10 +251,10 @@ void StructuredField::Serve(const StructuredLocation& loc, double t_s, GasSample
 // node's values are one vector, so per-lane sums beat transposing the rows).
 void StructuredField::ServeLanes(const MaskOf<SimdD>& served, const Vec3<SimdD>& s, const SimdD& n0,
                                  const SimdD& dj, const SimdD& dk, const MaskOf<SimdD>& planar,
-                                 const SimdD& cell_size, const double* t_s, GasSample* out) const {
+                                 const SimdD& cell_size, const double* t_s, const GasLanes& out, int first) const {
   using V = SimdD;
   constexpr int W = LaneTraits<V>::kWidth;
-  double nodes[8 * W], w[8 * W], count_d[W], size_d[W];
+  double nodes[8 * W], w[8 * W], count_d[W];
   for (int c = 0; c < 8; ++c) {
     const int ia = c & 1, ib = (c >> 1) & 1, id = (c >> 2) & 1;
     const V wx = ia ? s.x : V(1.0) - s.x, wy = ib ? s.y : V(1.0) - s.y, wz = id ? s.z : V(1.0) - s.z;
@@ -264,14 +264,13 @@ void StructuredField::ServeLanes(const MaskOf<SimdD>& served, const Vec3<SimdD>&
     StoreLanes((wx * wy) * Select(planar, V(1.0), wz), w + c * W);  // a planar cell blends corners 0-3 alone
     StoreLanes(node, nodes + c * W);
   }
-  // unserved lanes blend nothing
+  // unserved lanes blend nothing (and get zeros)
   StoreLanes(Select(served, Select(planar, V(4.0), V(8.0)), V(0.0)), count_d);
-  StoreLanes(cell_size, size_d);
   int count[W];
   for (int l = 0; l < W; ++l) count[l] = static_cast<int>(count_d[l]);
-  gas_.BlendLanes(W, t_s, count, nodes, w, out);
-  for (int l = 0; l < W; ++l)
-    if (count[l] > 0) out[l].cell_size_m = size_d[l];
+  gas_.BlendLanes(W, t_s, count, nodes, w, out, first);
+  StoreLanes(Select(served, cell_size, V(0.0)), out.row(GasLanes::kCellSize) + first);
+  for (int l = 0; l < W; ++l) out.inside[first + l] = count[l] > 0;
 }
 
 bool StructuredField::Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const {
@@ -292,7 +291,7 @@ bool StructuredField::Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasS
 // to the block) runs in SIMD too, on exact integers held in doubles; only
 // the hints, the blocks' strides and the overlap flags are read per lane.
 void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
-                                  FieldHint* hints, GasSample* out, bool* inside) const {
+                                  FieldHint* hints, const GasLanes& out) const {
   using V = SimdD;
   using M = MaskOf<V>;
   constexpr int W = LaneTraits<V>::kWidth;
@@ -414,18 +413,20 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
       ci = Select(moves, ni, ci), cj = Select(moves, nj, cj), ck = Select(moves, nk, ck);
       active = moves;
     }
-    ServeLanes(served, s_served, n0_served, dj, dk, planar, size_served, t_s + first, out + first);
-    double served_d[W];
-    StoreLanes(Select(served, V(1.0), V(0.0)), served_d);
-    for (int l = 0; l < W; ++l)
-      if (served_d[l] != 0.0) inside[first + l] = true;
+    ServeLanes(served, s_served, n0_served, dj, dk, planar, size_served, t_s + first, out, first);
     for (int l = 0; l < W; ++l) {
       const int g = first + l;
-      if (scalar[l]) inside[g] = StructuredField::Sample({x_W[g], y_W[g], z_W[g]}, t_s[g], &hints[g], &out[g]);
+      if (scalar[l]) SampleOne(x_W[g], y_W[g], z_W[g], t_s[g], &hints[g], out, g);
     }
   }
-  for (int g = first; g < n; ++g)
-    inside[g] = StructuredField::Sample({x_W[g], y_W[g], z_W[g]}, t_s[g], &hints[g], &out[g]);
+  for (int g = first; g < n; ++g) SampleOne(x_W[g], y_W[g], z_W[g], t_s[g], &hints[g], out, g);
+}
+
+void StructuredField::SampleOne(double x_W, double y_W, double z_W, double t_s, FieldHint* hint, const GasLanes& out,
+                                int lane) const {
+  GasSample g;
+  const bool in = StructuredField::Sample({x_W, y_W, z_W}, t_s, hint, &g);
+  out.Set(lane, in, g);
 }
 
 }  // namespace dtraj

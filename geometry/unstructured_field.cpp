@@ -294,14 +294,24 @@ bool UnstructuredField::SampleFrom(const Vec3d& p_W, double t_s, std::int64_t wa
   return true;
 }
 
+void UnstructuredField::SampleFrom(const Vec3d& p, double t_s, std::int64_t cell, FieldHint* hint,
+                                   const GasLanes& out, int lane) const {
+  GasSample g;
+  const bool in = SampleFrom(p, t_s, cell, hint, &g);
+  out.Set(lane, in, g);
+}
+
 void UnstructuredField::SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
-                                    FieldHint* hints, GasSample* out, bool* inside) const {
+                                    FieldHint* hints, const GasLanes& out) const {
   constexpr int W = LaneTraits<SimdD>::kWidth;
   int first = 0;
   for (; W > 1 && first + W <= n; first += W)
-    SampleGroup(x_W + first, y_W + first, z_W + first, t_s + first, hints + first, out + first, inside + first);
-  for (int i = first; i < n; ++i)
-    inside[i] = UnstructuredField::Sample({x_W[i], y_W[i], z_W[i]}, t_s[i], &hints[i], &out[i]);
+    SampleGroup(x_W + first, y_W + first, z_W + first, t_s + first, hints + first, out, first);
+  for (int i = first; i < n; ++i) {
+    GasSample g;
+    const bool in = UnstructuredField::Sample({x_W[i], y_W[i], z_W[i]}, t_s[i], &hints[i], &g);
+    out.Set(i, in, g);
+  }
 }
 
 // The batch path for one lane group. Each round tests every walking lane
@@ -314,7 +324,7 @@ void UnstructuredField::SampleLanes(int n, const double* x_W, const double* y_W,
 // larger cell, more rounds, the all-faces tetrahedron search) go on where
 // they are on the scalar path, which continues exactly as Sample would.
 void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const double* z_W, const double* t_s,
-                                    FieldHint* hints, GasSample* out, bool* inside) const {
+                                    FieldHint* hints, const GasLanes& out, int first) const {
   using V = SimdD;
   using M = MaskOf<V>;
   constexpr int W = LaneTraits<V>::kWidth;
@@ -376,9 +386,9 @@ void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const 
       const V dX = PlaneDistance(n, fp[3], rev, X);
       const M ahead = valid && d > dX;
       const V t = -dX / Select(ahead, d - dX, V(1.0));
-      const M first = ahead && t < t_min;
-      t_min = Select(first, t, t_min), exit_code = Select(first, code, exit_code);
-      F = Select(first, Vec3<V>{fp[5], fp[6], fp[7]}, F);
+      const M earlier = ahead && t < t_min;
+      t_min = Select(earlier, t, t_min), exit_code = Select(earlier, code, exit_code);
+      F = Select(earlier, Vec3<V>{fp[5], fp[6], fp[7]}, F);
     }
     const M in = clear, out_plain = active && !clear && worst > worst_warp + tol;
     cell_f = Select(in, cv, cell_f), ray_code = Select(in, exit_code, ray_code);
@@ -471,20 +481,20 @@ void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const 
   StoreLanes(nn, nn_d);
   int count[W];
   for (int l = 0; l < W; ++l) count[l] = ok_d[l] != 0.0 ? static_cast<int>(nn_d[l]) : 0;
-  gas_.BlendLanes(W, t_s, count, nodes, w, out);
+  gas_.BlendLanes(W, t_s, count, nodes, w, out, first);
   for (int l = 0; l < W; ++l) {
     const Vec3d pl{x_W[l], y_W[l], z_W[l]};
     if (count[l] > 0) {
       hints[l].block = 0;
       hints[l].cell = cell[l];
-      out[l].cell_size_m = cell_size_m_[static_cast<std::size_t>(cell[l])];
-      inside[l] = true;
+      out.at(GasLanes::kCellSize, first + l) = cell_size_m_[static_cast<std::size_t>(cell[l])];
+      out.inside[first + l] = true;
     } else if (found[l]) {
-      inside[l] = SampleFrom(pl, t_s[l], cell[l], &hints[l], &out[l]);
+      SampleFrom(pl, t_s[l], cell[l], &hints[l], out, first + l);
     } else if (resume[l] >= 0) {
-      inside[l] = SampleFrom(pl, t_s[l], Walk(pl, resume[l], steps_left[l]), &hints[l], &out[l]);
+      SampleFrom(pl, t_s[l], Walk(pl, resume[l], steps_left[l]), &hints[l], out, first + l);
     } else {
-      inside[l] = SampleFrom(pl, t_s[l], -1, &hints[l], &out[l]);
+      SampleFrom(pl, t_s[l], -1, &hints[l], out, first + l);
     }
   }
 }

@@ -44,7 +44,7 @@ class UnstructuredField final : public FlowField {
 
   bool Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const override;
   void SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
-                   FieldHint* hints, GasSample* out, bool* inside) const override;
+                   FieldHint* hints, const GasLanes& out) const override;
 
   // The cell holding p (-1 outside the mesh), updating the hint; with
   // `nodes`/`w` (kMaxCellNodes each) the interpolation weights as well.
@@ -106,9 +106,12 @@ class UnstructuredField final : public FlowField {
                       int* count) const;
   // Sample from the walk's result `cell` (-1: it failed).
   bool SampleFrom(const Vec3d& p, double t_s, std::int64_t cell, FieldHint* hint, GasSample* out) const;
-  // One lane group of the batch path (SimdD's width).
+  // SampleFrom into lane `lane` of a batch.
+  void SampleFrom(const Vec3d& p, double t_s, std::int64_t cell, FieldHint* hint, const GasLanes& out, int lane) const;
+  // One lane group of the batch path (SimdD's width): lanes first.. of the
+  // batch, whose positions, times and hints start at x_W ... hints.
   void SampleGroup(const double* x_W, const double* y_W, const double* z_W, const double* t_s, FieldHint* hints,
-                   GasSample* out, bool* inside) const;
+                   const GasLanes& out, int first) const;
 
   PolyMesh mesh_;
   std::vector<std::int64_t> cell_face_offsets_;

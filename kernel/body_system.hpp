@@ -103,30 +103,21 @@ class BodySystem {
     StoreLanes(p_W.y, py);
     StoreLanes(p_W.z, pz);
     StoreLanes(t_s, t);
-    GasSample g[kWidth];
-    bool inside[kWidth] = {};
-    model_.env.field->SampleLanes(kWidth, px, py, pz, t, hints_, g, inside);
-    double in[kWidth] = {}, rho[kWidth] = {}, p[kWidth] = {}, T[kWidth] = {}, a[kWidth] = {}, vx[kWidth] = {},
-           vy[kWidth] = {}, vz[kWidth] = {}, cell[kWidth] = {};
-    for (int i = 0; i < kWidth; ++i) {
-      // outside lanes get harmless values (the ambient replaces them)
-      const bool ok = inside[i];
-      in[i] = ok ? 1.0 : 0.0;
-      rho[i] = ok ? g[i].rho_kgpm3 : 1.0;
-      p[i] = ok ? g[i].p_Pa : 1.0;
-      T[i] = ok ? g[i].T_K : 1.0;
-      a[i] = ok ? g[i].a_mps : 1.0;
-      vx[i] = ok ? g[i].v_air_W.x : 0.0;
-      vy[i] = ok ? g[i].v_air_W.y : 0.0;
-      vz[i] = ok ? g[i].v_air_W.z : 0.0;
-      cell[i] = ok ? g[i].cell_size_m : std::numeric_limits<double>::infinity();
-    }
-    const V T_K = LoadLanes<V>(T);
-    la->air = {LoadLanes<V>(rho), LoadLanes<V>(p), T_K, LoadLanes<V>(a),
+    alignas(64) double gas[GasLanes::kQuantities * kWidth];
+    bool inside[kWidth];
+    const GasLanes g{gas, kWidth, inside};
+    model_.env.field->SampleLanes(kWidth, px, py, pz, t, hints_, g);
+    double in_d[kWidth];
+    for (int i = 0; i < kWidth; ++i) in_d[i] = inside[i] ? 1.0 : 0.0;
+    const MaskOf<V> in = LoadLanes<V>(in_d) > V(0.0);
+    // outside lanes get harmless values (the ambient replaces them)
+    auto quantity = [&](int q, double outside) { return Select(in, LoadLanes<V>(g.row(q)), V(outside)); };
+    const V T_K = quantity(GasLanes::kT, 1.0);
+    la->air = {quantity(GasLanes::kRho, 1.0), quantity(GasLanes::kP, 1.0), T_K, quantity(GasLanes::kA, 1.0),
                V(us76::kSutherlandBeta) * T_K * Sqrt(T_K) / (T_K + V(us76::kSutherlandS))};
-    la->v_air_W = {LoadLanes<V>(vx), LoadLanes<V>(vy), LoadLanes<V>(vz)};
-    cell_size_m_ = LoadLanes<V>(cell);
-    return LoadLanes<V>(in) > V(0.0);
+    la->v_air_W = {quantity(GasLanes::kVx, 0.0), quantity(GasLanes::kVy, 0.0), quantity(GasLanes::kVz, 0.0)};
+    cell_size_m_ = quantity(GasLanes::kCellSize, std::numeric_limits<double>::infinity());
+    return in;
   }
 
   const SimulationModel& model_;

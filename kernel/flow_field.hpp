@@ -4,6 +4,7 @@
 // const and keeps per-body search state in the caller's hint.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "kernel/quat.hpp"
@@ -30,6 +31,33 @@ struct GasSample {
   double cell_size_m = 0; // local cell size, for the steps-per-cell limit [m]
 };
 
+// The gas states of a run of lanes, one array per quantity (the layout the
+// batch integrator loads as vectors, and the transposed rows of a field's
+// packed node values): quantity q of lane i is values[q * stride + i], in
+// the order of Quantity, which is GasSample's. inside[i] says whether lane i
+// lies in the field; the values of a lane outside are zeros.
+struct GasLanes {
+  enum Quantity : int { kRho, kP, kT, kA, kVx, kVy, kVz, kCellSize, kQuantities };
+  double* values;  // kQuantities * stride
+  int stride;      // at least the number of lanes
+  bool* inside;
+
+  double* row(int q) const { return values + static_cast<std::ptrdiff_t>(q) * stride; }
+  double& at(int q, int lane) const { return row(q)[lane]; }
+  // lane `lane` from a sample (inside) or zeros (outside)
+  void Set(int lane, bool in, const GasSample& g) const {
+    inside[lane] = in;
+    const GasSample s = in ? g : GasSample{};
+    const double v[kQuantities] = {s.rho_kgpm3, s.p_Pa, s.T_K, s.a_mps, s.v_air_W.x, s.v_air_W.y, s.v_air_W.z,
+                                   s.cell_size_m};
+    for (int q = 0; q < kQuantities; ++q) at(q, lane) = v[q];
+  }
+  GasSample Get(int lane) const {
+    return {at(kRho, lane), at(kP, lane), at(kT, lane), at(kA, lane),
+            {at(kVx, lane), at(kVy, lane), at(kVz, lane)}, at(kCellSize, lane)};
+  }
+};
+
 class FlowField {
  public:
   virtual ~FlowField() = default;
@@ -38,12 +66,16 @@ class FlowField {
   virtual bool Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const = 0;
 
   // The batch interface: n lanes of a tile at once, each with its own hint;
-  // inside[i] is Sample's result for lane i. One virtual call per tile
-  // evaluation; implementations override it with a loop that is not
-  // dispatched per lane.
+  // lane i of `out` is what Sample gives for lane i, bit for bit. One
+  // virtual call per tile evaluation; implementations override it with a
+  // loop that is not dispatched per lane.
   virtual void SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
-                           FieldHint* hints, GasSample* out, bool* inside) const {
-    for (int i = 0; i < n; ++i) inside[i] = Sample({x_W[i], y_W[i], z_W[i]}, t_s[i], &hints[i], &out[i]);
+                           FieldHint* hints, const GasLanes& out) const {
+    for (int i = 0; i < n; ++i) {
+      GasSample g;
+      const bool in = Sample({x_W[i], y_W[i], z_W[i]}, t_s[i], &hints[i], &g);
+      out.Set(i, in, g);
+    }
   }
 };
 

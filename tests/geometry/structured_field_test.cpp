@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <random>
 
+#include "support/gas_lanes.hpp"
 #include "support/grids.hpp"
 
 namespace dtraj {
@@ -181,7 +182,7 @@ TEST_CASE("structured field: the batch interface gives every lane the bits of th
   for (int pass = 0; pass < 50; ++pass) {  // coherent motion: most lanes stay in their cell
     GasSample gb[kN], gs[kN];
     bool ib[kN], is[kN];
-    o.field.SampleLanes(kN, x, y, z, t, hb, gb, ib);
+    test::SampleLanes(o.field, kN, x, y, z, t, hb, gb, ib);
     for (int i = 0; i < kN; ++i) is[i] = o.field.Sample({x[i], y[i], z[i]}, t[i], &hs[i], &gs[i]);
     for (int i = 0; i < kN; ++i) {
       REQUIRE(ib[i] == is[i]);
@@ -242,7 +243,7 @@ TEST_CASE("structured field: a planar (2D) block serves every z with its x-y val
   GasSample gb[8], gs[8];
   bool ib[8];
   for (int pass = 0; pass < 2; ++pass) {  // the second pass starts from the hints
-    f.SampleLanes(8, x, y, z, t, hb, gb, ib);
+    test::SampleLanes(f, 8, x, y, z, t, hb, gb, ib);
     for (int l = 0; l < 8; ++l) {
       REQUIRE(ib[l] == f.Sample({x[l], y[l], z[l]}, 0, &hs[l], &gs[l]));
       CHECK(gb[l].v_air_W.x == gs[l].v_air_W.x);
@@ -295,7 +296,7 @@ TEST_CASE("structured field: the batch interface blends snapshots at each lane's
     for (int i = 0; i < kN; ++i) t[i] = i % 4 == 0 ? 0.5 : time(rng);  // some at a snapshot, some outside the span
     GasSample gb[kN], gs[kN];
     bool ib[kN];
-    f.SampleLanes(kN, x, y, z, t, hb, gb, ib);
+    test::SampleLanes(f, kN, x, y, z, t, hb, gb, ib);
     for (int i = 0; i < kN; ++i) {
       REQUIRE(ib[i] == f.Sample({x[i], y[i], z[i]}, t[i], &hs[i], &gs[i]));
       if (!ib[i]) continue;

@@ -9,6 +9,7 @@
 #include <limits>
 #include <random>
 
+#include "support/gas_lanes.hpp"
 #include "support/grids.hpp"
 
 namespace dtraj {
@@ -138,7 +139,7 @@ int CheckBatchEqualsScalar(const UnstructuredField& f, double step, int passes, 
     if (pass == passes / 2) x[5] = std::numeric_limits<double>::quiet_NaN();  // a lane gone bad
     GasSample gb[kN], gs[kN];
     bool ib[kN], is[kN];
-    f.SampleLanes(kN, x, y, z, t, hb, gb, ib);
+    test::SampleLanes(f, kN, x, y, z, t, hb, gb, ib);
     for (int i = 0; i < kN; ++i) is[i] = f.Sample({x[i], y[i], z[i]}, t[i], &hs[i], &gs[i]);
     for (int i = 0; i < kN; ++i) {
       CAPTURE(pass);
@@ -147,6 +148,7 @@ int CheckBatchEqualsScalar(const UnstructuredField& f, double step, int passes, 
       CHECK(hb[i].cell == hs[i].cell);
       served += ib[i];
       if (ib[i]) CHECK(SameBits(gb[i], gs[i]));
+      if (!ib[i]) CHECK(SameBits(gb[i], GasSample{}));  // outside: zeros
     }
     // a step, reflected back into the mesh's neighbourhood
     auto move = [&](double& c) {
