@@ -99,6 +99,16 @@ StructuredField::StructuredField(std::vector<StructuredBlock> blocks, GasSnapsho
       }
     }
   }
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    const StructuredBlock& B = blocks_[b];
+    BlockCells& C = cells_[b];
+    C.any_policy = std::any_of(C.flags.begin(), C.flags.end(), [](std::uint8_t f) { return (f & (kShared | kHidden)) != 0; });
+    const double nij = static_cast<double>(B.ni) * B.nj;
+    block_lanes_.push_back({{static_cast<double>(node_offset_[b]), static_cast<double>(B.ni), nij, B.planar ? 0.0 : nij,
+                             B.planar ? 1.0 : 0.0, static_cast<double>(C.ci - 1), static_cast<double>(C.cj - 1),
+                             static_cast<double>(C.ck - 1), static_cast<double>(C.ci),
+                             static_cast<double>(C.ci) * C.cj}});
+  }
 }
 
 std::int64_t StructuredField::CellIndex(int block, int i, int j, int k) const {
@@ -298,12 +308,12 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
   constexpr int kRounds = 3;
   int first = 0;
   for (; W > 1 && first + W <= n; first += W) {
-    // Per lane: the hinted cell and its block's node strides (dj, dk: 0 for
-    // a planar block), first node, cell strides and last cell indices.
+    // Per lane: the hinted cell, and its block's constants (broadcast when
+    // the lanes share a block, as they usually do)
     int blk[W];
     bool scalar[W];
-    double hinted_d[W], i_d[W], j_d[W], k_d[W], n_off[W], dj_d[W], nij_d[W], dk_d[W], planar_d[W], imax_d[W],
-        jmax_d[W], kmax_d[W], cj_d[W], cij_d[W];
+    double hinted_d[W], i_d[W], j_d[W], k_d[W];
+    bool one_block = true;
     for (int l = 0; l < W; ++l) {
       const FieldHint& h = hints[first + l];
       const bool hinted = h.block >= 0 && h.block < static_cast<std::int64_t>(blocks_.size()) && h.cell >= 0 &&
@@ -312,28 +322,35 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
       scalar[l] = !hinted;
       hinted_d[l] = hinted ? 1.0 : 0.0;
       blk[l] = hinted ? static_cast<int>(h.block) : 0;
-      const StructuredBlock& B = blocks_[static_cast<std::size_t>(blk[l])];
-      const BlockCells& C = cells_[static_cast<std::size_t>(blk[l])];
-      const std::int64_t cell = hinted ? h.cell : 0;
+      one_block = one_block && blk[l] == blk[0];
       if (hinted && h.ijk[0] >= 0) {
         i_d[l] = h.ijk[0], j_d[l] = h.ijk[1], k_d[l] = h.ijk[2];
       } else {
+        const BlockCells& C = cells_[static_cast<std::size_t>(blk[l])];
+        const std::int64_t cell = hinted ? h.cell : 0;
         i_d[l] = static_cast<double>(cell % C.ci), j_d[l] = static_cast<double>((cell / C.ci) % C.cj),
         k_d[l] = static_cast<double>(cell / (static_cast<std::int64_t>(C.ci) * C.cj));
       }
-      n_off[l] = static_cast<double>(node_offset_[static_cast<std::size_t>(blk[l])]);
-      dj_d[l] = B.ni;
-      nij_d[l] = static_cast<double>(B.ni) * B.nj;
-      dk_d[l] = B.planar ? 0.0 : nij_d[l];
-      planar_d[l] = B.planar ? 1.0 : 0.0;
-      imax_d[l] = C.ci - 1, jmax_d[l] = C.cj - 1, kmax_d[l] = C.ck - 1;
-      cj_d[l] = C.ci, cij_d[l] = static_cast<double>(C.ci) * C.cj;
     }
+    V bc[BlockLanes::kCount];
+    if (one_block) {
+      for (int q = 0; q < BlockLanes::kCount; ++q) bc[q] = V(block_lanes_[static_cast<std::size_t>(blk[0])].v[q]);
+    } else {
+      double t[W];
+      for (int q = 0; q < BlockLanes::kCount; ++q) {
+        for (int l = 0; l < W; ++l) t[l] = block_lanes_[static_cast<std::size_t>(blk[l])].v[q];
+        bc[q] = LoadLanes<V>(t);
+      }
+    }
+    // the overlap policy's flags need reading only where a lane's block has such cells
+    bool policy = false;
+    for (int l = 0; l < W; ++l) policy = policy || cells_[static_cast<std::size_t>(blk[l])].any_policy;
     V ci = LoadLanes<V>(i_d), cj = LoadLanes<V>(j_d), ck = LoadLanes<V>(k_d);
-    const V noff = LoadLanes<V>(n_off), dj = LoadLanes<V>(dj_d), nij = LoadLanes<V>(nij_d), dk = LoadLanes<V>(dk_d);
-    const V imax = LoadLanes<V>(imax_d), jmax = LoadLanes<V>(jmax_d), kmax = LoadLanes<V>(kmax_d);
-    const V cell_j = LoadLanes<V>(cj_d), cell_k = LoadLanes<V>(cij_d);
-    const M planar = LoadLanes<V>(planar_d) > V(0.0);
+    const V noff = bc[BlockLanes::kNodeOffset], dj = bc[BlockLanes::kDj], nij = bc[BlockLanes::kNij];
+    const V dk = bc[BlockLanes::kDk];
+    const V imax = bc[BlockLanes::kIMax], jmax = bc[BlockLanes::kJMax], kmax = bc[BlockLanes::kKMax];
+    const V cell_j = bc[BlockLanes::kCellJ], cell_k = bc[BlockLanes::kCellK];
+    const M planar = bc[BlockLanes::kPlanar] > V(0.0);
     M active = LoadLanes<V>(hinted_d) > V(0.0), served = NoLanes<V>();
     // a planar cell is a unit extrusion in z
     const Vec3<V> target{LoadLanes<V>(x_W + first), LoadLanes<V>(y_W + first),
@@ -385,7 +402,8 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
           now_d[l] = 0.0;
           if (at_d[l] == 0.0) continue;
           const std::int64_t cell = static_cast<std::int64_t>(cell_d[l]);
-          if (cells_[static_cast<std::size_t>(blk[l])].flags[static_cast<std::size_t>(cell)] & (kShared | kHidden)) {
+          if (policy &&
+              (cells_[static_cast<std::size_t>(blk[l])].flags[static_cast<std::size_t>(cell)] & (kShared | kHidden))) {
             scalar[l] = true;
             continue;
           }

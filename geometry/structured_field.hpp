@@ -60,6 +60,14 @@ class StructuredField final : public FlowField {
   struct BlockCells {
     int ci = 0, cj = 0, ck = 0;  // cells per direction (2D: ck = 1)
     std::vector<std::uint8_t> flags;
+    bool any_policy = false;  // some cell is shared or hidden (the batch path then reads the flags)
+  };
+  // What the batch path needs of a lane's block, as exact integers in
+  // doubles: first global node, node strides in j and k (k: 0 for a planar
+  // block), nodes per k-plane, planar (1/0), last cell indices, cell strides.
+  struct BlockLanes {
+    enum : int { kNodeOffset, kDj, kNij, kDk, kPlanar, kIMax, kJMax, kKMax, kCellJ, kCellK, kCount };
+    double v[kCount];
   };
   bool Walk(const Vec3d& p, int block, std::int64_t cell, const std::int32_t ijk[3], StructuredLocation* loc) const;
   bool InCell(const Vec3d& p, int block, int i, int j, int k, StructuredLocation* loc, bool* converged) const;
@@ -75,6 +83,7 @@ class StructuredField final : public FlowField {
 
   std::vector<StructuredBlock> blocks_;
   std::vector<BlockCells> cells_;
+  std::vector<BlockLanes> block_lanes_;
   std::vector<std::int64_t> node_offset_;  // first global node of each block
   std::vector<std::int64_t> cell_offset_;  // first global cell of each block (+ total)
   std::vector<double> xyz4_;               // node positions, 4 doubles per node (x, y, z, 0) + one spare node:
