@@ -28,6 +28,13 @@ V PlaneDistance(const Vec3<V>& n, const V& offset, const MaskOf<V>& rev, const V
   return Select(rev, -d, d);
 }
 
+// Whether the ray parameter num / den comes before num_min / den_min (both
+// denominators positive): compared cross-multiplied, so no division.
+template <class V>
+MaskOf<V> RayMeetsEarlier(const V& num, const V& den, const V& num_min, const V& den_min) {
+  return num * den_min < num_min * den;
+}
+
 // Barycentric coordinates (apex, face centre, A, B) of p in a fan
 // tetrahedron, all relative to the apex (p_ = p - X, f_ = F - X, ...); `ok`
 // is false where the tetrahedron is flat or inverted. Returns the smallest
@@ -199,17 +206,16 @@ void UnstructuredField::Weights(const Vec3d& p, std::int64_t cell, std::int64_t*
   const Vec3d& X = apex_W_[c];
   // The ray from the apex through p leaves the cell through the face whose
   // plane it meets first; p lies in one of that face's tetrahedra.
+  // The ray meets a plane at t = -dX / (dp - dX); the fractions are compared
+  // cross-multiplied (positive denominators), which saves a division per face.
   std::int64_t exit_face = -1;
-  double t_min = 1e300;
+  double t_num = 1e300, t_den = 1.0;
   for (std::int64_t q = cell_face_offsets_[c]; q < cell_face_offsets_[c + 1]; ++q) {
     const std::int64_t code = cell_faces_[static_cast<std::size_t>(q)];
     const FacePlane& fp = face_plane_[static_cast<std::size_t>(code >> 1)];
     const bool rev = (code & 1) != 0;
     const double dX = PlaneDistance(fp.n, fp.offset, rev, X), dp = PlaneDistance(fp.n, fp.offset, rev, p);
-    if (dp > dX) {
-      const double t = -dX / (dp - dX);
-      if (t < t_min) t_min = t, exit_face = code >> 1;
-    }
+    if (dp > dX && RayMeetsEarlier(-dX, dp - dX, t_num, t_den)) t_num = -dX, t_den = dp - dX, exit_face = code >> 1;
   }
   double bl[4] = {1, 0, 0, 0};
   std::size_t best_face = 0;
@@ -367,7 +373,7 @@ void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const 
     const Vec3<V> X{head[0], head[1], head[2]};
     const V tol = head[3], nf = head[4];
     // Test, and Weights' ray from the apex through p
-    V worst(-1e300), worst_warp(0.0), worst_code(0.0), t_min(1e300), exit_code(-1.0);
+    V worst(-1e300), worst_warp(0.0), worst_code(0.0), t_num(1e300), t_den(1.0), exit_code(-1.0);
     Vec3<V> F{V(0.0), V(0.0), V(0.0)};
     M clear = active;
     for (int q = 0; q < kLaneFaces; ++q) {
@@ -385,15 +391,21 @@ void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const 
       clear = clear && (!valid || d < -fp[4] - tol);
       const V dX = PlaneDistance(n, fp[3], rev, X);
       const M ahead = valid && d > dX;
-      const V t = -dX / Select(ahead, d - dX, V(1.0));
-      const M earlier = ahead && t < t_min;
-      t_min = Select(earlier, t, t_min), exit_code = Select(earlier, code, exit_code);
+      const V num = -dX, den = Select(ahead, d - dX, V(1.0));
+      const M earlier = ahead && RayMeetsEarlier(num, den, t_num, t_den);
+      t_num = Select(earlier, num, t_num), t_den = Select(earlier, den, t_den);
+      exit_code = Select(earlier, code, exit_code);
       F = Select(earlier, Vec3<V>{fp[5], fp[6], fp[7]}, F);
     }
     const M in = clear, out_plain = active && !clear && worst > worst_warp + tol;
     cell_f = Select(in, cv, cell_f), ray_code = Select(in, exit_code, ray_code);
     X_f = Select(in, X, X_f), F_f = Select(in, F, F_f);
     found_m = found_m || in;
+    if (AllOf(in || !active)) {
+      // the usual round with coherent hints: every walking lane is found, none moves
+      for (int l = 0; l < W; ++l) found[l] = found[l] || walking[l], walking[l] = false;
+      break;
+    }
     double in_d[W], out_d[W], worst_d[W];
     StoreLanes(Select(in, V(1.0), V(0.0)), in_d);
     StoreLanes(Select(out_plain, V(1.0), V(0.0)), out_d);
