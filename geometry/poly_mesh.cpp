@@ -1,6 +1,8 @@
 #include "geometry/poly_mesh.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace dtraj {
 
@@ -43,6 +45,26 @@ CellMetrics ComputeCellMetrics(const PolyMesh& m) {
   }
   for (std::size_t c = 0; c < nc; ++c) out.closure[c] = sum_abs[c] > 0 ? Norm(sum_A[c]) / sum_abs[c] : 0.0;
   return out;
+}
+
+std::vector<std::uint8_t> BlankedCells(const PolyMesh& m, const std::vector<std::uint8_t>& node_iblank) {
+  const std::size_t nc = static_cast<std::size_t>(m.num_cells);
+  if (node_iblank.empty()) return std::vector<std::uint8_t>(nc, 0);
+  if (node_iblank.size() != m.num_nodes())
+    throw std::invalid_argument("iblank has " + std::to_string(node_iblank.size()) + " values, the mesh " +
+                                std::to_string(m.num_nodes()) + " nodes");
+  // Every node of a cell is on one of its faces: a face with a live node
+  // (iblank < 2) keeps both of its cells.
+  std::vector<std::uint8_t> blanked(nc, 1);
+  for (std::size_t f = 0; f < m.num_faces(); ++f) {
+    bool live = false;
+    for (std::int64_t k = m.face_offsets[f]; k < m.face_offsets[f + 1] && !live; ++k)
+      live = node_iblank[static_cast<std::size_t>(m.face_nodes[static_cast<std::size_t>(k)])] < kLociBlankedIblank;
+    if (!live) continue;
+    blanked[static_cast<std::size_t>(m.face_cl[f])] = 0;
+    if (m.face_cr[f] >= 0) blanked[static_cast<std::size_t>(m.face_cr[f])] = 0;
+  }
+  return blanked;
 }
 
 }  // namespace dtraj

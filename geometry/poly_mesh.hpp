@@ -40,4 +40,13 @@ struct CellMetrics {
 };
 CellMetrics ComputeCellMetrics(const PolyMesh& m);
 
+// Loci's overset blanking (FORMATS.md §2.6, §2.9; not Plot3D's convention):
+// a cell is blanked when every one of its nodes has iblank >= this.
+constexpr std::uint8_t kLociBlankedIblank = 2;
+
+// One flag per cell (1: blanked) from Loci's nodal iblank (grid_iblank, one
+// value per node in .vog order); an empty `node_iblank` blanks nothing.
+// Throws std::invalid_argument when its size is not the node count.
+std::vector<std::uint8_t> BlankedCells(const PolyMesh& m, const std::vector<std::uint8_t>& node_iblank);
+
 }  // namespace dtraj

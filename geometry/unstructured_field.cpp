@@ -48,13 +48,16 @@ V FanLambdas(const Vec3<V>& p_, const Vec3<V>& f_, const Vec3<V>& a_, const Vec3
 
 }  // namespace
 
-UnstructuredField::UnstructuredField(PolyMesh mesh, GasSnapshots gas) : mesh_(std::move(mesh)), gas_(std::move(gas)) {
+UnstructuredField::UnstructuredField(PolyMesh mesh, GasSnapshots gas, const std::vector<std::uint8_t>& node_iblank)
+    : mesh_(std::move(mesh)), gas_(std::move(gas)) {
   const std::size_t nc = static_cast<std::size_t>(mesh_.num_cells), nf = mesh_.num_faces();
   if (nc == 0) throw std::invalid_argument("unstructured field without cells");
   if (gas_.num_snapshots() == 0) throw std::invalid_argument("unstructured field without a solution");
   if (gas_.num_nodes() != mesh_.num_nodes())
     throw std::invalid_argument("gas state has " + std::to_string(gas_.num_nodes()) + " nodes, the mesh " +
                                 std::to_string(mesh_.num_nodes()));
+  cell_blanked_ = BlankedCells(mesh_, node_iblank);
+  num_blanked_cells_ = std::count(cell_blanked_.begin(), cell_blanked_.end(), std::uint8_t{1});
   // cell -> faces (CSR)
   std::vector<std::int64_t> count(nc + 1, 0);
   for (std::size_t f = 0; f < nf; ++f) {
@@ -126,7 +129,8 @@ UnstructuredField::UnstructuredField(PolyMesh mesh, GasSnapshots gas) : mesh_(st
   for (std::size_t c = 0; c < nc; ++c) {
     const std::int64_t fb = cell_face_offsets_[c], fe = cell_face_offsets_[c + 1];
     const std::int64_t nb = cell_node_offsets_[c], ne = cell_node_offsets_[c + 1];
-    bool lane = fe - fb <= kLaneFaces && ne - nb <= kLaneNodes;
+    // a blanked cell is left to the scalar path, which refuses it
+    bool lane = cell_blanked_[c] == 0 && fe - fb <= kLaneFaces && ne - nb <= kLaneNodes;
     for (std::int64_t q = fb; q < fe && lane; ++q) {
       const std::size_t f = static_cast<std::size_t>(cell_faces_[static_cast<std::size_t>(q)] >> 1);
       const std::int64_t b = mesh_.face_offsets[f], e = mesh_.face_offsets[f + 1];
@@ -239,7 +243,7 @@ void UnstructuredField::Weights(const Vec3d& p, std::int64_t cell, std::int64_t*
 std::int64_t UnstructuredField::Walk(const Vec3d& p, std::int64_t cell, int steps) const {
   for (int step = 0; step < steps; ++step) {
     const Probe pr = Test(p, cell);
-    if (pr.inside) return cell;
+    if (pr.inside) return cell_blanked_[static_cast<std::size_t>(cell)] ? -1 : cell;  // the search decides
     if (pr.exit_face < 0) return -1;
     const std::size_t f = static_cast<std::size_t>(pr.exit_face);
     const std::int64_t next = mesh_.face_cl[f] == cell ? mesh_.face_cr[f] : mesh_.face_cl[f];
@@ -252,7 +256,7 @@ std::int64_t UnstructuredField::Walk(const Vec3d& p, std::int64_t cell, int step
 std::int64_t UnstructuredField::Search(const Vec3d& p) const {
   std::int64_t found = -1;
   tree_.Query(p, [&](std::int32_t id) {
-    if (!Test(p, id).inside) return false;
+    if (cell_blanked_[static_cast<std::size_t>(id)] || !Test(p, id).inside) return false;
     found = id;
     return true;
   });

@@ -22,6 +22,12 @@
 // scalar path's arithmetic (the same templates), so every lane gets the bits
 // Sample gives it; lanes that reach a warped face's slab, the boundary or a
 // larger cell finish on the scalar path.
+//
+// Overset (Loci grid_iblank): a blanked cell is never served. A walk may
+// cross blanked cells, but a point it finds inside one is outside the field
+// (the search skips them too, so a point on the face shared with a live
+// cell is served by that cell). Blanked cells are not batch cells: lanes
+// that reach one finish on the scalar path, which decides as Sample does.
 #pragma once
 
 #include <cstdint>
@@ -39,8 +45,10 @@ class UnstructuredField final : public FlowField {
  public:
   static constexpr int kMaxCellNodes = 64;
 
-  // Throws std::invalid_argument for an inconsistent mesh or gas state.
-  UnstructuredField(PolyMesh mesh, GasSnapshots gas);
+  // `node_iblank`: Loci's nodal iblank (empty: nothing blanked); a cell whose
+  // nodes are all >= kLociBlankedIblank is blanked (poly_mesh.hpp's BlankedCells).
+  // Throws std::invalid_argument for an inconsistent mesh, gas state or iblank.
+  UnstructuredField(PolyMesh mesh, GasSnapshots gas, const std::vector<std::uint8_t>& node_iblank = {});
 
   bool Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const override;
   void SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
@@ -52,6 +60,7 @@ class UnstructuredField final : public FlowField {
                       int* count = nullptr) const;
 
   const PolyMesh& mesh() const { return mesh_; }
+  std::int64_t num_blanked_cells() const { return num_blanked_cells_; }
   const Box3& bounds() const { return tree_.bounds(); }
 
  private:
@@ -98,7 +107,8 @@ class UnstructuredField final : public FlowField {
     }
   }
   void Weights(const Vec3d& p, std::int64_t cell, std::int64_t* nodes, double* w, int* count) const;
-  // The walk from `cell`, at most `steps` cells; -1 where it leaves the mesh or does not settle.
+  // The walk from `cell`, at most `steps` cells; -1 where it leaves the mesh, does not settle
+  // or ends in a blanked cell.
   std::int64_t Walk(const Vec3d& p, std::int64_t cell, int steps) const;
   std::int64_t Search(const Vec3d& p) const;
   // Locate's end: the walk's cell, or the search's where the walk failed.
@@ -121,8 +131,10 @@ class UnstructuredField final : public FlowField {
   std::vector<Vec3d> apex_W_;     // mean of each cell's nodes
   std::vector<FacePlane> face_plane_;
   std::vector<double> cell_size_m_;
+  std::vector<std::uint8_t> cell_blanked_;  // 1: never served (overset iblank)
+  std::int64_t num_blanked_cells_ = 0;
   // The batch path's packed cells, kLaneRows rows each: (apex x, y, z, test
-  // tolerance, faces (0: not a batch cell), nodes, -, -), (face codes of
+  // tolerance, faces (0: not a batch cell: too large, or blanked), nodes, -, -), (face codes of
   // cell_faces_ as doubles, in its order), (node ids of cell_nodes_ as doubles).
   std::vector<CacheRow> lane_cells_;
   std::vector<double> face_quad_;  // per face: its 3 or 4 node ids (-1 after a triangle's), as doubles

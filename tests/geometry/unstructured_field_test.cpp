@@ -3,11 +3,15 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
+#include <stdexcept>
+#include <vector>
 
 #include "support/gas_lanes.hpp"
 #include "support/grids.hpp"
@@ -225,6 +229,135 @@ TEST_CASE("unstructured field: cells too large for the batch path are served by 
   REQUIRE(f.Sample(x, 0, &h, &g));
   CHECK(h.cell == keep);
   CHECK(LinearGas{}.Error(g, x) < 1e-10);
+}
+
+// Overset blanking on MixedMesh(4, 0.5): iblank 2 or 3 (blanked) on the nodes
+// of the lattice planes x = 1 and 1.5, 1 (fringe, live) on x = 0.5, 0 elsewhere;
+// the distortion moves no node by more than 0.08, so the planes stay apart.
+// Only the slab of cells between x = 1 and 1.5 has every node >= 2; the cells
+// beside it have some blanked nodes but stay live.
+std::vector<std::uint8_t> SlabIblank(const PolyMesh& m) {
+  std::vector<std::uint8_t> iblank(m.num_nodes(), 0);
+  for (std::size_t i = 0; i < m.num_nodes(); ++i) {
+    const double x = m.p_W[i].x;
+    if (x > 0.9 && x < 1.6) iblank[i] = static_cast<std::uint8_t>(2 + i % 2);
+    if (x > 0.4 && x < 0.6) iblank[i] = 1;
+  }
+  return iblank;
+}
+
+// Per cell, from the cell's own node set (not the field's code): 2 when every
+// node is >= 2 (blanked), 1 when some but not all are, else 0.
+std::vector<int> CellBlanking(const PolyMesh& m, const std::vector<std::uint8_t>& iblank) {
+  std::vector<std::vector<std::int32_t>> nodes(static_cast<std::size_t>(m.num_cells));
+  for (std::size_t f = 0; f < m.num_faces(); ++f)
+    for (std::int64_t k = m.face_offsets[f]; k < m.face_offsets[f + 1]; ++k) {
+      const std::int32_t n = m.face_nodes[static_cast<std::size_t>(k)];
+      nodes[static_cast<std::size_t>(m.face_cl[f])].push_back(n);
+      if (m.face_cr[f] >= 0) nodes[static_cast<std::size_t>(m.face_cr[f])].push_back(n);
+    }
+  std::vector<int> out;
+  for (const std::vector<std::int32_t>& cell : nodes) {
+    std::size_t high = 0;
+    for (std::int32_t n : cell) high += iblank[static_cast<std::size_t>(n)] >= 2;
+    out.push_back(high == cell.size() ? 2 : high > 0 ? 1 : 0);
+  }
+  return out;
+}
+
+UnstructuredField MakeBlankedField(PolyMesh m, const LinearGas& lin, const std::vector<std::uint8_t>& iblank) {
+  GasSnapshots s;
+  const NodalGas g = lin.At(m.p_W);
+  s.Add(0.0, g, 0, g.size());
+  return UnstructuredField(std::move(m), std::move(s), iblank);
+}
+
+TEST_CASE("unstructured field: a blanked cell is never served; live cells, blanked nodes or not, still are") {
+  const LinearGas lin;
+  for (const bool tets : {false, true}) {
+    CAPTURE(tets);
+    const PolyMesh m = test::MixedMesh(4, 0.5, tets);
+    const std::vector<std::uint8_t> iblank = SlabIblank(m);
+    const std::vector<int> blanking = CellBlanking(m, iblank);
+    const UnstructuredField plain = MakeField(m, lin), f = MakeBlankedField(m, lin, iblank);
+    CHECK(f.num_blanked_cells() == std::count(blanking.begin(), blanking.end(), 2));
+    // the slab's 16 lattice cells: 6 tets each, or 8 prism pairs, 4 hexes and 4 x 6 pyramids
+    CHECK(f.num_blanked_cells() == (tets ? 96 : 44));
+    std::mt19937_64 rng(12);
+    std::uniform_real_distribution<double> u(0.05, 1.95);
+    FieldHint walk_hint;
+    int refused = 0, served_partial = 0;
+    for (int n = 0; n < 3000; ++n) {
+      const Vec3d x = test::Distort(u(rng), u(rng), u(rng));
+      FieldHint any;
+      const std::int64_t cell = plain.Locate(x, &any);
+      REQUIRE(cell >= 0);
+      const int b = blanking[static_cast<std::size_t>(cell)];
+      FieldHint search_hint;
+      GasSample gw, gs, g0;
+      const bool by_walk = f.Sample(x, 0, &walk_hint, &gw), by_search = f.Sample(x, 0, &search_hint, &gs);
+      CAPTURE(cell);
+      CHECK(by_walk == (b != 2));
+      CHECK(by_search == (b != 2));
+      CHECK(f.Locate(x, &any) == (b == 2 ? -1 : cell));
+      REQUIRE(plain.Sample(x, 0, &any, &g0));
+      if (by_walk) CHECK(SameBits(gw, g0));  // the cell plain serves, with its bits
+      if (by_search) CHECK(SameBits(gs, g0));
+      refused += b == 2;
+      served_partial += b == 1 && by_walk;
+    }
+    std::printf("unstructured blanking (%s): %d of 3000 points in blanked cells, %d served in partly blanked ones\n",
+                tets ? "tets" : "mixed", refused, served_partial);
+    CHECK(refused > 300);
+    CHECK(served_partial > 300);
+
+    // the walk crosses the blanked slab to a live cell beyond it
+    FieldHint h;
+    GasSample g;
+    REQUIRE(f.Sample(test::Distort(0.3, 1.1, 0.9), 0, &h, &g));
+    CHECK(f.Sample(test::Distort(1.8, 0.9, 1.1), 0, &h, &g));
+    CHECK_FALSE(f.Sample(test::Distort(1.25, 1.0, 1.0), 0, &h, &g));
+  }
+}
+
+TEST_CASE("unstructured field: with blanked cells the batch interface still gives every lane the scalar bits") {
+  const LinearGas lin;
+  for (const bool tets : {false, true}) {
+    CAPTURE(tets);
+    PolyMesh m = test::MixedMesh(4, 0.5, tets);
+    const std::vector<std::uint8_t> iblank = SlabIblank(m);
+    const UnstructuredField f = MakeBlankedField(std::move(m), lin, iblank);
+    const int stay = CheckBatchEqualsScalar(f, 0.01, 60, 41);
+    const int cross = CheckBatchEqualsScalar(f, 0.3, 60, 42);
+    CHECK(stay > 1000);
+    CHECK(cross > 1000);
+    // lanes hinted in the live cells beside the slab, all asked inside it: none served
+    constexpr int kN = 16;
+    double x[kN], y[kN], z[kN], t[kN];
+    FieldHint hints[kN];
+    for (int i = 0; i < kN; ++i) {
+      const double a = 0.2 + 0.1 * i;
+      FieldHint side;
+      GasSample g;
+      REQUIRE(f.Sample(test::Distort(i % 2 ? 0.8 : 1.7, a, 2.0 - a), 0, &side, &g));
+      const Vec3d p = test::Distort(i % 2 ? 1.1 : 1.4, a, 2.0 - a);
+      x[i] = p.x, y[i] = p.y, z[i] = p.z, t[i] = 0, hints[i] = side;
+    }
+    GasSample out[kN];
+    bool inside[kN];
+    test::SampleLanes(f, kN, x, y, z, t, hints, out, inside);
+    for (int i = 0; i < kN; ++i) {
+      CAPTURE(i);
+      CHECK_FALSE(inside[i]);
+    }
+  }
+}
+
+TEST_CASE("unstructured field: an iblank that is not one value per node is refused") {
+  const PolyMesh m = test::MixedMesh(2, 1.0);
+  CHECK_THROWS_AS(MakeBlankedField(m, LinearGas{}, std::vector<std::uint8_t>(m.num_nodes() - 1, 2)),
+                  std::invalid_argument);
+  CHECK(MakeBlankedField(m, LinearGas{}, {}).num_blanked_cells() == 0);
 }
 
 }  // namespace
