@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -71,23 +72,32 @@ void CheckCount(const h5::File& f, const std::string& group, std::size_t n_data,
   }
 }
 
-std::vector<double> ReadScalarStore(const std::string& path, const std::string& var, std::size_t num_nodes) {
+// The nodal values of the store of `var` in `path`, read by read(file, data
+// dataset) and checked to count one per node.
+template <class Read>
+auto ReadStore(const std::string& path, const std::string& var, std::size_t num_nodes, Read&& read) {
   const h5::File f(path);
   const std::string group = StoreGroup(f, var);
-  const std::string data = group + "/data";
-  const H5T_class_t cls = f.TypeClass(data);
-  if (cls != H5T_FLOAT && cls != H5T_INTEGER) f.Fail(data + " is not a real array (expected float32 or float64)");
-  std::vector<double> v = f.ReadReals(data);
+  auto v = read(f, group + "/data");
   CheckCount(f, group, v.size(), num_nodes);
   return v;
 }
 
+std::vector<double> ReadScalarStore(const std::string& path, const std::string& var, std::size_t num_nodes) {
+  return ReadStore(path, var, num_nodes, [](const h5::File& f, const std::string& data) {
+    const H5T_class_t cls = f.TypeClass(data);
+    if (cls != H5T_FLOAT && cls != H5T_INTEGER) f.Fail(data + " is not a real array (expected float32 or float64)");
+    return f.ReadReals(data);
+  });
+}
+
 std::vector<Vec3d> ReadVectorStore(const std::string& path, const std::string& var, std::size_t num_nodes) {
-  const h5::File f(path);
-  const std::string group = StoreGroup(f, var);
-  std::vector<Vec3d> v = f.ReadXyz(group + "/data");
-  CheckCount(f, group, v.size(), num_nodes);
-  return v;
+  return ReadStore(path, var, num_nodes, [](const h5::File& f, const std::string& data) { return f.ReadXyz(data); });
+}
+
+// A uchar store (grid_iblank): ReadBytes refuses any other type.
+std::vector<std::uint8_t> ReadByteStore(const std::string& path, const std::string& var, std::size_t num_nodes) {
+  return ReadStore(path, var, num_nodes, [](const h5::File& f, const std::string& data) { return f.ReadBytes(data); });
 }
 
 void RequireFile(const std::string& path, const std::string& what) {
@@ -223,6 +233,14 @@ LociSolution ReadLociSolution(const std::string& output_dir, const std::string& 
     s.p_W = ReadVectorStore(path, "pos", num_nodes);
     s.grid_pos_file = path;
     break;
+  }
+
+  // overset blanking: grid_iblank.<it>_<case>; any entry of that name must read
+  // (a blanked cell must never be served), absent: nothing blanked
+  const std::string iblank_path = file("grid_iblank");
+  if (fs::exists(iblank_path, ec)) {
+    s.iblank = ReadByteStore(iblank_path, "iblank", num_nodes);
+    s.iblank_file = iblank_path;
   }
 
   // other nodal variables present

@@ -58,6 +58,10 @@ struct LociSolution {
   // 0-byte file skipped); empty when neither exists: use the .vog positions
   std::vector<Vec3d> p_W;
   std::string grid_pos_file;  // the file p_W came from ("" when empty)
+  // Loci's nodal overset iblank from grid_iblank.<it>_<case> (a cell whose nodes
+  // are all >= 2 is blanked: BlankedCells); empty when the file is absent: nothing blanked
+  std::vector<std::uint8_t> iblank;
+  std::string iblank_file;    // the file iblank came from ("" when absent)
   std::vector<std::string> extra_variables;  // other _sca/_vec files present (not read)
 };
 
@@ -67,14 +71,16 @@ struct LociSolution {
 // else by name. Empty when there are none; throws InputError when the folder is missing.
 std::vector<std::string> ListLociIterations(const std::string& output_dir, const std::string& case_name);
 
-// Reads r, t, pg, a, v and Pambient of one iteration; `num_nodes` must match.
+// Reads r, t, pg, a, v and Pambient of one iteration, and grid_pos and
+// grid_iblank where present; `num_nodes` must match.
 // `pambient_Pa` replaces a missing Pambient_par (an error otherwise).
 LociSolution ReadLociSolution(const std::string& output_dir, const std::string& case_name,
                               const std::string& iteration, std::size_t num_nodes,
                               std::optional<double> pambient_Pa = std::nullopt);
 
 // The text of `dtraj field info` for a .vog (and optionally its solutions):
-// counts, cell shapes, boundaries, volume tags, bounds, variable ranges.
+// counts, cell shapes, boundaries, volume tags, bounds, variable ranges,
+// blanked nodes and cells.
 std::string DescribeVog(const VogGrid& grid, const std::vector<LociSolution>& solutions);
 
 }  // namespace dtraj

@@ -507,6 +507,14 @@ std::string DescribeVog(const VogGrid& g, const std::vector<LociSolution>& solut
       for (const std::string& v : s.extra_variables) os << " " << v;
       os << "\n";
     }
+    if (!s.iblank.empty()) {
+      const std::vector<std::uint8_t> blanked = BlankedCells(m, s.iblank);
+      os << "    iblank " << s.iblank_file << ": "
+         << std::count_if(s.iblank.begin(), s.iblank.end(), [](std::uint8_t v) { return v >= kLociBlankedIblank; })
+         << " of " << s.iblank.size() << " nodes >= " << int{kLociBlankedIblank} << ", "
+         << std::count(blanked.begin(), blanked.end(), std::uint8_t{1}) << " of " << m.num_cells
+         << " cells blanked (all their nodes >= " << int{kLociBlankedIblank} << ")\n";
+    }
   }
   return os.str();
 }

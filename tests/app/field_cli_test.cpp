@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -53,6 +54,21 @@ TEST_CASE("app field info: a Loci grid names its boundaries and counts its cells
   CHECK(Has(r.out, "38880"));
   CHECK(Has(r.out, "blade"));
   CHECK(Has(r.out, "shroud"));
+}
+
+TEST_CASE("app field info: a Loci output/ with grid_iblank reports its blanked nodes and cells") {
+  TempDir tmp("dtraj-field-cli");
+  const PolyMesh mesh = loci::HexBox(2, 1, 1);  // 12 nodes; cells [0, 0.5] and [0.5, 1] in x
+  loci::WriteVog(tmp / "box.vog", mesh);
+  loci::LociOutputOptions o;
+  o.iblank.resize(mesh.num_nodes());
+  for (std::size_t i = 0; i < mesh.num_nodes(); ++i)
+    o.iblank[i] = static_cast<std::uint8_t>(mesh.p_W[i].x > 0.25 ? 2 : 0);  // blanks cell 1
+  loci::WriteLociOutput(tmp / "output", "box", "7", loci::LinearGas(mesh), 1e5, 0.0, o);
+  const Result r = Dtraj(tmp, "field info " + Quote(tmp / "box.vog") + " " + Quote(tmp / "output"));
+  INFO("stdout: " << r.out << "\nstderr: " << r.err);
+  REQUIRE(r.status == 0);
+  CHECK(Has(r.out, "grid_iblank.7_box: 8 of 12 nodes >= 2, 1 of 2 cells blanked"));
 }
 
 TEST_CASE("app field info: the broken HDF5 grid and a truncated Plot3D file fail naming the file") {

@@ -694,6 +694,62 @@ TEST_CASE("Loci output: count mismatches, missing stores and the only-group fall
   }
 }
 
+// Nodal iblank of HexBox(2, ny, nz): `blanked` (>= 2) on the nodes with i >= 1,
+// 1 (a fringe value, live) on the others, so only the cells of i = 1 are blanked.
+std::vector<std::uint8_t> BlankRightHalf(const PolyMesh& m, std::uint8_t blanked = 2) {
+  std::vector<std::uint8_t> iblank(m.num_nodes());
+  for (std::size_t i = 0; i < iblank.size(); ++i) iblank[i] = m.p_W[i].x > 0.25 ? blanked : std::uint8_t{1};
+  return iblank;
+}
+
+TEST_CASE("Loci output: grid_iblank is read with its iteration; without the file nothing is blanked") {
+  const TempDir dir("loci");
+  const PolyMesh m = loci::HexBox(2, 1, 1);
+  const NodalGas gas = loci::LinearGas(m);
+  const std::string out = dir / "output";
+  LociOutputOptions o;
+  o.interval_first = 40;  // entity numbers need not start at 0
+  o.iblank = BlankRightHalf(m, 3);
+  o.iblank[0] = 0;
+  loci::WriteLociOutput(out, "c", "1", gas, 1e5, 0.1, o);
+  loci::WriteLociOutput(out, "c", "2", gas, 1e5, 0.2);
+  const LociSolution with = ReadLociSolution(out, "c", "1", m.num_nodes());
+  CHECK(with.iblank == o.iblank);
+  CHECK(with.iblank_file == loci::LociOutputPath(out, "grid_iblank", "1", "c"));
+  CHECK(with.extra_variables.empty());  // grid_iblank is not a nodal variable of its own
+  const LociSolution without = ReadLociSolution(out, "c", "2", m.num_nodes());
+  CHECK(without.iblank.empty());
+  CHECK(without.iblank_file.empty());
+}
+
+TEST_CASE("Loci output: a bad grid_iblank is refused naming the file and what was expected") {
+  const TempDir dir("loci");
+  const PolyMesh m = loci::HexBox(2, 1, 1);  // 12 nodes
+  const std::string out = dir / "output";
+  LociOutputOptions o;
+  o.iblank = BlankRightHalf(m);
+  loci::WriteLociOutput(out, "c", "1", loci::LinearGas(m), 1e5, 0.1, o);
+  const std::string path = loci::LociOutputPath(out, "grid_iblank", "1", "c");
+  auto error = [&] { return ErrorOf([&] { ReadLociSolution(out, "c", "1", m.num_nodes()); }); };
+
+  SUBCASE("one value short") {
+    loci::WriteByteStore(path, "iblank", std::vector<std::uint8_t>(11, 0));
+    CHECK(Has(error(), path + ": /iblank/data has 11 values, expected one per grid node (12)"));
+  }
+  SUBCASE("reals instead of uchar") {
+    loci::WriteScalarStore(path, "iblank", std::vector<double>(12, 0.0), true);
+    CHECK(Has(error(), path + ": dataset /iblank/data is not a byte (uint8) array"));
+  }
+  SUBCASE("not an HDF5 file") {
+    std::ofstream(path, std::ios::trunc) << "0 0 2 2\n";
+    CHECK(Has(error(), path + ": not an HDF5 file"));
+  }
+  SUBCASE("an empty file") {
+    std::ofstream(path, std::ios::trunc).close();
+    CHECK(Has(error(), path + ": not an HDF5 file"));
+  }
+}
+
 TEST_CASE("Loci fixture: the topo file lists every cell and boundary face (FORMATS.md §2.8)") {
   const TempDir dir("loci");
   const PolyMesh m = loci::MixedShapes();
@@ -742,6 +798,22 @@ TEST_CASE("Loci: DescribeVog with solutions: the range of each variable") {
   CHECK(Has(text, "P   [99750, 101125] Pa"));   // 1e5 + 1000x - 250y + 125z on the unit cube
   CHECK(Has(text, "t   [299, 307] K"));
   CHECK(Has(text, "other variables (not read): k_sca"));
+}
+
+TEST_CASE("Loci: DescribeVog counts the nodes and cells a grid_iblank blanks") {
+  const TempDir dir("loci");
+  const PolyMesh m = loci::HexBox(2, 2, 2);  // 27 nodes, 8 cells; i >= 1: 18 nodes, the 4 cells of i = 1
+  loci::WriteVog(dir / "box.vog", m);
+  const VogGrid g = ReadVog(dir / "box.vog");
+  LociOutputOptions o;
+  o.iblank = BlankRightHalf(m);
+  loci::WriteLociOutput(dir / "output", "box", "40", loci::LinearGas(m), 1e5, 2.5, o);
+  const LociSolution s = ReadLociSolution(dir / "output", "box", "40", g.mesh.num_nodes());
+  const std::string text = DescribeVog(g, {s});
+  CAPTURE(text);
+  CHECK(Has(text, "iblank " + s.iblank_file + ": 18 of 27 nodes >= 2, 4 of 8 cells blanked"));
+  loci::WriteLociOutput(dir / "plain", "box", "40", loci::LinearGas(m), 1e5, 2.5);
+  CHECK(!Has(DescribeVog(g, {ReadLociSolution(dir / "plain", "box", "40", g.mesh.num_nodes())}), "iblank"));
 }
 
 }  // namespace

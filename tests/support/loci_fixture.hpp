@@ -1,7 +1,7 @@
 // Writers for Loci test fixtures (FORMATS.md §2.2-2.3, §2.6-2.7): .vog grids
 // with the cluster encoder (the inverse of io/loci_vog.cpp's decoder), the
 // files of an output/ directory (r t pg a v stores in float32 or float64,
-// Pambient_par, grid_pos, timestep_txt, topo_file), and small conforming
+// Pambient_par, grid_pos, grid_iblank, timestep_txt, topo_file), and small conforming
 // meshes: a single tet, a hex box, and a mixed-shape block with every shape.
 //
 // Header-only; the including test binary must link HDF5::HDF5 (io_tests does)
@@ -387,6 +387,7 @@ struct LociOutputOptions {
   bool write_timestep = true;
   long ncycle = 0;                 // first number of timestep_txt
   std::vector<Vec3d> grid_pos;     // written as grid_pos.<it>_<case> when not empty
+  std::vector<std::uint8_t> iblank;  // written as grid_iblank.<it>_<case> (uchar) when not empty
   std::vector<std::string> extra_scalars;  // more <var>_sca files (values 0)
   const PolyMesh* topo = nullptr;  // when set, also <case>.topo (WriteLociTopo, names BC_<t>)
 };
@@ -422,6 +423,12 @@ inline void WriteVectorStore(const std::string& path, const std::string& var, co
                              bool float64, std::int32_t first = 0) {
   WriteStore(path, var, values.size(), first, [&](hid_t g) {
     h5::write::XyzDataset(g, "data", float64 ? H5T_IEEE_F64LE : H5T_IEEE_F32LE, values);
+  });
+}
+inline void WriteByteStore(const std::string& path, const std::string& var, const std::vector<std::uint8_t>& values,
+                           std::int32_t first = 0) {
+  WriteStore(path, var, values.size(), first, [&](hid_t g) {
+    h5::write::Dataset(g, "data", H5T_NATIVE_UCHAR, H5T_NATIVE_UINT8, values.size(), values.data());
   });
 }
 inline void WritePambient(const std::string& path, double pambient_Pa) {
@@ -502,7 +509,7 @@ inline void WriteLociTopo(const std::string& path, const PolyMesh& m,
 
 // Writes one iteration of an output/ directory (created if needed) from the absolute
 // state `gas`: r, t, a, v as given, pg = p - pambient, Pambient_par, timestep_txt
-// "ncycle time", and optionally grid_pos and extra scalars. With float32 the reader
+// "ncycle time", and optionally grid_pos, grid_iblank and extra scalars. With float32 the reader
 // returns double(float(x)) of each value (pg: double(float(p - pambient)) + pambient).
 inline void WriteLociOutput(const std::string& dir, const std::string& case_name, const std::string& iteration,
                             const NodalGas& gas, double pambient_Pa, double time_s,
@@ -523,6 +530,7 @@ inline void WriteLociOutput(const std::string& dir, const std::string& case_name
     std::ofstream(path("timestep_txt")) << o.ncycle << " " << std::setprecision(17) << time_s << "\n";
   }
   if (!o.grid_pos.empty()) WriteVectorStore(path("grid_pos"), "pos", o.grid_pos, true, o.interval_first);
+  if (!o.iblank.empty()) WriteByteStore(path("grid_iblank"), "iblank", o.iblank, o.interval_first);
   for (const std::string& var : o.extra_scalars) {
     WriteScalarStore(path(var + "_sca"), var, std::vector<double>(gas.size(), 0.0), o.float64, o.interval_first);
   }
