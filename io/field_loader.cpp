@@ -158,16 +158,33 @@ LoadedField LoadLoci(const FieldSpec& spec) {
       throw InputError({sol.grid_pos_file, 0}, "the grid moves between iterations (its grid_pos differs from the "
                                                "first iteration's); dtraj needs one grid for all snapshots");
   }
+  // Overset blanking (grid_iblank) holds for every snapshot alike; a moving
+  // overset assembly, whose blanking changes between snapshots, is not supported.
+  const LociSolution& first = sols.front();
+  for (const LociSolution& sol : sols) {
+    if (sol.iblank == first.iblank) continue;
+    auto lacks = [](const LociSolution& a, const LociSolution& b) {
+      return "iteration " + a.iteration + " has no grid_iblank file, iteration " + b.iteration + " has";
+    };
+    const std::string how = sol.iblank.empty()     ? lacks(sol, first)
+                            : first.iblank.empty() ? lacks(first, sol)
+                                                   : "iteration " + sol.iteration + "'s differs from iteration " +
+                                                         first.iteration + "'s";
+    throw InputError({sol.iblank.empty() ? first.iblank_file : sol.iblank_file, 0},
+                     "the iblank differs between iterations (" + how +
+                         "); a moving overset assembly is not supported: dtraj needs one iblank for all snapshots");
+  }
   for (Vec3d& p : grid.mesh.p_W) Place(spec, &p);
   std::shared_ptr<UnstructuredField> f;
   try {
-    f = std::make_shared<UnstructuredField>(std::move(grid.mesh), std::move(snaps));
+    f = std::make_shared<UnstructuredField>(std::move(grid.mesh), std::move(snaps), first.iblank);
   } catch (const std::invalid_argument& e) {
     throw InputError({spec.grid, 0}, e.what());
   }
   std::ostringstream s;
-  s << "Loci " << spec.grid << ": " << f->mesh().num_cells << " cells, " << sols.size() << " snapshot(s); "
-    << Bounds(f->bounds());
+  s << "Loci " << spec.grid << ": " << f->mesh().num_cells << " cells";
+  if (!first.iblank.empty()) s << " (" << f->num_blanked_cells() << " blanked by " << first.iblank_file << ")";
+  s << ", " << sols.size() << " snapshot(s); " << Bounds(f->bounds());
   out.summary = s.str();
   out.field = std::move(f);
   return out;

@@ -6,12 +6,17 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "geometry/unstructured_field.hpp"
 #include "io/loci_reader.hpp"
 #include "kernel/trajectory.hpp"
+#include "support/errors.hpp"
 #include "support/grids.hpp"
 #include "support/loci_fixture.hpp"
 #include "support/models.hpp"
@@ -221,6 +226,62 @@ TEST_CASE("field loader: a trajectory through a uniform Loci field equals the ru
   const double err = FlightDifference(analytic, cfd, init);
   std::printf("uniform Loci field vs uniform air after 1.5 s: max state difference %.2e\n", err);
   CHECK(err < 1e-9);
+}
+
+TEST_CASE("field loader: a Loci grid_iblank blanks its cells in every snapshot; one that changes is refused") {
+  test::TempDir dir("dtraj-field");
+  const PolyMesh mesh = test::loci::HexBox(2, 1, 1);  // cells [0, 0.5] and [0.5, 1] in x
+  test::loci::WriteVog(dir / "box.vog", mesh);
+  test::loci::LociOutputOptions o;
+  o.iblank.resize(mesh.num_nodes());
+  for (std::size_t i = 0; i < mesh.num_nodes(); ++i)
+    o.iblank[i] = static_cast<std::uint8_t>(mesh.p_W[i].x > 0.25 ? 2 : 0);  // blanks cell 1
+  const NodalGas gas = test::loci::LinearGas(mesh);
+  const std::string out = dir / "output";
+  test::loci::WriteLociOutput(out, "box", "1", gas, 1e5, 0.0, o);
+  test::loci::WriteLociOutput(out, "box", "2", gas, 1e5, 1.0, o);
+  FieldSpec spec;
+  spec.format = FieldFormat::kLoci;
+  spec.grid = dir / "box.vog";
+  spec.output_dir = out;
+  {
+    const LoadedField field = LoadField(spec);
+    CAPTURE(field.summary);
+    CHECK(field.summary.find("2 cells (1 blanked by " + test::loci::LociOutputPath(out, "grid_iblank", "1", "box") +
+                             ")") != std::string::npos);
+    for (const double t : {0.0, 0.5, 1.0}) {
+      FieldHint h;
+      GasSample g;
+      CHECK(field.field->Sample({0.25, 0.5, 0.5}, t, &h, &g));
+      CHECK_FALSE(field.field->Sample({0.75, 0.5, 0.5}, t, &h, &g));  // from the live cell's hint
+      FieldHint none;
+      CHECK_FALSE(field.field->Sample({0.75, 0.5, 0.5}, t, &none, &g));  // by the search
+    }
+  }
+  const std::string second = test::loci::LociOutputPath(out, "grid_iblank", "2", "box");
+  SUBCASE("the second iteration blanks other nodes") {
+    std::vector<std::uint8_t> moved = o.iblank;
+    moved[0] = 2;
+    test::loci::WriteByteStore(second, "iblank", moved);
+    const std::string e = test::ErrorOf([&] { LoadField(spec); });
+    CAPTURE(e);
+    CHECK(test::Has(e, second + ": the iblank differs between iterations (iteration 2's differs from iteration 1's); "
+                                "a moving overset assembly is not supported"));
+  }
+  SUBCASE("only the second iteration has a grid_iblank") {
+    std::filesystem::remove(test::loci::LociOutputPath(out, "grid_iblank", "1", "box"));
+    const std::string e = test::ErrorOf([&] { LoadField(spec); });
+    CAPTURE(e);
+    CHECK(test::Has(e, second + ": the iblank differs between iterations (iteration 1 has no grid_iblank file, "
+                                "iteration 2 has)"));
+  }
+  SUBCASE("the second iteration has no grid_iblank") {
+    std::filesystem::remove(second);
+    const std::string e = test::ErrorOf([&] { LoadField(spec); });
+    CAPTURE(e);
+    CHECK(test::Has(e, test::loci::LociOutputPath(out, "grid_iblank", "1", "box") +
+                           ": the iblank differs between iterations (iteration 2 has no grid_iblank file"));
+  }
 }
 
 }  // namespace
