@@ -96,7 +96,7 @@ LoadedField LoadPlot3d(const FieldSpec& spec) {
   for (std::size_t s = 0; s < solutions.size(); ++s) {
     std::size_t offset = 0;
     for (std::size_t b = 0; b < grid.blocks.size(); ++b) {
-      // (ConvertQ adds the free-stream check's findings to the warnings)
+      // (ConvertQ adds the outer faces' free-stream findings to the warnings, unless the user gave a box)
       const NodalGas g = ConvertQ(solutions[s], static_cast<int>(b), ref, &out.warnings);
       try {
         snaps.Add(times[s], g, offset, total_nodes);
@@ -104,6 +104,11 @@ LoadedField LoadPlot3d(const FieldSpec& spec) {
         throw InputError(spec.where, e.what());
       }
       offset += grid.blocks[b].num_nodes();
+    }
+    // the user's box is in grid units: checked before Place moves the grid into W
+    if (ref.freestream_box) {
+      const std::vector<std::string> found = CheckFreeStreamBox(grid, solutions[s], ref);
+      out.warnings.insert(out.warnings.end(), found.begin(), found.end());
     }
   }
   for (StructuredBlock& b : grid.blocks)

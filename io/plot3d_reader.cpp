@@ -11,6 +11,8 @@
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
+#include <utility>
 
 #include "io/plot3d_detect.hpp"
 
@@ -46,7 +48,7 @@ std::string Plot3dLayout::Describe() const {
 
 namespace {
 
-constexpr double kFreeStreamRelTol = 0.05;   // q1 and p* medians on the outer faces
+constexpr double kFreeStreamRelTol = 0.05;   // q1 and p* medians on the outer faces or in the user's box
 constexpr double kFreeStreamSpeedTol = 0.10;  // |V*| median: boundary layers and wakes touch the faces
 constexpr double kMachMismatchTol = 0.01;     // user M vs header M (§1.5)
 
@@ -55,6 +57,23 @@ std::string Fmt(double v) {
   s << std::setprecision(6) << v;
   return s.str();
 }
+
+// The span of some values (non-finite ones skipped), as [lo, hi] in messages.
+struct Range {
+  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+  void Add(double v) {
+    if (std::isfinite(v)) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  std::string Text() const {
+    if (!(lo <= hi)) return "(no valid points)";
+    std::ostringstream s;
+    s << std::setprecision(6) << '[' << lo << ", " << hi << ']';
+    return s.str();
+  }
+};
 
 std::string DimsText(int ni, int nj, int nk) {
   return std::to_string(ni) + " x " + std::to_string(nj) + " x " + std::to_string(nk);
@@ -588,43 +607,115 @@ double GammaInf(const Plot3dSolution& s, const Plot3dQBlock& b, const ReferenceS
   return s.overflow && std::isfinite(b.gaminf) && b.gaminf > 1 ? b.gaminf : ref.gamma;
 }
 
-void CheckBlock(const Plot3dSolution& s, int g, const ReferenceState& ref, std::vector<std::string>* out) {
-  const Plot3dQBlock& b = s.blocks[static_cast<std::size_t>(g)];
-  const std::string where = s.path + ": block " + std::to_string(g) + ": ";
-  const double gamma = GammaInf(s, b, ref);
-  std::vector<double> q1s, ps, speeds;
-  std::int64_t bad = 0;
+// §1.5: q1 <= 0 or p* <= 0 at valid points means the file is not PLOT3D-normalised.
+struct Normalisation {
+  std::int64_t bad = 0, valid = 0;
+};
+
+Normalisation CountUnnormalised(const Plot3dSolution& s, const Plot3dQBlock& b, double gamma) {
+  Normalisation n;
   for (std::size_t i = 0; i < b.num_points(); ++i) {
     if (!Valid(b, i)) continue;
+    ++n.valid;
     const PointQ p = PointAt(s, b, i, gamma);
-    if (!(p.q1 > 0) || !(p.pstar > 0)) ++bad;
-    if (!OnOuterFace(b, s.ndim == 2, i)) continue;
-    q1s.push_back(p.q1);
-    ps.push_back(p.pstar);
-    speeds.push_back(std::sqrt(p.vx * p.vx + p.vy * p.vy + p.vz * p.vz));
+    if (!(p.q1 > 0) || !(p.pstar > 0)) ++n.bad;
   }
-  if (bad > 0) {
-    out->push_back(where + std::to_string(bad) + " valid points have q1 <= 0 or p* <= 0: not PLOT3D-normalised");
+  return n;
+}
+
+// The free stream of one block (§1.5): p* and |V*| there; NaN where unknown
+// (U-infinity scaling, or the speed, without M-infinity).
+struct FreeStreamValues {
+  double pstar, speed;
+};
+
+FreeStreamValues FreeStreamOf(const Plot3dSolution& s, const Plot3dQBlock& b, const ReferenceState& ref) {
+  const double gamma = GammaInf(s, b, ref), mach = UserOrHeaderMach(b, ref);
+  if (ref.scaling == QScaling::kFreeStreamVelocity) return {std::isfinite(mach) ? 1 / (gamma * mach * mach) : kUnset, 1.0};
+  return {1 / gamma, mach};
+}
+
+// The medians of one region (outer faces, or the user's box) against the free
+// stream. p* and |V*| are kept as ratios to the free stream of their block,
+// since the blocks a box pools may differ in gamma (OVERFLOW GAMINF) or header
+// Mach; the messages quote the free stream of the first block sampled.
+class FreeStreamMedians {
+ public:
+  FreeStreamMedians(std::string where, bool u_inf) : where_(std::move(where)), u_inf_(u_inf) {}
+
+  void Add(const PointQ& p, const FreeStreamValues& fs) {
+    q1_.push_back(p.q1);
+    if (std::isfinite(fs.pstar)) {
+      if (pstar_ratio_.empty()) quoted_.pstar = fs.pstar;
+      pstar_ratio_.push_back(p.pstar / fs.pstar);
+    }
+    if (std::isfinite(fs.speed)) {
+      if (speed_ratio_.empty()) quoted_.speed = fs.speed;
+      speed_ratio_.push_back(std::sqrt(p.vx * p.vx + p.vy * p.vy + p.vz * p.vz) / fs.speed);
+    }
   }
-  if (q1s.empty()) return;
-  const bool u_inf = ref.scaling == QScaling::kFreeStreamVelocity;
-  const double mach = UserOrHeaderMach(b, ref);
-  const double mq1 = Median(q1s), mp = Median(ps), mv = Median(speeds);
-  if (!(std::abs(mq1 - 1) <= kFreeStreamRelTol)) {
-    out->push_back(where + "outer-face median q1 = " + Fmt(mq1) + ", expected about 1 in free stream");
+  std::size_t size() const { return q1_.size(); }
+
+  // `region` names the samples in the messages, e.g. "outer-face".
+  void Check(const std::string& region, std::vector<std::string>* out) const {
+    if (q1_.empty()) return;
+    const std::string head = where_ + region + " median ";
+    auto check = [&](const std::vector<double>& ratios, double quoted, double tol, const char* what, const char* note) {
+      if (ratios.empty()) return;
+      const double ratio = Median(ratios);
+      if (!(std::abs(ratio - 1) <= tol)) {
+        out->push_back(head + what + " = " + Fmt(ratio * quoted) + ", expected about " + Fmt(quoted) + note);
+      }
+    };
+    check(q1_, 1.0, kFreeStreamRelTol, "q1", " in free stream");
+    check(pstar_ratio_, quoted_.pstar, kFreeStreamRelTol, "p*",
+          u_inf_ ? " (1/(gamma M^2), U-infinity scaling)" : " (1/gamma, a-infinity scaling)");
+    check(speed_ratio_, quoted_.speed, kFreeStreamSpeedTol, "|V*|", u_inf_ ? " (U-infinity scaling)" : " (M-infinity)");
   }
-  double p_expected = 1 / gamma;
-  if (u_inf) p_expected = std::isfinite(mach) ? 1 / (gamma * mach * mach) : kUnset;
-  if (std::isfinite(p_expected) && !(std::abs(mp / p_expected - 1) <= kFreeStreamRelTol)) {
-    out->push_back(where + "outer-face median p* = " + Fmt(mp) + ", expected about " + Fmt(p_expected) +
-                   (u_inf ? " (1/(gamma M^2), U-infinity scaling)" : " (1/gamma, a-infinity scaling)"));
-  }
-  const double v_expected = u_inf ? 1.0 : mach;
-  if (std::isfinite(v_expected) && !(std::abs(mv / v_expected - 1) <= kFreeStreamSpeedTol)) {
-    out->push_back(where + "outer-face median |V*| = " + Fmt(mv) + ", expected about " + Fmt(v_expected) +
-                   (u_inf ? " (U-infinity scaling)" : " (M-infinity)"));
+
+ private:
+  std::string where_;
+  bool u_inf_;
+  std::vector<double> q1_, pstar_ratio_, speed_ratio_;
+  FreeStreamValues quoted_{kUnset, kUnset};
+};
+
+void CheckNormalised(const Plot3dSolution& s, int g, const ReferenceState& ref, std::vector<std::string>* out) {
+  const Plot3dQBlock& b = s.blocks[static_cast<std::size_t>(g)];
+  const Normalisation n = CountUnnormalised(s, b, GammaInf(s, b, ref));
+  if (n.bad > 0) {
+    out->push_back(s.path + ": block " + std::to_string(g) + ": " + std::to_string(n.bad) +
+                   " valid points have q1 <= 0 or p* <= 0: not PLOT3D-normalised");
   }
 }
+
+void CheckOuterFaces(const Plot3dSolution& s, int g, const ReferenceState& ref, std::vector<std::string>* out) {
+  const Plot3dQBlock& b = s.blocks[static_cast<std::size_t>(g)];
+  const double gamma = GammaInf(s, b, ref);
+  const FreeStreamValues fs = FreeStreamOf(s, b, ref);
+  FreeStreamMedians medians(s.path + ": block " + std::to_string(g) + ": ", ref.scaling == QScaling::kFreeStreamVelocity);
+  for (std::size_t i = 0; i < b.num_points(); ++i) {
+    if (Valid(b, i) && OnOuterFace(b, s.ndim == 2, i)) medians.Add(PointAt(s, b, i, gamma), fs);
+  }
+  medians.Check("outer-face", out);
+}
+
+// A 2D grid serves every z, so its points are inside whatever the box's z range.
+bool InsideBox(const FreeStreamBox& box, const Vec3d& p_grid, bool planar) {
+  return box.lo_grid.x <= p_grid.x && p_grid.x <= box.hi_grid.x && box.lo_grid.y <= p_grid.y && p_grid.y <= box.hi_grid.y &&
+         (planar || (box.lo_grid.z <= p_grid.z && p_grid.z <= box.hi_grid.z));
+}
+
+// The span of some points on each axis, as "x [lo, hi] y [..] z [..]" in messages.
+struct Span3 {
+  Range x, y, z;
+  void Add(const Vec3d& p) {
+    x.Add(p.x);
+    y.Add(p.y);
+    z.Add(p.z);
+  }
+  std::string Text() const { return "x " + x.Text() + " y " + y.Text() + " z " + z.Text(); }
+};
 
 // a∞, ρ∞, p∞, T∞ from any two of the four (§1.5)
 struct Reference {
@@ -688,15 +779,9 @@ NodalGas ConvertQ(const Plot3dSolution& s, int block, const ReferenceState& ref,
 
   // refuse files that are not PLOT3D-normalised
   const std::size_t n = b.num_points();
-  std::int64_t bad = 0, valid = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!Valid(b, i)) continue;
-    ++valid;
-    const PointQ p = PointAt(s, b, i, gamma_inf);
-    if (!(p.q1 > 0) || !(p.pstar > 0)) ++bad;
-  }
-  if (bad > 0) {
-    const std::string msg = where + std::to_string(bad) + " of " + std::to_string(valid) +
+  const Normalisation norm = CountUnnormalised(s, b, gamma_inf);
+  if (norm.bad > 0) {
+    const std::string msg = where + std::to_string(norm.bad) + " of " + std::to_string(norm.valid) +
                             " valid points have q1 <= 0 or p* <= 0: the file is not PLOT3D-normalised (e.g. header 0, e0 = 0)";
     if (!ref.allow_unnormalised) throw InputError({s.path, 0}, msg + "; the raw q stays readable, or allow_unnormalised to convert anyway");
     if (warnings) warnings->push_back(s.path + ": " + msg + "; converted anyway (T and a are NaN there)");
@@ -723,17 +808,50 @@ NodalGas ConvertQ(const Plot3dSolution& s, int block, const ReferenceState& ref,
       gas.a_mps[i] = r.a * std::sqrt(p.gamma * p.pstar / p.q1);
     }
   }
-  if (warnings) {
-    std::vector<std::string> found;
-    CheckBlock(s, block, ref, &found);
-    for (std::string& w : found) {
-      if (w.find("not PLOT3D-normalised") == std::string::npos) warnings->push_back(std::move(w));
-    }
-  }
+  // the box pools every block's grid points: CheckFreeStreamBox, not one block's conversion
+  if (warnings && !ref.freestream_box) CheckOuterFaces(s, block, ref, warnings);
   return gas;
 }
 
-std::vector<std::string> CheckFreeStream(const Plot3dSolution& s, const ReferenceState& ref) {
+std::vector<std::string> CheckFreeStreamBox(const Plot3dGrid& grid, const Plot3dSolution& s, const ReferenceState& ref) {
+  if (!ref.freestream_box) throw std::invalid_argument("CheckFreeStreamBox: the reference state has no free-stream box");
+  const FreeStreamBox& box = *ref.freestream_box;
+  if (grid.blocks.size() != s.blocks.size()) {
+    throw InputError({s.path, 0}, std::to_string(s.blocks.size()) + " blocks, but the grid " + grid.path + " has " +
+                                      std::to_string(grid.blocks.size()));
+  }
+  FreeStreamMedians medians(s.path + ": ", ref.scaling == QScaling::kFreeStreamVelocity);
+  Span3 valid_span;  // of the grid's valid points, for the message of an empty box
+  for (std::size_t g = 0; g < s.blocks.size(); ++g) {
+    const Plot3dQBlock& b = s.blocks[g];
+    const StructuredBlock& gb = grid.blocks[g];
+    if (gb.p_W.size() != b.num_points()) {
+      throw InputError({s.path, 0}, "block " + std::to_string(g) + ": " + std::to_string(b.num_points()) +
+                                        " points, but the grid's block has " + std::to_string(gb.p_W.size()));
+    }
+    const double gamma = GammaInf(s, b, ref);
+    const FreeStreamValues fs = FreeStreamOf(s, b, ref);
+    for (std::size_t i = 0; i < b.num_points(); ++i) {
+      if (!Valid(b, i)) continue;
+      valid_span.Add(gb.p_W[i]);
+      if (InsideBox(box, gb.p_W[i], gb.planar)) medians.Add(PointAt(s, b, i, gamma), fs);
+    }
+  }
+  if (medians.size() == 0) {
+    Span3 box_span;
+    box_span.Add(box.lo_grid);
+    box_span.Add(box.hi_grid);
+    // an API caller may not say where the box came from: the Q file then
+    throw InputError(box.where.file.empty() ? FileLoc{s.path, 0} : box.where, box.name + ": no valid grid point of " + s.path + " inside the box " + box_span.Text() +
+                                    " (grid coordinates and units, before length_unit and origin); the valid points span " +
+                                    valid_span.Text());
+  }
+  std::vector<std::string> out;
+  medians.Check(box.name + " (" + std::to_string(medians.size()) + " valid points)", &out);
+  return out;
+}
+
+std::vector<std::string> CheckFreeStream(const Plot3dGrid& grid, const Plot3dSolution& s, const ReferenceState& ref) {
   std::vector<std::string> out;
   for (const Plot3dQBlock& b : s.blocks) {
     const double header = HeaderMach(b);
@@ -744,7 +862,14 @@ std::vector<std::string> CheckFreeStream(const Plot3dSolution& s, const Referenc
       break;
     }
   }
-  for (int g = 0; g < static_cast<int>(s.blocks.size()); ++g) CheckBlock(s, g, ref, &out);
+  for (int g = 0; g < static_cast<int>(s.blocks.size()); ++g) {
+    CheckNormalised(s, g, ref, &out);
+    if (!ref.freestream_box) CheckOuterFaces(s, g, ref, &out);
+  }
+  if (ref.freestream_box) {
+    const std::vector<std::string> in_box = CheckFreeStreamBox(grid, s, ref);
+    out.insert(out.end(), in_box.begin(), in_box.end());
+  }
   return out;
 }
 
@@ -848,22 +973,6 @@ Plot3dMeta ReadPlot3dMeta(const std::string& path) {
 
 namespace {
 
-struct Range {
-  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
-  void Add(double v) {
-    if (std::isfinite(v)) {
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-  }
-  std::string Text() const {
-    if (!(lo <= hi)) return "(no valid points)";
-    std::ostringstream s;
-    s << std::setprecision(6) << '[' << lo << ", " << hi << ']';
-    return s.str();
-  }
-};
-
 bool GridValid(const StructuredBlock& b, std::size_t i) { return b.iblank.empty() || b.iblank[i] != 0; }
 
 }  // namespace
@@ -874,7 +983,7 @@ std::string DescribePlot3d(const Plot3dGrid& grid, const std::vector<Plot3dSolut
   o << "grid " << grid.path << "\n  layout: " << grid.layout.Describe() << "\n  blocks: " << grid.blocks.size() << "\n";
   for (std::size_t g = 0; g < grid.blocks.size(); ++g) {
     const StructuredBlock& b = grid.blocks[g];
-    Range x, y, z;
+    Span3 span;
     std::int64_t field = 0, hole = 0, fringe = 0, wall = 0, other = 0;
     for (std::size_t i = 0; i < b.p_W.size(); ++i) {
       if (!b.iblank.empty()) {
@@ -886,12 +995,10 @@ std::string DescribePlot3d(const Plot3dGrid& grid, const std::vector<Plot3dSolut
         else ++other;
       }
       if (!GridValid(b, i)) continue;
-      x.Add(b.p_W[i].x);
-      y.Add(b.p_W[i].y);
-      z.Add(b.p_W[i].z);
+      span.Add(b.p_W[i]);
     }
     o << "  block " << g << ": " << DimsText(b.ni, b.nj, b.nk) << (b.planar ? " (2D)" : "") << ", " << b.num_nodes()
-      << " nodes; x " << x.Text() << " y " << y.Text() << " z " << z.Text() << "\n";
+      << " nodes; " << span.Text() << "\n";
     if (!b.iblank.empty()) {
       o << "    iblank: field " << field << ", hole " << hole << ", fringe " << fringe << ", wall " << wall;
       if (other > 0) o << ", other " << other;

@@ -102,6 +102,17 @@ Plot3dFunction ReadPlot3dFunction(const std::string& path, const Plot3dGrid& gri
 // How nondimensional Q relates to the dimensional state (FORMATS.md §1.5).
 enum class QScaling { kSpeedOfSound, kFreeStreamVelocity };
 
+// Where the user knows the flow is undisturbed, for the free-stream check
+// (§1.5): an axis-aligned box in the grid's own coordinates and units, as the
+// grid file holds them (before a case's length_unit and origin place the grid
+// in W). On a launch pad the outer faces hold the plume exit and the ground,
+// so their medians are no free stream.
+struct FreeStreamBox {
+  Vec3d lo_grid{0, 0, 0}, hi_grid{0, 0, 0};  // corners, lo <= hi on every axis (z unused by 2D grids)
+  FileLoc where;                             // where the user gave it: the error of an empty box points there
+  std::string name = "free-stream box";      // how messages name it, e.g. "field.reference.freestream_box"
+};
+
 struct ReferenceState {
   double gamma = 1.4;
   double R_JpkgK = 287.05;
@@ -111,17 +122,32 @@ struct ReferenceState {
   double length_unit_m = 1;  // grid length unit
   QScaling scaling = QScaling::kSpeedOfSound;
   bool allow_unnormalised = false;  // convert even where q1 <= 0 or p* <= 0 (counted in warnings)
+  // The free-stream check's medians: over the valid grid points in this box
+  // (all blocks pooled); unset: over the outer faces of each block.
+  std::optional<FreeStreamBox> freestream_box;
 };
 
 // Dimensional node state of one block. Throws InputError (naming the file and
 // block) when the reference state is incomplete or the Q file is not
-// normalised; free-stream sanity findings are appended to `warnings`.
+// normalised. The free-stream medians of the block's outer faces are appended
+// to `warnings`, unless ref.freestream_box is set: that check pools the grid
+// points of every block, so it is CheckFreeStreamBox's.
 NodalGas ConvertQ(const Plot3dSolution& q, int block, const ReferenceState& ref,
                   std::vector<std::string>* warnings);
 
-// The free-stream sanity check of §1.5 over all blocks (outer faces of each
-// block): one warning per finding.
-std::vector<std::string> CheckFreeStream(const Plot3dSolution& q, const ReferenceState& ref);
+// The free-stream sanity check of §1.5 over all blocks: the user's M-infinity
+// against the header's, the normalisation of every block, and the medians of
+// ref.freestream_box (CheckFreeStreamBox) or, without a box, of the outer
+// faces of each block. One warning per finding.
+std::vector<std::string> CheckFreeStream(const Plot3dGrid& grid, const Plot3dSolution& q, const ReferenceState& ref);
+
+// The medians of §1.5 over the valid (iblank != 0) grid points inside
+// ref.freestream_box, all blocks pooled: one warning per median away from the
+// free stream. Throws InputError at the box's `where` (the Q file when that is
+// empty) when the box holds no valid grid point: a box in the wrong units or
+// frame is an error, not a check that silently looks at nothing. Throws
+// std::invalid_argument without a box.
+std::vector<std::string> CheckFreeStreamBox(const Plot3dGrid& grid, const Plot3dSolution& q, const ReferenceState& ref);
 
 // A ParaView .p3d meta file (JSON): the layout keys and the time series.
 struct Plot3dSeriesEntry {

@@ -5,6 +5,7 @@
 // bytes, dimension mismatches, non-finite coordinates and random garbage.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -17,6 +18,7 @@
 #include "io/plot3d_detect.hpp"
 #include "io/plot3d_reader.hpp"
 #include "support/errors.hpp"
+#include "support/freestream_pad.hpp"
 #include "support/plot3d_fixture.hpp"
 #include "support/temp_dir.hpp"
 
@@ -172,7 +174,7 @@ TEST_CASE("plot3d: mayavi_tiny.q worked conversion example (§1.5)") {
   }
   // the generator did not write free stream: q1 0.9, p* 2.3, |V*| 2.08 vs M 0.5
   CHECK(warnings.size() == 3);
-  const std::vector<std::string> all = CheckFreeStream(q, ref);
+  const std::vector<std::string> all = CheckFreeStream(g, q, ref);
   CHECK(all.size() == 15);
   // the same state from p and rho, and from a and p
   ReferenceState ref2;
@@ -237,7 +239,7 @@ TEST_CASE("plot3d: vtkdata combxyz.bin / combq.bin (big-endian C, not normalised
   CHECK(gas.size() == 47025);
   REQUIRE(!warnings.empty());
   CHECK(Has(warnings[0], "converted anyway"));
-  const std::vector<std::string> fs = CheckFreeStream(q, ref);
+  const std::vector<std::string> fs = CheckFreeStream(g, q, ref);
   REQUIRE(!fs.empty());
   CHECK(Has(fs[0], "not PLOT3D-normalised"));
 }
@@ -819,7 +821,7 @@ TEST_CASE("plot3d: OVERFLOW Q header, nvar from the record and pointwise gamma")
       CHECK(std::abs(gas.T_K[0] / 288.15 - 1) < 1e-12);
       CHECK(warnings.empty());
       ref.mach_inf = 0.9;
-      const std::vector<std::string> fs = CheckFreeStream(s, ref);
+      const std::vector<std::string> fs = CheckFreeStream(g, s, ref);
       REQUIRE(!fs.empty());
       CHECK(Has(fs[0], "differs from the header"));
     }
@@ -850,7 +852,131 @@ TEST_CASE("plot3d: free-stream check is quiet on a free stream") {
   ReferenceState ref;
   ref.T_inf_K = 288.15;
   ref.p_inf_Pa = 101325;
-  CHECK(CheckFreeStream(s, ref).empty());
+  CHECK(CheckFreeStream(g, s, ref).empty());
+}
+
+// --- the free-stream box (§1.5) ------------------------------------------------------
+
+struct PadInMemory {
+  Plot3dGrid grid;
+  Plot3dSolution q;
+};
+PadInMemory Pad() {
+  FreeStreamPad pad = MakeFreeStreamPad();
+  PadInMemory p;
+  p.grid.path = "pad.x";
+  p.grid.blocks = std::move(pad.grid);
+  p.q.path = "pad.q";
+  p.q.ndim = 3;
+  p.q.blocks = std::move(pad.q);
+  return p;
+}
+
+FreeStreamBox GridBox(const Vec3d& lo_grid, const Vec3d& hi_grid, const std::string& name = "box") {
+  FreeStreamBox box;
+  box.lo_grid = lo_grid;
+  box.hi_grid = hi_grid;
+  box.name = name;
+  return box;
+}
+
+ReferenceState SeaLevel() {
+  ReferenceState ref;
+  ref.T_inf_K = 288.15;
+  ref.p_inf_Pa = 101325;
+  return ref;
+}
+
+std::size_t CountHaving(const std::vector<std::string>& lines, const std::string& what) {
+  return static_cast<std::size_t>(std::count_if(lines.begin(), lines.end(), [&](const std::string& l) { return Has(l, what); }));
+}
+
+TEST_CASE("plot3d: free-stream box: the medians come from the user's box, not the disturbed outer faces") {
+  PadInMemory pad = Pad();
+  ReferenceState ref = SeaLevel();
+  // without a box: the jet on block 0's faces warns for q1, p* and |V*|; block 1's faces are free stream
+  const std::vector<std::string> faces = CheckFreeStream(pad.grid, pad.q, ref);
+  CHECK(faces.size() == 3);
+  CHECK(CountHaving(faces, "pad.q: block 0: outer-face median") == 3);
+  std::vector<std::string> converted;
+  ConvertQ(pad.q, 0, ref, &converted);
+  CHECK(converted.size() == 3);
+
+  SUBCASE("a box in block 0's free-stream interior is quiet, and ConvertQ leaves the medians to it") {
+    ref.freestream_box = GridBox({0.5, 0.5, 0.5}, {4.5, 4.5, 4.5});
+    CHECK(CheckFreeStreamBox(pad.grid, pad.q, ref).empty());
+    CHECK(CheckFreeStream(pad.grid, pad.q, ref).empty());
+    std::vector<std::string> w;
+    ConvertQ(pad.q, 0, ref, &w);
+    CHECK(w.empty());
+  }
+  SUBCASE("a box over the jet warns, naming the box and how many points it holds") {
+    ref.freestream_box = GridBox({-0.5, -0.5, -0.5}, {0.5, 5.5, 5.5}, "field.reference.freestream_box");
+    const std::vector<std::string> w = CheckFreeStreamBox(pad.grid, pad.q, ref);
+    CHECK(w.size() == 3);
+    CHECK(CountHaving(w, "pad.q: field.reference.freestream_box (36 valid points) median") == 3);
+    CHECK(CountHaving(w, "q1 = 0.3,") == 1);
+    CHECK(CountHaving(w, "|V*| = 2, expected about 0.5 (M-infinity)") == 1);
+    CHECK(CountHaving(w, "p* = 1, expected about 0.714286") == 1);
+    CHECK(CheckFreeStream(pad.grid, pad.q, ref) == w);
+  }
+  SUBCASE("the box pools the blocks") {
+    // block 1 (64 free-stream points) outvotes block 0's jet face (36)
+    ref.freestream_box = GridBox({-4.5, -0.5, -0.5}, {0.5, 5.5, 5.5});
+    CHECK(CheckFreeStreamBox(pad.grid, pad.q, ref).empty());
+    // block 1's slab at x = -1 (16 points) does not
+    ref.freestream_box = GridBox({-1.5, -0.5, -0.5}, {0.5, 5.5, 5.5});
+    const std::vector<std::string> w = CheckFreeStreamBox(pad.grid, pad.q, ref);
+    CHECK(w.size() == 3);
+    CHECK(CountHaving(w, "box (52 valid points)") == 3);
+  }
+  SUBCASE("blanked points are not sampled; a box without a valid point is an error at the box's key") {
+    // blank the jet: the whole of block 0 then holds only its free-stream interior
+    Plot3dQBlock& b0 = pad.q.blocks[0];
+    b0.iblank.assign(b0.num_points(), 1);
+    for (std::size_t i = 0; i < b0.num_points(); ++i) {
+      if (b0.q[i] == kPadJet.q1) b0.iblank[i] = 0;
+    }
+    pad.grid.blocks[0].iblank = b0.iblank;
+    ref.freestream_box = GridBox({-0.5, -0.5, -0.5}, {5.5, 5.5, 5.5}, "field.reference.freestream_box");
+    ref.freestream_box->where = FileLoc{"case.toml", 12};
+    CHECK(CheckFreeStreamBox(pad.grid, pad.q, ref).empty());
+    // the face x = 0 is all blanked
+    ref.freestream_box->hi_grid.x = 0.5;
+    const std::string msg = Message([&] { CheckFreeStreamBox(pad.grid, pad.q, ref); });
+    CHECK(msg.rfind("case.toml:12: field.reference.freestream_box: no valid grid point of pad.q inside the box x [-0.5, 0.5]", 0) == 0);
+    CHECK(Has(msg, "grid coordinates and units"));
+    CHECK(Has(msg, "the valid points span x [-4, 4] y [0, 4] z [0, 4]"));
+    CHECK(Has(Message([&] { CheckFreeStream(pad.grid, pad.q, ref); }), "no valid grid point"));
+  }
+}
+
+TEST_CASE("plot3d: free-stream box: a 2D grid serves every z, whatever the box's z range") {
+  Plot3dGrid grid;
+  grid.path = "flat.x";
+  StructuredBlock b;
+  b.ni = b.nj = 5;
+  b.planar = true;
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 5; ++i) b.p_W.push_back({static_cast<double>(i), static_cast<double>(j), 0.0});
+  grid.blocks.push_back(b);
+  Plot3dSolution s;
+  s.path = "flat.q";
+  s.ndim = 2;
+  Plot3dQBlock q;
+  q.ni = q.nj = 5;
+  q.fsmach = 0.5;
+  q.nvar = 4;
+  q.q.assign(4 * q.num_points(), 0.0);
+  // free stream at x <= 2, the jet beyond
+  for (std::size_t i = 0; i < q.num_points(); ++i) SetPadState(&q, 2, i, b.p_W[i].x <= 2 ? kPadFreeStream : kPadJet);
+  s.blocks.push_back(q);
+  ReferenceState ref = SeaLevel();
+  ref.freestream_box = GridBox({-1, -1, 10}, {2.5, 5, 20});
+  CHECK(CheckFreeStreamBox(grid, s, ref).empty());
+  ref.freestream_box->lo_grid.x = 2.5;
+  ref.freestream_box->hi_grid.x = 5;
+  CHECK(CheckFreeStreamBox(grid, s, ref).size() == 3);
 }
 
 TEST_CASE("plot3d: meta file (.p3d JSON)") {
