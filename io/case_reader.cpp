@@ -54,6 +54,18 @@ std::string Num(double x) {
 
 std::string Quoted(std::string_view s) { return "\"" + std::string(s) + "\""; }
 
+// Why the corners lo, hi of a box are out of order ("y: 3 >= 1"), or "" when
+// they are not: lo < hi on every axis, or lo <= hi when `allow_flat`.
+std::string BoxCornersOutOfOrder(const Vec3d& lo, const Vec3d& hi, bool allow_flat) {
+  const double l[3] = {lo.x, lo.y, lo.z}, h[3] = {hi.x, hi.y, hi.z};
+  for (int k = 0; k < 3; ++k) {
+    if (allow_flat ? !(l[k] <= h[k]) : !(l[k] < h[k])) {
+      return std::string(1, "xyz"[k]) + ": " + Num(l[k]) + (allow_flat ? " > " : " >= ") + Num(h[k]);
+    }
+  }
+  return "";
+}
+
 std::string JoinQuoted(const std::vector<std::string>& names) {
   std::string s;
   for (const std::string& n : names) s += (s.empty() ? "" : ", ") + Quoted(n);
@@ -285,6 +297,23 @@ class Section {
       Fail(key, std::string("expected an array of 3 numbers ") + what + ", got " + std::to_string(v->size()));
     }
     return Vec3d{(*v)[0], (*v)[1], (*v)[2]};
+  }
+
+  // `rows` arrays of 3 numbers, [[x, y, z], ...]; `expected` is the whole message of a wrong shape.
+  std::optional<std::vector<Vec3d>> Vector3Rows(std::string_view key, std::size_t rows, const std::string& expected) const {
+    const toml::node* n = Get(key);
+    if (!n) return std::nullopt;
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != rows) Fail(key, expected);
+    std::vector<Vec3d> out;
+    for (std::size_t i = 0; i < rows; ++i) {
+      const toml::array* row = a->get(i)->as_array();
+      if (!row || row->size() != 3) Fail(key, expected);
+      double v[3];
+      for (std::size_t j = 0; j < 3; ++j) v[j] = NumberOf(*row->get(j), key, "a number", static_cast<int>(3 * i + j + 1));
+      out.push_back({v[0], v[1], v[2]});
+    }
+    return out;
   }
 
   const toml::table* Table(std::string_view key) const {
@@ -729,14 +758,8 @@ class CaseParser {
       e.box = true;
       e.box_min_W = u_.length * *s.Vector3("box_min", "[x, y, z] (m)");
       e.box_max_W = u_.length * *s.Vector3("box_max", "[x, y, z] (m)");
-      const double lo[3] = {e.box_min_W.x, e.box_min_W.y, e.box_min_W.z};
-      const double hi[3] = {e.box_max_W.x, e.box_max_W.y, e.box_max_W.z};
-      for (int k = 0; k < 3; ++k) {
-        if (!(lo[k] < hi[k])) {
-          s.Fail("box_max", std::string("expected box_min < box_max in every component, but ") + "xyz"[k] +
-                                ": " + Num(lo[k]) + " >= " + Num(hi[k]));
-        }
-      }
+      const std::string why = BoxCornersOutOfOrder(e.box_min_W, e.box_max_W, false);
+      if (!why.empty()) s.Fail("box_max", "expected box_min < box_max in every component, but " + why);
     }
     // a whole number, also as a float (people write 1e8)
     if (const std::optional<double> m = s.Number("max_steps")) {
@@ -821,12 +844,11 @@ class CaseParser {
     Mat3d I{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
     if (a->get(0)->is_array()) {
       s.Forbid("products", "give products of inertia either in a 3x3 inertia or in products, not both");
+      const std::vector<Vec3d> rows = *s.Vector3Rows("inertia", 3, expected);
       for (std::size_t i = 0; i < 3; ++i) {
-        const toml::array* row = a->get(i)->as_array();
-        if (!row || row->size() != 3) s.Fail("inertia", expected);
-        for (std::size_t j = 0; j < 3; ++j) {
-          I.m[3 * i + j] = s.NumberOf(*row->get(j), "inertia", "a number", static_cast<int>(3 * i + j + 1));
-        }
+        I.m[3 * i] = rows[i].x;
+        I.m[3 * i + 1] = rows[i].y;
+        I.m[3 * i + 2] = rows[i].z;
       }
     } else {
       const std::vector<double> v = *s.NumberArray("inertia");
@@ -1236,7 +1258,7 @@ class CaseParser {
                             "(two of pressure, temperature, density, speed_of_sound)");
     const Section s(file_, *t, "field.reference",
                     {"pressure", "temperature", "density", "speed_of_sound", "gamma", "gas_constant", "mach",
-                     "scaling", "allow_unnormalised"});
+                     "scaling", "allow_unnormalised", "freestream_box"});
     r->gamma = s.Positive("gamma", 1.4);
     if (!(r->gamma > 1.0)) s.Fail("gamma", "expected a ratio of specific heats > 1");
     r->R_JpkgK = s.Positive("gas_constant", 287.05);
@@ -1258,6 +1280,27 @@ class CaseParser {
     if (r->scaling == QScaling::kFreeStreamVelocity && !s.Has("mach"))
       s.FailTable("scaling = \"freestream_velocity\" needs mach (U_inf = M a_inf)");
     r->allow_unnormalised = s.Bool("allow_unnormalised", false);
+    ReadFreeStreamBox(s, r);
+  }
+
+  // field.reference.freestream_box: where the free-stream check takes its
+  // medians instead of the outer faces; in grid units, as the grid file holds
+  // them (length_unit and origin are not applied). A box holding no valid grid
+  // point is an error when the field is loaded (CheckFreeStreamBox).
+  void ReadFreeStreamBox(const Section& s, ReferenceState* r) {
+    const char* key = "freestream_box";
+    const std::optional<std::vector<Vec3d>> corners =
+        s.Vector3Rows(key, 2, "expected two corners [[x0, y0, z0], [x1, y1, z1]] in grid units");
+    if (!corners) return;
+    FreeStreamBox box;
+    box.lo_grid = (*corners)[0];
+    box.hi_grid = (*corners)[1];
+    // a flat box is allowed: a plane of grid points in the free stream
+    const std::string why = BoxCornersOutOfOrder(box.lo_grid, box.hi_grid, true);
+    if (!why.empty()) s.Fail(key, "expected the first corner <= the second in every component, but " + why);
+    box.where = FileLoc{file_, s.Line(key)};
+    box.name = s.Key(key);
+    r->freestream_box = std::move(box);
   }
 
   void ReadOutput(const Section& top) {

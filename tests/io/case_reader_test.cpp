@@ -4,12 +4,15 @@
 // per-row overrides and fall back to [initial] and [debris].
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "io/case_reader.hpp"
 #include "kernel/euler.hpp"
+#include "support/freestream_pad.hpp"
+#include "support/plot3d_fixture.hpp"
 #include "support/temp_dir.hpp"
 
 namespace dtraj::test {
@@ -669,6 +672,57 @@ TEST_CASE("io case: [statistics] zones, bins and envelope stations") {
   CheckError(f, base + "[statistics]\nenvelope_stations = 0\n", "envelope_stations", {"from 1 to 100000"});
   CheckError(f, base + "[statistics]\nbins = 2\n", "bins", {"bins"});
   CheckError(f, base + "[output]\nanimation_dt = -1\n", "animation_dt", {"> 0"});
+}
+
+TEST_CASE("io case: [field.reference] freestream_box: the free-stream check's medians where the flow is undisturbed") {
+  const Fixture f;
+  const FreeStreamPad pad = MakeFreeStreamPad();
+  P3dFormat format;
+  format.real_bytes = 8;
+  f.dir.Write("pad.x", WriteP3dGrid(pad.grid, format, false));
+  f.dir.Write("pad.q", WriteP3dQ(pad.q, format));
+  // length_unit and origin place the grid at x_W = 60 .. 150 m: the box stays in grid units
+  const std::string base = kDebris + kInitial +
+                           "[field]\nformat = \"plot3d\"\ngrid = \"pad.x\"\nsolutions = [\"pad.q\"]\n"
+                           "length_unit = 10.0\norigin = [100.0, 0.0, 0.0]\n"
+                           "[field.reference]\npressure = 101325.0\ntemperature = 288.15\n";
+  auto count = [](const Case& c, const std::string& what) {
+    return std::count_if(c.warnings.begin(), c.warnings.end(), [&](const std::string& w) { return w.find(what) != std::string::npos; });
+  };
+  // without a box the jet on block 0's outer faces warns
+  const Case faces = f.Read(base);
+  CHECK(count(faces, "block 0: outer-face median") == 3);
+  CHECK_FALSE(faces.field_spec->reference.freestream_box);
+
+  const std::string quiet = base + "freestream_box = [[0.5, 0.5, 0.5], [4.5, 4.5, 4.5]]\n";
+  const Case boxed = f.Read(quiet);
+  REQUIRE(boxed.field_spec);
+  REQUIRE(boxed.field_spec->reference.freestream_box);
+  const FreeStreamBox& box = *boxed.field_spec->reference.freestream_box;
+  CheckVec(box.lo_grid, {0.5, 0.5, 0.5});
+  CheckVec(box.hi_grid, {4.5, 4.5, 4.5});
+  CHECK(box.name == "field.reference.freestream_box");
+  CHECK(box.where.line == LineOf(quiet, "freestream_box"));
+  CHECK(count(boxed, "median") == 0);
+
+  const Case jet = f.Read(base + "freestream_box = [[-0.5, -0.5, -0.5], [0.5, 5.5, 5.5]]\n");
+  CHECK(count(jet, "field.reference.freestream_box (36 valid points) median") == 3);
+  CHECK(count(jet, "outer-face") == 0);
+
+  const std::vector<std::string> shape = {"field.reference.freestream_box",
+                                          "expected two corners [[x0, y0, z0], [x1, y1, z1]] in grid units"};
+  CheckError(f, base + "freestream_box = [0.5, 0.5, 0.5]\n", "freestream_box", shape);
+  CheckError(f, base + "freestream_box = [[0, 0, 0], [1, 1]]\n", "freestream_box", shape);
+  CheckError(f, base + "freestream_box = [[0, 0, 0], [1, 1, 1], [2, 2, 2]]\n", "freestream_box", shape);
+  CheckError(f, base + "freestream_box = \"everywhere\"\n", "freestream_box", shape);
+  CheckError(f, base + "freestream_box = [[0, 0, 0], [1, \"a\", 1]]\n", "freestream_box",
+             {"field.reference.freestream_box (element 5)", "expected a number, got a string"});
+  CheckError(f, base + "freestream_box = [[0, 3, 0], [1, 1, 1]]\n", "freestream_box",
+             {"field.reference.freestream_box", "expected the first corner <= the second", "y: 3 > 1"});
+  // given in W metres by mistake: no grid point inside, an error at the key
+  CheckError(f, base + "freestream_box = [[105, 5, 5], [145, 45, 45]]\n", "freestream_box",
+             {"field.reference.freestream_box: no valid grid point", "grid coordinates and units",
+              "span x [-4, 5] y [0, 5] z [0, 5]"});
 }
 
 }  // namespace dtraj::test
