@@ -4,12 +4,11 @@
 
 #include <string>
 
-#include "kernel/lane_pair.hpp"
+#include "kernel/simd_lanes.hpp"
 
 int main(int argc, char** argv) {
   benchmark::AddCustomContext("dtraj_simd_target", hwy::TargetName(HWY_STATIC_TARGET));
-  benchmark::AddCustomContext("dtraj_lanes", std::to_string(dtraj::LaneTraits<dtraj::EngineLanes>::kWidth));
-  benchmark::AddCustomContext("dtraj_vector_lanes", std::to_string(dtraj::LaneTraits<dtraj::SimdD>::kWidth));
+  benchmark::AddCustomContext("dtraj_lanes", std::to_string(dtraj::LaneTraits<dtraj::SimdD>::kWidth));
   benchmark::AddCustomContext("dtraj_fp_policy", "IEEE, -ffp-contract=off, no FMA, denormals kept");
   // Ensembles run on worker threads: wall time is the honest clock, so
   // RunEnsemble benchmarks time themselves (Fly) and every benchmark reports

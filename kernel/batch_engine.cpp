@@ -1,5 +1,5 @@
 // The SIMD batch engine behind RunEnsemble (kernel/ensemble.hpp).
-#include "kernel/lane_pair.hpp"  // first: the lane vocabulary before the kernels that use it
+#include "kernel/simd_lanes.hpp"  // first: the lane vocabulary before the kernels that use it
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -16,7 +16,7 @@
 namespace dtraj {
 namespace {
 
-using V = EngineLanes;
+using V = SimdD;
 constexpr int kW = LaneTraits<V>::kWidth;
 constexpr int kMaxLaneValues = 64;  // more than any lane struct has
 

@@ -1,9 +1,8 @@
 // Lane vocabulary of the SIMD instantiations: Lanes<D> holds one Highway
 // vector of doubles for the tag D, LanesMask<D> its mask, LanesIndex<D> the
-// int64 lanes used for gathers. SimdD is the full native width (8 lanes
-// with AVX-512), which the fields' batch paths use; the batch engine flies
-// pairs of them (kernel/lane_pair.hpp); narrower widths (FixedTag<double,
-// 2>, 4) instantiate the same physics in the tests. The kernels see the same
+// int64 lanes used for gathers. SimdD is the engine's type, the full native
+// width (8 lanes with AVX-512); narrower widths (FixedTag<double, 2>, 4)
+// instantiate the same physics in the tests. The kernels see the same
 // operations as for double (kernel/lanes.hpp), so one template source serves
 // all; every operation here rounds exactly like its scalar counterpart (IEEE
 // add, mul, div, sqrt; no fused multiply-add), which makes the batch path
@@ -281,7 +280,7 @@ inline Lanes<D> Atan2(Lanes<D> y, Lanes<D> x) { return Atan2T(y, x); }
 
 }  // namespace simd
 
-// The full native width.
+// The engine's lane type: the full native width.
 using SimdD = simd::Lanes<simd::hn::ScalableTag<double>>;
 using SimdMask = simd::LanesMask<simd::hn::ScalableTag<double>>;
 using SimdIndex = simd::LanesIndex<simd::hn::ScalableTag<double>>;

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "kernel/ensemble.hpp"
-#include "kernel/lane_pair.hpp"
+#include "kernel/simd_lanes.hpp"
 #include "support/lane_groups.hpp"
 #include "support/models.hpp"
 
@@ -65,8 +65,8 @@ void CheckSame(const SampleOutcome& a, const SampleOutcome& b) {
 
 }  // namespace
 
-TEST_CASE_TEMPLATE("SIMD transcendental functions equal the scalar ones bit for bit", SimdV, SimdD, SimdPairD) {
-  constexpr int W = LaneTraits<SimdV>::kWidth;
+TEST_CASE("SIMD transcendental functions equal the scalar ones bit for bit") {
+  constexpr int W = LaneTraits<SimdD>::kWidth;
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> e(-40.0, 40.0), u(-1.0, 1.0);
   alignas(64) double a[W], b[W], out[W];
@@ -77,7 +77,7 @@ TEST_CASE_TEMPLATE("SIMD transcendental functions equal the scalar ones bit for 
     }
     a[0] = n % 3 == 0 ? 0.0 : a[0];  // zeros and signs
     b[1] = n % 5 == 0 ? -0.0 : b[1];
-    const SimdV A = LoadLanes<SimdV>(a), B = LoadLanes<SimdV>(b);
+    const SimdD A = LoadLanes<SimdD>(a), B = LoadLanes<SimdD>(b);
     StoreLanes(Atan2(A, B), out);
     for (int i = 0; i < W; ++i) CHECK(Same(out[i], Atan2(a[i], b[i])));
     StoreLanes(Exp(B), out);
@@ -90,7 +90,7 @@ TEST_CASE_TEMPLATE("SIMD transcendental functions equal the scalar ones bit for 
 }
 
 TEST_CASE_TEMPLATE("every lane width flies each body exactly like the scalar path", V, FixedLanes<2>, FixedLanes<4>,
-                   SimdD, simd::LanePair<FixedLanes<4>>, EngineLanes) {
+                   SimdD) {
   constexpr int W = LaneTraits<V>::kWidth;
   for (Method method : {Method::kRk4, Method::kRk4Doubling, Method::kDormandPrince54}) {
     const SimulationModel m = PadModel(method);
@@ -120,7 +120,7 @@ TEST_CASE("lane structs are visited field by field: the visitors cover every mem
 }
 
 TEST_CASE("batch engine equals the scalar path bit for bit") {
-  const int W = LaneTraits<EngineLanes>::kWidth;
+  const int W = LaneTraits<SimdD>::kWidth;
   for (Method method : {Method::kRk4, Method::kRk4Doubling, Method::kDormandPrince54}) {
     CAPTURE(static_cast<int>(method));
     const SimulationModel m = PadModel(method);
