@@ -126,12 +126,15 @@ UnstructuredField::UnstructuredField(PolyMesh mesh, GasSnapshots gas, const std:
   tree_ = BoxTree(std::move(boxes));
 
   // The batch path's packed copy of the cells it handles (see the header).
-  face_quad_.assign(4 * nf, -1.0);
+  face_quad_.assign(4 * nf + 4, -1.0);  // + a spare face: a row of 8 read at the last one
   for (std::size_t f = 0; f < nf; ++f) {
     const std::int64_t b = mesh_.face_offsets[f], e = mesh_.face_offsets[f + 1];
     for (std::int64_t k = b; k < e && k < b + 4; ++k)
       face_quad_[4 * f + static_cast<std::size_t>(k - b)] = mesh_.face_nodes[static_cast<std::size_t>(k)];
   }
+  node_xyz4_.reserve(4 * mesh_.p_W.size() + 4);
+  for (const Vec3d& P : mesh_.p_W) node_xyz4_.insert(node_xyz4_.end(), {P.x, P.y, P.z, 0.0});
+  node_xyz4_.insert(node_xyz4_.end(), 4, 0.0);  // a spare node, likewise
   lane_cells_.assign(kLaneRows * nc, CacheRow{});
   for (std::size_t c = 0; c < nc; ++c) {
     const std::int64_t fb = cell_face_offsets_[c], fe = cell_face_offsets_[c + 1];
@@ -363,8 +366,8 @@ void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const 
     any = any || walking[l];
   }
   const Vec3<V> p{LoadLanes<V>(x_W), LoadLanes<V>(y_W), LoadLanes<V>(z_W)};
-  // kept from the round a lane is found in: its cell, apex, and Weights' exit face
-  V cell_f(0.0), ray_code(-1.0);
+  // kept from the round a lane is found in: its cell, node count, apex, and Weights' exit face
+  V cell_f(0.0), nn(1.0), ray_code(-1.0);
   Vec3<V> X_f{V(0.0), V(0.0), V(0.0)}, F_f{V(0.0), V(0.0), V(0.0)};
   M found_m = NoLanes<V>();
   for (int round = 0; round < kRounds && any; ++round) {
@@ -402,7 +405,7 @@ void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const 
       F = Select(earlier, Vec3<V>{fp[5], fp[6], fp[7]}, F);
     }
     const M in = clear, out_plain = active && !clear && worst > worst_warp + tol;
-    cell_f = Select(in, cv, cell_f), ray_code = Select(in, exit_code, ray_code);
+    cell_f = Select(in, cv, cell_f), nn = Select(in, head[5], nn), ray_code = Select(in, exit_code, ray_code);
     X_f = Select(in, X, X_f), F_f = Select(in, F, F_f);
     found_m = found_m || in;
     if (AllOf(in || !active)) {
@@ -441,13 +444,14 @@ void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const 
   M ok = found_m && ray_code >= V(0.0);  // else BestTet over every face: the scalar Weights
   const V exit_code = Select(ok, ray_code, V(0.0)), face = Floor(exit_code * V(0.5));
   const M rev = exit_code - face - face > V(0.0);
-  V quad[4];
+  // the face's node ids, then their positions: transposed rows, not gathers
+  V quad[8];
+  LoadRows8(face_quad_.data(), ToIndex(face * V(4.0)), quad);
   Vec3<V> rel[4];  // the face's nodes relative to the apex
   for (int j = 0; j < 4; ++j) {
-    quad[j] = Gather(face_quad_.data(), ToIndex(face * V(4.0) + V(static_cast<double>(j))));
-    const IndexOf<V> at = ToIndex(Select(quad[j] >= V(0.0), quad[j], quad[0]) * V(3.0));
-    const Vec3<V> P{Gather(&mesh_.p_W[0].x, at), Gather(&mesh_.p_W[0].y, at), Gather(&mesh_.p_W[0].z, at)};
-    rel[j] = P - X_f;
+    V P[8];
+    LoadRows8(node_xyz4_.data(), ToIndex(Select(quad[j] >= V(0.0), quad[j], quad[0]) * V(4.0)), P);
+    rel[j] = Vec3<V>{P[0], P[1], P[2]} - X_f;
   }
   const M quad4 = quad[3] >= V(0.0);
   const V nfn = Select(quad4, V(4.0), V(3.0));
@@ -478,9 +482,7 @@ void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const 
   ok = ok && best >= V(-kRelTol);  // else BestTet over every face, as above
   V cell_nodes[8];
   LoadRows8(cells, ToIndex(cell_f * V(kRow) + V(16.0)), cell_nodes);
-  V head[8];
-  LoadRows8(cells, ToIndex(cell_f * V(kRow)), head);
-  const V nn = head[5], w_apex = bl[0] / nn, w_mid = bl[1] / nfn;
+  const V w_apex = bl[0] / nn, w_mid = bl[1] / nfn;
   double nodes[kLaneNodes * W], w[kLaneNodes * W];
   for (int k = 0; k < kLaneNodes; ++k) {
     const V id = cell_nodes[k];

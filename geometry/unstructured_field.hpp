@@ -138,6 +138,7 @@ class UnstructuredField final : public FlowField {
   // cell_faces_ as doubles, in its order), (node ids of cell_nodes_ as doubles).
   std::vector<CacheRow> lane_cells_;
   std::vector<double> face_quad_;  // per face: its 3 or 4 node ids (-1 after a triangle's), as doubles
+  std::vector<double> node_xyz4_;  // node positions, 4 doubles per node (x, y, z, 0), for row loads
   BoxTree tree_;
   GasSnapshots gas_;
 };
