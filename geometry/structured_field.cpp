@@ -434,17 +434,10 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
     ServeLanes(served, s_served, n0_served, dj, dk, planar, size_served, t_s + first, out, first);
     for (int l = 0; l < W; ++l) {
       const int g = first + l;
-      if (scalar[l]) SampleOne(x_W[g], y_W[g], z_W[g], t_s[g], &hints[g], out, g);
+      if (scalar[l]) SampleInto({x_W[g], y_W[g], z_W[g]}, t_s[g], &hints[g], out, g);
     }
   }
-  for (int g = first; g < n; ++g) SampleOne(x_W[g], y_W[g], z_W[g], t_s[g], &hints[g], out, g);
-}
-
-void StructuredField::SampleOne(double x_W, double y_W, double z_W, double t_s, FieldHint* hint, const GasLanes& out,
-                                int lane) const {
-  GasSample g;
-  const bool in = StructuredField::Sample({x_W, y_W, z_W}, t_s, hint, &g);
-  out.Set(lane, in, g);
+  for (int g = first; g < n; ++g) SampleInto({x_W[g], y_W[g], z_W[g]}, t_s[g], &hints[g], out, g);
 }
 
 }  // namespace dtraj

@@ -75,8 +75,6 @@ class StructuredField final : public FlowField {
   std::int64_t CellIndex(int block, int i, int j, int k) const;
   void CornerNodes(const StructuredLocation& loc, std::int64_t nodes[8], double w[8], int* count) const;
   void Serve(const StructuredLocation& loc, double t_s, GasSample* out) const;  // interpolate at a location
-  // Sample for lane `lane` of a batch
-  void SampleOne(double x_W, double y_W, double z_W, double t_s, FieldHint* hint, const GasLanes& out, int lane) const;
   void ServeLanes(const MaskOf<SimdD>& served, const Vec3<SimdD>& s, const SimdD& n0, const SimdD& dj, const SimdD& dk,
                   const MaskOf<SimdD>& planar, const SimdD& cell_size, const double* t_s, const GasLanes& out,
                   int first) const;

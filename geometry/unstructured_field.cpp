@@ -320,11 +320,7 @@ void UnstructuredField::SampleLanes(int n, const double* x_W, const double* y_W,
   int first = 0;
   for (; W > 1 && first + W <= n; first += W)
     SampleGroup(x_W + first, y_W + first, z_W + first, t_s + first, hints + first, out, first);
-  for (int i = first; i < n; ++i) {
-    GasSample g;
-    const bool in = UnstructuredField::Sample({x_W[i], y_W[i], z_W[i]}, t_s[i], &hints[i], &g);
-    out.Set(i, in, g);
-  }
+  for (int i = first; i < n; ++i) SampleInto({x_W[i], y_W[i], z_W[i]}, t_s[i], &hints[i], out, i);
 }
 
 // The batch path for one lane group. Each round tests every walking lane

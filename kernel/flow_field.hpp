@@ -71,11 +71,15 @@ class FlowField {
   // loop that is not dispatched per lane.
   virtual void SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
                            FieldHint* hints, const GasLanes& out) const {
-    for (int i = 0; i < n; ++i) {
-      GasSample g;
-      const bool in = Sample({x_W[i], y_W[i], z_W[i]}, t_s[i], &hints[i], &g);
-      out.Set(i, in, g);
-    }
+    for (int i = 0; i < n; ++i) SampleInto({x_W[i], y_W[i], z_W[i]}, t_s[i], &hints[i], out, i);
+  }
+
+ protected:
+  // Sample into lane `lane` of a batch (the batch paths' lanes that take the one-point way).
+  void SampleInto(const Vec3d& p_W, double t_s, FieldHint* hint, const GasLanes& out, int lane) const {
+    GasSample g;
+    const bool in = Sample(p_W, t_s, hint, &g);
+    out.Set(lane, in, g);
   }
 };
 
