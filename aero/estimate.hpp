@@ -72,7 +72,7 @@ struct EstimateOptions {
   Vec3d wind_W_mps{0, 0, 0};                  // uniform wind: airspeed V = |v_W - wind| (for the damping terms)
   double min_qbar_Pa = 0.0;                   // rows with qbar <= this are skipped (too little signal)
   double axisymmetry_tolerance = 1e-3;        // largest accepted deviation from rotational symmetry [1]
-  double v_min_damping_mps = 1.0;             // the engine's V_min of the damping guard (PHYSICS.md §2.3)
+  double v_min_damping_mps = 0.0;             // the engine's optional damping guard V_min (0: none, the default)
 };
 
 // One estimated row: the axisymmetric coefficients from the motion (est)

@@ -272,7 +272,9 @@ int AeroEstimate(const EstimateCliOptions& o) {
     throw std::invalid_argument(cmd + ": --axisymmetry-tolerance: expected a number >= 0");
   }
   e.axisymmetry_tolerance = o.axisymmetry_tolerance;
-  if (!std::isfinite(o.v_min) || !(o.v_min > 0.0)) throw std::invalid_argument(cmd + ": --v-min: expected a number > 0 [m/s]");
+  if (!std::isfinite(o.v_min) || !(o.v_min >= 0.0)) {
+    throw std::invalid_argument(cmd + ": --v-min: expected a number >= 0 [m/s], got " + std::to_string(o.v_min));
+  }
   e.v_min_damping_mps = o.v_min;
 
   const AeroDatabase db = ReadAeroDatabase(o.db);

@@ -179,7 +179,8 @@ std::size_t WriteHistories(const Case& c, const CaseSampleSource& source, const 
       if (cancel && cancel->load()) return;
       try {
         TrajectoryResult t = SimulateTrajectory(c.model, source.Make(ks[i]), hopt);
-        WriteHistoryFile(HistoryPath(traj_dir, source, ks[i]), c.model.env, t.history, c.units);
+        WriteHistoryFile(HistoryPath(traj_dir, source, ks[i]), c.model.env, t.history, c.units,
+                         c.output.history_coefficients);
         ++written;
         if (tracks) {
           const std::lock_guard<std::mutex> lock(error_mutex);

@@ -79,7 +79,7 @@ struct EstimateCliOptions {
   std::string inertia, products, cm_offset, gravity, wind;  // "a,b,c"
   double mass = std::numeric_limits<double>::quiet_NaN();
   double ref_area = 0.0, ref_length = 0.0;                   // 0: the database's
-  double min_qbar = 0.0, axisymmetry_tolerance = 1e-3, v_min = 1.0;
+  double min_qbar = 0.0, axisymmetry_tolerance = 1e-3, v_min = 0.0;
   std::size_t every = 0;                                     // rows printed: every n-th (0: about 40)
 };
 int AeroEstimate(const EstimateCliOptions& opt);

@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
   est_cmd->add_option("--min-qbar", est.min_qbar, "Skip rows with qbar <= this [Pa]")->capture_default_str();
   est_cmd->add_option("--axisymmetry-tolerance", est.axisymmetry_tolerance,
                       "Largest accepted deviation of the table from rotational symmetry")->capture_default_str();
-  est_cmd->add_option("--v-min", est.v_min, "V_min of the damping guard [m/s], as the case's")->capture_default_str();
+  est_cmd->add_option("--v-min", est.v_min, "V_min of the optional damping guard [m/s], as the case's v_min_damping (0: none)")->capture_default_str();
   est_cmd->add_option("--every", est.every, "Print every n-th estimated row (default: about 40 rows)");
   est_cmd->add_option("--out", est.out, "CSV file of every estimated row");
 

@@ -735,7 +735,7 @@ class CaseParser {
     const Section s(file_, t ? *t : empty, "aero", {"out_of_table", "v_min_damping", "v_zero", "forces"});
     a.out_of_table = s.Choice("out_of_table", {"clamp", "stop"}, 0) == 0 ? OutOfTablePolicy::kClamp
                                                                          : OutOfTablePolicy::kStop;
-    a.v_min_damping_mps = PositiveIn(s, "v_min_damping", a.v_min_damping_mps, u_.velocity);
+    a.v_min_damping_mps = NonNegativeIn(s, "v_min_damping", a.v_min_damping_mps, u_.velocity);
     a.v_zero_mps = NonNegativeIn(s, "v_zero", a.v_zero_mps, u_.velocity);
     a.drag_along_wind = s.Choice("forces", {"table", "drag"}, 0) == 1;
   }
@@ -1307,7 +1307,8 @@ class CaseParser {
     const toml::table* t = top.Table("output");
     const toml::table empty;
     const Section s(file_, t ? *t : empty, "output",
-                    {"dir", "history", "history_every", "history_samples", "paraview", "animation_dt"});
+                    {"dir", "history", "history_every", "history_dt", "history_coefficients", "history_samples",
+                     "paraview", "animation_dt"});
     if (const std::optional<std::string> dir = s.String("dir")) {
       if (dir->empty()) s.Fail("dir", "expected a folder name, got an empty string");
       c_.output.dir = Resolve(*dir).string();
@@ -1321,6 +1322,14 @@ class CaseParser {
       }
       c_.output.history_every = static_cast<int>(*every);
     }
+    // rows at fixed times: every step of every sample ends on them (the same
+    // trajectories whether or not a history is written)
+    if (s.Has("history_dt")) {
+      if (s.Has("history_every")) s.Fail("history_dt", "expected either history_every or history_dt, not both");
+      c_.output.history_dt_s = s.Positive("history_dt", 0.0);
+      c_.model.integrator.output_dt_s = c_.output.history_dt_s;
+    }
+    c_.output.history_coefficients = s.Bool("history_coefficients", false);
     // histories are replays: by default every release of a plain case, none of an ensemble
     c_.output.history_samples = c_.monte_carlo.enabled ? 0 : c_.releases.size();
     if (const std::optional<long long> n = s.Integer("history_samples")) {

@@ -51,6 +51,8 @@ struct OutputSpec {
   std::string dir;        // output folder (resolved; the CLI's --out replaces it)
   bool history = true;    // write trajectories/<id>.csv
   int history_every = 1;  // record every n-th accepted step (and always the first and last)
+  double history_dt_s = 0;  // > 0: rows at t0 + k history_dt instead (model.integrator.output_dt_s) [s]
+  bool history_coefficients = false;  // add the aero coefficient columns CX .. Cn, CD CYw CL
   std::uint64_t history_samples = 0;  // histories of samples 0 .. history_samples - 1 (resolved default:
                                       // every release without [monte_carlo], none with it)
   bool paraview = true;          // write paraview/: scene, impacts, trajectories, the bodies' time series

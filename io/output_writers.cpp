@@ -90,7 +90,7 @@ const std::vector<std::string>& HistoryColumns() {
   return cols;
 }
 
-std::vector<std::string> HistoryColumns(const Environment& env, UnitSystem units) {
+std::vector<std::string> HistoryColumns(const Environment& env, UnitSystem units, bool coefficients) {
   const Units u = UnitsOf(units);
   const std::string L = u.length_name, V = u.velocity_name, A = u.acceleration_name;
   std::vector<std::string> cols = {"t_s", "x_" + L, "y_" + L, "z_" + L, "vx_" + V, "vy_" + V, "vz_" + V,
@@ -109,12 +109,15 @@ std::vector<std::string> HistoryColumns(const Environment& env, UnitSystem units
       cols.push_back(c);
     }
   }
+  if (coefficients) {
+    for (const char* c : {"CX", "CY", "CZ", "Cl", "Cm", "Cn", "CD", "CYw", "CL"}) cols.push_back(c);
+  }
   return cols;
 }
 
 void WriteHistoryCsv(std::ostream& os, const Environment& env, const std::vector<HistoryRow>& rows,
-                     UnitSystem units) {
-  WriteHeader(os, HistoryColumns(env, units));
+                     UnitSystem units, bool coefficients) {
+  WriteHeader(os, HistoryColumns(env, units, coefficients));
   const Units u = UnitsOf(units);
   const bool earth = env.earth.on;
   // Euler angles of B relative to the level frame: q_LB = conj(q_WL) (x) q_WB; on
@@ -169,14 +172,18 @@ void WriteHistoryCsv(std::ostream& os, const Environment& env, const std::vector
       Append(&line, amb.air.T / u.temperature);
       Append(&line, amb.air.a / u.velocity);
     }
+    if (coefficients) {
+      const AeroCoefficients& c = r.coefficients;
+      for (double v : {c.CX, c.CY, c.CZ, c.Cl, c.Cm, c.Cn, c.CD, c.CYw, c.CL}) Append(&line, v);
+    }
     line.text.push_back('\n');
     os << line.text;
   }
 }
 
 void WriteHistoryFile(const std::string& path, const Environment& env, const std::vector<HistoryRow>& rows,
-                      UnitSystem units) {
-  WriteFileAtomically(path, [&](std::ostream& os) { WriteHistoryCsv(os, env, rows, units); });
+                      UnitSystem units, bool coefficients) {
+  WriteFileAtomically(path, [&](std::ostream& os) { WriteHistoryCsv(os, env, rows, units, coefficients); });
 }
 
 }  // namespace dtraj

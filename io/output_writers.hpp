@@ -40,12 +40,16 @@ const std::vector<std::string>& HistoryColumns();
 // (inertial position and velocity; ECI = ECEF at t = 0), gn ge gd g (the
 // gravitation in local NED and its magnitude), tas (true airspeed), density,
 // pressure, temperature, sound_speed (ambient atmosphere), each name ending
-// in its unit (docs/case_format.md).
-std::vector<std::string> HistoryColumns(const Environment& env, UnitSystem units = UnitSystem::kSI);
+// in its unit (docs/case_format.md). With `coefficients` ([output]
+// history_coefficients), the aero coefficients as applied follow at the end:
+// CX CY CZ Cl Cm Cn (body axes, moments about the aero reference point) and
+// CD CYw CL (wind axes), see AeroCoefficients.
+std::vector<std::string> HistoryColumns(const Environment& env, UnitSystem units = UnitSystem::kSI,
+                                        bool coefficients = false);
 
 void WriteHistoryCsv(std::ostream& os, const Environment& env, const std::vector<HistoryRow>& rows,
-                     UnitSystem units = UnitSystem::kSI);
+                     UnitSystem units = UnitSystem::kSI, bool coefficients = false);
 void WriteHistoryFile(const std::string& path, const Environment& env, const std::vector<HistoryRow>& rows,
-                      UnitSystem units = UnitSystem::kSI);
+                      UnitSystem units = UnitSystem::kSI, bool coefficients = false);
 
 }  // namespace dtraj

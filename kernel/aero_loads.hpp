@@ -1,6 +1,9 @@
 // Aerodynamic loads on one body from its air-relative motion (PHYSICS.md §2).
 #pragma once
 
+#include <cmath>
+#include <limits>
+
 #include "kernel/aero_table.hpp"
 #include "kernel/atmosphere_us76.hpp"
 #include "kernel/body_state.hpp"
@@ -12,7 +15,10 @@ enum class OutOfTablePolicy { kClamp, kStop };
 // Per-case aerodynamic settings (uniform over lanes).
 struct AeroSettings {
   double v_zero_mps = 1e-6;         // below this airspeed the aero loads are zero (V_0)
-  double v_min_damping_mps = 1.0;   // damping uses V_d = max(V, V_min) (PHYSICS.md §2.3)
+  // Optional low-speed guard of the damping (legacy): p^ = p L / (2 max(V, V_min)).
+  // 0 (the default): the exact damping moment qbar S L C p L / (2V) = 1/4 rho V S L^2 C p,
+  // which is regular as V -> 0 and needs no guard.
+  double v_min_damping_mps = 0.0;
   OutOfTablePolicy out_of_table = OutOfTablePolicy::kClamp;
   // Some body has per-axis reference lengths (BodyParams::ref_lengths_B: roll,
   // pitch, yaw, e.g. span, chord, span): M = qbar S (L_x Cl, L_y Cm, L_z Cn) and
@@ -70,35 +76,41 @@ DTRAJ_HD AeroEval<V> AeroLoads(const AeroTableSet& tables, const AeroSettings& s
   const AeroCoefs<V> c = LookupAero(tables, body.aero_id, e.alpha_rad, e.beta_rad, e.mach);
   e.out_of_table = c.out_of_table && moving;
 
-  // damping with the low-speed guard: p^ = p L / (2 max(V, V_min)), clamped to the data range.
-  // With per-axis lengths (s.axis_lengths, uniform over lanes) roll, pitch and yaw use
-  // their own L_x, L_y, L_z in p^, q^, r^ and in the moments, each formed as the single
-  // length would be (L_x / (2 V_d) etc.), so lengths all equal to L give the same bits.
-  const V L = body.ref_length_m;
+  // Damping in the form that is regular as V -> 0: with p^ = p L / (2 V_d),
+  // qbar S L Clp p^ = D L (Clp p L), D = qbar S / (2 V_d) = 1/4 rho V S (V / V_d),
+  // so no airspeed is divided by. V_d = V (the exact physics) unless the legacy
+  // guard v_min_damping is set (V_d = max(V, V_min)). The database's rate_hat_max
+  // bounds |p^|, i.e. |p L| <= 2 V_d rate_hat_max: a bound that shrinks with V,
+  // so at low airspeed a clamped moment falls like V^2 instead of V (absent, the
+  // default, there is no clamp and a linear damping model is exact at any speed).
+  // With per-axis lengths (s.axis_lengths, uniform over lanes) roll, pitch and
+  // yaw use their own L_x, L_y, L_z in p^, q^, r^ and in the moments.
   const V rate_max = Gather(tables.desc(), ToIndex(body.aero_id * V(double(AeroTableSet::kDescSize)) +
                                                    V(double(AeroTableSet::kRateHatMax))));
-  const V two_vd = V(2.0) * Max(e.airspeed_mps, V(s.v_min_damping_mps));
-  V p_hat_raw, q_hat_raw, r_hat_raw;
-  if (s.axis_lengths) {
-    p_hat_raw = w_rel_B.x * (body.ref_lengths_B.x / two_vd);
-    q_hat_raw = w_rel_B.y * (body.ref_lengths_B.y / two_vd);
-    r_hat_raw = w_rel_B.z * (body.ref_lengths_B.z / two_vd);
-  } else {
-    const V scale = L / two_vd;
-    p_hat_raw = w_rel_B.x * scale;
-    q_hat_raw = w_rel_B.y * scale;
-    r_hat_raw = w_rel_B.z * scale;
+  V D = V(0.25) * air.rho * body.ref_area_m2 * e.airspeed_mps;  // qbar S / (2 V)
+  V v_d = e.airspeed_mps;
+  if (s.v_min_damping_mps > 0.0) {
+    v_d = Max(e.airspeed_mps, V(s.v_min_damping_mps));
+    D = D * (e.airspeed_mps / v_d);
   }
-  const V p_hat = Clamp(p_hat_raw, -rate_max, rate_max);
-  const V q_hat = Clamp(q_hat_raw, -rate_max, rate_max);
-  const V r_hat = Clamp(r_hat_raw, -rate_max, rate_max);
-  e.rate_clamped = moving && ((p_hat != p_hat_raw) || (q_hat != q_hat_raw) || (r_hat != r_hat_raw));
-  const V Cl = c.c[kCl] + c.c[kDampingOffset + kClp] * p_hat + c.c[kDampingOffset + kClr] * r_hat;
-  const V Cm = c.c[kCm] + c.c[kDampingOffset + kCmq] * q_hat;
-  const V Cn = c.c[kCn] + c.c[kDampingOffset + kCnr] * r_hat + c.c[kDampingOffset + kCnp] * p_hat;
-
-  // loads about the reference point, then transferred to the CM (PHYSICS.md §2.4)
+  const V L = body.ref_length_m;
+  const Vec3<V> L_B = s.axis_lengths ? body.ref_lengths_B : Vec3<V>{L, L, L};
+  // rates times their lengths (p L_x, q L_y, r L_z) [m/s], clamped to 2 V_d rate_hat_max
+  const Vec3<V> wL_raw{w_rel_B.x * L_B.x, w_rel_B.y * L_B.y, w_rel_B.z * L_B.z};
+  const V inf(std::numeric_limits<double>::infinity());
+  const V wL_max = Select(rate_max < inf, V(2.0) * v_d * rate_max, inf);
+  const Vec3<V> wL{Clamp(wL_raw.x, -wL_max, wL_max), Clamp(wL_raw.y, -wL_max, wL_max),
+                   Clamp(wL_raw.z, -wL_max, wL_max)};
+  e.rate_clamped = moving && ((wL.x != wL_raw.x) || (wL.y != wL_raw.y) || (wL.z != wL_raw.z));
   const V qS = Select(moving, e.qbar_Pa * body.ref_area_m2, V(0.0));
+  D = Select(moving, D, V(0.0));
+  // static coefficients (qbar S L_i C) plus damping (D L_i (C_rate wL)), about the reference point
+  const Vec3<V> M_ref_B{
+      L_B.x * (qS * c.c[kCl] + D * (c.c[kDampingOffset + kClp] * wL.x + c.c[kDampingOffset + kClr] * wL.z)),
+      L_B.y * (qS * c.c[kCm] + D * (c.c[kDampingOffset + kCmq] * wL.y)),
+      L_B.z * (qS * c.c[kCn] + D * (c.c[kDampingOffset + kCnr] * wL.z + c.c[kDampingOffset + kCnp] * wL.x))};
+
+  // force at the reference point; the moment is transferred to the CM (docs/physics.md)
   Vec3<V> F_B{qS * c.c[kCX], qS * c.c[kCY], qS * c.c[kCZ]};
   if (s.drag_along_wind) {
     const AeroCoefs<V> c0 = LookupAero(tables, body.aero_id, V(0.0), V(0.0), e.mach);
@@ -106,16 +118,47 @@ DTRAJ_HD AeroEval<V> AeroLoads(const AeroTableSet& tables, const AeroSettings& s
     // qS is 0 where not moving, and the speed is then at most v_zero: no 0/0
     F_B = (-qS * cd / Max(e.airspeed_mps, V(s.v_zero_mps))) * v_rel_B;
   }
-  Vec3<V> M_ref_B;
-  if (s.axis_lengths) {
-    M_ref_B = {(qS * body.ref_lengths_B.x) * Cl, (qS * body.ref_lengths_B.y) * Cm, (qS * body.ref_lengths_B.z) * Cn};
-  } else {
-    const V qSL = qS * L;
-    M_ref_B = {qSL * Cl, qSL * Cm, qSL * Cn};
-  }
   e.F_B = F_B;
   e.M_B = M_ref_B + Cross(body.p_BcmRef_B, F_B);
   return e;
+}
+
+// The aerodynamic coefficients of an evaluated load, as applied (statics and
+// damping together; for verifying a table against a trajectory): body-axis
+// force CX CY CZ and moment Cl Cm Cn about the aero reference point, and the
+// wind-axis drag CD (along -v_rel), side force CYw and lift CL (in the body
+// x-z plane, normal to v_rel). NaN where qbar S is zero (no loads below v_zero).
+struct AeroCoefficients {
+  double CX, CY, CZ, Cl, Cm, Cn;
+  double CD, CYw, CL;
+};
+
+// The coefficients of `e` for body `b` (6-DOF; with `axis_lengths` the moments
+// use the per-axis lengths): the loads divided back by qbar S (L).
+inline AeroCoefficients CoefficientsOf(const AeroEval<double>& e, const BodyParams<double>& b, bool axis_lengths) {
+  const double qS = e.qbar_Pa * b.ref_area_m2;
+  const double inv = qS != 0.0 && e.airspeed_mps > 0.0 ? 1.0 / qS : std::numeric_limits<double>::quiet_NaN();
+  const Vec3d L = axis_lengths ? b.ref_lengths_B : Vec3d{b.ref_length_m, b.ref_length_m, b.ref_length_m};
+  const Vec3d M_ref_B = e.M_B - Cross(b.p_BcmRef_B, e.F_B);
+  AeroCoefficients c;
+  c.CX = e.F_B.x * inv, c.CY = e.F_B.y * inv, c.CZ = e.F_B.z * inv;
+  c.Cl = M_ref_B.x * inv / L.x, c.Cm = M_ref_B.y * inv / L.y, c.Cn = M_ref_B.z * inv / L.z;
+  const double ca = std::cos(e.alpha_rad), sa = std::sin(e.alpha_rad);
+  const double cb = std::cos(e.beta_rad), sb = std::sin(e.beta_rad);
+  c.CD = -(c.CX * ca * cb + c.CY * sb + c.CZ * sa * cb);
+  c.CYw = -c.CX * ca * sb + c.CY * cb - c.CZ * sa * sb;
+  c.CL = c.CX * sa - c.CZ * ca;
+  return c;
+}
+
+// The drag coefficient of a 3-DOF load (the force is along -v_rel, in W):
+// |F| / (qbar S); every other coefficient NaN.
+inline AeroCoefficients PointMassCoefficientsOf(const AeroEval<double>& e, const BodyParams<double>& b) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double qS = e.qbar_Pa * b.ref_area_m2;
+  AeroCoefficients c{nan, nan, nan, nan, nan, nan, nan, nan, nan};
+  if (qS != 0.0 && e.airspeed_mps > 0.0) c.CD = Norm(e.F_B) / qS;
+  return c;
 }
 
 // Drag of the 3-DOF point-mass mode, in W: F = -qbar S CD v_rel/|v_rel|, with

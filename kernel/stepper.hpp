@@ -26,6 +26,9 @@ struct IntegratorSettings {
   Tolerances tol{};          // adaptive: per-component tolerances
   double steps_per_cell = 0; // >= 1: at least this many steps per CFD cell crossed (0: off)
   double wall_steps = 0;     // >= 1: at least this many steps over the distance to a facility surface (0: off)
+  // > 0: every lane's steps also end on the output times t0 + k output_dt_s
+  // after its release (history rows at fixed times, for every method) [s]
+  double output_dt_s = 0;
 };
 
 struct EndConditions {
@@ -43,6 +46,7 @@ template <class V>
 struct LaneIntegrator {
   BodyState<V> x;   // state at t_s
   V t_s;            // [s]
+  V t0_s;           // release time: the fixed step's and the output times' grids start here [s]
   V h_s;            // next step size to try [s]
   V status;         // LaneStatus as an exact integer
   BodyState<V> k1;  // f(t_s, x) when k1_valid (Dormand-Prince first-same-as-last)
@@ -65,6 +69,7 @@ template <class V, class F>
 DTRAJ_HD void ForEachLaneValue(LaneIntegrator<V>& L, F&& f) {
   ForEachLaneValue(L.x, f);
   f(L.t_s);
+  f(L.t0_s);
   f(L.h_s);
   f(L.status);
   ForEachLaneValue(L.k1, f);
@@ -77,6 +82,16 @@ DTRAJ_HD void ForEachLaneValue(LaneIntegrator<V>& L, F&& f) {
   f(L.rate_clamp_steps);
   f(L.atmosphere_clamp_steps);
   f(L.min_step_steps);
+}
+
+// The first point t0 + k G (k integer) of a time grid strictly after t. A
+// time within round-off of a grid point counts as on it (times that ended on
+// the grid are snapped to its points, so they never drift), so the next point
+// is a whole interval on, never a sliver.
+template <class V>
+DTRAJ_HD V NextGridTime(const V& t, const V& t0, double G) {
+  const V k = (t - t0) * V(1.0 / G);
+  return t0 + (Floor(k * V(1.0 + 1e-12) + V(1e-9)) + V(1.0)) * V(G);
 }
 
 // Signed distance to the nearest end surface: altitude above the ground and
@@ -247,14 +262,27 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
   }
   L->evals = Select(need_k1, L->evals + V(1.0), L->evals);
 
-  // step size: the controller's proposal, capped by the time limit and the cell size
-  const V t_left = V(end.t_max_s) - L->t_s;
-  V h = Min(L->h_s, t_left);
+  // The next time a step must end on: the time limit, the fixed step's grid
+  // t0 + k dt (so that times are n dt exactly, also after a contact ended a
+  // step between grid points) and the output times t0 + k output_dt.
+  V t_stop(end.t_max_s);
+  if (!adaptive) t_stop = Min(t_stop, NextGridTime(L->t_s, L->t0_s, s.dt_s));
+  if (s.output_dt_s > 0.0) t_stop = Min(t_stop, NextGridTime(L->t_s, L->t0_s, s.output_dt_s));
+  const V t_left = t_stop - L->t_s;
+
+  // step size: the controller's proposal, capped by the cell size and the
+  // wall distance, then by the stop time
+  V h = L->h_s;
   if (s.steps_per_cell >= 1.0) h = Min(h, sys.StepLimit(L->x, L->cell_m, s.steps_per_cell));
   if (s.wall_steps >= 1.0 && sys.environment().surfaces)
     h = Min(h, WallStepLimit(*sys.environment().surfaces, L->x, h, s.wall_steps, active));
-  if (adaptive) h = Max(h, Min(V(s.dt_min_s), t_left));
-  const MaskOf<V> hits_time_limit = h >= t_left;
+  if (adaptive) h = Max(h, V(s.dt_min_s));
+  // A step that reaches the stop time (to round-off: no sliver step after it)
+  // ends on it: its length is t_left, or h itself where the two agree to
+  // round-off (a fixed step stays exactly dt), and its time is t_stop exactly.
+  const MaskOf<V> ends_on_stop = h >= t_left * V(1.0 - 1e-12);
+  h = Select(ends_on_stop && (Abs(h - t_left) > V(1e-12) * t_left), t_left, h);
+  const MaskOf<V> hits_time_limit = ends_on_stop && (t_stop >= V(end.t_max_s));
 
   const StepAttempt<V> att = AttemptStep(sys, s, L->t_s, L->x, h, k1);
   const V cell_new = sys.CellSize();  // at x_new for Dormand-Prince, whose last stage is there
@@ -280,8 +308,8 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
     V factor = Clamp(V(s.safety) * Exp(V(-0.2) * Log(ratio)), V(s.min_factor), V(s.max_factor));  // ratio^(-1/5)
     factor = Select(finite, factor, V(s.min_factor));
     const V h_next = Clamp(h * factor, V(s.dt_min_s), V(s.dt_max_s));
-    // a step shortened to meet the time limit does not shrink the controller's proposal
-    L->h_s = Select(active, Select(accept && hits_time_limit, Max(L->h_s, h_next), h_next), L->h_s);
+    // a step shortened to meet a stop time does not shrink the controller's proposal
+    L->h_s = Select(active, Select(accept && ends_on_stop, Max(L->h_s, h_next), h_next), L->h_s);
     L->rejected = Select(active && finite && !accept, L->rejected + V(1.0), L->rejected);
   }
   // a non-finite step that cannot shrink further ends the lane with the last finite state
@@ -367,7 +395,7 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
 
   // commit
   L->x = Select(accept, x_end, L->x);
-  const V t_new = Select(hits_time_limit && !crossed, V(end.t_max_s), L->t_s + h_end);
+  const V t_new = Select(ends_on_stop && !crossed, t_stop, L->t_s + h_end);
   L->t_s = Select(accept, t_new, L->t_s);
   L->steps = Select(accept, L->steps + V(1.0), L->steps);
   if (fsal) L->k1 = Select(accept, att.k_new, L->k1);

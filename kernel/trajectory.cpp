@@ -51,6 +51,7 @@ LaneIntegrator<double> InitLane(const SimulationModel& model, const BodyInit& in
   L.x = init.x0;
   NormalizeAttitude(&L.x);
   L.t_s = init.t0_s;
+  L.t0_s = init.t0_s;
   L.h_s = model.integrator.dt_s;
   L.status = double(LaneStatus::kRunning);
   L.k1_valid = 0.0;
@@ -78,6 +79,9 @@ TrajectoryResult SimulateTrajectory(const SimulationModel& model, const BodyInit
     row.t_s = L.t_s;
     row.x = L.x;
     sys.Evaluate(L.t_s, L.x, &row.aero);
+    row.coefficients = model.dynamics.dof == Dof::k3
+                           ? PointMassCoefficientsOf(row.aero, init.params)
+                           : CoefficientsOf(row.aero, init.params, model.dynamics.aero.axis_lengths);
     row.altitude_m = Altitude(model.env, L.x.p_W());
     row.wall_distance_m = std::numeric_limits<double>::quiet_NaN();
     SurfaceHit wall;
@@ -94,10 +98,13 @@ TrajectoryResult SimulateTrajectory(const SimulationModel& model, const BodyInit
   r.stations.assign(static_cast<std::size_t>(model.stations.enabled() ? model.stations.count : 0),
                     std::numeric_limits<double>::quiet_NaN());
   StationList stations(r.stations.data());
+  const double output_dt = model.integrator.output_dt_s;
   while (L.status == double(LaneStatus::kRunning)) {
+    // the stepper ends a step on this output time exactly, computed the same way
+    const double t_out = output_dt > 0.0 ? NextGridTime(L.t_s, L.t0_s, output_dt) : 0.0;
     AdvanceTracked(sys, model, axes, &track, &L, true, &contacts, &stations);
-    if (history.enabled && L.steps != last_recorded_step &&
-        (static_cast<long long>(L.steps) % every == 0 || L.status != double(LaneStatus::kRunning))) {
+    const bool due = output_dt > 0.0 ? L.t_s == t_out : static_cast<long long>(L.steps) % every == 0;
+    if (history.enabled && L.steps != last_recorded_step && (due || L.status != double(LaneStatus::kRunning))) {
       record();
       last_recorded_step = L.steps;
     }

@@ -28,6 +28,7 @@ struct HistoryRow {
   double t_s;
   BodyState<double> x;
   AeroEval<double> aero;
+  AeroCoefficients coefficients;  // of `aero`, as applied (NaN without loads)
   double altitude_m;
   double wall_distance_m;  // to the nearest facility surface, NaN beyond kWallQueryRadius_m or without surfaces
 };
@@ -36,9 +37,13 @@ struct HistoryRow {
 // are the slow ones, and beyond it a wall does not matter to a body [m].
 inline constexpr double kWallQueryRadius_m = 50.0;
 
+// Which states a history records (always the first and the last). With the
+// model's integrator.output_dt_s set, the rows are the states at the output
+// times t0 + k output_dt (every step ends on them) and every_n_steps is not
+// used; otherwise every n-th accepted step.
 struct HistoryOptions {
   bool enabled = false;
-  int every_n_steps = 1;  // record every n-th accepted step (and always the first and last state)
+  int every_n_steps = 1;
 };
 
 struct TrajectoryResult {

@@ -162,7 +162,7 @@ TEST_CASE("io case: the default example parses with the values it states") {
   for (int i = 0; i < 4; ++i) CHECK(in.tol.abs[BodyState<double>::kQuat + i] == 1e-8);
   for (int i = 0; i < 13; ++i) CHECK(in.tol.rel[i] == 1e-8);
   CHECK(c.model.dynamics.aero.out_of_table == OutOfTablePolicy::kClamp);
-  CHECK(c.model.dynamics.aero.v_min_damping_mps == 1.0);
+  CHECK(c.model.dynamics.aero.v_min_damping_mps == 0.0);  // the exact damping, no guard
 
   const EndConditions& end = c.model.end;
   CHECK(end.t_max_s == 30.0);
@@ -518,7 +518,7 @@ TEST_CASE("io case: every validation error names the file, the line and the key"
   SUBCASE("aero") {
     check(base + "[aero]\nout_of_table = \"wrap\"\n", "out_of_table",
           {"aero.out_of_table", "\"wrap\"", "\"clamp\", \"stop\""});
-    check(base + "[aero]\nv_min_damping = 0\n", "v_min_damping", {"aero.v_min_damping", "> 0"});
+    check(base + "[aero]\nv_min_damping = -1\n", "v_min_damping", {"aero.v_min_damping", ">= 0", "got -1"});
   }
   SUBCASE("end") {
     check(base + "[end]\nt_max = 0\n", "t_max", {"end.t_max", "> 0"});
@@ -750,7 +750,7 @@ TEST_CASE("io case: units = \"US\" converts every dimensional input to SI with e
   CheckVec(c.releases[0].init.x0.p_W(), {0, 0, 1000 * 0.3048});
   CheckVec(c.releases[0].init.x0.v_W(), {0.3048, 2 * 0.3048, 3 * 0.3048});
   // an SI default stays exactly itself
-  CHECK(c.model.dynamics.aero.v_min_damping_mps == 1.0);
+  CHECK(c.model.dynamics.aero.v_zero_mps == 1e-6);
   // equal per-axis lengths leave the one-length path on
   const Case same = f.Read(kDebris + "ref_lengths = [0.1, 0.1, 0.1]\n" + kInitial);
   CHECK_FALSE(same.model.dynamics.aero.axis_lengths);

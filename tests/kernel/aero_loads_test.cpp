@@ -61,7 +61,7 @@ TEST_CASE("moments about the CM: reference-point transfer (PHYSICS.md 2.4)") {
   CHECK(f.M_B.y / qSL == doctest::Approx(C[4] + 0.2 * (-C[2]) / L).epsilon(1e-14));
 }
 
-TEST_CASE("damping: exact form above V_min, guarded below, clamped to the data range") {
+TEST_CASE("damping: the exact form 1/4 rho V S L^2 C p at every airspeed, the legacy guard, the rate clamp") {
   AeroDatabase db = ZeroAero();
   db.damping[kClp] = {true, true, -0.4, {}};
   db.damping[kCmq] = {true, true, -0.6, {}};
@@ -73,40 +73,57 @@ TEST_CASE("damping: exact form above V_min, guarded below, clamped to the data r
   db.rate_hat_max = 0.01;
   set.Add(db);
   const double S = 0.2, L = 0.4, rho = 1.2;
-  AeroSettings s;
-  s.v_min_damping_mps = 1.0;
+  const AeroSettings exact;  // the default: no guard
+  CHECK(exact.v_min_damping_mps == 0.0);
   const BodyParams<double> b = MakeBodyParams(1.0, Diag(1, 1, 1), S, L, {0, 0, 0}, 0, NAN);
   const Vec3d w{2.0, -1.0, 0.5};
-  // V >= V_min: M = (rho V S L^2 / 4)(Clp p + Clr r, Cmq q, Cnr r + Cnp p), no division
-  const double V = 30.0;
-  const AeroEval<double> e = AeroLoads(set, s, b, Vec3d{V, 0, 0}, w, Air());
-  const double k = rho * V * S * L * L / 4.0;
-  CHECK(e.M_B.x == doctest::Approx(k * (-0.4 * w.x + 0.05 * w.z)).epsilon(1e-14));
-  CHECK(e.M_B.y == doctest::Approx(k * (-0.6 * w.y)).epsilon(1e-14));
-  CHECK(e.M_B.z == doctest::Approx(k * (-0.7 * w.z - 0.02 * w.x)).epsilon(1e-14));
-  CHECK_FALSE(e.rate_clamped);
-  // V < V_min: V_d = V_min, so the moment vanishes like V^2
+  // M = (rho V S L^2 / 4)(Clp p + Clr r, Cmq q, Cnr r + Cnp p) down to the smallest airspeed
+  // with loads: the moment falls like V, with no guard and nothing divided by V
+  for (double V : {30.0, 1.0, 0.1, 1e-3, 2e-6}) {
+    CAPTURE(V);
+    const AeroEval<double> e = AeroLoads(set, exact, b, Vec3d{V, 0, 0}, w, Air());
+    const double k = rho * V * S * L * L / 4.0;
+    CHECK(e.M_B.x == doctest::Approx(k * (-0.4 * w.x + 0.05 * w.z)).epsilon(1e-14));
+    CHECK(e.M_B.y == doctest::Approx(k * (-0.6 * w.y)).epsilon(1e-14));
+    CHECK(e.M_B.z == doctest::Approx(k * (-0.7 * w.z - 0.02 * w.x)).epsilon(1e-14));
+    CHECK_FALSE(e.rate_clamped);
+  }
+  // the legacy guard (v_min_damping = 1 m/s): V_d = V_min below it, so the moment vanishes like V^2
+  AeroSettings guarded;
+  guarded.v_min_damping_mps = 1.0;
   const double v_slow = 0.1;
-  const AeroEval<double> slow = AeroLoads(set, s, b, Vec3d{v_slow, 0, 0}, w, Air());
+  const AeroEval<double> slow = AeroLoads(set, guarded, b, Vec3d{v_slow, 0, 0}, w, Air());
   const double qSL = 0.5 * rho * v_slow * v_slow * S * L;
   CHECK(slow.M_B.y == doctest::Approx(qSL * -0.6 * w.y * L / (2.0 * 1.0)).epsilon(1e-14));
+  // above V_min the guard changes nothing
+  const AeroEval<double> fast = AeroLoads(set, guarded, b, Vec3d{30.0, 0, 0}, w, Air());
+  CHECK(fast.M_B.y == doctest::Approx(rho * 30.0 * S * L * L / 4.0 * (-0.6 * w.y)).epsilon(1e-14));
   // below V_0: no loads at all, and nothing non-finite
-  for (double v_tiny : {0.0, 1e-9}) {
-    const AeroEval<double> z = AeroLoads(set, s, b, Vec3d{v_tiny, 0, 0}, w, Air());
-    CHECK(Norm(z.F_B) == 0.0);
-    CHECK(Norm(z.M_B) == 0.0);
-    CHECK(z.alpha_rad == 0.0);
-    CHECK(z.beta_rad == 0.0);
-    CHECK_FALSE(z.rate_clamped);
+  for (const AeroSettings& s : {exact, guarded}) {
+    for (double v_tiny : {0.0, 1e-9}) {
+      const AeroEval<double> z = AeroLoads(set, s, b, Vec3d{v_tiny, 0, 0}, w, Air());
+      CHECK(Norm(z.F_B) == 0.0);
+      CHECK(Norm(z.M_B) == 0.0);
+      CHECK(z.alpha_rad == 0.0);
+      CHECK(z.beta_rad == 0.0);
+      CHECK_FALSE(z.rate_clamped);
+    }
   }
   // rate clamp: |p^| = 2 * 0.4 / 60 > 0.01
   const BodyParams<double> c = MakeBodyParams(1.0, Diag(1, 1, 1), S, L, {0, 0, 0}, 1, NAN);
-  const AeroEval<double> cl = AeroLoads(set, s, c, Vec3d{V, 0, 0}, w, Air());
+  const double V = 30.0;
+  const AeroEval<double> cl = AeroLoads(set, exact, c, Vec3d{V, 0, 0}, w, Air());
   CHECK(cl.rate_clamped);
   const double qSLV = 0.5 * rho * V * V * S * L;
   const double r_hat = w.z * L / (2.0 * V), q_hat = w.y * L / (2.0 * V);  // both inside the range
   CHECK(cl.M_B.x == doctest::Approx(qSLV * (-0.4 * 0.01 + 0.05 * r_hat)).epsilon(1e-14));
   CHECK(cl.M_B.y == doctest::Approx(qSLV * -0.6 * q_hat).epsilon(1e-14));
+  // at low airspeed the clamp holds |p^| at rate_hat_max: the moment is qbar S L Clp rate_hat_max,
+  // falling like V^2 (what docs/physics.md warns of), not the linear law's V
+  const double v_low = 0.5;
+  const AeroEval<double> low = AeroLoads(set, exact, c, Vec3d{v_low, 0, 0}, w, Air());
+  CHECK(low.rate_clamped);
+  CHECK(low.M_B.y == doctest::Approx(0.5 * rho * v_low * v_low * S * L * -0.6 * -0.01).epsilon(1e-14));
 }
 
 TEST_CASE("3-DOF drag uses cd_3dof or -CX at zero incidence") {

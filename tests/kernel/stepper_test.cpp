@@ -40,6 +40,64 @@ TEST_CASE("the last step lands exactly on the time limit") {
   CHECK(r.lane.steps == 13);
 }
 
+TEST_CASE("fixed-step times are n dt exactly: no drift, no extra step, the last row at t_max") {
+  // accumulated sums of dt drift (0.1 + 0.1 + 0.1 = 0.30000000000000004) and
+  // used to end such runs with an extra ~2e-13 s step and a near-duplicate row
+  for (double dt : {0.1, 0.01, 0.002, 0.0005, 0.003}) {
+    CAPTURE(dt);
+    SimulationModel m = SphereModel(Method::kRk4, 1.0);
+    m.integrator.dt_s = dt;
+    HistoryOptions h;
+    h.enabled = true;
+    const TrajectoryResult r = SimulateTrajectory(m, Ball({0, 0, 100}, {3, 0, 1}), h);
+    CHECK(r.status == LaneStatus::kTimeLimit);
+    CHECK(r.lane.t_s == 1.0);
+    const double n = std::ceil(1.0 / dt - 1e-9);  // 0.003 does not divide 1: one shorter last step
+    CHECK(r.lane.steps == n);
+    REQUIRE(r.history.size() == std::size_t(n) + 1);
+    for (std::size_t i = 0; i + 1 < r.history.size(); ++i) CHECK(r.history[i].t_s == double(i) * dt);
+    CHECK(r.history.back().t_s == 1.0);
+    CHECK(r.history.back().t_s - r.history[r.history.size() - 2].t_s > 0.5 * std::fmod(1.0, dt) - 1e-12);
+  }
+}
+
+TEST_CASE("a body released at t0 keeps the grid t0 + n dt") {
+  SimulationModel m = SphereModel(Method::kRk4, 2.0);
+  m.integrator.dt_s = 0.01;
+  BodyInit b = Ball({0, 0, 100}, {3, 0, 1});
+  b.t0_s = 0.25;
+  HistoryOptions h;
+  h.enabled = true;
+  const TrajectoryResult r = SimulateTrajectory(m, b, h);
+  CHECK(r.lane.t_s == 2.0);
+  for (std::size_t i = 0; i + 1 < r.history.size(); ++i) CHECK(r.history[i].t_s == 0.25 + double(i) * 0.01);
+}
+
+TEST_CASE("output times: every method writes its rows at t0 + k history_dt exactly, and the last at t_max") {
+  for (Method method : {Method::kRk4, Method::kRk4Doubling, Method::kDormandPrince54}) {
+    CAPTURE(static_cast<int>(method));
+    SimulationModel m = SphereModel(method, 1.0);
+    m.integrator.dt_s = 0.03;           // does not divide the output interval
+    m.integrator.output_dt_s = 0.125;
+    HistoryOptions h;
+    h.enabled = true;
+    h.every_n_steps = 1000;             // not used with output times
+    const TrajectoryResult r = SimulateTrajectory(m, Ball({0, 0, 100}, {30, 0, 10}), h);
+    CHECK(r.status == LaneStatus::kTimeLimit);
+    REQUIRE(r.history.size() == 9);
+    for (std::size_t i = 0; i < r.history.size(); ++i) CHECK(r.history[i].t_s == 0.125 * double(i));
+    // the rows are integrator states: against an unclipped run of the same
+    // method the state agrees to the method's accuracy (the sphere's drag is smooth)
+    SimulationModel fine = m;
+    fine.integrator.output_dt_s = 0;
+    fine.integrator.dt_s = 1e-3;
+    SetTolerances(&fine, 1e-12);
+    const TrajectoryResult ref = SimulateTrajectory(fine, Ball({0, 0, 100}, {30, 0, 10}));
+    CHECK(r.lane.x.s[0] == doctest::Approx(ref.lane.x.s[0]).epsilon(method == Method::kRk4 ? 1e-7 : 1e-6));
+    CHECK(r.lane.x.s[2] == doctest::Approx(ref.lane.x.s[2]).epsilon(method == Method::kRk4 ? 1e-7 : 1e-6));
+  }
+}
+
 TEST_CASE("ground and box crossings are located inside the step, for every method") {
   for (Method method : {Method::kRk4, Method::kRk4Doubling, Method::kDormandPrince54}) {
     CAPTURE(static_cast<int>(method));
