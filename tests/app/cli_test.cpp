@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -196,6 +198,47 @@ TEST_CASE("app cli: bad aero input and usage errors") {
     CHECK(r.status == 0);
     CHECK(r.out.rfind("dtraj ", 0) == 0);
   }
+}
+
+}  // namespace dtraj::test
+
+namespace dtraj::test {
+
+TEST_CASE("app run: [output] history_dt rows at fixed times and history_coefficients columns (check case 03)") {
+  TempDir tmp("dtraj-cli-coef");
+  const std::string dir = kSourceDir + "/examples/checkcases/";
+  std::string toml = ReadText(dir + "03_tumbling_brick_damping.toml");
+  const std::string every = "history_every = 10";
+  REQUIRE(toml.find(every) != std::string::npos);
+  toml.replace(toml.find(every), every.size(), "history_dt = 0.25\nhistory_coefficients = true");
+  fs::copy_file(dir + "brick_damping.aero", tmp / "brick_damping.aero");
+  std::ofstream(tmp / "case.toml") << toml;
+  const Result r = Dtraj(tmp, "run " + Quote(tmp / "case.toml") + " --out " + Quote(tmp / "out"));
+  INFO("stderr: " << r.err);
+  REQUIRE(r.status == 0);
+  const std::vector<std::string> h = Lines(ReadText(tmp / "out/trajectories/brick.csv"));
+  const std::vector<std::string> cols = Split(h[0]);
+  const std::vector<std::string> tail(cols.end() - 9, cols.end());
+  CHECK(Join(tail) == "CX,CY,CZ,Cl,Cm,Cn,CD,CYw,CL");
+  auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  };
+  // a row every 0.25 s exactly, the last at t_max = 30 s
+  REQUIRE(h.size() == 1 + 121);
+  for (std::size_t i = 1; i < h.size(); ++i) CHECK(std::stod(Split(h[i])[0]) == 0.25 * double(i - 1));
+  // no statics; the damping coefficients as applied, Cl = Clp p b / 2V with p relative to the
+  // air (the Earth's rate is ~4e-4 of the brick's), b = 0.33333 ft; V = tas
+  for (std::size_t i = 2; i < h.size(); ++i) {
+    const std::vector<std::string> f = Split(h[i]);
+    CHECK(std::stod(f[col("CX")]) == 0.0);
+    const double V = std::stod(f[col("tas_ftps")]), p = std::stod(f[col("p_degps")]) * kDegToRad;
+    const double q = std::stod(f[col("q_degps")]) * kDegToRad;
+    CHECK(std::stod(f[col("Cl")]) == doctest::Approx(-p * 0.33333 / (2 * V)).epsilon(2e-3));
+    CHECK(std::stod(f[col("Cm")]) == doctest::Approx(-q * 0.66667 / (2 * V)).epsilon(2e-3));
+    CHECK(std::stod(f[col("CD")]) == 0.0);
+  }
+  // at release the body is at rest: no loads, no coefficients
+  CHECK(Split(h[1])[col("Cl")] == "nan");
 }
 
 }  // namespace dtraj::test

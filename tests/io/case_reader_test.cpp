@@ -372,6 +372,8 @@ history_every = 7
   CHECK(c.output.dir == (f.dir.path() / "results/here").string());
   CHECK_FALSE(c.output.history);
   CHECK(c.output.history_every == 7);
+  CHECK(c.output.history_dt_s == 0.0);  // rows by steps
+  CHECK(c.model.integrator.output_dt_s == 0.0);
 }
 
 TEST_CASE("io case: a 3x3 inertia, and a level frame from a tilted gravity") {
@@ -542,6 +544,9 @@ TEST_CASE("io case: every validation error names the file, the line and the key"
           {"initial.releases", "missing.csv", "not found"});
     check(base + "[end]\nbox_min = [-1, -1, 0]\nbox_max = [1, 1, 50]\n", "[initial]", {"outside the box"});
     check(base + "[output]\nhistory_every = 0\n", "history_every", {"output.history_every", ">= 1"});
+    check(base + "[output]\nhistory_dt = 0\n", "history_dt", {"output.history_dt", "> 0", "got 0"});
+    check(base + "[output]\nhistory_every = 2\nhistory_dt = 0.1\n", "history_dt",
+          {"output.history_dt", "history_every or history_dt, not both"});
     check(base + "[output]\nhistory = 1\n", "history", {"output.history", "true or false"});
   }
 }
