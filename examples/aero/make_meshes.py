@@ -5,7 +5,7 @@ Every mesh is centred on its symmetry centre, in body axes (x forward, y right, 
 metres, counter-clockwise seen from outside, and triangulated mirror-symmetrically
 (each quad split into four triangles about its centre, caps as fans about their
 centre), so the tables are exact mirror images across the body's symmetry planes
-(PHYSICS.md 2.5: a diagonal split breaks that).
+(docs/physics.md 10.1: a diagonal split breaks that).
 """
 import math
 import sys

@@ -6,7 +6,7 @@ to look like a pad: shapes and flow are made up, not measured.
 
     /usr/bin/python3 examples/pad/make_pad.py [OUTDIR]     (default: the script's folder)
 
-Frames and units as in dtraj (shared/DESIGN.md): SI, world z up, the vehicle
+Frames and units as in dtraj (docs/conventions.md): SI, world z up, the vehicle
 on the z axis, the tower on its -y side, the ground wind towards +x.
 
 Scene
@@ -31,7 +31,7 @@ Block 1 covers the pad coarsely (x -120..220 m, y -120..120 m, z 0..130 m, stret
 towards the ground and the axis); block 2 resolves the plume and the trench jet
 (x -14..80 m, y -14..14 m, z 0..22 m). Both are written as Fortran unformatted,
 little-endian float32 files, Q nondimensional with a-infinity scaling
-(shared/FORMATS.md 1.5) against p = 101325 Pa, T = 288.15 K.
+(docs/field_formats.md 1.5) against p = 101325 Pa, T = 288.15 K.
 
 Foam plate aero (foam_plate.aero): a 30 x 20 x 3 cm plate, per-axis cross-flow drag
 (each body axis carries -q S_i Cd u_i |u_i| / V^2 with its face area S_i, Cd = 1.17, the
@@ -224,7 +224,7 @@ def foam_plate(path, a=0.30, b=0.20, c=0.03, cd=1.17, damping=-0.5):
     for beta in betas:
         for alpha in alphas:
             al, be = math.radians(alpha), math.radians(beta)
-            # relative wind in body axes (PHYSICS.md 2.1): the body moves along +u
+            # relative wind in body axes (docs/conventions.md 6): the body moves along +u
             uhat = (math.cos(al) * math.cos(be), math.sin(be), math.sin(al) * math.cos(be))
             for k, name in enumerate(("CX", "CY", "CZ")):
                 tables[name].append(-cd * S_axis[k] * uhat[k] * abs(uhat[k]))
