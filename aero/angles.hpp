@@ -66,7 +66,7 @@ inline std::vector<double> NodesDeg(double step_deg, int quarter_turns, const st
 }
 
 // Unit air-relative velocity (u, v, w) / V in body axes at (alpha, beta),
-// PHYSICS.md §2.1: (cos a cos b, sin b, sin a cos b).
+// docs/conventions.md §6: (cos a cos b, sin b, sin a cos b).
 struct UnitFlow {
   double x, y, z;
 };

@@ -18,7 +18,7 @@
 //   C_F   = F_B / (qbar S),  C_M = M_B / (qbar S L)
 // with qbar, alpha, beta and Mach the history's own columns. The aero force
 // and moment columns of the history (Fx_N ... Mz_Nm) are NOT used.
-// Axisymmetric reduction in the plane of alpha_t (PHYSICS.md §2.6), phi_a =
+// Axisymmetric reduction in the plane of alpha_t (docs/physics.md §10.2), phi_a =
 // atan2(sin beta, sin alpha cos beta):
 //   CA = -CX,  CN = -(CY sin phi_a + CZ cos phi_a),  Cm = Cm_B cos phi_a - Cn_B sin phi_a
 // and the out-of-plane residues CN_out = CY cos phi_a - CZ sin phi_a,
@@ -108,7 +108,7 @@ struct EstimateResult {
 
 // Throws InputError naming the database file when the table is not a body of
 // revolution about x within `tolerance` (aero check's revolution symmetry:
-// every node whose alpha_t is a node of the beta = 0 row, PHYSICS.md §2.6).
+// every node whose alpha_t is a node of the beta = 0 row, docs/physics.md §10.2).
 void CheckAxisymmetric(const AeroDatabase& db, double tolerance);
 
 // The estimate of every row with a centred stencil and enough signal.

@@ -1,7 +1,7 @@
-// Forces and moments of CFD runs to coefficients (PHYSICS.md §2.2): from the
+// Forces and moments of CFD runs to coefficients (docs/conventions.md §7): from the
 // reference area and length, the dynamic pressure, the moment reference
 // point and the axis convention of the data, and the reference-point
-// transfer of §2.4. Also reads the CSV of `dtraj aero expand`.
+// transfer of docs/conventions.md §9. Also reads the CSV of `dtraj aero expand`.
 #pragma once
 
 #include <array>
@@ -46,11 +46,11 @@ struct ReferenceValues {
 // Coefficients CX..Cn in body axes about the body origin from a force [N]
 // and a moment [N m] about p_MomentRef in the file's axes, at dynamic
 // pressure qbar [Pa]: C_F = R F / (qbar S), C_M = det(R) R M / (qbar S L),
-// then transferred from the moment point to the origin (§2.4).
+// then transferred from the moment point to the origin (docs/conventions.md §9).
 std::array<double, kNumStaticCoefs> ForcesToCoefficients(const Vec3d& F_file_N, const Vec3d& M_file_Nm, double qbar_Pa,
                                                          const ReferenceValues& ref);
 
-// §2.4: static coefficients with moments about r_ref to moments about r_new,
+// docs/conventions.md §9: static coefficients with moments about r_ref to moments about r_new,
 // delta = r_ref - r_new in body axes [m], L the reference length [m]:
 // Cl += (dy CZ - dz CY)/L, Cm += (dz CX - dx CZ)/L, Cn += (dx CY - dy CX)/L.
 std::array<double, kNumStaticCoefs> TransferMomentReference(const std::array<double, kNumStaticCoefs>& c,

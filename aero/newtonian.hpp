@@ -1,4 +1,4 @@
-// Modified Newtonian panel method (PHYSICS.md §2.7): approximate force,
+// Modified Newtonian panel method (docs/physics.md §10.3): approximate force,
 // moment and damping coefficients of a closed triangle mesh, and a whole
 // database on an (alpha, beta, Mach) grid, flagged approximate.
 #pragma once
@@ -50,7 +50,7 @@ struct NewtonianCoefficients {
 // for stagnation coefficient cp_max, reference area S, length L and moment
 // point p_Ref: Cp = cp_max sin^2(theta) on panels with sin(theta) = u_hat.n
 // > 0, F = -sum Cp A n / S, M = sum (c - p_Ref) x F_i / (S L). Damping: the
-// quasi-steady rate derivatives of §2.7 (panel velocity u_hat + (2/L) w^ x
+// quasi-steady rate derivatives of docs/physics.md §10.3 (panel velocity u_hat + (2/L) w^ x
 // (c - p_Ref), rotation about p_Ref), taken analytically at zero rate, which
 // is the limit of the central difference.
 NewtonianCoefficients EvaluateNewtonian(const NewtonianBody& body, const Vec3d& u_hat, double cp_max, double S_m2,

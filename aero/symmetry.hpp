@@ -1,5 +1,5 @@
 // Symmetry expansion of coefficient data to the full (alpha, beta) sphere
-// (PHYSICS.md §2.5 octant expansion, §2.6 axisymmetric alpha sweep), with the
+// (docs/physics.md §10.1 octant expansion, docs/physics.md §10.2 axisymmetric alpha sweep), with the
 // consistency checks that refuse data contradicting the declared symmetry.
 #pragma once
 
@@ -21,7 +21,7 @@ enum class Symmetry {
 Symmetry ParseSymmetry(std::string_view text);
 const char* SymmetryName(Symmetry s);
 
-// Signs of one mirror (PHYSICS.md §2.5 table): s for CX CY CZ Cl Cm Cn, sr
+// Signs of one mirror (docs/physics.md §10.1 table): s for CX CY CZ Cl Cm Cn, sr
 // for the rates p q r. A damping derivative dC_j/dk^ mirrors with s_j sr_k.
 struct MirrorSigns {
   std::array<double, kNumStaticCoefs> s;
@@ -69,7 +69,7 @@ AeroDatabase ExpandOctant(const CoefficientRows& rows, const ExpandOptions& opt)
 
 // The full database from a beta = 0 sweep over alpha_t = alpha in [0, 180]
 // deg (including 0 and 180) per Mach, moments about a point on the x axis,
-// by PHYSICS.md §2.6: at each output node alpha_t = angle between x and the
+// by docs/physics.md §10.2: at each output node alpha_t = angle between x and the
 // flow, phi_a = atan2(sin b, sin a cos b); CX = -CA(alpha_t), CY = -CN sin phi,
 // CZ = -CN cos phi, Cl = Cl(alpha_t), Cm = Cm_t cos phi, Cn = -Cm_t sin phi,
 // with CA = -CX, CN = -CZ, Cm_t = Cm of the sweep, interpolated linearly in

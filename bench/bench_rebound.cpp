@@ -113,7 +113,7 @@ enum Surface : std::int32_t { kDeck = 0, kTower = 1, kVehicle = 2 };
 
 // The deck rebounds (generic e = 0.5, Coulomb mu = 0.3), the tower rebounds
 // (Thornton, S355 on S355: E = 210 GPa, nu = 0.3, rho = 7850, p_y = 1.6 Y,
-// PHYSICS.md §5.3), the vehicle absorbs.
+// docs/verification.md §9), the vehicle absorbs.
 const Facility& Pad() {
   static const Facility pad = [] {
     ReboundOptions deck_opt;

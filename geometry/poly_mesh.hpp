@@ -1,5 +1,5 @@
 // An unstructured polyhedral mesh as faces with owner/neighbour cells (Loci
-// .vog, FORMATS.md §2.4): the right-hand normal of a face's node order points
+// .vog, docs/field_formats.md §2.1): the right-hand normal of a face's node order points
 // out of cell cl and into cell cr; boundary faces have cr = -tag.
 #pragma once
 
@@ -29,7 +29,7 @@ namespace dtraj {
 
 // Area vector of face f (right-hand normal of its node order, magnitude =
 // area), by a triangle fan about the face's node centroid, so non-planar
-// quads are handled (FORMATS.md §2.4). Also returns that centroid.
+// quads are handled (docs/field_formats.md §2.1). Also returns that centroid.
 Vec3d FaceAreaVector(const PolyMesh& m, std::size_t f, Vec3d* centroid_W = nullptr);
 
 // Closure and volume of every cell: V_c = sum_f (x_f . A_f)/3 over outward
@@ -40,7 +40,7 @@ struct CellMetrics {
 };
 CellMetrics ComputeCellMetrics(const PolyMesh& m);
 
-// Loci's overset blanking (FORMATS.md §2.6, §2.9; not Plot3D's convention):
+// Loci's overset blanking (docs/field_formats.md §2.2; not Plot3D's convention):
 // a cell is blanked when every one of its nodes has iblank >= this.
 constexpr std::uint8_t kLociBlankedIblank = 2;
 

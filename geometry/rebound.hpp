@@ -1,16 +1,16 @@
-// Rebound models (PHYSICS.md §5): what a body's velocity and rates become when
+// Rebound models (docs/physics.md §8): what a body's velocity and rates become when
 // it strikes a rebound surface.
 //
 // Orientation is ignored, as in LODTA: at contact the body is a point mass, and
 // the model maps the incoming velocity v_W to the outgoing one by
 //   * the normal part:      v_n' = -e v_n, with e = e_n (generic) or Thornton's
-//                           elastic-perfectly-plastic e(|v_n|) (§5.1, §5.2);
+//                           elastic-perfectly-plastic e(|v_n|) (docs/physics.md §8.3);
 //   * the tangential part:  kept, scaled by a tangential restitution e_t, or
 //                           reduced by Coulomb friction (never reversed);
 //   * the body rates:       kept, zeroed or scaled by a factor.
 // A bounce whose outgoing normal speed is below v_rest ends the body "at rest".
 //
-// RigidBodyImpulse (§5.5) is the rigid-body alternative for later: an impulse at
+// RigidBodyImpulse (docs/physics.md §8.4) is the rigid-body alternative for later: an impulse at
 // a contact point off the centre of mass, with stick/slide Coulomb friction.
 //
 // Set-up (MakeGenericRebound, MakeThorntonRebound, ThorntonYieldVelocity) checks
@@ -65,9 +65,9 @@ struct ReboundOptions {
 };
 
 // Materials of a Thornton contact: the body (a sphere, for the derivation) on a
-// massive flat surface, so rho* = rho_body (PHYSICS.md §5.1). p_y, the mean
+// massive flat surface, so rho* = rho_body (docs/physics.md §8.3). p_y, the mean
 // contact pressure at first yield, is 1.6 Y by default (von Mises, nu ~ 0.3);
-// p_y is the calibration parameter (§5.4: fit p_y, not Y, to rebound data, and
+// p_y is the calibration parameter (docs/physics.md §8.3: fit p_y, not Y, to rebound data, and
 // expect p_y = 1.6 Y_static to under-predict e for mild steel at m/s speeds).
 struct ThorntonMaterials {
   double E_body_Pa = 0.0;        // Young's modulus of the body [Pa], > 0
@@ -86,7 +86,7 @@ struct ReboundModel {
   double e_n = 1.0;               // generic: normal restitution, in [0, 1]
   ThorntonMaterials thornton;     // Thornton: the materials as given
   double p_y_Pa = 0.0;            // Thornton: the yield pressure used (p_y or 1.6 Y) [Pa]
-  double v_yield_m_s = 0.0;       // Thornton: V_y of §5.1 [m/s], > 0
+  double v_yield_m_s = 0.0;       // Thornton: V_y of docs/physics.md §8.3 [m/s], > 0
   TangentialModel tangential;
   double v_rest_m_s = 0.05;       // [m/s]
   RateModel rates;
@@ -96,13 +96,13 @@ struct ReboundModel {
 // mu, v_rest or the rate factor is out of range or not finite.
 ReboundModel MakeGenericRebound(double e_n, const ReboundOptions& options = {});
 
-// Thornton model: V_y from the materials (§5.1, rho* = rho_body), e(V) of §5.2.
+// Thornton model: V_y from the materials (rho* = rho_body), e(V) of Thornton (docs/physics.md §8.3).
 // @throws std::invalid_argument on a non-positive or non-finite modulus,
 // density or yield pressure (neither Y nor p_y given), a Poisson's ratio
 // outside (-1, 0.5], or the options as for MakeGenericRebound.
 ReboundModel MakeThorntonRebound(const ThorntonMaterials& materials, const ReboundOptions& options = {});
 
-// Yield velocity of PHYSICS.md §5.1 [m/s]:
+// Yield velocity of docs/physics.md §8.3 [m/s]:
 //   1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2,
 //   V_y = sqrt(pi^4/40) sqrt(p_y^5 / (E*^4 rho*)),
 // evaluated as (pi^2/sqrt(40)) (p_y/E*)^2 sqrt(p_y/rho*). V_y is a relative
@@ -114,7 +114,7 @@ double ThorntonYieldVelocity(double E1_Pa, double nu1, double E2_Pa, double nu2,
 // --- lane kernels ---------------------------------------------------------------
 
 // Thornton's coefficient of restitution at normal approach speed `speed` [m/s]
-// for yield velocity V_y > 0 (PHYSICS.md §5.2), r = V_y / V:
+// for yield velocity V_y > 0 (docs/physics.md §8.3), r = V_y / V:
 //   e = 1                                                       (V <= V_y)
 //   e = sqrt(6 sqrt3 / 5) sqrt(1 - r^2/6) [r / (r + 2 sqrt(6/5 - r^2/5))]^(1/4)
 // written with s = 6 - r^2 (so 1 - r^2/6 = s/6, 6/5 - r^2/5 = s/5) and the
@@ -153,7 +153,7 @@ struct ReboundResult {
   MaskOf<V> hit;       // the lane bounced (v.n < 0); same as normal_speed > 0
 };
 
-// Point-mass rebound of PHYSICS.md §5 at a surface with unit normal n_W pointing
+// Point-mass rebound of docs/physics.md §8 at a surface with unit normal n_W pointing
 // toward the side the body comes from. Lanes with v_W . n_W >= 0 (leaving or
 // grazing the surface; also NaN lanes) are returned unchanged. On the others,
 // with v_n = v.n < 0, v_t = v - v_n n and e = e(|v_n|):
@@ -206,7 +206,7 @@ DTRAJ_HD ReboundResult<V> Rebound(const ReboundModel& m, const Vec3<V>& v_W, con
   return out;
 }
 
-// --- rigid-body impulse (PHYSICS.md §5.5) ---------------------------------------
+// --- rigid-body impulse (docs/physics.md §8.4) ---------------------------------------
 
 template <class V>
 struct RigidImpulseResult {
@@ -230,7 +230,7 @@ DTRAJ_HD Vec3<V> ApplyK(const V& inv_m, const Mat3<V>& I_inv_W, const Vec3<V>& r
 
 // Rigid-body impulse with Coulomb friction at a contact point r_W (from the
 // centre of mass, in W) against a surface with unit normal n_W pointing out of
-// the surface into the body, PHYSICS.md §5.5:
+// the surface into the body, docs/physics.md §8.4:
 //   v_c = v + w x r, v_n = v_c.n; no impulse where v_n >= 0;
 //   1. stick trial J = K^-1 (-v_c - e v_n n), accepted if |J_t| <= mu J_n;
 //   2. else slide along t = v_t/|v_t|: d = n - mu t, J = -(1+e) v_n / (n.K d) d
@@ -238,7 +238,7 @@ DTRAJ_HD Vec3<V> ApplyK(const V& inv_m, const Mat3<V>& I_inv_W, const Vec3<V>& r
 //   3. where n.K d <= 0 (an eccentric contact with large mu: sliding would need
 //      a negative normal impulse, the impulsive Painlevé case) the stick
 //      impulse of 1. is applied instead and the lane is marked `jammed`; this
-//      fallback is ours, not §5.5's, and exceeds the friction cone;
+//      fallback is dtraj's own (docs/physics.md §8.4) and exceeds the friction cone;
 //   v' = v + J/m,  w' = w + I_W^-1 (r x J).
 // Both branches leave the contact with v_c'.n = -e v_n. e is the normal
 // restitution for this lane (e.g. RestitutionOf(model, -v_n)); w_W is the

@@ -173,7 +173,7 @@ bool StructuredField::Walk(const Vec3d& p, int block, std::int64_t cell, const s
   return false;
 }
 
-// Every cell whose box contains p, by the §1.6 preference.
+// Every cell whose box contains p, by the preference of docs/field_formats.md §1.4.
 bool StructuredField::Search(const Vec3d& p, StructuredLocation* loc) const {
   bool found = false;
   bool best_fringe = true;

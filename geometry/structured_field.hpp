@@ -6,7 +6,7 @@
 // interpolation weights, so a field linear in x is reproduced exactly); when
 // the walk leaves the block or does not settle, a global search through a
 // box tree over all cells. Among the cells of all blocks that contain a
-// point the policy of FORMATS.md §1.6 picks one: hidden cells (a corner with
+// point the policy of docs/field_formats.md §1.4 picks one: hidden cells (a corner with
 // iblank 0) are never served, cells without fringe corners are preferred,
 // then the smallest cell. Cells that overlap no other block's cells are
 // served straight from the walk.

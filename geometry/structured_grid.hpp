@@ -1,5 +1,5 @@
 // A curvilinear structured grid block (Plot3D): node positions in the world
-// frame W and the optional iblank (FORMATS.md §1.6).
+// frame W and the optional iblank (docs/field_formats.md §1.4).
 #pragma once
 
 #include <cstddef>

@@ -9,7 +9,7 @@
 // (the mean of linear values is the value at the mean point).
 //
 // Point location: a walk from the body's last cell across the face whose
-// plane the point violates most (FORMATS.md §2.4); when the walk reaches the
+// plane the point violates most (docs/field_formats.md §2.1); when the walk reaches the
 // boundary or does not settle, a box-tree search over all cells. The test
 // against a cell is cheap where it can be: each face has a mean plane and a
 // warp (how far its nodes stray from that plane), and a point farther than

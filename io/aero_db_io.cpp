@@ -808,7 +808,7 @@ std::string DescribeAeroDatabase(const AeroDatabase& db) {
       s += "  WARN beta covers " + range + " deg only, not -90 .. 90 deg: lookups outside are out-of-table\n";
     }
   }
-  // At |beta| = 90 deg alpha is undefined (PHYSICS.md §2.1), so a table row
+  // At |beta| = 90 deg alpha is undefined (docs/conventions.md §6), so a table row
   // there must not vary with alpha. Largest spread over alpha, any Mach.
   constexpr double kAlphaIndependenceTol = 1e-9;
   bool any_pole = false;
@@ -838,7 +838,7 @@ std::string DescribeAeroDatabase(const AeroDatabase& db) {
          "\n";
   }
   if (!any_pole) s += "  SKIP alpha-independence: no beta = +-90 deg ordinate\n";
-  // Clp, Cmq, Cnr damp (PHYSICS.md §2.3); a positive value feeds rotation.
+  // Clp, Cmq, Cnr damp (docs/physics.md §2.3); a positive value feeds rotation.
   for (int i : {kClp, kCmq, kCnr}) {
     const CoefficientData& c = db.damping[static_cast<std::size_t>(i)];
     if (!c.present) continue;

@@ -1,5 +1,5 @@
 // Small HDF5 helpers for the readers (Loci .vog and output/ store files,
-// FORMATS.md §2): RAII ids, suppression of HDF5's own error-stack printing,
+// docs/field_formats.md §2): RAII ids, suppression of HDF5's own error-stack printing,
 // and reads that go through HDF5's type conversion into native types
 // (integers of any width and byte order, float32 or float64, compound members
 // by name), never a memcpy of raw file bytes. Every failure throws one

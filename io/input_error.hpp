@@ -1,5 +1,5 @@
 // The one exception type for bad input files in dtraj. Every reader throws it
-// at load time (kernels never throw, DESIGN.md §4), so callers can catch one
+// at load time (kernels never throw: they set per-lane status codes), so callers can catch one
 // type and show the user where the file is wrong and what was expected.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Loci / Loci-CHEM output/ directory reader (FORMATS.md §2.6-2.7, §2.9).
+// Loci / Loci-CHEM output/ directory reader (docs/field_formats.md §2.2, §2.2).
 #include <algorithm>
 #include <cctype>
 #include <cmath>

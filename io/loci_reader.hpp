@@ -1,4 +1,4 @@
-// Loci / Loci-CHEM inputs (FORMATS.md §2): .vog grids (HDF5) with every cell
+// Loci / Loci-CHEM inputs (docs/field_formats.md §2): .vog grids (HDF5) with every cell
 // shape through its faces and boundary names by Ident, and the CHEM output/
 // directory (nodal r, t, pg, a, v plus Pambient; grid_pos; topo). Errors throw
 // InputError naming the file, the dataset or cluster, and what was wrong.
@@ -43,7 +43,7 @@ struct VogGrid {
 };
 
 // Reads and validates a .vog (cluster codec checks, closure and positive
-// volumes, §2.3-2.4). Throws InputError "PATH: ..." naming the dataset, or the
+// volumes, §2.1). Throws InputError "PATH: ..." naming the dataset, or the
 // cluster and byte, or the cell; HDF5's own error printing is suppressed and a
 // file HDF5 refuses (e.g. an unfinished write) is reported with the reason.
 VogGrid ReadVog(const std::string& path);

@@ -1,4 +1,4 @@
-// Loci .vog grid reader (FORMATS.md §2.2-2.5) and the `dtraj field info` text.
+// Loci .vog grid reader (docs/field_formats.md §2.1) and the `dtraj field info` text.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -15,13 +15,13 @@
 namespace dtraj {
 namespace {
 
-// Real files close to 2e-15 (FORMATS.md §4); anything above this is a broken cell.
+// Real files close to 2e-15 (docs/field_formats.md §3); anything above this is a broken cell.
 constexpr double kClosureTol = 1e-12;
 
-// --- cluster codec (§2.3) -----------------------------------------------------------
+// --- cluster codec (§2.1) -----------------------------------------------------------
 
 // Decodes the concatenated clusters into `mesh` (face2node, cl, cr), with
-// every reader check of §2.3. Errors name the cluster and the byte.
+// every reader check of §2.1. Errors name the cluster and the byte.
 class ClusterDecoder {
  public:
   ClusterDecoder(const h5::File& f, std::int64_t num_nodes, std::int64_t num_cells, PolyMesh* mesh,
@@ -315,7 +315,7 @@ VogGrid ReadVog(const std::string& path) {
     }
   }
 
-  // closure and positive volume of every cell (§2.4)
+  // closure and positive volume of every cell (§2.1)
   const CellMetrics cm = ComputeCellMetrics(m);
   std::int64_t bad_closure = 0, bad_volume = 0;
   std::int32_t first_closure = -1, first_volume = -1;
@@ -351,7 +351,7 @@ VogGrid ReadVog(const std::string& path) {
     }
   }
 
-  // boundary names: the surface_info group whose @Ident equals the tag (§2.5)
+  // boundary names: the surface_info group whose @Ident equals the tag (§2.1)
   std::map<std::int32_t, std::string> names;
   if (f.IsGroup("/surface_info")) {
     for (const std::string& name : f.Children("/surface_info")) {

@@ -1,4 +1,4 @@
-// The Plot3D ASCII tokenizer (FORMATS.md §1.2): whitespace and commas
+// The Plot3D ASCII tokenizer (docs/field_formats.md §1.2): whitespace and commas
 // separate, `r*v` repeats, D exponents, and strict literals: a token that
 // does not parse completely is an error, never a guess.
 #include <algorithm>

@@ -1,5 +1,5 @@
 // The byte and record layer of the Plot3D reader and the grid layout
-// detection of FORMATS.md §1.7: enumerate every Fortran, C and ASCII layout,
+// detection of docs/field_formats.md §1.3: enumerate every Fortran, C and ASCII layout,
 // keep those that explain every byte, filter by the user's hints, and accept
 // only a single survivor. Anything else is reported with the evidence.
 #include "io/plot3d_detect.hpp"
@@ -17,7 +17,7 @@
 namespace dtraj::plot3d {
 namespace {
 
-constexpr std::int64_t kMaxGrids = 100000;            // §1.7 step 4
+constexpr std::int64_t kMaxGrids = 100000;            // §1.3 step 3
 constexpr std::size_t kMaxRecords = std::size_t{1} << 22;  // far above any real PLANES file
 constexpr double kMaxAbsCoordinate = 1e30;
 constexpr std::int32_t kMaxAbsIblank = 1000000;
@@ -375,7 +375,7 @@ bool WidthToLayout(std::int64_t b, int ndim, Plot3dLayout* l) {
   return false;
 }
 
-// the Fortran layouts a closed record chain admits (§1.7 step 3)
+// the Fortran layouts a closed record chain admits (§1.3 step 2)
 void ClassifyChain(const Bytes& bytes, const Walk& w, ByteOrder order, int m, std::vector<Candidate>* out) {
   const std::vector<Record>& r = w.records;
   for (bool multi : {true, false}) {
@@ -452,7 +452,7 @@ std::string LengthsText(const Walk& w) {
   return s;
 }
 
-// §1.7 step 4: C candidates whose predicted size equals the file size
+// §1.3 step 3: C candidates whose predicted size equals the file size
 void CCandidates(const std::string& path, const Bytes& bytes, std::vector<Candidate>* out) {
   const auto size = static_cast<std::int64_t>(bytes.size());
   for (ByteOrder order : {ByteOrder::kLittle, ByteOrder::kBig}) {
@@ -502,7 +502,7 @@ void CCandidates(const std::string& path, const Bytes& bytes, std::vector<Candid
   }
 }
 
-// §1.7 step 2: ASCII candidates whose predicted token count is the actual one
+// §1.3 step 1: ASCII candidates whose predicted token count is the actual one
 void TextCandidates(const std::string& path, const std::vector<Token>& tokens, std::vector<Candidate>* out,
                     std::string* first_error) {
   const std::int64_t total = CountValues(tokens);

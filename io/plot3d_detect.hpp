@@ -1,6 +1,6 @@
 // Internals of the Plot3D reader (io/plot3d_reader.hpp), shared by its three
 // sources: the byte and record layer and the grid layout detection of
-// FORMATS.md §1.7 (plot3d_detect.cpp), the ASCII tokenizer (plot3d_ascii.cpp)
+// docs/field_formats.md §1.3 (plot3d_detect.cpp), the ASCII tokenizer (plot3d_ascii.cpp)
 // and the readers (plot3d_reader.cpp). Not a public API.
 #pragma once
 
@@ -141,11 +141,11 @@ struct DetectedGrid {
   std::vector<StructuredBlock> blocks;
   std::vector<std::string> warnings;
 };
-// §1.7: the single layout that explains every byte, filtered by hints.
+// §1.3: the single layout that explains every byte, filtered by hints.
 // Throws InputError with AMBIGUOUS / UNRECOGNISED and the evidence.
 DetectedGrid DetectAndReadGrid(const std::string& path, const Bytes& bytes, const Plot3dHints& hints);
 
-// The plausibility filter of §1.7 step 5; returns "" or the reason.
+// The plausibility filter of §1.3 step 3; returns "" or the reason.
 std::string Implausible(const std::vector<StructuredBlock>& blocks);
 
 }  // namespace dtraj::plot3d

@@ -1,5 +1,5 @@
-// Plot3D grid, Q (standard and OVERFLOW) and function files (FORMATS.md
-// §1.2–1.4), the conversion of nondimensional Q to a dimensional gas state
+// Plot3D grid, Q (standard and OVERFLOW) and function files
+// (docs/field_formats.md §1.2), the conversion of nondimensional Q to a dimensional gas state
 // with its free-stream sanity check (§1.5), the ParaView meta file and the
 // text of `dtraj field info`. Layout detection lives in plot3d_detect.cpp.
 #include "io/plot3d_reader.hpp"

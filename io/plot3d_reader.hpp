@@ -1,6 +1,6 @@
 // Plot3D grid, solution (Q, standard and OVERFLOW) and function files in every
-// variant of FORMATS.md §1, with an auto-detection that must explain the whole
-// file (§1.7) and reports ambiguity instead of guessing. User hints filter the
+// variant of docs/field_formats.md §1, with an auto-detection that must explain the whole
+// file (§1.3) and reports ambiguity instead of guessing. User hints filter the
 // candidates; they never skip validation. Errors throw InputError naming the
 // file, the record or byte offset, and what was expected.
 #pragma once
@@ -73,7 +73,7 @@ struct Plot3dQBlock {
 struct Plot3dSolution {
   std::string path;
   Plot3dLayout layout;       // real_bytes re-derived for this file
-  bool overflow = false;     // OVERFLOW Q variant (§1.3)
+  bool overflow = false;     // OVERFLOW Q variant (§1.2)
   int nq = 0, nqc = 0;       // OVERFLOW only: NQ and NQC from the dimensions record
   int ndim = 3;
   std::vector<Plot3dQBlock> blocks;
@@ -99,7 +99,7 @@ Plot3dGrid ReadPlot3dGrid(const std::string& path, const Plot3dHints& hints = {}
 Plot3dSolution ReadPlot3dSolution(const std::string& path, const Plot3dGrid& grid);
 Plot3dFunction ReadPlot3dFunction(const std::string& path, const Plot3dGrid& grid);
 
-// How nondimensional Q relates to the dimensional state (FORMATS.md §1.5).
+// How nondimensional Q relates to the dimensional state (docs/field_formats.md §1.5).
 enum class QScaling { kSpeedOfSound, kFreeStreamVelocity };
 
 // Where the user knows the flow is undisturbed, for the free-stream check
@@ -164,7 +164,7 @@ Plot3dMeta ReadPlot3dMeta(const std::string& path);
 bool IsPlot3dMetaFile(const std::string& path);
 
 // The Mach number a Q block header states: OVERFLOW FSMACH if non-zero, else
-// REFMACH / fsmach (§1.3).
+// REFMACH / fsmach (§1.2).
 double HeaderMach(const Plot3dQBlock& b);
 
 // The text of `dtraj field info` for a grid and its solution/function files:

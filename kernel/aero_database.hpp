@@ -1,7 +1,7 @@
 // Aerodynamic coefficient database of one debris shape, as loaded from a file
 // (io/aero_db_io.hpp) or built by a tool (kernel/aero_sphere.hpp).
 //
-// Conventions (DESIGN.md §3, PHYSICS.md §2): body axes x forward, y right,
+// Conventions (docs/conventions.md §7-8, docs/physics.md §2): body axes x forward, y right,
 // z down; F_B = qbar S (CX, CY, CZ); M_B = qbar S L (Cl, Cm, Cn) about the
 // reference point; damping Cl += Clp p^ + Clr r^, Cm += Cmq q^,
 // Cn += Cnr r^ + Cnp p^ with p^ = p L / (2 V).

@@ -1,4 +1,4 @@
-// Aerodynamic loads on one body from its air-relative motion (PHYSICS.md §2).
+// Aerodynamic loads on one body from its air-relative motion (docs/physics.md §2).
 #pragma once
 
 #include "kernel/aero_table.hpp"

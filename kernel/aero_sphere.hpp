@@ -1,5 +1,5 @@
 // Aero database of a sphere from a drag curve CD(M), and the closed-form
-// sphere drag correlation of PHYSICS.md §8.3.
+// sphere drag correlation of docs/physics.md §10.4.
 #pragma once
 
 #include <string>
@@ -10,8 +10,8 @@
 namespace dtraj {
 
 // A sphere feels drag along the air-relative velocity whatever its attitude:
-// C = -CD(M) x_w with x_w = (cos a cos b, sin b, sin a cos b) (PHYSICS.md
-// §2.2), so CX = -CD cos a cos b, CY = -CD sin b, CZ = -CD sin a cos b, the
+// C = -CD(M) x_w with x_w = (cos a cos b, sin b, sin a cos b)
+// (docs/conventions.md §7), so CX = -CD cos a cos b, CY = -CD sin b, CZ = -CD sin a cos b, the
 // moments are 0 and there is no damping.
 //
 // alpha runs over [-180, 180] deg and beta over [-90, 90] deg in the given
@@ -25,7 +25,7 @@ AeroDatabase MakeSphereDatabase(const std::vector<double>& mach, const std::vect
                                 double beta_step_deg, std::string provenance);
 
 // Sphere CD(M) on the reference area pi R^2, the closed-form correlation of
-// PHYSICS.md §8.3 (attribution unverified; the table of §8.1 pins it):
+// docs/physics.md §10.4 (attribution unverified; tests/kernel/aero_sphere_test.cpp pins its values):
 // 0.45 M^2 + 0.424 for M <= 0.722, else
 // 2.1 exp(-1.2 (M + 0.35)) - 8.9 exp(-2.2 (M + 0.35)) + 0.92.
 double SphereCdCorrelation(double mach);

@@ -1,4 +1,4 @@
-// US Standard Atmosphere 1976, -5 km .. 86 km geometric altitude (PHYSICS.md §6),
+// US Standard Atmosphere 1976, -5 km .. 86 km geometric altitude (docs/physics.md §3),
 // as a lane kernel: the same source serves V = double and every SIMD lane type.
 //
 // The model is the seven-layer piecewise-linear molecular-scale temperature
@@ -38,7 +38,7 @@ inline constexpr double kUs76MaxAltitude_m = 86000.0;
 
 namespace us76 {
 
-// --- constants of the standard (PHYSICS.md §6) --------------------------------
+// --- constants of the standard (docs/physics.md §3) --------------------------------
 inline constexpr double kRstar = 8.31432;      // universal gas constant as US76 defines it [J/(mol K)] (not CODATA)
 inline constexpr double kM0 = 28.9644e-3;      // sea-level mean molar mass [kg/mol]
 inline constexpr double kG0 = kStandardGravity;  // g0 [m/s^2]

@@ -5,7 +5,7 @@
 
 namespace dtraj {
 
-// State of one body (or one lane of bodies): r_W, v_W, q_WB, w_B (DESIGN.md §3).
+// State of one body (or one lane of bodies): r_W, v_W, q_WB, w_B (docs/conventions.md §3).
 // Stored flat so that integrators combine stages with one loop.
 template <class V>
 struct BodyState {
@@ -41,7 +41,7 @@ DTRAJ_HD MaskOf<V> AllFinite(const BodyState<V>& x) {
   return ok;
 }
 
-// Renormalise the attitude after a step (RK4 keeps its order: PHYSICS.md §1).
+// Renormalise the attitude after a step (RK4 keeps its order: docs/physics.md §1).
 template <class V>
 DTRAJ_HD void NormalizeAttitude(BodyState<V>* x) {
   x->set_q_WB(Normalized(x->q_WB()));

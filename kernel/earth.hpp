@@ -1,4 +1,4 @@
-// The optional Earth model (PHYSICS.md §1, §7; issue 7): a WGS-84 ellipsoid
+// The optional Earth model (docs/physics.md §1, §4.2; issue 7): a WGS-84 ellipsoid
 // or a round Earth, rotating or not, with inverse-square or J2 gravitation,
 // and the world frame W anchored on it. The default is the flat Earth of
 // kernel/environment.hpp, which this model leaves bitwise unchanged.
@@ -15,9 +15,9 @@
 //         y_W = z_W x x_W = sin(alpha) north - cos(alpha) east.
 //       alpha = 90 deg gives W = east-north-up at A; alpha = 0 gives x_W
 //       north, y_W west. The yaw (3-2-1, relative to local NED at A) of a
-//       body whose x axis is x_W is alpha. z_W is up as DESIGN.md §3 fixes.
+//       body whose x axis is x_W is alpha. z_W is up as docs/conventions.md §2 fixes.
 //   N   local geodetic north-east-down at a point (the level frame L of
-//       DESIGN.md §3 when the Earth model is on).
+//       docs/conventions.md §2 when the Earth model is on).
 // A point on the normal through A at distance h above A has geodetic
 // latitude and longitude those of A and height h_A + h exactly.
 //
@@ -41,7 +41,7 @@ inline constexpr double kWgs84Omega_radps = 7.292115e-5;       // Earth rate [ra
 inline constexpr double kWgs84Gm_m3ps2 = 3.986004418e14;       // GM [m^3/s^2]
 inline constexpr double kWgs84J2 = 1.08262982e-3;              // J2 (issue 7; TR8350.2: 1.08262982131e-3)
 inline constexpr double kRoundEarthRadius_m = 6371007.1809;    // round-Earth radius of the check cases [m]
-// Somigliana normal gravity of WGS-84 (PHYSICS.md §7), for reference values.
+// Somigliana normal gravity of WGS-84 (docs/physics.md §4.2), for reference values.
 inline constexpr double kWgs84GammaE_mps2 = 9.7803253359;      // at the equator [m/s^2]
 inline constexpr double kWgs84SomiglianaK = 0.00193185265241;  // k = b gamma_p / (a gamma_e) - 1
 inline constexpr double kWgs84M = 0.00344978650684;            // m = omega^2 a^2 b / GM
@@ -231,7 +231,7 @@ DTRAJ_HD Mat3<V> NedAxesW(const EarthModel& e, const GeodeticPoint<V>& g) {
 }
 
 // Gravitation (no centrifugal term) at p_W, in W: inverse-square, or with J2
-// (PHYSICS.md §7), evaluated in W with z = r . k the polar component:
+// (docs/physics.md §4.2), evaluated in W with z = r . k the polar component:
 //   g = -GM/r^3 [ (1 + 1.5 J2 (a/r)^2 (1 - 5 z^2/r^2)) r + 3 J2 (a/r)^2 z k ].
 template <class V>
 DTRAJ_HD Vec3<V> EarthGravitationW(const EarthModel& e, const Vec3<V>& p_W) {
@@ -261,7 +261,7 @@ DTRAJ_HD Vec3<V> FrameAccelerationW(const EarthModel& e, const Vec3<V>& p_W, con
 
 // --- scalar helpers for set-up, I/O and oracles (not lane kernels) -------------
 
-// Geodetic -> ECEF (PHYSICS.md §7), evaluated in long double, rounded once [m].
+// Geodetic -> ECEF (docs/physics.md §4.2), evaluated in long double, rounded once [m].
 Vec3d EcefFromGeodetic(const EarthModel& e, const Geodetic& g);
 // ECEF -> geodetic, evaluated in long double (Bowring, converged), rounded
 // once: the angles are within an ulp of the exact ones.
@@ -269,8 +269,8 @@ Geodetic GeodeticFromEcef(const EarthModel& e, const Vec3d& r_E);
 // Geodetic coordinates of a point of W, and back.
 Geodetic GeodeticFromWorld(const EarthModel& e, const Vec3d& p_W);
 Vec3d WorldFromGeodetic(const EarthModel& e, const Geodetic& g);
-// q_WN: the local geodetic NED frame at p_W (the level frame L of DESIGN.md
-// §3 with the Earth model). Euler angles relative to NED: q_NB = q_WN* q_WB.
+// q_WN: the local geodetic NED frame at p_W (the level frame L of
+// docs/conventions.md §2 with the Earth model). Euler angles relative to NED: q_NB = q_WN* q_WB.
 Quatd NedFrameAt(const EarthModel& e, const Vec3d& p_W);
 // The Earth rate (E relative to inertial space) in W; 0 when not rotating [rad/s].
 inline Vec3d EarthRateW(const EarthModel& e) { return e.w_IE_W; }
@@ -287,7 +287,7 @@ struct InertialState {
 InertialState InertialFromWorld(const EarthModel& e, double t_s, const Vec3d& p_W, const Vec3d& v_W);
 
 // Somigliana's normal gravity of WGS-84 at geodetic latitude lat and height
-// h (PHYSICS.md §7, with the second-order height correction) [m/s^2].
+// h (docs/physics.md §4.2, with the second-order height correction) [m/s^2].
 double SomiglianaGravity(double lat_rad, double h_m);
 
 }  // namespace dtraj

@@ -1,5 +1,5 @@
 // Ambient environment without CFD: atmosphere, wind and gravity models, all
-// lane-generic (PHYSICS.md §6, §7). A CFD field, where the case has one,
+// lane-generic (docs/physics.md §3-5). A CFD field, where the case has one,
 // overrides the ambient air inside its domain (kernel/flow_field.hpp).
 // With the optional Earth model (kernel/earth.hpp, Environment::earth on),
 // altitude is the geodetic height, gravity is the model's gravitation, and W
@@ -169,7 +169,7 @@ DTRAJ_HD Vec3<V> GravityAt(const Environment& env, const Vec3<V>& p_W) {
   return (ratio * ratio) * g0;
 }
 
-// q_WL: the level frame L of DESIGN.md §3 at p_W (for Euler angles): from
+// q_WL: the level frame L of docs/conventions.md §2 at p_W (for Euler angles): from
 // the gravity vector on the flat Earth (the same everywhere), local geodetic
 // NED with the Earth model. Set-up and output code only.
 inline Quatd LevelFrameAt(const Environment& env, const Vec3d& p_W) {

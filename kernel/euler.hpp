@@ -1,4 +1,4 @@
-// Frames and Euler angles for input and output (PHYSICS.md §1). Not lane
+// Frames and Euler angles for input and output (docs/conventions.md §4). Not lane
 // kernels: attitudes are converted at the I/O boundary only.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Lane-generic unit quaternion, scalar first, Hamilton product (PHYSICS.md §1).
+// Lane-generic unit quaternion, scalar first, Hamilton product (docs/conventions.md §3).
 // q_WB maps body vectors to world vectors: v_W = q (x) (0, v_B) (x) q*.
 #pragma once
 
@@ -28,7 +28,7 @@ DTRAJ_HD Quat<V> Normalized(const Quat<V>& q) {
   return {q.w * inv, q.x * inv, q.y * inv, q.z * inv};
 }
 
-// Rotation matrix R(q) of PHYSICS.md §1 (exact for unit q).
+// Rotation matrix R(q) of docs/conventions.md §3 (exact for unit q).
 template <class V>
 DTRAJ_HD Mat3<V> ToMatrix(const Quat<V>& q) {
   const V two(2.0), one(1.0);

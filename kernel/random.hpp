@@ -1,4 +1,4 @@
-// Counter-based random numbers for reproducible ensembles (DESIGN.md §4).
+// Counter-based random numbers for reproducible ensembles (docs/case_format.md, "Reproducibility").
 //
 // Philox4x32-10 (Salmon, Moraes, Dror and Shaw, "Parallel random numbers: as
 // easy as 1, 2, 3", SC 2011; the Random123 library) maps a 128-bit counter and

@@ -1,4 +1,4 @@
-// Equations of motion of one debris body (PHYSICS.md §1), lane-generic: the
+// Equations of motion of one debris body (docs/physics.md §1), lane-generic: the
 // single source of the per-body physics for the scalar and batch paths.
 #pragma once
 
@@ -40,7 +40,7 @@ DTRAJ_HD Vec3<V> AngularAcceleration(const BodyParams<V>& b, bool diagonal, cons
 
 // Time derivative of the body state. `eval` receives the aero quantities.
 // With a rotating Earth model (earth.rotating; W is Earth-fixed, w_B stays
-// relative to inertial space, PHYSICS.md §1):
+// relative to inertial space, docs/physics.md §1):
 //   v_dot = R F_B/m + g - 2 w_E x v_W - w_E x (w_E x r_E)
 //   q_dot = 1/2 q (x) (0, w_B - R^T w_E)   (= 1/2 q (x) (0, w_B) - 1/2 (0, w_E) (x) q)
 //   aero rates (p, q, r)_air = w_B - R^T (w_air + w_E)

@@ -1,7 +1,7 @@
 // A cylinder database and trajectories flown with it, for the estimation
 // tests (tests/aero/estimate_test.cpp, tests/app/aero_estimate_cli_test.cpp):
 // analytic modified-Newtonian loads of a right circular cylinder as a beta = 0
-// alpha sweep, expanded by rotational symmetry (PHYSICS.md §2.6), flown by the
+// alpha sweep, expanded by rotational symmetry (docs/physics.md §10.2), flown by the
 // scalar reference driver with a fine fixed-step RK4 history.
 #pragma once
 

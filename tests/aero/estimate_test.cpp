@@ -161,7 +161,7 @@ TEST_CASE("aero estimate: cylinder trajectories give back the table's CA, CN, Cm
   const SlopeJumps k_force[3] = {jumps([&](std::size_t n) { return AeroDatabase::At(st[kCX], n); }),
                                  jumps([&](std::size_t n) { return AeroDatabase::At(st[kCY], n); }),
                                  jumps([&](std::size_t n) { return AeroDatabase::At(st[kCZ], n); })};
-  // moments about the CM: Cm + dx CZ / L, Cn - dx CY / L (PHYSICS.md 2.4, ref - cm = (-dx, 0, 0))
+  // moments about the CM: Cm + dx CZ / L, Cn - dx CY / L (docs/conventions.md §9, ref - cm = (-dx, 0, 0))
   const SlopeJumps k_moment[2] = {
       jumps([&](std::size_t n) { return AeroDatabase::At(st[kCm], n) + dx * AeroDatabase::At(st[kCZ], n) / L; }),
       jumps([&](std::size_t n) { return AeroDatabase::At(st[kCn], n) - dx * AeroDatabase::At(st[kCY], n) / L; })};

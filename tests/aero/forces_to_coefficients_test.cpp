@@ -1,5 +1,5 @@
 // Forces and moments to coefficients (aero/forces_to_coefficients.hpp): axis
-// conventions, dynamic pressure, moment reference point (PHYSICS.md §2.4),
+// conventions, dynamic pressure, moment reference point (docs/conventions.md §9),
 // and the located errors of the CFD CSV reader.
 #include <doctest/doctest.h>
 
@@ -11,7 +11,7 @@
 
 namespace dtraj::test {
 
-TEST_CASE("aero forces: reference-point transfer equals the cross product (PHYSICS.md 2.4)") {
+TEST_CASE("aero forces: reference-point transfer equals the cross product (docs/conventions.md §9)") {
   const std::array<double, 6> c = {-0.7, 0.2, -0.4, 0.03, -0.05, 0.02};
   const Vec3d d{0.3, -0.1, 0.05};
   const double L = 0.5;

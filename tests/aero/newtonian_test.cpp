@@ -1,5 +1,5 @@
 // Modified Newtonian panel method (aero/newtonian.hpp) against the exact
-// cases of PHYSICS.md §2.7 with classical Newtonian Cp_max = 2, and Cp_max(M)
+// cases of docs/physics.md §10.3 with classical Newtonian Cp_max = 2, and Cp_max(M)
 // against its oracle table.
 #include <doctest/doctest.h>
 
@@ -17,14 +17,14 @@ namespace {
 using aero::EvaluateNewtonian;
 using aero::MakeNewtonianBody;
 
-// Drag coefficient: CD = -C . u_hat (PHYSICS.md §2.2).
+// Drag coefficient: CD = -C . u_hat (docs/conventions.md §7).
 double Cd(const aero::NewtonianCoefficients& c, const Vec3d& u) {
   return -(c.c[kCX] * u.x + c.c[kCY] * u.y + c.c[kCZ] * u.z);
 }
 
 }  // namespace
 
-TEST_CASE("aero newtonian: Cp_max(M) matches the oracle table of PHYSICS.md 2.7") {
+TEST_CASE("aero newtonian: Cp_max(M) matches the oracle table of docs/physics.md §10.3") {
   const double mach[] = {0.3, 0.8, 1.0, 1.5, 2, 3, 5, 10};
   const double cp[] = {1.0227, 1.1704, 1.2756, 1.5322, 1.6573, 1.7557, 1.8088, 1.8317};
   // the table has 5 significant digits: half a unit in the last place
@@ -83,7 +83,7 @@ TEST_CASE("aero newtonian: sphere CD = Cp_max/2 with second-order mesh convergen
   CHECK(err[0] / err[1] == doctest::Approx(4.0).epsilon(0.15));
   CHECK(err[1] / err[2] == doctest::Approx(4.0).epsilon(0.15));
   CHECK(err[2] < 1.5 * err[1] / 4.0);
-  // PHYSICS.md 2.7: 0.99970 at 20 480 facets
+  // docs/physics.md §10.3: 0.99970 at 20 480 facets
   CHECK(err[2] < 5e-4);
 }
 

@@ -68,7 +68,7 @@ double MaxDiff(const AeroDatabase& a, const AeroDatabase& b, bool damping) {
 }  // namespace
 
 TEST_CASE("aero expand: octant data of a Newtonian box reproduce direct evaluation in every octant") {
-  // 2 x 1 x 0.3 box (PHYSICS.md 2.5), mirror-symmetric triangulation
+  // 2 x 1 x 0.3 box (docs/physics.md §10.1), mirror-symmetric triangulation
   const aero::NewtonianBody box = aero::MakeNewtonianBody(SymmetricBox(2.0, 1.0, 0.3), "box");
   const double S = 2.0, L = 2.0;
   const std::vector<double> mach = {0.5, 2.0};
@@ -94,7 +94,7 @@ TEST_CASE("aero expand: octant data of a Newtonian box reproduce direct evaluati
 
 TEST_CASE("aero expand: an alpha sweep of an analytic Newtonian cylinder reproduces direct evaluation") {
   // the sweep is given at exactly the alpha_t of every output node, so no interpolation
-  // enters: what is left is the (alpha_t, phi_a) algebra of PHYSICS.md 2.6, exact to round-off
+  // enters: what is left is the (alpha_t, phi_a) algebra of docs/physics.md §10.2, exact to round-off
   const double r = 0.05, l = 0.3, x_ref = -0.04, S = 2 * r * l, L = l, step = 15.0;
   const std::vector<double> mach = {0.8, 3.0};
   std::set<double> alpha_t;
@@ -147,11 +147,11 @@ TEST_CASE("aero expand: an alpha sweep of an analytic Newtonian cylinder reprodu
   CHECK(err < kExpansionTol);
   CHECK(damp_err < kExpansionTol);
   CHECK_FALSE(db.damping[kClr].present);
-  // stability signs of PHYSICS.md 2.6: alpha = 0, beta > 0 gives CY = -CN < 0
+  // stability signs of docs/physics.md §10.2: alpha = 0, beta > 0 gives CY = -CN < 0
   CHECK(db.statics[kCY].table[db.NodeIndex(12, 7, 0)] < 0);
 }
 
-TEST_CASE("aero expand: the sign table of PHYSICS.md 2.5, damping parities included") {
+TEST_CASE("aero expand: the sign table of docs/physics.md §10.1, damping parities included") {
   // Clp, Cmq, Cnr even under all three mirrors; Clr and Cnp (+, -, -) under (Y, Z, X)
   const aero::MirrorSigns* m[3] = {&aero::kMirrorY, &aero::kMirrorZ, &aero::kMirrorX};
   const double clr[3] = {1, -1, -1};

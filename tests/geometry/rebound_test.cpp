@@ -1,5 +1,5 @@
-// Rebound models (PHYSICS.md §5): Thornton's e(V) and yield velocity against the
-// oracle tables, the generic point-mass rules, the rigid-body impulse of §5.5,
+// Rebound models (docs/physics.md §8): Thornton's e(V) and yield velocity against the
+// oracle tables, the generic point-mass rules, the rigid-body impulse of docs/physics.md §8.4,
 // and the SIMD instantiations against the scalar oracle bit for bit.
 #include "geometry/rebound.hpp"
 
@@ -21,7 +21,7 @@ bool Same(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::b
 bool Same(const Vec3<double>& a, const Vec3<double>& b) { return Same(a.x, b.x) && Same(a.y, b.y) && Same(a.z, b.z); }
 double Dist(const Vec3<double>& a, const Vec3<double>& b) { return Norm(a - b); }
 
-// Steel of PHYSICS.md §5.3's V_y column: E = 210 GPa, nu = 0.3, rho = 7850 for
+// Steel of the V_y values of docs/verification.md §9: E = 210 GPa, nu = 0.3, rho = 7850 for
 // body and plate alike (the rows' own E, nu, rho differ for some grades, but the
 // column is computed with these; e.g. 52100 with rho = 7810 gives 0.768).
 ThorntonMaterials Steel(double Y_Pa) {
@@ -37,7 +37,7 @@ ThorntonMaterials Steel(double Y_Pa) {
 
 // --- Thornton e(V) and V_y ------------------------------------------------------
 
-TEST_CASE("rebound: Thornton e(V/V_y) equals the closed-form table of PHYSICS.md §5.2 to 1e-6") {
+TEST_CASE("rebound: Thornton e(V/V_y) equals the closed-form table of docs/physics.md §8.3 to 1e-6") {
   struct Row { double ratio, e; };
   const Row rows[] = {{1.0, 1.000000},   {1.5, 0.971239},  {2.0, 0.930626},  {5.0, 0.773337},
                       {10.0, 0.658558},  {30.0, 0.504389}, {100.0, 0.374299}, {1000.0, 0.210701}};
@@ -77,7 +77,7 @@ TEST_CASE("rebound: Thornton e -> 1.18499 r^(1/4) for V >> V_y") {
   }
 }
 
-TEST_CASE("rebound: Thornton yield velocity of the §5.3 steels, to the digits given") {
+TEST_CASE("rebound: Thornton yield velocity of structural and bearing steels, to the digits given") {
   struct Row { const char* name; double Y_Pa, v_y, half_digit; };
   const Row rows[] = {
       {"S235", 235e6, 0.0036, 0.00005},          {"S355", 355e6, 0.0102, 0.00005},
@@ -107,7 +107,7 @@ TEST_CASE("rebound: Thornton yield velocity of the §5.3 steels, to the digits g
   CHECK(std::fabs(v_rigid / v_y - 0.25) < 1e-12);  // E* doubles: V_y / 2^2
 }
 
-TEST_CASE("rebound: Thornton e(V) of steel on steel, the §5.3 rows to 0.001") {
+TEST_CASE("rebound: Thornton e(V) of steel on steel, the reference rows to 0.001") {
   const double speeds[] = {0.1, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0};
   const double e_hard[] = {1.000, 0.826, 0.707, 0.600, 0.479, 0.404, 0.340, 0.270};  // Y = 1 GPa
   const double e_s355[] = {0.661, 0.447, 0.376, 0.316, 0.252, 0.212, 0.178, 0.142};
@@ -120,7 +120,7 @@ TEST_CASE("rebound: Thornton e(V) of steel on steel, the §5.3 rows to 0.001") {
   }
 }
 
-TEST_CASE("rebound: p_y given directly, the §5.4 sensitivity rows (mild steel, Y = 250 MPa)") {
+TEST_CASE("rebound: p_y given directly, the sensitivity rows (mild steel, Y = 250 MPa)") {
   struct Row { double p_y, v_y, dv_y, e1, e3, e10; };
   const Row rows[] = {{1.6 * 250e6, 0.0042, 0.00005, 0.302, 0.230, 0.170},
                       {3.0 * 250e6, 0.0204, 0.00005, 0.447, 0.340, 0.252},
@@ -358,7 +358,7 @@ TEST_CASE("rebound: a dropped ball's bounce heights fall by e^2 until it comes t
   CHECK(std::pow(0.8, 25) * std::sqrt(2.0 * kStandardGravity * 10.0) > 0.05);
 }
 
-// --- the rigid-body impulse (§5.5) -----------------------------------------------
+// --- the rigid-body impulse (docs/physics.md §8.4) -----------------------------------------------
 
 Mat3<double> Diag(double a, double b, double c) { return {{a, 0, 0, 0, b, 0, 0, 0, c}}; }
 Mat3<double> Mul(const Mat3<double>& A, const Mat3<double>& B) {
@@ -398,7 +398,7 @@ double KineticEnergy(const RandomBody& b, const Vec3<double>& v, const Vec3<doub
   return 0.5 * b.m * Dot(v, v) + 0.5 * Dot(w, b.I_W * w);
 }
 
-TEST_CASE("rebound: rigid impulse, the §5.5 sphere vector (mu = 0.1 slides, mu = 0.5 sticks)") {
+TEST_CASE("rebound: rigid impulse, the solid-sphere vector (mu = 0.1 slides, mu = 0.5 sticks)") {
   // solid sphere m = 1, R = 0.1, I = 0.4 m R^2, touching the floor at r = (0, 0, -R)
   const double I = 0.4 * 0.1 * 0.1;
   const Mat3<double> I_inv_W = Diag(1.0 / I, 1.0 / I, 1.0 / I);

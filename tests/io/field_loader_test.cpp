@@ -41,7 +41,7 @@ struct Reference {
   }
 };
 
-// Nondimensional Q (a-infinity scaling, FORMATS.md §1.5) of a dimensional state.
+// Nondimensional Q (a-infinity scaling, docs/field_formats.md §1.5) of a dimensional state.
 Plot3dQBlock ToQ(const StructuredBlock& b, const NodalGas& g, const Reference& ref, double time = 0) {
   Plot3dQBlock q;
   q.ni = b.ni, q.nj = b.nj, q.nk = b.nk;

@@ -1,7 +1,7 @@
-// Loci / Loci-CHEM reader (io/loci_reader.hpp, FORMATS.md §2): every sample
-// .vog gives the facts of FORMATS.md §4 (counts, shapes, tags, names, bounds,
+// Loci / Loci-CHEM reader (io/loci_reader.hpp, docs/field_formats.md §2): every sample
+// .vog gives the facts of docs/field_formats.md §3 (counts, shapes, tags, names, bounds,
 // volume, clusters); cluster 0 of fixedMass decodes as the worked bytes of
-// §2.3; the broken wedges file fails with its name and the reason; the
+// §2.1; the broken wedges file fails with its name and the reason; the
 // quickTest cylinder's node order matches its extract output; fixture grids
 // and output/ directories round-trip exactly (float32 and float64); corrupt
 // clusters, count mismatches and a missing Pambient give clear errors.
@@ -34,16 +34,16 @@ using loci::VogContents;
 
 const std::string kLoci = std::string(DTRAJ_TEST_DATA_DIR) + "/loci/";
 
-// §4 rounds to 6 significant digits
+// §3 rounds to 6 significant digits
 constexpr double kRel6 = 1e-5;
-// real files close to 2e-15 (§2.4, §4)
+// real files close to 2e-15 (§2.1, §3)
 constexpr double kRealClosure = 2e-15;
 
 bool Near(double a, double b, double rel = kRel6, double abs = 1e-6) {
   return std::abs(a - b) <= std::max(abs, rel * std::abs(b));
 }
 
-// --- sample facts (FORMATS.md §4) ---------------------------------------------------
+// --- sample facts (docs/field_formats.md §3) ---------------------------------------------------
 
 struct Facts {
   const char* file;
@@ -87,7 +87,7 @@ const std::vector<Facts>& SampleFacts() {
   return facts;
 }
 
-TEST_CASE("Loci: ReadVog gives the FORMATS.md §4 facts of every sample .vog") {
+TEST_CASE("Loci: ReadVog gives the docs/field_formats.md §3 facts of every sample .vog") {
   for (const Facts& x : SampleFacts()) {
     CAPTURE(x.file);
     const VogGrid g = ReadVog(kLoci + x.file);
@@ -164,7 +164,7 @@ std::int32_t MinNodeOfCluster(const PolyMesh& m, const std::vector<std::size_t>&
   return lo;
 }
 
-TEST_CASE("Loci cluster codec: the worked bytes of FORMATS.md §2.3") {
+TEST_CASE("Loci cluster codec: the worked bytes of docs/field_formats.md §2.1") {
   const std::string path = kLoci + "quickTest_FVM_tests_fixedMass.vog";
   const VogGrid g = ReadVog(path);
   const PolyMesh& m = g.mesh;
@@ -383,7 +383,7 @@ TEST_CASE("Loci: ReadVog: positions are read by member name and converted from f
   }
 }
 
-TEST_CASE("Loci: ReadVog: boundary names by @Ident, never by the group name (FORMATS.md §2.5 traps)") {
+TEST_CASE("Loci: ReadVog: boundary names by @Ident, never by the group name (docs/field_formats.md §2.1 traps)") {
   const TempDir dir("loci");
   const PolyMesh m = loci::HexBox(1, 1, 1);
   // trap 1: BC_1..BC_6 carry Ident 6..1; trap 2: a named surface with no faces
@@ -750,7 +750,7 @@ TEST_CASE("Loci output: a bad grid_iblank is refused naming the file and what wa
   }
 }
 
-TEST_CASE("Loci fixture: the topo file lists every cell and boundary face (FORMATS.md §2.8)") {
+TEST_CASE("Loci fixture: the topo file lists every cell and boundary face (docs/field_formats.md §2.3)") {
   const TempDir dir("loci");
   const PolyMesh m = loci::MixedShapes();
   loci::WriteLociTopo(dir / "mixed.topo", m, [](std::int32_t t) { return "BC_" + std::to_string(t); });

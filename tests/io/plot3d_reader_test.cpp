@@ -1,6 +1,6 @@
-// Plot3D reader (io/plot3d_reader.hpp, FORMATS.md §1): the facts of §4 for
+// Plot3D reader (io/plot3d_reader.hpp, docs/field_formats.md §1): the facts of §3 for
 // every public sample, the worked conversion example, the ambiguous C file
-// of §1.7, exact round trips of every variant written by the fixture writer
+// of §1.3, exact round trips of every variant written by the fixture writer
 // (tests/support/plot3d_fixture.hpp), and the errors: truncation, trailing
 // bytes, dimension mismatches, non-finite coordinates and random garbage.
 #include <doctest/doctest.h>
@@ -27,7 +27,7 @@ namespace {
 
 const std::string kData = std::string(DTRAJ_TEST_DATA_DIR) + "/plot3d/";
 
-// §4: ranges are rounded to 6 significant digits
+// §3: ranges are rounded to 6 significant digits
 bool Near(double a, double b) { return std::abs(a - b) <= std::max(1e-5 * std::abs(b), 1e-6); }
 #define CHECK_NEAR(a, b)                      \
   do {                                        \
@@ -109,7 +109,7 @@ std::string Message(const std::function<void()>& f) {
   return "(no InputError)";
 }
 
-// --- the public samples (§4) ------------------------------------------------------
+// --- the public samples (§3) ------------------------------------------------------
 
 TEST_CASE("plot3d: mayavi_tiny.xyz and .q") {
   const Plot3dGrid g = ReadPlot3dGrid(kData + "mayavi_tiny.xyz");
@@ -368,7 +368,7 @@ std::string MakeBytes(std::initializer_list<unsigned> b) {
   return s;
 }
 
-TEST_CASE("plot3d: the ambiguous 24-byte C file of §1.7") {
+TEST_CASE("plot3d: the ambiguous 24-byte C file of §1.3") {
   TempDir dir("p3d");
   const std::string path = dir.Write("amb.x", MakeBytes({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0xf0, 0x3f, 0, 0, 0, 0, 0, 0, 0, 0x40}));
   const std::string msg = Message([&] { ReadPlot3dGrid(path); });
@@ -429,7 +429,7 @@ TEST_CASE("plot3d: 64-bit integer files are reported as unsupported") {
   CHECK(Has(msg, "unsupported"));
 }
 
-TEST_CASE("plot3d: Fortran sub-records, the example words of §1.2") {
+TEST_CASE("plot3d: Fortran sub-records, gfortran's example words (docs/field_formats.md §1.1)") {
   P3dFormat f;
   f.max_subrecord = 16;
   P3dEmitter e(f);

@@ -35,7 +35,7 @@ TEST_CASE("alpha, beta and Mach of the body-axis relative velocity") {
   CHECK(e.beta_rad == doctest::Approx(kPi / 2));
 }
 
-TEST_CASE("moments about the CM: reference-point transfer (PHYSICS.md 2.4)") {
+TEST_CASE("moments about the CM: reference-point transfer (docs/conventions.md §9)") {
   const double C[6] = {-0.3, 0.1, -0.8, 0.01, 0.02, -0.03};
   AeroTableSet set;
   set.Add(ConstantAero(C));
@@ -46,7 +46,7 @@ TEST_CASE("moments about the CM: reference-point transfer (PHYSICS.md 2.4)") {
   const AeroEval<double> e = AeroLoads(set, AeroSettings{}, b, v_rel_B, Vec3d{0, 0, 0}, Air());
   const double qbar = 0.5 * 1.2 * Dot(v_rel_B, v_rel_B);
   CHECK(e.qbar_Pa == doctest::Approx(qbar).epsilon(1e-15));
-  // PHYSICS.md 2.4 in coefficient form
+  // docs/conventions.md §9 in coefficient form
   const double Cl = C[3] + (delta.y * C[2] - delta.z * C[1]) / L;
   const double Cm = C[4] + (delta.z * C[0] - delta.x * C[2]) / L;
   const double Cn = C[5] + (delta.x * C[1] - delta.y * C[0]) / L;

@@ -60,7 +60,7 @@ TEST_CASE("sphere db: grid, exact nodes and C = -CD x_w") {
         const double x = cx.table[n], y = cy.table[n], z = cz.table[n];
         // |C| = CD at every node, to round-off.
         CHECK(std::sqrt(x * x + y * y + z * z) == doctest::Approx(cd[im]).epsilon(1e-15));
-        // Along -x_w of PHYSICS.md §2.2 (std::sin/cos of the node angle).
+        // Along -x_w of docs/conventions.md §7 (std::sin/cos of the node angle).
         const double a = db.alpha_rad[ia], b = db.beta_rad[ib];
         CHECK(x == doctest::Approx(-cd[im] * std::cos(a) * std::cos(b)).epsilon(1e-14));
         CHECK(y == doctest::Approx(-cd[im] * std::sin(b)).epsilon(1e-14));
@@ -100,7 +100,7 @@ TEST_CASE("sphere db: grid, exact nodes and C = -CD x_w") {
         CHECK(cz.table[n] == -cz.table[m] + 0.0);
         const std::size_t k = db.NodeIndex(ia, db.beta_rad.size() - 1 - ib, im);
         CHECK(cy.table[n] == -cy.table[k] + 0.0);
-        // X mirror (PHYSICS.md §2.5): alpha -> 180 deg - alpha flips CX only.
+        // X mirror (docs/physics.md §10.1): alpha -> 180 deg - alpha flips CX only.
         if (ia >= 24) {
           const std::size_t x = db.NodeIndex(72 - ia, ib, im);  // alpha index of 180 deg - alpha
           CHECK(cx.table[n] == -cx.table[x] + 0.0);
@@ -144,7 +144,7 @@ TEST_CASE("sphere db: invalid arguments throw") {
   CHECK_THROWS_AS(MakeSphereDatabase(m, c, 1.0, -1.0, 10.0, 10.0, ""), std::invalid_argument);
 }
 
-TEST_CASE("sphere CD correlation matches the PHYSICS.md §8.1 correlation row") {
+TEST_CASE("sphere CD correlation matches the docs/physics.md §10.4 correlation row") {
   const double mach[] = {0.2, 0.3, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.4, 1.8, 2.0, 2.5, 3.0};
   const double row[] = {0.442, 0.464, 0.586, 0.644, 0.739, 0.820, 0.879,
                         0.922, 0.953, 0.988, 1.001, 0.995, 0.972, 0.952};
@@ -152,7 +152,7 @@ TEST_CASE("sphere CD correlation matches the PHYSICS.md §8.1 correlation row") 
     INFO("M = " << mach[i]);
     CHECK(std::fabs(SphereCdCorrelation(mach[i]) - row[i]) <= 1e-3);
   }
-  // §8.3: the two branches meet at M = 0.722 (0.6586 vs 0.6585).
+  // docs/physics.md §10.4: the two branches meet at M = 0.722 (0.6586 vs 0.6585).
   CHECK(std::fabs(SphereCdCorrelation(0.722) - SphereCdCorrelation(std::nextafter(0.722, 1.0))) < 2e-4);
   CHECK(SphereCdCorrelation(0.0) == 0.424);
 }

@@ -1,7 +1,7 @@
 // US Standard Atmosphere 1976 kernel (kernel/atmosphere_us76.hpp) against the
-// oracles of PHYSICS.md §6, with the scalar lane type V = double.
+// oracles of docs/verification.md §7 (the model: docs/physics.md §3), with the scalar lane type V = double.
 //
-// Reference values are written exactly as printed in PHYSICS.md (as strings),
+// Reference values are written exactly as printed in the reference tables (as strings),
 // so every tolerance can be stated in terms of the printed digits: half a
 // unit in the last printed digit is the finest check a printed value allows.
 #include <doctest/doctest.h>
@@ -66,7 +66,7 @@ double MolecularTemperature(const AirState<double>& s) { return s.p * u::kM0 / (
 
 TEST_CASE("us76: sea-level oracle") {
   const AirState<double> s = At(0.0);
-  // Tolerance: half a unit in the last digit PHYSICS.md prints for each value.
+  // Tolerance: half a unit in the last digit printed for each value.
   CheckPrinted(s.T, P("288.15"), 0.0, "T", 0.0);
   CheckPrinted(s.p, P("101325"), 0.0, "p", 0.0);
   CheckPrinted(s.rho, P("1.225"), 0.0, "rho", 0.0);
@@ -80,15 +80,14 @@ TEST_CASE("us76: sea-level oracle") {
 }
 
 TEST_CASE("us76: layer base pressures P_b derived at compile time") {
-  // PHYSICS.md P_b row; it states the derived values match the published
-  // ones to <= 5e-7 relative.
+  // The published P_b row; the derived values match it to <= 5e-7 relative.
   const char* published[u::kNumLayers + 1] = {"101325.0", "22632.06", "5474.889", "868.0187",
                                               "110.9063", "66.93887", "3.956420", "0.3733834"};
   for (std::size_t b = 0; b < u::kNumLayers; ++b) {
     INFO("b = " << b << ": derived " << u::kBaseP_Pa[b] << ", published " << published[b]);
-    CHECK(RelErr(u::kBaseP_Pa[b], P(published[b]).value) <= 5e-7);  // PHYSICS.md: "matches to <= 5e-7"
+    CHECK(RelErr(u::kBaseP_Pa[b], P(published[b]).value) <= 5e-7);  // the published values' digits
   }
-  // Top of layer 6 (H = 84852 m): PHYSICS.md prints 0.3733834 in the P_b row
+  // Top of layer 6 (H = 84852 m): the reference prints 0.3733834 in the P_b row
   // but 0.3733836 in the boundary table for the same H (the two are 5.4e-7
   // apart). The derived 0.37338359 agrees with the boundary table to 3e-8 and
   // with the P_b row to 5.1e-7, so the row's last value is held to 1e-6 only.
@@ -134,7 +133,7 @@ TEST_CASE("us76: layer-boundary oracle table") {
     const char* rho;
     const char* a;
   };
-  // PHYSICS.md §6 "Layer boundaries, model values, tolerance 1e-6 relative".
+  // Layer boundaries, model values, tolerance 1e-6 relative (docs/verification.md §7).
   const Row rows[] = {
       {11000, "11019.1", "216.650", "22632.06", "0.363918", "295.0696"},
       {20000, "20063.1", "216.650", "5474.889", "0.0880348", "295.0696"},
@@ -174,14 +173,14 @@ TEST_CASE("us76: printed geometric-altitude table") {
     const char* p;
     const char* rho;
   };
-  // PHYSICS.md §6 "Printed US76 table at geometric altitude", 1e-4 relative.
+  // The printed US76 table at geometric altitude, 1e-4 relative (docs/verification.md §7).
   const Column cols[] = {
       {0, "288.150", "1.01325e5", "1.2250"},  {1, "281.651", "8.9876e4", "1.1117"},
       {5, "255.676", "5.4048e4", "0.73643"},  {10, "223.252", "2.6499e4", "0.41351"},
       {20, "216.650", "5.5293e3", "0.088910"}, {30, "226.509", "1.1970e3", "0.018410"},
       {50, "270.650", "79.779", "1.0269e-3"}, {80, "198.639", "1.0524", "1.8458e-5"},
   };
-  // Tolerance 1e-4 relative, as PHYSICS.md states; it is coarser than every
+  // Tolerance 1e-4 relative, as the table states; it is coarser than every
   // printed digit here (5-6 significant figures: half unit <= 5e-5 relative).
   constexpr double kRel = 1e-4;
   double max_err = 0.0;
@@ -194,12 +193,12 @@ TEST_CASE("us76: printed geometric-altitude table") {
     max_err = std::max({max_err, RelErr(s.T, P(c.T).value), RelErr(s.p, P(c.p).value),
                         RelErr(s.rho, P(c.rho).value)});
   }
-  CHECK(max_err <= 7e-5);  // PHYSICS.md: "the model reproduces it to <= 7e-5" (p at 80 km: 6.99e-5)
+  CHECK(max_err <= 7e-5);  // the model reproduces it to <= 7e-5 (p at 80 km: 6.99e-5)
 }
 
 TEST_CASE("us76: kinetic temperature at 86 km") {
   const AirState<double> s = At(86000.0);
-  CheckPrinted(s.T, P("186.87"), 0.0, "T", 86000.0);  // PHYSICS.md prints 186.87 K: +-0.005 K
+  CheckPrinted(s.T, P("186.87"), 0.0, "T", 86000.0);  // the standard prints 186.87 K: +-0.005 K
   // T = T_M (M/M0) with the last node of Table 8, M/M0 = 0.999579.
   CHECK(s.T == doctest::Approx(MolecularTemperature(s) * 0.999579).epsilon(1e-13));
   // Between nodes M/M0 is linear in z: midway 85.75 km is the mean of 85.5 and 86 km.

@@ -1,4 +1,4 @@
-// The Earth model (kernel/earth.hpp; PHYSICS.md §7, issue 7): geodetic <->
+// The Earth model (kernel/earth.hpp; docs/physics.md §4, issue 7): geodetic <->
 // ECEF conversions, the anchor frame, J2 gravity against Somigliana, the flat
 // default, and the batch engine against the scalar path with the model on.
 #include <doctest/doctest.h>
@@ -199,7 +199,7 @@ TEST_CASE("round Earth: height |r| - R, inverse-square gravitation GM/r^2") {
   CHECK(Norm(Cross(g, r)) <= 1e-15 * Norm(g) * Norm(r));
 }
 
-TEST_CASE("J2 gravity against Somigliana (PHYSICS.md 7 check table)") {
+TEST_CASE("J2 gravity against Somigliana (the check table of docs/verification.md §5)") {
   struct Row {
     double lat_deg, somigliana0, somigliana1000, j2_centrifugal;
   };
@@ -224,11 +224,11 @@ TEST_CASE("J2 gravity against Somigliana (PHYSICS.md 7 check table)") {
         CHECK(std::fabs(Norm(g) - r.j2_centrifugal) <= 5e-8);
         worst_table = std::max(worst_table, std::fabs(Norm(g) - r.j2_centrifugal));
       }
-      // PHYSICS.md: J2 vs Somigliana within 2e-4 (the J4-and-higher terms)
+      // J2 vs Somigliana within 2e-4 (the J4-and-higher terms)
       const double diff = Norm(g) - SomiglianaGravity(r.lat_deg * kDegToRad, h);
       CHECK(std::fabs(diff) <= 2e-4);
       worst_diff = std::max(worst_diff, std::fabs(diff));
-      // the same from the ECEF formulas of PHYSICS.md 7, evaluated directly
+      // the same from the ECEF formulas of docs/physics.md §4, evaluated directly
       const Vec3d rE = EcefFromGeodetic(e, {r.lat_deg * kDegToRad, 0, h});
       const double R = Norm(rE), c = 1.5 * kWgs84J2 * (kWgs84A_m / R) * (kWgs84A_m / R), z2 = rE.z * rE.z / (R * R);
       const double k = -kWgs84Gm_m3ps2 / (R * R * R), w2 = kWgs84Omega_radps * kWgs84Omega_radps;

@@ -1,11 +1,11 @@
-// Gravity and wind models (PHYSICS.md §7 and the case's wind profiles).
+// Gravity and wind models (docs/physics.md §4-5).
 #include <doctest/doctest.h>
 
 #include "support/models.hpp"
 
 namespace dtraj::test {
 
-TEST_CASE("inverse-square gravity: g(1000 m) = 9.8035653 (PHYSICS.md 7)") {
+TEST_CASE("inverse-square gravity: g(1000 m) = 9.8035653 (docs/physics.md §4.1)") {
   Environment env;
   env.gravity.kind = GravityKind::kInverseSquare;
   const Vec3d g = GravityAt(env, Vec3d{0, 0, 1000.0});

@@ -1,11 +1,11 @@
-// Frames and Euler angles against the PHYSICS.md §1 test vector.
+// Frames and Euler angles against the test vector of docs/verification.md §7.
 #include <doctest/doctest.h>
 
 #include "support/models.hpp"
 
 namespace dtraj::test {
 
-TEST_CASE("Euler 3-2-1 test vector (PHYSICS.md 1)") {
+TEST_CASE("Euler 3-2-1 test vector (docs/verification.md §7)") {
   const Euler321 e{30 * kDegToRad, 20 * kDegToRad, 10 * kDegToRad};
   const Quatd q_LB = QuatFromEuler321(e);
   const double tol = 1e-12;  // the vector's printed digits

@@ -1,4 +1,4 @@
-// Order of accuracy (PHYSICS.md §4.4) and the adaptive controllers: RK4 error
+// Order of accuracy (docs/verification.md §3) and the adaptive controllers: RK4 error
 // ratios of ~16 per halving of dt on attitude, rates and position; Dormand-
 // Prince ~32; adaptive runs meet their tolerance with fewer steps than a fixed
 // step of the same accuracy.
@@ -43,7 +43,7 @@ void ForceFixedStep(IntegratorSettings* s, double dt) {
   for (int i = 0; i < BodyState<double>::kSize; ++i) s->tol.abs[i] = s->tol.rel[i] = 1e300;
 }
 
-// Fall from rest, PHYSICS.md §3 (a): x = (v_t^2/g) ln cosh(g t / v_t).
+// Fall from rest, docs/verification.md §1 (a): x = (v_t^2/g) ln cosh(g t / v_t).
 constexpr double kRho = 1.225, kCd = 0.5, kK = 1e-3, kG = 9.80665;
 constexpr double kArea = 2.0 * kK / (kRho * kCd);
 SimulationModel FallModel(Method method, double dt, double t_end) {
@@ -64,7 +64,7 @@ double FallDistance(double t) {
 
 }  // namespace
 
-TEST_CASE("RK4 is fourth order on attitude and rates (PHYSICS.md 4.4, first vector)") {
+TEST_CASE("RK4 is fourth order on attitude and rates (docs/verification.md §3, first vector)") {
   const double dts[] = {0.02, 0.01, 0.005, 0.0025};
   const double published_q[] = {3.2695e-6, 2.0082e-7, 1.2440e-8, 7.7407e-10};
   const double published_w[] = {2.6023e-6, 1.6265e-7, 1.0166e-8, 6.3537e-10};
@@ -87,7 +87,7 @@ TEST_CASE("RK4 is fourth order on attitude and rates (PHYSICS.md 4.4, first vect
   }
 }
 
-TEST_CASE("RK4 is fourth order on position (PHYSICS.md 4.4, second vector)") {
+TEST_CASE("RK4 is fourth order on position (docs/verification.md §3, second vector)") {
   const double hs[] = {1.0, 0.5, 0.25, 0.125};
   const double published[] = {5.86e-4, 3.91e-5, 2.52e-6, 1.60e-7};
   double e[4];

@@ -1,4 +1,4 @@
-// Rotating-Earth oracles (issue 7; PHYSICS.md §1): the eastward deflection
+// Rotating-Earth oracles (issue 7; docs/verification.md §5): the eastward deflection
 // of a body dropped in vacuum, the Coriolis deflection of a horizontal
 // launch, the torque-free tumbling brick of check case 2 (energy and inertial
 // angular momentum), and the rotating and non-rotating equations agreeing in

@@ -1,5 +1,5 @@
 // Invariance oracles of the full 6-DOF path: Galilean wind invariance
-// (PHYSICS.md §3.1) and the rotational transformations of a sphere (a
+// (docs/verification.md §4) and the rotational transformations of a sphere (a
 // spinning sphere flies like a non-spinning one and like the 3-DOF point mass).
 #include <doctest/doctest.h>
 
@@ -10,7 +10,7 @@ namespace {
 
 }  // namespace
 
-TEST_CASE("Galilean wind invariance of the full 6-DOF (PHYSICS.md 3.1)") {
+TEST_CASE("Galilean wind invariance of the full 6-DOF (docs/verification.md §4)") {
   const Vec3d W{15, -7, 0};
   auto run = [&](bool with_wind, const Vec3d& v0) {
     SimulationModel m = BaseModel({0, 0, -kStandardGravity}, 0.005, 10.0);
@@ -30,7 +30,7 @@ TEST_CASE("Galilean wind invariance of the full 6-DOF (PHYSICS.md 3.1)") {
   REQUIRE(A.status == LaneStatus::kTimeLimit);
   const double t = A.lane.t_s;
   // exact in exact arithmetic; round-off of v - W differs between the runs and
-  // grows with the tumbling: 1e-10 relative (PHYSICS.md)
+  // grows with the tumbling: 1e-10 relative (docs/verification.md §4)
   const double tol = 1e-10;
   const double ep = Norm(A.lane.x.p_W() - (B.lane.x.p_W() + t * W)) / Norm(A.lane.x.p_W());
   const double ev = Norm(A.lane.x.v_W() - (B.lane.x.v_W() + W)) / Norm(A.lane.x.v_W());

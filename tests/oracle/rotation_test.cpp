@@ -1,4 +1,4 @@
-// Rotational oracles (PHYSICS.md §4): torque-free axisymmetric body, the
+// Rotational oracles (docs/verification.md §2): torque-free axisymmetric body, the
 // sphere with and without applied moments, and the Dzhanibekov flip of a
 // general body, all with aero loads off (zero table) and no gravity.
 #include <doctest/doctest.h>
@@ -23,7 +23,7 @@ TrajectoryResult Spin(const Mat3d& I_B, const Vec3d& w0_B, const Quatd& q0, cons
   return SimulateTrajectory(m, MakeBody(p, {0, 0, 0}, {0, 0, 0}, q0, w0_B), hist);
 }
 
-// PHYSICS.md §4.1: q(t) = q(h, Omega_p t) (x) q0 (x) q(z, -lambda t).
+// docs/verification.md §2: q(t) = q(h, Omega_p t) (x) q0 (x) q(z, -lambda t).
 Quatd AxisymmetricAttitude(double It, double Ia, const Vec3d& w0, const Quatd& q0, double t) {
   const double lambda = (Ia - It) / It * w0.z;
   const Vec3d H_B0{It * w0.x, It * w0.y, Ia * w0.z};
@@ -38,7 +38,7 @@ void CheckQuat(const Quatd& got, const Quatd& want, double tol) {
 
 }  // namespace
 
-TEST_CASE("torque-free axisymmetric body follows the exact precession (PHYSICS.md 4.1)") {
+TEST_CASE("torque-free axisymmetric body follows the exact precession (docs/verification.md §2)") {
   const double It = 2.0, Ia = 0.5;
   const Vec3d w0{0.3, -0.2, 5.0};
   // the published vector, to its 10 printed digits
@@ -50,7 +50,7 @@ TEST_CASE("torque-free axisymmetric body follows the exact precession (PHYSICS.m
     for (const Row& row : rows) {
       const TrajectoryResult r = Spin(Diag(It, It, Ia), w0, kQ0, {0, 0, 0}, row.t, 1e-3, diagonal);
       CHECK(Norm(r.lane.x.w_B() - row.w) <= 2e-10);
-      // PHYSICS.md: attitude error <= 1e-10 rad at 7.3 s with RK4 at dt = 1e-3 s
+      // an independent integration: attitude error <= 1e-10 rad at 7.3 s with RK4 at dt = 1e-3 s
       CheckQuat(r.lane.x.q_WB(), AxisymmetricAttitude(It, Ia, w0, kQ0, row.t), 1e-10);
       worst = std::max(worst, AttitudeError(r.lane.x.q_WB(), AxisymmetricAttitude(It, Ia, w0, kQ0, row.t)));
       const Quatd& q = r.lane.x.q_WB();
@@ -65,7 +65,7 @@ TEST_CASE("torque-free axisymmetric body follows the exact precession (PHYSICS.m
   }
 }
 
-TEST_CASE("sphere: torque-free, constant body moment, moment parallel to the rate (PHYSICS.md 4.2)") {
+TEST_CASE("sphere: torque-free, constant body moment, moment parallel to the rate (docs/verification.md §2)") {
   const double I = 0.7;
   const Vec3d w0{1, -2, 0.5};
   SUBCASE("torque-free") {
@@ -93,13 +93,13 @@ TEST_CASE("sphere: torque-free, constant body moment, moment parallel to the rat
     const TrajectoryResult r = Spin(Diag(I, I, I), w0, kQ0, M, t, 1e-3, true);
     const Quatd exact = kQ0 * AxisAngle(n, angle);
     CheckQuat(exact, {0.2157663227, -0.5245006674, 0.7766149894, -0.2742500723}, 2e-10);
-    // PHYSICS.md: RK4 error 1.7e-12 rad; allow for round-off of 3000 steps
+    // RK4's own error is 1.7e-12 rad; allow for round-off of 3000 steps
     CheckQuat(r.lane.x.q_WB(), exact, 1e-11);
     MESSAGE("sphere parallel moment attitude error [rad]: " << AttitudeError(r.lane.x.q_WB(), exact));
   }
 }
 
-TEST_CASE("Dzhanibekov flip: invariants conserved and the flip interval (PHYSICS.md 4.3)") {
+TEST_CASE("Dzhanibekov flip: invariants conserved and the flip interval (docs/verification.md §2)") {
   const Mat3d I_B = Diag(1, 2, 3);
   const Vec3d w0{0.02, 1.0, 0.02};
   HistoryOptions hist;
@@ -130,7 +130,7 @@ TEST_CASE("Dzhanibekov flip: invariants conserved and the flip interval (PHYSICS
       const double w2a = a.x.w_B().y, w2b = b.x.w_B().y;
       if ((w2a > 0) != (w2b > 0)) flips.push_back(a.t_s + (b.t_s - a.t_s) * w2a / (w2a - w2b));
     }
-    // PHYSICS.md: drift of 2T, |H|^2 and H_W over 40 s at dt = 1e-3 s <= 1e-12 (observed 3e-14)
+    // an independent integration: drift of 2T, |H|^2 and H_W over 40 s at dt = 1e-3 s <= 1e-12 (observed 3e-14)
     CHECK(drift <= 1e-12);
     const double expected[] = {9.714298, 26.862170, 44.010041, 61.157913};
     REQUIRE(flips.size() == 4);

@@ -1,4 +1,4 @@
-// Translational oracles (PHYSICS.md §3): 1-DOF quadratic drag with constant
+// Translational oracles (docs/verification.md §1): 1-DOF quadratic drag with constant
 // CD through a sphere table built from that CD, in the full 6-DOF path and
 // in the 3-DOF point-mass mode; and drag-free motion, which RK4 integrates
 // exactly.
@@ -13,7 +13,7 @@ namespace {
 constexpr double kRho = 1.225, kCd = 0.5, kMass = 1.0, kK = 1e-3;
 constexpr double kArea = 2.0 * kMass * kK / (kRho * kCd);
 constexpr double kG = 9.80665;
-// PHYSICS.md §3: 1e-9 relative, 1e-8 absolute for zero entries, with fixed-step
+// docs/verification.md §1: 1e-9 relative, 1e-8 absolute for zero entries, with fixed-step
 // RK4 at dt <= 0.01 s (observed within 1.7e-9 m and 3e-10 m/s).
 constexpr double kRelTol = 1e-9, kAbsTolZero = 1e-8;
 

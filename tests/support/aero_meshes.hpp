@@ -2,7 +2,7 @@
 // that each is mirror-symmetric under x -> -x, y -> -y and z -> -z (every
 // quad is split into four triangles about its centre, caps are fans about
 // their centre): a diagonal split would break the mirror symmetry that the
-// octant expansion relies on (PHYSICS.md §2.5: errors of 0.12 otherwise).
+// octant expansion relies on (docs/physics.md §10.1: errors of 0.12 otherwise).
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// A Plot3D solution for the free-stream check's user box (FORMATS.md §1.5):
+// A Plot3D solution for the free-stream check's user box (docs/field_formats.md §1.5):
 // like a launch-pad solution, its outer faces are no free stream, but the
 // flow inside is. Built in memory; tests write it with plot3d_fixture.hpp.
 #pragma once

@@ -1,6 +1,6 @@
 // Grids built in memory for the field tests: distorted curvilinear blocks,
 // unstructured meshes of every cell shape assembled from element node lists
-// (faces matched and oriented as in a .vog, FORMATS.md §2.4), and analytic
+// (faces matched and oriented as in a .vog, docs/field_formats.md §2.1), and analytic
 // gas states sampled at their nodes.
 #pragma once
 
@@ -99,7 +99,7 @@ enum class Shape { kTet, kPyramid, kPrism, kHex };
 
 struct Element {
   Shape shape;
-  std::vector<int> nodes;  // Loci/VTK order (FORMATS.md §2.8): tet (0,1,2) toward 3, pyramid base toward apex,
+  std::vector<int> nodes;  // Loci/VTK order (docs/field_formats.md §2.3): tet (0,1,2) toward 3, pyramid base toward apex,
                            // prism (0,1,2) toward (3,4,5), hex 0-3 toward 4-7
 };
 

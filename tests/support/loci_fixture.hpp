@@ -1,4 +1,4 @@
-// Writers for Loci test fixtures (FORMATS.md §2.2-2.3, §2.6-2.7): .vog grids
+// Writers for Loci test fixtures (docs/field_formats.md §2.1, §2.2): .vog grids
 // with the cluster encoder (the inverse of io/loci_vog.cpp's decoder), the
 // files of an output/ directory (r t pg a v stores in float32 or float64,
 // Pambient_par, grid_pos, grid_iblank, timestep_txt, topo_file), and small conforming
@@ -38,7 +38,7 @@ namespace dtraj::test::loci {
 // A cell as its faces, each listed with its right-hand normal pointing out of the cell.
 using CellFaceList = std::vector<std::vector<std::int32_t>>;
 
-// Outward faces of the standard shapes, node orders as in the Loci topo file (§2.8):
+// Outward faces of the standard shapes, node orders as in the Loci topo file (§2.3):
 // tet (0,1,2) normal toward 3; pyramid base 0-3 normal toward apex 4; prism (0,1,2)
 // normal toward (3,4,5), i+3 above i; hex 0-3 normal toward 4-7, i+4 above i.
 inline CellFaceList TetFaces(std::array<std::int32_t, 4> n) {
@@ -192,7 +192,7 @@ inline PolyMesh MixedShapes() {
   return BuildMesh(std::move(nodes), cells, BoxSideTags({0, 0, 0}, {2, 2, 1}));
 }
 
-// --- cluster encoder (inverse of §2.3) ----------------------------------------------
+// --- cluster encoder (inverse of §2.1) ----------------------------------------------
 
 inline void PutUnsigned(std::vector<std::uint8_t>* out, std::uint64_t v) {
   do {
@@ -378,7 +378,7 @@ inline void WriteVog(const std::string& path, const PolyMesh& m,
   WriteVogContents(path, MakeVogContents(m, surfaces, volume_tags));
 }
 
-// --- output/ writer (§2.6-2.7) -------------------------------------------------------
+// --- output/ writer (§2.2) -------------------------------------------------------
 
 struct LociOutputOptions {
   bool float64 = false;            // scalars and v as float64 (quickTest) instead of float32 (flowPsi)
@@ -441,10 +441,10 @@ inline void WritePambient(const std::string& path, double pambient_Pa) {
   w::Dataset(g.get(), "data", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &pambient_Pa);
 }
 
-// A topology file (§2.8) for `m`, written simply: every cell as a GeneralCell (its faces
+// A topology file (§2.3) for `m`, written simply: every cell as a GeneralCell (its faces
 // outward; Loci would write the standard shapes in /elements/tetrahedra etc.), and the
 // boundary faces per boundary name as triangles / quads / nside with their face ids + 1.
-// Node indices and cell ids are 1-based. `names(tag)` gives the boundary name (§2.5).
+// Node indices and cell ids are 1-based. `names(tag)` gives the boundary name (§2.1).
 inline void WriteLociTopo(const std::string& path, const PolyMesh& m,
                           const std::function<std::string(std::int32_t)>& names) {
   namespace w = h5::write;
@@ -488,7 +488,7 @@ inline void WriteLociTopo(const std::string& path, const PolyMesh& m,
       (e - b == 3 ? tri_id : e - b == 4 ? quad_id : ns_id).push_back(static_cast<std::int32_t>(f + 1));
       if (e - b > 4) ns_sizes.push_back(static_cast<std::int32_t>(e - b));
     }
-    // an empty array is not written (§2.8)
+    // an empty array is not written (§2.3)
     auto arrays = [&](const char* set, const char* id_set, const std::vector<std::int32_t>& v,
                       const std::vector<std::int32_t>& id, hsize_t width) {
       if (id.empty()) return;

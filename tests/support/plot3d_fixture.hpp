@@ -1,4 +1,4 @@
-// A small Plot3D writer, written from FORMATS.md §1 rather than from the
+// A small Plot3D writer, written from docs/field_formats.md §1 rather than from the
 // reader, for the variants no public sample covers: Fortran 4- and 8-byte
 // markers, m = 4 sub-records, both byte orders, C binary, ASCII (commas, D
 // exponents, r*v repeats), PLANES, iblank, OVERFLOW Q and function files.
@@ -177,7 +177,7 @@ inline std::string WriteP3dGrid(const std::vector<StructuredBlock>& blocks, cons
 }
 
 // Standard Q, or OVERFLOW when `overflow` (Fortran only): the header of
-// §1.3 with NQ = nvar, NQC = nqc.
+// §1.2 with NQ = nvar, NQC = nqc.
 inline std::string WriteP3dQ(const std::vector<Plot3dQBlock>& blocks, const P3dFormat& f, bool overflow = false,
                              int nqc = 0) {
   P3dEmitter e(f);
