@@ -162,7 +162,7 @@ std::vector<Finding> CheckOctantRows(const CoefficientRows& rows, double tol, Ro
 std::vector<Finding> CheckRevolutionRows(const CoefficientRows& rows, double tol, RowGrid* grid) {
   std::vector<Finding> f;
   if (rows.damping_present[kCnr]) {
-    f.push_back({0, "a body of revolution takes Cnr = Cmq (PHYSICS.md 2.6): give Cmq only, not Cnr"});
+    f.push_back({0, "a body of revolution takes Cnr = Cmq (docs/physics.md 10.2): give Cmq only, not Cnr"});
   }
   if (rows.damping_present[kClr] || rows.damping_present[kCnp]) {
     f.push_back({0, "a body of revolution has no cross damping terms here: remove the Clr and Cnp columns"});

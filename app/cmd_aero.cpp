@@ -168,7 +168,7 @@ int AeroExpand(const ExpandCliOptions& o) {
   if (e.shape.empty()) e.shape = std::filesystem::path(o.csv).stem().string();
   std::string prov = text(o.provenance, cfg.provenance, "");
   if (prov.empty()) {
-    prov = "dtraj aero expand " + o.csv + ": " + sym + " symmetry (PHYSICS.md 2." + (sym == "octant" ? "5" : "6") +
+    prov = "dtraj aero expand " + o.csv + ": " + sym + " symmetry (docs/physics.md 10." + (sym == "octant" ? "1" : "2") +
            "), axes " + axes + ", moments from " + mref + (oref.empty() ? "" : " to " + oref) +
            (ref.qbar_Pa > 0.0 ? ", qbar " + FormatNumber(ref.qbar_Pa) + " Pa" : "");
   }
@@ -223,7 +223,7 @@ int AeroNewtonian(const NewtonianCliOptions& o) {
     opt(o.ref_length > 0.0, " --ref-length ", FormatNumber(o.ref_length));
     opt(!o.ref_point.empty(), " --ref-point ", o.ref_point);
     opt(o.no_damping, " --no-damping", "");
-    prov += ": modified Newtonian theory (PHYSICS.md 2.7), no shielding, ";
+    prov += ": modified Newtonian theory (docs/physics.md 10.3), no shielding, ";
     prov += std::to_string(body.panels.size());
     prov += " panels";
   }

@@ -1,5 +1,5 @@
 // dtraj-bench: Google Benchmark main with the run's context recorded
-// (SIMD target and width, FP policy), STYLE.md P14.
+// (SIMD target and width, FP policy), so that every figure says where it came from.
 #include <benchmark/benchmark.h>
 
 #include <string>

@@ -1,5 +1,5 @@
 // Integration throughput: body-steps per second of the scalar reference path
-// and the SIMD batch engine on the same ensembles (STYLE.md P14).
+// and the SIMD batch engine on the same ensembles, ratios in the same run.
 #include <benchmark/benchmark.h>
 
 #include "bench_models.hpp"

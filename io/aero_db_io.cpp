@@ -834,7 +834,7 @@ std::string DescribeAeroDatabase(const AeroDatabase& db) {
     if (detail.empty()) detail = "all coefficients constant";
     s += std::string(worst <= kAlphaIndependenceTol ? "  PASS" : "  WARN") + " alpha-independence at beta = " +
          FormatDegrees(db.beta_rad[ib]) + " deg (max deviation across alpha: " + detail + ")" +
-         (worst <= kAlphaIndependenceTol ? "" : "; PHYSICS.md §2.1 requires alpha-independent values there") +
+         (worst <= kAlphaIndependenceTol ? "" : "; docs/conventions.md §6 requires alpha-independent values there") +
          "\n";
   }
   if (!any_pole) s += "  SKIP alpha-independence: no beta = +-90 deg ordinate\n";

@@ -1,6 +1,6 @@
 // Aero tables bound for the kernels: every database of a run packed into flat
 // arrays, found by a per-lane table id, looked up by trilinear interpolation
-// over (alpha, beta, Mach) on non-uniform ordinates (STYLE.md P5).
+// over (alpha, beta, Mach) on non-uniform ordinates (docs/physics.md 2.2).
 #pragma once
 
 #include <utility>

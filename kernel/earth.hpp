@@ -3,7 +3,7 @@
 // and the world frame W anchored on it. The default is the flat Earth of
 // kernel/environment.hpp, which this model leaves bitwise unchanged.
 //
-// Frames (monograms as STYLE.md P11):
+// Frames (monogram notation: p_AB_C is the position of B from A, in C):
 //   E   Earth-centred, Earth-fixed (ECEF): z_E the polar axis (north), x_E
 //       through latitude 0, longitude 0.
 //   I   inertial (ECI): coincides with E at t = 0, E turns about z_I at omega.

@@ -1,4 +1,4 @@
-// Explicit Runge-Kutta steps driven by constexpr tableaus (STYLE.md P6):
+// Explicit Runge-Kutta steps driven by constexpr tableaus (the MuJoCo pattern):
 // classic RK4 (fixed step, and adaptive by step doubling) and the embedded
 // Dormand-Prince 5(4) pair. The attitude quaternion is carried through the
 // stages as a 4-vector and renormalised once per step.

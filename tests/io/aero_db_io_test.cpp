@@ -223,7 +223,7 @@ TEST_CASE("aero db: read(write(db)) is bitwise exact") {
   }
   SUBCASE("sphere database, 5 deg steps, three Mach numbers") {
     const AeroDatabase db = MakeSphereDatabase({0.3, 0.8, 1.2}, {0.464, 0.739, 0.953}, 0.05, 0.25, 5.0,
-                                               5.0, "correlation of PHYSICS.md 8.3");
+                                               5.0, "correlation of docs/physics.md 10.4");
     CheckSameDb(db, ParseAeroDatabase(WriteToString(db), "sphere.aero"));
   }
   SUBCASE("random bit patterns and random degree ordinates") {

@@ -1,5 +1,5 @@
 // Aerodynamic loads: angle conventions, the reference-point transfer, damping
-// with its low-speed guard and clamp (PHYSICS.md §2).
+// in its regular form, the legacy low-speed guard and the rate clamp (docs/physics.md §2).
 #include <doctest/doctest.h>
 
 #include "support/models.hpp"
