@@ -144,7 +144,15 @@ std::size_t EmbreeScene::num_triangles() const {
   return n;
 }
 
+bool EmbreeScene::InRange(const Vec3d& p_W) const {
+  const Vec3d r = p_W - origin_W_;
+  // false for NaN too
+  return std::abs(r.x) <= kMaxRange_m && std::abs(r.y) <= kMaxRange_m && std::abs(r.z) <= kMaxRange_m;
+}
+
 bool EmbreeScene::FirstHit(const Vec3d& a_W, const Vec3d& b_W, SurfaceHit* hit) const {
+  // nothing that Embree could not represent reaches it (its ray check aborts)
+  if (!InRange(a_W) || !InRange(b_W)) return false;
   const Vec3d d = b_W - a_W;
   const double len = Norm(d);
   if (!(len > 0) || !std::isfinite(len)) return false;
@@ -194,11 +202,14 @@ bool EmbreeScene::FirstHit(const Vec3d& a_W, const Vec3d& b_W, SurfaceHit* hit) 
 }
 
 bool EmbreeScene::Nearest(const Vec3d& p_W, double radius_m, SurfaceHit* out) const {
+  if (!InRange(p_W) || !(radius_m >= 0)) return false;
   const Vec3d r = p_W - origin_W_;
   RTCPointQuery q;
   q.x = static_cast<float>(r.x), q.y = static_cast<float>(r.y), q.z = static_cast<float>(r.z);
   q.time = 0.0f;
-  q.radius = static_cast<float>(radius_m * (1 + 4 * kFloatEps) + clearance_m_);
+  // the whole range is a few kMaxRange_m across: a larger radius finds no more
+  const double reach_m = std::min(radius_m, 4 * kMaxRange_m);
+  q.radius = static_cast<float>(reach_m * (1 + 4 * kFloatEps) + clearance_m_);
   RTCPointQueryContext ctx;
   rtcInitPointQueryContext(&ctx);
   NearestQuery nq{this, &surfaces_, p_W, origin_W_, false, {}};

@@ -25,16 +25,25 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-  // As SurfaceScene's (kernel/surface_scene.hpp).
+  // As SurfaceScene's (kernel/surface_scene.hpp). The range is kMaxRange_m
+  // about the local origin.
+  SceneRange Range() const { return {origin_W_, kMaxRange_m}; }
   bool FirstHit(const Vec3d& a_W, const Vec3d& b_W, SurfaceHit* hit) const;
   bool Nearest(const Vec3d& p_W, double radius_m, SurfaceHit* out) const;
   double Clearance() const { return clearance_m_; }
+
+  // Embree's triangle test multiplies three float coordinates of the local
+  // frame: within 1e12 m of the origin every product (<= 1e36) stays inside
+  // the float range (3.4e38), and a ray is valid for Embree. A body that far
+  // (7 AU) is out of any facility's reach.
+  static constexpr double kMaxRange_m = 1e12;
 
   const std::vector<TriangleMesh>& surfaces() const { return surfaces_; }
   std::size_t num_triangles() const;
 
  private:
   struct Handles;
+  bool InRange(const Vec3d& p_W) const;
   std::vector<TriangleMesh> surfaces_;
   Vec3d origin_W_{0, 0, 0};
   double clearance_m_ = 0;

@@ -30,6 +30,7 @@ class Facility final : public SurfaceScene {
   // std::invalid_argument when the counts differ.
   Facility(std::vector<TriangleMesh> surfaces, std::vector<SurfaceBehaviour> behaviours);
 
+  SceneRange Range() const override { return scene_.Range(); }
   bool FirstHit(const Vec3d& a_W, const Vec3d& b_W, SurfaceHit* hit) const override {
     return scene_.FirstHit(a_W, b_W, hit);
   }

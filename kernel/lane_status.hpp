@@ -16,9 +16,11 @@ enum class LaneStatus : int {
   kImpact = 7,        // reached an absorbing facility surface
   kTarget = 8,        // reached a target surface that ends the flight
   kAtRest = 9,        // came to rest on a facility surface
+  kOutOfRange = 10,   // a step left the range the facility scene can represent (its local frame's float range)
+  kMaxContacts = 11,  // reached the per-sample facility contact limit
 };
 
-inline constexpr int kNumLaneStatus = 10;
+inline constexpr int kNumLaneStatus = 12;
 
 inline const char* LaneStatusName(LaneStatus s) {
   switch (s) {
@@ -32,6 +34,8 @@ inline const char* LaneStatusName(LaneStatus s) {
     case LaneStatus::kImpact: return "impact";
     case LaneStatus::kTarget: return "target";
     case LaneStatus::kAtRest: return "at_rest";
+    case LaneStatus::kOutOfRange: return "out_of_range";
+    case LaneStatus::kMaxContacts: return "max_contacts";
   }
   return "unknown";
 }

@@ -35,6 +35,7 @@ struct EndConditions {
   bool box = false;                // stop on leaving the box [box_min_W, box_max_W]
   Vec3d box_min_W{0, 0, 0}, box_max_W{0, 0, 0};  // [m]
   double max_steps = 1e8;          // accepted-step limit
+  double max_contacts = 1000;      // facility contacts per sample: the flight ends (max_contacts) at this many
   double event_tolerance_m = 1e-9; // crossing located to this distance from the surface [m]
 };
 
@@ -56,6 +57,7 @@ struct LaneIntegrator {
   V rate_clamp_steps;    // accepted steps with clamped damping rates
   V atmosphere_clamp_steps;  // accepted steps outside the atmosphere model's range
   V min_step_steps;      // steps accepted at dt_min despite the tolerance
+  V contacts;            // facility contacts (events) so far
 };
 
 // Visits every lane value of a LaneIntegrator in a fixed order (the SoA
@@ -77,6 +79,7 @@ DTRAJ_HD void ForEachLaneValue(LaneIntegrator<V>& L, F&& f) {
   f(L.rate_clamp_steps);
   f(L.atmosphere_clamp_steps);
   f(L.min_step_steps);
+  f(L.contacts);
 }
 
 // Signed distance to the nearest end surface: altitude above the ground and
@@ -112,6 +115,13 @@ DTRAJ_HD StepAttempt<V> AttemptStep(System& sys, const IntegratorSettings& s, co
   r.k_new = k1;  // not reusable
   r.evals = 3.0;
   return r;
+}
+
+// Lanes whose point p lies inside the scene's range (false for NaN).
+template <class V>
+MaskOf<V> InSceneRange(const SceneRange& r, const Vec3<V>& p) {
+  const V w(r.half_width_m);
+  return (Abs(p.x - V(r.origin_W.x)) <= w) && (Abs(p.y - V(r.origin_W.y)) <= w) && (Abs(p.z - V(r.origin_W.z)) <= w);
 }
 
 // The facility surfaces crossed by the segments a -> b of the lanes in
@@ -289,6 +299,17 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
   if (adaptive) blown = blown && (h <= V(s.dt_min_s) * V(1.0 + 1e-12));
   L->status = Select(blown, V(double(LaneStatus::kNonFinite)), L->status);
 
+  // a step the facility scene cannot represent (finite, but beyond its local
+  // frame's float range) ends the lane with the last state inside it, before
+  // any query sees the segment
+  const SurfaceScene* scene = sys.environment().surfaces;
+  if (scene) {
+    const SceneRange range = scene->Range();
+    const MaskOf<V> far = accept && !(InSceneRange(range, L->x.p_W()) && InSceneRange(range, att.x_new.p_W()));
+    L->status = Select(far, V(double(LaneStatus::kOutOfRange)), L->status);
+    accept = accept && !far;
+  }
+
   // the aero table under the stop policy: keep the last state inside the table
   const MaskOf<V> left_table = accept && sys.OutOfTable();
   if (table_policy == OutOfTablePolicy::kStop) {
@@ -304,7 +325,6 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
   // Facility surfaces: the straight segment of every accepted step is tested
   // against the scene; a crossed surface becomes an event plane, held a
   // clearance in front of the surface so that the body stops just before it.
-  const SurfaceScene* scene = sys.environment().surfaces;
   const V inf(std::numeric_limits<double>::infinity());
   MaskOf<V> hit = NoLanes<V>();
   Vec3<V> hit_n{V(0.0), V(0.0), V(1.0)}, hit_p{V(0.0), V(0.0), V(0.0)};
@@ -327,9 +347,35 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
   const MaskOf<V> crossed = accept && (g1 <= V(0.0));
   BodyState<V> x_end = att.x_new;
   V h_end = h;
+  MaskOf<V> stays = NoLanes<V>();
   if (AnyOf(crossed)) {
     V s_lo(0.0), s_hi = h, G_lo = g0, G_hi = g1;
-    MaskOf<V> open = crossed && (g0 > V(0.0));  // a lane starting on the surface ends at once
+    const V tol(end.event_tolerance_m);
+    // A lane on the crossed surface (within the tolerance, as after a
+    // rebound) and moving away from it meets it again later in the step, if
+    // at all: its bracket starts where it is clear of the surface, found by
+    // halving the step. (From the start, the search would find the point it
+    // is leaving: a contact of a body moving away, nanoseconds later.) A lane
+    // that is nowhere clear in the step stays on the surface: it is at rest.
+    MaskOf<V> on_surface;
+    distance(L->x, nullptr, &on_surface);
+    const MaskOf<V> leaving = crossed && on_surface && (g0 <= tol) && (Dot(L->x.v_W(), hit_n) > V(0.0));
+    MaskOf<V> cleared = NoLanes<V>();
+    V s_probe = h;
+    for (int it = 0; it < 40 && AnyOf(leaving && !cleared); ++it) {
+      const MaskOf<V> probing = leaving && !cleared;
+      s_probe = s_probe * V(0.5);
+      const StepAttempt<V> part = AttemptStep(sys, s, L->t_s, L->x, s_probe, k1);
+      L->evals = Select(probing, L->evals + V(part.evals), L->evals);
+      const V G = distance(part.x_new, nullptr, nullptr);
+      const MaskOf<V> clear = probing && (G > tol);
+      s_lo = Select(clear, s_probe, s_lo);
+      G_lo = Select(clear, G, G_lo);
+      cleared = cleared || clear;
+    }
+    stays = leaving && !cleared;
+    // a lane starting on an end surface, or approaching a facility surface it is on, ends or meets it at once
+    MaskOf<V> open = crossed && ((g0 > V(0.0) && !leaving) || cleared);
     x_end = Select(crossed && !open, L->x, x_end);
     h_end = Select(crossed && !open, V(0.0), h_end);
     V side(0.0);  // which end moved last: -1 upper, +1 lower
@@ -360,10 +406,18 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
                        Select(ground_nearest, V(double(LaneStatus::kGround)), V(double(LaneStatus::kExitedDomain))),
                        L->status);
   }
-  const MaskOf<V> contact = crossed && surface_nearest;
-  if (AnyOf(contact))
+  L->status = Select(stays, V(double(LaneStatus::kAtRest)), L->status);
+  // a contact only on approach: a located point where the body already moves
+  // away (grazing) is passed, and the flight goes on from there
+  const MaskOf<V> contact = crossed && surface_nearest && !stays && (Dot(x_end.v_W(), hit_n) < V(0.0));
+  if (AnyOf(contact)) {
     RespondToContacts(*scene, sys.body().mass_kg, L->t_s + h_end, hit_n, hit_surface, contact, &x_end, &L->status,
                       contacts);
+    // the events of a sample are bounded
+    L->contacts = Select(contact, L->contacts + V(1.0), L->contacts);
+    L->status = Select(contact && L->contacts >= V(end.max_contacts) && L->status == V(double(LaneStatus::kRunning)),
+                       V(double(LaneStatus::kMaxContacts)), L->status);
+  }
 
   // commit
   L->x = Select(accept, x_end, L->x);
@@ -372,8 +426,8 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
   L->steps = Select(accept, L->steps + V(1.0), L->steps);
   if (fsal) L->k1 = Select(accept, att.k_new, L->k1);
   if (fsal) L->cell_m = Select(accept, cell_new, L->cell_m);
-  // a contact changed the state: its derivative is stale
-  L->k1_valid = Select(contact, V(0.0), L->k1_valid);
+  // a contact changed the state, a located point is not the step's end: the derivative is stale
+  L->k1_valid = Select(crossed, V(0.0), L->k1_valid);
   L->status = Select(accept && hits_time_limit && !crossed && L->status == V(double(LaneStatus::kRunning)),
                      V(double(LaneStatus::kTimeLimit)), L->status);
   L->status = Select(accept && L->steps >= V(end.max_steps) && L->status == V(double(LaneStatus::kRunning)),

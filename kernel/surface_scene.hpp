@@ -60,9 +60,20 @@ class ContactSink {
   virtual void Record(int lane, const ContactEvent& e) = 0;
 };
 
+// The box about a scene's local origin inside which its queries can run at
+// all (kernel/stepper.hpp ends a lane whose step leaves it, `out_of_range`).
+struct SceneRange {
+  Vec3d origin_W{0, 0, 0};  // centre [m]
+  double half_width_m = 0;  // half the box's side [m]
+};
+
 class SurfaceScene {
  public:
   virtual ~SurfaceScene() = default;
+
+  // Where segments and query points may lie: a point outside this box (or not
+  // finite) is out of range, and the queries below answer "nothing there".
+  virtual SceneRange Range() const = 0;
 
   // The first surface the straight segment a -> b crosses; false if none.
   virtual bool FirstHit(const Vec3d& a_W, const Vec3d& b_W, SurfaceHit* hit) const = 0;

@@ -70,7 +70,7 @@ STYLE = {
 
 OUTLINE_COLOR = "0.55"
 OUTLINE_OWN_COLOR = "0.25"
-ERROR_ENDS = {"non_finite", "max_steps", "out_of_table", "exited_domain"}
+ERROR_ENDS = {"non_finite", "max_steps", "out_of_table", "exited_domain", "out_of_range", "max_contacts"}
 
 
 class NotARun(Exception):
