@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -98,6 +99,28 @@ TEST_CASE("embree scene: nearest point and wall distance, within the radius only
   CHECK(h.p_W.x == doctest::Approx(2.0));
   CHECK(h.p_W.y == doctest::Approx(2.0));
   CHECK_FALSE(s.Nearest({1, 1, 2.3}, 0.2, &h));
+}
+
+TEST_CASE("embree scene: points beyond the local frame's float range are out of range, never passed to Embree") {
+  // Embree aborts (Assertion 'ray.valid()') on coordinates beyond its float
+  // range; such queries answer "nothing there", and Range() says where they start
+  const EmbreeScene s({Square(0, 0, 0, 50)});
+  const SceneRange r = s.Range();
+  CHECK(r.half_width_m == EmbreeScene::kMaxRange_m);
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
+  SurfaceHit h;
+  for (const Vec3d far : {Vec3d{0, 0, -1e80}, Vec3d{0, 0, -1e39}, Vec3d{-2e12, 0, -1}, Vec3d{0, 0, -inf}, Vec3d{nan, 0, -1}}) {
+    CAPTURE(far.x);
+    CAPTURE(far.z);
+    CHECK_FALSE(s.FirstHit({1, 2, 5}, far, &h));
+    CHECK_FALSE(s.FirstHit(far, {1, 2, 5}, &h));
+    CHECK_FALSE(s.Nearest(far, 1e300, &h));
+  }
+  // a segment just inside the range is still tested, and a huge radius is capped
+  REQUIRE(s.FirstHit({1, 2, 5}, {1, 2, -0.9e12}, &h));
+  CHECK(h.n_W.z == 1.0);
+  REQUIRE(s.Nearest({1, 2, 5}, inf, &h));
+  CHECK(h.distance_m == doctest::Approx(5.0));
 }
 
 TEST_CASE("embree scene: empty, non-finite or badly indexed meshes are refused") {

@@ -194,3 +194,153 @@ TEST_CASE("facility: the wall-distance step limit shortens steps near a surface,
 
 }  // namespace
 }  // namespace dtraj
+
+namespace dtraj {
+namespace {
+
+SurfaceBehaviour Bounce(double e, double v_rest_m_s) {
+  SurfaceBehaviour b;
+  ReboundOptions o;
+  o.v_rest_m_s = v_rest_m_s;
+  b.rebound = MakeGenericRebound(e, o);
+  return b;
+}
+
+// Contacts of the first bounce of a body dropped from h0 onto a plane: the
+// speed at each contact is e^k v0, the flight ends at the first bounce whose
+// outgoing speed is below v_rest.
+std::size_t ExpectedContacts(double h0, double e, double v_rest) {
+  const double v0 = std::sqrt(2 * kStandardGravity * h0);
+  std::size_t k = 0;
+  while (std::pow(e, double(k + 1)) * v0 >= v_rest) ++k;
+  return k + 1;
+}
+
+TEST_CASE("facility: a 60 m drop at coarse fixed steps has only approach contacts, the fine step's bounces, and ends") {
+  const double e = 0.5, h0 = 60.0;
+  const Facility f({test::Square(0, 0, 0, 50)}, {Bounce(e)});
+  const TrajectoryResult fine = SimulateTrajectory(FreeFall(f, 0.01, 60), Ball({0, 0, h0}, {0, 0, 0}));
+  REQUIRE(fine.status == LaneStatus::kAtRest);
+  REQUIRE(fine.contacts.size() == ExpectedContacts(h0, e, 0.05));  // 10
+  for (double dt : {0.1, 0.2, 0.5, 1.0}) {
+    CAPTURE(dt);
+    SimulationModel m = FreeFall(f, dt, 60);
+    m.end.max_steps = 1e5;  // a step that makes no progress ends here, not in a hang
+    const TrajectoryResult r = SimulateTrajectory(m, Ball({0, 0, h0}, {0, 0, 0}));
+    CHECK(r.status == LaneStatus::kAtRest);
+    CHECK(r.lane.steps < 2 * 60 / dt);
+    REQUIRE(r.contacts.size() == fine.contacts.size());
+    for (std::size_t k = 0; k < r.contacts.size(); ++k) {
+      const ContactEvent& c = r.contacts[k];
+      CAPTURE(k);
+      CHECK(c.normal_speed_mps > 0);  // inbound
+      CHECK(Dot(c.v_in_W, c.n_W) < 0);
+      CHECK(c.v_out_W.z > 0);
+      // RK4 is exact in constant gravity: the same contacts, located to the event tolerance
+      CHECK(std::abs(c.t_s - fine.contacts[k].t_s) < 1e-7);
+      CHECK(c.v_in_W.z == doctest::Approx(fine.contacts[k].v_in_W.z).epsilon(1e-7));
+    }
+  }
+}
+
+TEST_CASE("facility: bounces below the event tolerance end at rest, also without a rest threshold") {
+  // v_rest = 0: the bounces shrink geometrically until the body is nowhere
+  // clear of the surface within a step (1e-9 m)
+  const Facility f({test::Square(0, 0, 0, 50)}, {Bounce(0.5, 0.0)});
+  for (double dt : {1e-3, 0.05, 0.5}) {
+    CAPTURE(dt);
+    SimulationModel m = FreeFall(f, dt, 60);
+    m.end.max_steps = 1e5;
+    const TrajectoryResult r = SimulateTrajectory(m, Ball({0, 0, 2}, {1, 0, 0}));
+    CHECK(r.status == LaneStatus::kAtRest);
+    CHECK(r.contacts.size() < 40);
+    for (const ContactEvent& c : r.contacts) CHECK(c.normal_speed_mps > 0);
+    CHECK(r.lane.x.p_W().z >= 0.0);
+  }
+}
+
+TEST_CASE("facility: a sample's contacts are bounded: the flight ends at max_contacts") {
+  CHECK(EndConditions{}.max_contacts == 1000);
+  const Facility f({test::Square(0, 0, 0, 50)}, {Bounce(1.0, 0.0)});  // bounces for ever
+  SimulationModel m = FreeFall(f, 0.01, 60);
+  m.end.max_contacts = 5;
+  const TrajectoryResult r = SimulateTrajectory(m, Ball({0, 0, 1}, {0, 0, 0}));
+  CHECK(r.status == LaneStatus::kMaxContacts);
+  CHECK(r.contacts.size() == 5);
+  CHECK(r.lane.contacts == 5);
+  CHECK(r.contacts.back().kind == ContactKind::kRebound);
+  CHECK(r.lane.t_s == doctest::Approx(r.contacts.back().t_s));
+}
+
+TEST_CASE("facility: a step beyond the scene's float range ends the lane out_of_range, with its last state") {
+  const Facility f({test::Square(0, 0, 0, 50)}, {Bounce(0.5)});
+  {
+    const TrajectoryResult r = SimulateTrajectory(FreeFall(f, 0.01, 60), Ball({0, 0, 5}, {0, 0, -1e15}));
+    CHECK(r.status == LaneStatus::kOutOfRange);
+    CHECK(r.lane.t_s == 0.0);
+    CHECK(r.lane.x.p_W().z == 5.0);
+    CHECK(r.contacts.empty());
+  }
+  {
+    const TrajectoryResult r = SimulateTrajectory(FreeFall(f, 0.01, 60), Ball({0, 0, 2e12}, {0, 0, 0}));
+    CHECK(r.status == LaneStatus::kOutOfRange);
+    CHECK(r.lane.steps == 0);
+  }
+  {
+    // fast, but inside the range: flies to the time limit
+    const TrajectoryResult r = SimulateTrajectory(FreeFall(f, 0.01, 1, {0, 0, 0}), Ball({0, 0, 5}, {1e5, 0, 0}));
+    CHECK(r.status == LaneStatus::kTimeLimit);
+  }
+}
+
+TEST_CASE("facility: coarse steps, rests and out-of-range lanes: the batch engine equals the scalar path bit for bit") {
+  const Facility f({test::Square(0, 0, 0, 200, "deck"), Box({-3, -3, 0}, {3, 3, 40}, "tower")},
+                   {Bounce(0.5), Bounce(0.3, 0.0)});
+  SimulationModel m = test::BaseModel({0, 0, -kStandardGravity}, 0.2, 30.0);
+  m.tables.Add(test::TumblingBodyAero());
+  m.env.surfaces = &f;
+  m.end.max_contacts = 12;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<BodyInit> bodies;
+  const BodyParams<double> prm = MakeBodyParams(1.0, test::Diag(0.002, 0.006, 0.007), 0.02, 0.2, {0.01, 0, 0}, 0, NAN);
+  for (int i = 0; i < 29; ++i) {
+    Vec3d p{-10 + 3 * u(rng), 2 * u(rng), 20 + 40 * (u(rng) + 1)}, v{8 * u(rng), 3 * u(rng), 5 * u(rng)};
+    if (i % 7 == 3) v.z = -1e15;  // the aero loads blow up in the first step
+    if (i % 7 == 5) p.z = 3e12;   // out of range at the start
+    bodies.push_back(test::MakeBody(prm, p, v, Normalized(Quatd{1, u(rng), u(rng), u(rng)}), {3 * u(rng), 0, 0}));
+  }
+  const ListSampleSource src(bodies);
+  const EnsembleResult ref = RunEnsembleScalar(m, src);
+  EnsembleOptions opt;
+  opt.threads = 2;
+  opt.tile_lanes = 8;
+  const EnsembleResult r = RunEnsemble(m, src, opt);
+  int far = 0, blown = 0, rest = 0;
+  for (const SampleOutcome& o : ref.outcomes) {
+    far += o.status == LaneStatus::kOutOfRange;
+    blown += o.status == LaneStatus::kNonFinite;
+    rest += o.status == LaneStatus::kAtRest || o.status == LaneStatus::kMaxContacts;
+  }
+  CHECK(far == 4);
+  CHECK(blown == 4);
+  CHECK(rest > 10);
+  REQUIRE(r.contacts.size() == ref.contacts.size());
+  for (std::size_t k = 0; k < ref.contacts.size(); ++k) {
+    const ContactEvent &a = r.contacts[k].event, &b = ref.contacts[k].event;
+    CHECK(r.contacts[k].sample == ref.contacts[k].sample);
+    CHECK(b.normal_speed_mps > 0);
+    CHECK(a.kind == b.kind);
+    CHECK(Same(a.t_s, b.t_s));
+    CHECK(Same(a.p_W.x, b.p_W.x));
+    CHECK(Same(a.v_out_W.z, b.v_out_W.z));
+  }
+  for (std::size_t k = 0; k < ref.outcomes.size(); ++k) {
+    CHECK(r.outcomes[k].status == ref.outcomes[k].status);
+    CHECK(Same(r.outcomes[k].t_s, ref.outcomes[k].t_s));
+    for (int i = 0; i < BodyState<double>::kSize; ++i) CHECK(Same(r.outcomes[k].x.s[i], ref.outcomes[k].x.s[i]));
+  }
+}
+
+}  // namespace
+}  // namespace dtraj
