@@ -49,6 +49,14 @@ std::string BallCase(const std::string& extra, const std::string& position = "[0
          "[initial]\nposition = " + position + "\nvelocity = [1.0, 0, 0]\n" + extra;
 }
 
+// Field c (0-based) of a CSV line, as a string and as a number.
+std::string Field(const std::string& line, std::size_t c) {
+  std::size_t at = 0;
+  for (std::size_t k = 0; k < c; ++k) at = line.find(',', at) + 1;
+  return line.substr(at, line.find(',', at) - at);
+}
+double Column(const std::string& line, std::size_t c) { return std::stod(Field(line, c)); }
+
 TEST_CASE("app run: a ball dropped on an STL deck bounces, comes to rest, and every contact is an event") {
   TempDir tmp("dtraj-surf");
   tmp.Write("deck.stl", kDeckStl);
@@ -83,12 +91,7 @@ TEST_CASE("app run: a steel ball on a steel deck rebounds with Thornton's e(V) o
   const std::vector<std::string> events = Lines(ReadText(tmp / "out/events.csv"));
   REQUIRE(events.size() >= 3);
   // columns: ... vz_in_mps (13), ..., vz_out_mps (16)
-  auto col = [](const std::string& line, std::size_t c) {
-    std::size_t at = 0;
-    for (std::size_t k = 0; k < c; ++k) at = line.find(',', at) + 1;
-    return std::stod(line.substr(at, line.find(',', at) - at));
-  };
-  const double v_in = -col(events[1], 13), v_out = col(events[1], 16);
+  const double v_in = -Column(events[1], 13), v_out = Column(events[1], 16);
   const double V_y = ThorntonYieldVelocity(210e9, 0.3, 210e9, 0.3, 7850.0, 1.6e9);
   CHECK(v_out / v_in == doctest::Approx(ThorntonRestitution(v_in, V_y)).epsilon(1e-12));
   CHECK(v_out / v_in < 0.8);  // plastic at 4.4 m/s: well below 1
@@ -110,6 +113,83 @@ TEST_CASE("app run: a boundary of the case's Loci grid is a surface") {
   const std::vector<std::string> events = Lines(ReadText(tmp / "out/events.csv"));
   REQUIRE(events.size() == 2);
   CHECK(Has(events[1], ",walls,impact,"));
+}
+
+// The sphere of examples/default over the deck, with a fixed RK4 step dt;
+// max_steps stops a run that makes no progress (a regression ends, not hangs).
+std::string DeckCase(const std::string& dt, const std::string& position, const std::string& velocity,
+                     const std::string& debris_extra = "") {
+  const std::string ex = kSourceDir + "/examples/default/";
+  return "name = \"deck\"\n"
+         "[debris]\nname = \"ball\"\naero = \"" + ex + "sphere.aero\"\nmass = 0.5\ninertia = [5e-4, 5e-4, 5e-4]\n" +
+         debris_extra +
+         "[environment]\natmosphere = \"uniform\"\n"
+         "[integrator]\nmethod = \"rk4\"\ndt = " + dt + "\n"
+         "[end]\nt_max = 60.0\nground = false\nmax_steps = 100000\n"
+         "[initial]\nposition = " + position + "\nvelocity = " + velocity + "\n"
+         "[[surfaces]]\nname = \"deck\"\nmesh = \"deck.stl\"\n";
+}
+
+TEST_CASE("app run: extreme states over a deck end with a status, never an abort or a hang") {
+  // these aborted in Embree (Assertion 'ray.valid()': a segment beyond the
+  // float range) or never ended (dt = 1e9: one 60 s step, a departure
+  // 'contact' at every step)
+  TempDir tmp("dtraj-surf");
+  tmp.Write("deck.stl", kDeckStl);
+  struct Extreme {
+    std::string dt, velocity, debris_extra, end_reason;
+  };
+  const Extreme cases[] = {
+      {"0.01", "[1e5, 0, 0]", "", "out_of_range"},
+      {"0.01", "[0, 0, 1e10]", "", "out_of_range"},
+      {"0.01", "[1, 0, 0]", "cm_offset = [0, 0, 1e12]\n", "out_of_range"},
+      {"1e9", "[1, 0, 0]", "", "at_rest"},
+  };
+  for (const Extreme& c : cases) {
+    CAPTURE(c.dt);
+    CAPTURE(c.velocity);
+    CAPTURE(c.debris_extra);
+    const std::string path = tmp.Write("case.toml", DeckCase(c.dt, "[0.0, 0.0, 5.0]", c.velocity, c.debris_extra));
+    fs::remove_all(tmp / "out");
+    const Result r = Dtraj(tmp, "run " + Quote(path) + " --out " + Quote(tmp / "out"));
+    INFO("stdout: " << r.out << "\nstderr: " << r.err);
+    REQUIRE(r.status == 0);
+    const std::vector<std::string> summary = Lines(ReadText(tmp / "out/summary.csv"));
+    REQUIRE(summary.size() == 2);
+    CHECK(Field(summary[1], 2) == c.end_reason);
+    CHECK(Has(r.out, c.end_reason + ": 1"));
+  }
+}
+
+TEST_CASE("app run: a 60 m drop on a deck at dt 0.01, 0.1, 0.2: approach contacts only, the same bounces, and it ends") {
+  // dt = 0.1 gave 77 contacts, most of them 'rebounds' of a body already
+  // moving away nanoseconds after the last; dt = 0.2 never ended
+  TempDir tmp("dtraj-surf");
+  tmp.Write("deck.stl", kDeckStl);
+  std::vector<std::string> fine;
+  for (const std::string dt : {"0.01", "0.1", "0.2"}) {
+    CAPTURE(dt);
+    const std::string path = tmp.Write("case.toml", DeckCase(dt, "[0.0, 0.0, 60.0]", "[0, 0, 0]"));
+    fs::remove_all(tmp / "out");
+    const Result r = Dtraj(tmp, "run " + Quote(path) + " --out " + Quote(tmp / "out"));
+    INFO("stdout: " << r.out << "\nstderr: " << r.err);
+    REQUIRE(r.status == 0);
+    CHECK(Has(r.out, "at_rest: 1"));
+    std::vector<std::string> events = Lines(ReadText(tmp / "out/events.csv"));
+    REQUIRE(events.size() > 1);
+    events.erase(events.begin());
+    // e = 0.5 from 34.3 m/s to below v_rest / e = 0.1 m/s: 10 contacts
+    CHECK(events.size() == 10);
+    for (const std::string& e : events) {
+      CHECK(Column(e, 17) > 0);   // normal_speed_mps: inbound
+      CHECK(Column(e, 13) < 0);   // vz_in_mps: falling
+      CHECK(Column(e, 16) > 0);   // vz_out_mps: rising
+    }
+    if (fine.empty()) fine = events;
+    REQUIRE(events.size() == fine.size());
+    for (std::size_t k = 0; k < events.size(); ++k)
+      CHECK(Column(events[k], 2) == doctest::Approx(Column(fine[k], 2)).epsilon(1e-5));  // t_s, to the drag's step error
+  }
 }
 
 TEST_CASE("app run: bad [[surfaces]] entries are located errors") {
