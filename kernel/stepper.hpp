@@ -347,7 +347,6 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
   const MaskOf<V> crossed = accept && (g1 <= V(0.0));
   BodyState<V> x_end = att.x_new;
   V h_end = h;
-  MaskOf<V> stays = NoLanes<V>();
   if (AnyOf(crossed)) {
     V s_lo(0.0), s_hi = h, G_lo = g0, G_hi = g1;
     const V tol(end.event_tolerance_m);
@@ -356,7 +355,7 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
     // at all: its bracket starts where it is clear of the surface, found by
     // halving the step. (From the start, the search would find the point it
     // is leaving: a contact of a body moving away, nanoseconds later.) A lane
-    // that is nowhere clear in the step stays on the surface: it is at rest.
+    // that is nowhere clear in the step stays where it is (below).
     MaskOf<V> on_surface;
     distance(L->x, nullptr, &on_surface);
     const MaskOf<V> leaving = crossed && on_surface && (g0 <= tol) && (Dot(L->x.v_W(), hit_n) > V(0.0));
@@ -373,7 +372,6 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
       G_lo = Select(clear, G, G_lo);
       cleared = cleared || clear;
     }
-    stays = leaving && !cleared;
     // a lane starting on an end surface, or approaching a facility surface it is on, ends or meets it at once
     MaskOf<V> open = crossed && ((g0 > V(0.0) && !leaving) || cleared);
     x_end = Select(crossed && !open, L->x, x_end);
@@ -406,10 +404,13 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
                        Select(ground_nearest, V(double(LaneStatus::kGround)), V(double(LaneStatus::kExitedDomain))),
                        L->status);
   }
-  L->status = Select(stays, V(double(LaneStatus::kAtRest)), L->status);
   // a contact only on approach: a located point where the body already moves
   // away (grazing) is passed, and the flight goes on from there
-  const MaskOf<V> contact = crossed && surface_nearest && !stays && (Dot(x_end.v_W(), hit_n) < V(0.0));
+  const MaskOf<V> contact = crossed && surface_nearest && (Dot(x_end.v_W(), hit_n) < V(0.0));
+  // a body on a surface that neither approaches it nor gets clear of it in
+  // the step (bounces below the tolerance, no normal speed) stays there
+  const MaskOf<V> stays = crossed && surface_nearest && !contact && (h_end == V(0.0));
+  L->status = Select(stays, V(double(LaneStatus::kAtRest)), L->status);
   if (AnyOf(contact)) {
     RespondToContacts(*scene, sys.body().mass_kg, L->t_s + h_end, hit_n, hit_surface, contact, &x_end, &L->status,
                       contacts);

@@ -257,6 +257,19 @@ TEST_CASE("facility: bounces below the event tolerance end at rest, also without
     for (const ContactEvent& c : r.contacts) CHECK(c.normal_speed_mps > 0);
     CHECK(r.lane.x.p_W().z >= 0.0);
   }
+  // released on the surface with no normal speed: at rest at once, not a step that never ends
+  for (const Vec3d p : {Vec3d{0, 0, 0}, Vec3d{0, 0, f.Clearance()}}) {
+    for (const Vec3d v : {Vec3d{0, 0, 0}, Vec3d{2, 0, 0}}) {
+      CAPTURE(p.z);
+      CAPTURE(v.x);
+      SimulationModel m = FreeFall(f, 0.01, 60);
+      m.end.max_steps = 1e4;
+      const TrajectoryResult r = SimulateTrajectory(m, Ball(p, v));
+      CHECK(r.status == LaneStatus::kAtRest);
+      CHECK(r.lane.t_s < 0.01);
+      CHECK(r.contacts.size() <= 1);
+    }
+  }
 }
 
 TEST_CASE("facility: a sample's contacts are bounded: the flight ends at max_contacts") {
