@@ -26,6 +26,7 @@ namespace {
 // Single precision resolves about 2^-23 of the largest coordinate.
 constexpr double kFloatEps = 1.1920929e-7;
 constexpr double kClearanceUlps = 16.0;
+constexpr double kBandReach = 8.0;
 
 void Check(RTCDevice d, const char* what) {
   const RTCError e = rtcGetDeviceError(d);
@@ -163,9 +164,14 @@ bool EmbreeScene::FirstHit(const Vec3d& a_W, const Vec3d& b_W, SurfaceHit* hit) 
   rh.ray.org_x = static_cast<float>(o.x), rh.ray.org_y = static_cast<float>(o.y), rh.ray.org_z = static_cast<float>(o.z);
   rh.ray.dir_x = static_cast<float>(d.x), rh.ray.dir_y = static_cast<float>(d.y), rh.ray.dir_z = static_cast<float>(d.z);
   rh.ray.tnear = 0.0f;
-  // a clearance past the end: a surface the end point lies on (within float
-  // precision) is found here, and the exact test below decides
-  rh.ray.tfar = static_cast<float>(1.0 + clearance_m_ / len);
+  // past the end: a surface whose plane the end point is within a clearance
+  // of (the band in front of a surface where a body is held) is found here,
+  // and the exact test below decides. The reach is kBandReach clearances
+  // along the ray, so that the band's full depth is reached by rays up to
+  // acos(1 / kBandReach) (83 deg) from the normal: a body entering the band
+  // on an oblique path within one step is caught then, not one step late
+  // from inside the band.
+  rh.ray.tfar = static_cast<float>(1.0 + kBandReach * clearance_m_ / len);
   rh.ray.mask = 0xFFFFFFFFu;
   rh.ray.flags = 0;
   rh.ray.time = 0.0f;

@@ -32,6 +32,25 @@ TEST_CASE("embree scene: a segment through a plane is located exactly, the norma
   CHECK_FALSE(s.FirstHit({60, 2, 1}, {60, 2, -1}, &h));   // misses the edge
 }
 
+TEST_CASE("embree scene: an oblique segment ending inside the clearance band is found on that step") {
+  // a body held a clearance in front of a surface must be caught when its
+  // step ends in the band, whatever its angle to the normal (up to 80 deg);
+  // found one step late it would be located from inside the band
+  const EmbreeScene s({Square(0, 0, 0, 50)});
+  const double c = s.Clearance();
+  for (double angle_deg : {0.0, 30.0, 60.0, 75.0, 80.0}) {
+    for (double depth : {0.999 * c, 0.9 * c, 0.5 * c, 0.1 * c}) {
+      CAPTURE(angle_deg);
+      CAPTURE(depth / c);
+      const double a = angle_deg * kDegToRad;
+      const Vec3d end{1.0, 2.0, depth};
+      const Vec3d start = end + 0.01 * Vec3d{std::sin(a), 0.0, std::cos(a)};
+      SurfaceHit h;
+      CHECK(s.FirstHit(start, end, &h));
+    }
+  }
+}
+
 TEST_CASE("embree scene: no tunnelling through a 1 mm plate at any speed") {
   const EmbreeScene s({Box({-5, -5, 0}, {5, 5, 0.001}, "plate")});
   std::mt19937_64 rng(1);
