@@ -1018,10 +1018,12 @@ class CaseParser {
                   const Vec3d& lengths_m, const Vec3d& cm_offset_B_m, double cd_3dof) {
     const Environment& env = c_.model.env;
     const EndConditions& end = c_.model.end;
-    // a release that would end before it starts is a mistake in the input
+    // a release that would end before it starts is a mistake in the input; one
+    // on the ground within the event tolerance (the round-off of a geodetic
+    // altitude of 0) may fly off it, as InitLane lets it
     if (end.ground) {
       const double h = Altitude(env, position);
-      if (h < end.ground_altitude_m) {
+      if (h < end.ground_altitude_m - end.event_tolerance_m) {
         throw InputError(where, "release '" + id + "' starts below the ground: altitude " + Num(h / u_.length) +
                                     " " + u_.length_text + " < end.ground_altitude = " +
                                     Num(end.ground_altitude_m / u_.length) + " " + u_.length_text);

@@ -55,10 +55,12 @@ LaneIntegrator<double> InitLane(const SimulationModel& model, const BodyInit& in
   L.status = double(LaneStatus::kRunning);
   L.k1_valid = 0.0;
   L.cell_m = std::numeric_limits<double>::infinity();
-  // a body released below the ground, or outside the box, ends at once (one
-  // released on the surface may fly off it)
+  // a body released below the ground, or outside the box, ends at once; one
+  // released on the surface may fly off it, and "on" is within the event
+  // tolerance (a geodetic altitude of 0 comes back as -6e-13 m at some
+  // latitudes, the round-off of the geodetic -> W -> geodetic round trip)
   MaskOf<double> ground = false;
-  if (EndSurfaceDistance(model.env, model.end, L.x, &ground) < 0.0) {
+  if (EndSurfaceDistance(model.env, model.end, L.x, &ground) < -model.end.event_tolerance_m) {
     L.status = double(ground ? LaneStatus::kGround : LaneStatus::kExitedDomain);
   }
   if (!(L.t_s < model.end.t_max_s)) L.status = double(LaneStatus::kTimeLimit);

@@ -11,6 +11,7 @@
 
 #include "io/case_reader.hpp"
 #include "kernel/euler.hpp"
+#include "kernel/trajectory.hpp"
 #include "support/freestream_pad.hpp"
 #include "support/plot3d_fixture.hpp"
 #include "support/temp_dir.hpp"
@@ -783,6 +784,29 @@ TEST_CASE("io case: [earth] anchors W; geodetic release, NED velocity and Earth-
   // zero rates relative to the Earth: w_B is the Earth rate in body axes
   const Vec3d w_E_B = RotateInv(ToMatrix(x.q_WB()), EarthRateW(env.earth));
   CHECK(Norm(x.w_B() - w_E_B) < 1e-20);
+}
+
+// A release on the ground (geodetic altitude 0) comes back from the W round
+// trip within round-off of it, below it at some latitudes (-6.3e-13 m at 60
+// and 89 deg): within the event tolerance it is on the ground, accepted by the
+// reader and free to fly off it (issue 14 item 4).
+TEST_CASE("io case: a release on the WGS-84 ground is accepted and flies off it at any latitude") {
+  const Fixture f;
+  for (const char* lat : {"0", "28.5", "60", "89", "-45"}) {
+    CAPTURE(lat);
+    const std::string earth = std::string("[earth]\nmodel = \"wgs84\"\nlatitude_deg = ") + lat + "\n";
+    // on the anchor, and away from it (anchored at the equator)
+    for (const std::string& e : {earth, std::string("[earth]\nmodel = \"wgs84\"\n")}) {
+      const Case c = f.Read(kDebris + e + "[end]\nt_max = 0.5\n[initial]\nlatitude_deg = " + lat +
+                            "\naltitude = 0\nvelocity_ned = [0, 0, -10]\n");
+      const TrajectoryResult r = SimulateTrajectory(c.model, c.releases[0].init);
+      CHECK(r.status == LaneStatus::kTimeLimit);
+      CHECK(r.lane.t_s == 0.5);
+      // below the ground by more than the tolerance is still refused
+      CheckError(f, kDebris + e + "[initial]\nlatitude_deg = " + lat + "\naltitude = -1e-6\n", "[initial]",
+                 {"starts below the ground"});
+    }
+  }
 }
 
 TEST_CASE("io case: Earth-model key errors") {
