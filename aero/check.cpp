@@ -72,10 +72,21 @@ CheckResult Coverage(const AeroDatabase& db) {
              Num(max_step(db.alpha_rad)) + "), beta " + FormatDegrees(b0) + " .. " + FormatDegrees(b1) +
              " deg (largest step " + Num(max_step(db.beta_rad)) + "), Mach " + Num(db.mach.front()) + " .. " +
              Num(db.mach.back()) + " (" + std::to_string(db.mach.size()) + " values)";
+  // Only a table that varies along an axis needs that axis covered: a
+  // coefficient given as a constant, or a table over a single ordinate of
+  // the axis, is the same at every angle (the lookup clamps to it).
+  const Coefs c{db};
+  bool any_table = false;
+  for (int k = 0; k < c.Count(); ++k) any_table = any_table || (c.Present(k) && !c.Data(k).constant);
+  const bool alpha_varies = any_table && db.alpha_rad.size() > 1;
+  const bool beta_varies = any_table && db.beta_rad.size() > 1;
+  if (!any_table) r.detail += "; every coefficient is a constant, so no angle range is needed";
   const bool alpha_full = std::fabs(a0 + kPi) <= kSameAngleRad && std::fabs(a1 - kPi) <= kSameAngleRad;
   const bool beta_full = std::fabs(b0 + kPi / 2) <= kSameAngleRad && std::fabs(b1 - kPi / 2) <= kSameAngleRad;
-  if (!alpha_full) r.where.push_back("alpha must span -180 .. 180 deg for the full-sphere lookup (PHYSICS.md 2.1)");
-  if (!beta_full) r.where.push_back("beta must span -90 .. 90 deg for the full-sphere lookup (PHYSICS.md 2.1)");
+  if (alpha_varies && !alpha_full)
+    r.where.push_back("alpha must span -180 .. 180 deg for the full-sphere lookup (PHYSICS.md 2.1)");
+  if (beta_varies && !beta_full)
+    r.where.push_back("beta must span -90 .. 90 deg for the full-sphere lookup (PHYSICS.md 2.1)");
   r.count = r.where.size();
   if (r.count > 0) r.status = CheckStatus::kFail;
   return r;

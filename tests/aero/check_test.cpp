@@ -95,6 +95,43 @@ TEST_CASE("aero check: planted inconsistencies are found where they are") {
   }
 }
 
+// A coefficient given as a constant is the same at every angle: a database of
+// constants needs no angle range (examples/tumbling_brick/brick.aero), while
+// one table coefficient over a short range still fails (issue 14 item 5).
+TEST_CASE("aero check: constant coefficients need no range coverage; a short table does") {
+  AeroDatabase db;
+  db.alpha_rad = {0.0};
+  db.beta_rad = {0.0};
+  db.mach = {0.0};
+  for (auto& c : db.statics) c.constant = true;
+  db.damping[static_cast<std::size_t>(kClp)].present = true;
+  db.damping[static_cast<std::size_t>(kClp)].constant = true;
+  db.damping[static_cast<std::size_t>(kClp)].value = -1.0;
+  aero::CheckOptions o;
+  const aero::CheckResult one = Find(aero::CheckDatabase(db, o), "range coverage");
+  CHECK(one.status == aero::CheckStatus::kPass);
+  CHECK(Has(one.detail, "every coefficient is a constant"));
+  // constants over partial ordinates: still nothing to cover
+  db.alpha_rad = {0.0, 0.5};
+  db.beta_rad = {-0.1, 0.1};
+  CHECK(Find(aero::CheckDatabase(db, o), "range coverage").status == aero::CheckStatus::kPass);
+  CHECK_FALSE(aero::AnyFailed(aero::CheckDatabase(db, o)));
+  // one table over those ordinates: alpha and beta must span the sphere
+  db.statics[0].constant = false;
+  db.statics[0].table.assign(db.NumNodes(), 0.1);
+  const aero::CheckResult table = Find(aero::CheckDatabase(db, o), "range coverage");
+  CHECK(table.status == aero::CheckStatus::kFail);
+  REQUIRE(table.where.size() == 2);
+  CHECK(Has(table.where[0], "alpha must span"));
+  CHECK(Has(table.where[1], "beta must span"));
+  // a table over a single beta ordinate does not vary with beta: only alpha is required
+  db.beta_rad = {0.0};
+  db.statics[0].table.assign(db.NumNodes(), 0.1);
+  const aero::CheckResult flat = Find(aero::CheckDatabase(db, o), "range coverage");
+  REQUIRE(flat.where.size() == 1);
+  CHECK(Has(flat.where[0], "alpha must span"));
+}
+
 TEST_CASE("aero check: revolution tables are checked against their beta = 0 sweep") {
   aero::CoefficientRows rows;
   rows.source = "sweep.csv";

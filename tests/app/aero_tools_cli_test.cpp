@@ -225,4 +225,20 @@ TEST_CASE("app aero tools: the bundled databases regenerate from the commands in
   }
 }
 
+// Every database the project ships passes its own check (issue 14 item 5: the
+// constant tumbling brick failed "range coverage").
+TEST_CASE("app aero check: every bundled .aero under examples/ passes") {
+  const TempDir tmp("dtraj-check-bundled");
+  int checked = 0;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(kSource + "/examples")) {
+    if (!e.is_regular_file() || e.path().extension() != ".aero") continue;
+    const Result r = Dtraj(tmp, "aero check " + Quote(e.path().string()));
+    INFO(e.path().string() << "\n" << r.out << r.err);
+    CHECK(r.status == 0);
+    CHECK(Has(r.out, "OK: 0 checks failed"));
+    ++checked;
+  }
+  CHECK(checked >= 10);
+}
+
 }  // namespace dtraj::test
