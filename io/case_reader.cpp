@@ -9,6 +9,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -78,23 +79,65 @@ std::string Join(const std::vector<std::string>& names) {
   return s;
 }
 
-const char* TypeName(const toml::node& n) {
-  switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    case toml::node_type::none: break;
+int LineOf(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+
+// The case file's path and text, by line: messages quote values as written.
+struct CaseSource {
+  std::string path;
+  std::vector<std::string> lines;
+  CaseSource(std::string p, std::string_view text) : path(std::move(p)) {
+    for (std::size_t at = 0; at <= text.size();) {
+      const std::size_t end = std::min(text.find('\n', at), text.size());
+      lines.emplace_back(text.substr(at, end - at));
+      at = end + 1;
+    }
   }
-  return "nothing";
+};
+
+// Longest value quoted in a message; longer ones are cut to this with "...".
+constexpr std::size_t kShownChars = 40;
+
+std::string Shortened(std::string s) {
+  if (s.size() > kShownChars) s = s.substr(0, kShownChars - 3) + "...";
+  return s;
 }
 
-int LineOf(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+// A string as a message quotes it: in double quotes, control bytes escaped, long ones cut.
+std::string QuotedValue(std::string_view v) {
+  std::string out;
+  for (char ch : v) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return "\"" + Shortened(out) + "\"";
+}
+
+// What the file holds at `n`, for "expected X, got ...": a number, boolean or
+// date as written (1e8 stays 1e8), a string quoted, an array as TOML prints
+// it, shortened; a table by its kind.
+std::string Got(const CaseSource& src, const toml::node& n) {
+  if (n.is_table()) return "a table";
+  if (const auto* str = n.as_string()) return QuotedValue(str->get());
+  const toml::source_region& r = n.source();
+  if (!n.is_array() && r.begin.line == r.end.line && r.begin.line >= 1 && r.begin.line <= src.lines.size() &&
+      r.begin.column >= 1 && r.end.column > r.begin.column) {
+    const std::string& line = src.lines[r.begin.line - 1];
+    const std::size_t from = r.begin.column - 1, to = r.end.column - 1;
+    if (to <= line.size()) return Shortened(line.substr(from, to - from));
+  }
+  std::ostringstream os;
+  n.visit([&](const auto& v) { os << v; });
+  return Shortened(os.str());
+}
 
 // Ids and case names become file names: keep them portable and harmless.
 bool IsSafeName(std::string_view s) {
@@ -186,8 +229,8 @@ void SetProducts(Mat3d* I, std::optional<double> ixy, std::optional<double> ixz,
 // outside the list; the accessors check types and values.
 class Section {
  public:
-  Section(const std::string& file, const toml::table& t, std::string name, std::vector<std::string> allowed)
-      : file_(file), t_(t), name_(std::move(name)), allowed_(std::move(allowed)) {
+  Section(const CaseSource& src, const toml::table& t, std::string name, std::vector<std::string> allowed)
+      : src_(src), file_(src.path), t_(t), name_(std::move(name)), allowed_(std::move(allowed)) {
     for (auto&& [k, v] : t_) {
       const std::string key(k.str());
       if (std::find(allowed_.begin(), allowed_.end(), key) == allowed_.end()) {
@@ -251,21 +294,21 @@ class Section {
     const toml::node* n = Get(key);
     if (!n) return std::nullopt;
     if (const auto* i = n->as_integer()) return i->get();
-    Fail(key, std::string("expected an integer, got ") + TypeName(*n));
+    Fail(key, std::string("expected an integer, got ") + Shown(*n));
   }
 
   bool Bool(std::string_view key, bool def) const {
     const toml::node* n = Get(key);
     if (!n) return def;
     if (const auto* b = n->as_boolean()) return b->get();
-    Fail(key, std::string("expected true or false, got ") + TypeName(*n));
+    Fail(key, std::string("expected true or false, got ") + Shown(*n));
   }
 
   std::optional<std::string> String(std::string_view key) const {
     const toml::node* n = Get(key);
     if (!n) return std::nullopt;
     if (const auto* s = n->as_string()) return s->get();
-    Fail(key, std::string("expected a string, got ") + TypeName(*n));
+    Fail(key, std::string("expected a string, got ") + Shown(*n));
   }
 
   // Index of the value among `choices`, or `def` when the key is absent.
@@ -275,14 +318,14 @@ class Section {
     for (std::size_t i = 0; i < choices.size(); ++i) {
       if (*s == choices[i]) return static_cast<int>(i);
     }
-    Fail(key, "unknown value " + Quoted(*s) + "; expected one of " + JoinQuoted(choices));
+    Fail(key, "unknown value " + QuotedValue(*s) + "; expected one of " + JoinQuoted(choices));
   }
 
   std::optional<std::vector<double>> NumberArray(std::string_view key) const {
     const toml::node* n = Get(key);
     if (!n) return std::nullopt;
     const toml::array* a = n->as_array();
-    if (!a) Fail(key, std::string("expected an array of numbers, got ") + TypeName(*n));
+    if (!a) Fail(key, std::string("expected an array of numbers, got ") + Shown(*n));
     std::vector<double> out;
     for (std::size_t i = 0; i < a->size(); ++i) {
       out.push_back(NumberOf(*a->get(i), key, "a number", static_cast<int>(i) + 1));
@@ -294,7 +337,8 @@ class Section {
     const std::optional<std::vector<double>> v = NumberArray(key);
     if (!v) return std::nullopt;
     if (v->size() != 3) {
-      Fail(key, std::string("expected an array of 3 numbers ") + what + ", got " + std::to_string(v->size()));
+      Fail(key, std::string("expected an array of 3 numbers ") + what + ", got " + std::to_string(v->size()) + ": " +
+                    Shown(*Get(key)));
     }
     return Vec3d{(*v)[0], (*v)[1], (*v)[2]};
   }
@@ -304,11 +348,11 @@ class Section {
     const toml::node* n = Get(key);
     if (!n) return std::nullopt;
     const toml::array* a = n->as_array();
-    if (!a || a->size() != rows) Fail(key, expected);
+    if (!a || a->size() != rows) Fail(key, expected + ", got " + Shown(*n));
     std::vector<Vec3d> out;
     for (std::size_t i = 0; i < rows; ++i) {
       const toml::array* row = a->get(i)->as_array();
-      if (!row || row->size() != 3) Fail(key, expected);
+      if (!row || row->size() != 3) Fail(key, expected + ", got " + Shown(*n));
       double v[3];
       for (std::size_t j = 0; j < 3; ++j) v[j] = NumberOf(*row->get(j), key, "a number", static_cast<int>(3 * i + j + 1));
       out.push_back({v[0], v[1], v[2]});
@@ -320,7 +364,7 @@ class Section {
     const toml::node* n = Get(key);
     if (!n) return nullptr;
     if (const toml::table* t = n->as_table()) return t;
-    Fail(key, std::string("expected a table, got ") + TypeName(*n));
+    Fail(key, std::string("expected a table, got ") + Shown(*n));
   }
 
   // A finite number at `n` (element `index` of the key's array when > 0).
@@ -329,7 +373,7 @@ class Section {
     const std::optional<double> v = AsDouble(n);
     if (!v) {
       throw InputError(FileLoc{file_, LineOf(n)},
-                       Key(key) + elem + ": expected " + what + ", got " + TypeName(n));
+                       Key(key) + elem + ": expected " + what + ", got " + Shown(n));
     }
     if (!std::isfinite(*v)) {
       throw InputError(FileLoc{file_, LineOf(n)},
@@ -338,7 +382,11 @@ class Section {
     return *v;
   }
 
+  // the value at `n` as a message quotes it
+  std::string Shown(const toml::node& n) const { return Got(src_, n); }
+
  private:
+  const CaseSource& src_;
   const std::string& file_;
   const toml::table& t_;
   std::string name_;
@@ -361,14 +409,14 @@ struct InitialDefaults {
 
 class CaseParser {
  public:
-  CaseParser(const std::string& path) : file_(path) {
+  CaseParser(const std::string& path, std::string_view text) : src_(path, text), file_(src_.path) {
     const fs::path p(path);
     dir_ = p.parent_path();
     c_.path = path;
   }
 
   Case Run(const toml::table& root) {
-    Section top(file_, root, "",
+    Section top(src_, root, "",
                 {"units", "name", "description", "debris", "earth", "environment", "integrator", "aero", "initial",
                  "end", "monte_carlo", "dispersions", "output", "field", "surfaces", "statistics"});
     ReadUnits(top, root);
@@ -406,6 +454,8 @@ class CaseParser {
   }
 
  private:
+  std::string Shown(const toml::node& n) const { return Got(src_, n); }
+
   fs::path Resolve(const std::string& rel) const { return (dir_ / fs::path(rel)).lexically_normal(); }
 
   // A file named by `key`, resolved against the case folder; must exist.
@@ -426,7 +476,7 @@ class CaseParser {
   void ReadUnits(const Section& top, const toml::table& root) {
     const std::optional<std::string> units = top.String("units");
     if (!units || *units == "SI") return;
-    if (*units != "US") top.Fail("units", "unknown value " + Quoted(*units) + "; expected \"SI\" or \"US\"");
+    if (*units != "US") top.Fail("units", "unknown value " + QuotedValue(*units) + "; expected \"SI\" or \"US\"");
     u_ = UnitsOf(UnitSystem::kUS);
     c_.units = UnitSystem::kUS;
     // sections whose dimensional values are not converted yet
@@ -455,7 +505,7 @@ class CaseParser {
   void ReadEarth(const Section& top) {
     const toml::table* t = top.Table("earth");
     if (!t) return;
-    const Section s(file_, *t, "earth",
+    const Section s(src_, *t, "earth",
                     {"model", "rotating", "gravity", "latitude_deg", "longitude_deg", "height", "azimuth_deg",
                      "radius"});
     EarthSpec spec;
@@ -490,7 +540,7 @@ class CaseParser {
     Environment& env = c_.model.env;
     const toml::table* t = top.Table("environment");
     const toml::table empty;
-    const Section s(file_, t ? *t : empty, "environment",
+    const Section s(src_, t ? *t : empty, "environment",
                     {"atmosphere", "density", "pressure", "temperature", "speed_of_sound", "viscosity",
                      "origin_altitude", "wind", "gravity"});
     env.atmosphere = s.Choice("atmosphere", {"us76", "uniform"}, 0) == 0 ? AtmosphereKind::kUs76
@@ -519,7 +569,7 @@ class CaseParser {
     GravityModel& g = c_.model.env.gravity;
     const toml::table* t = env_s.Table("gravity");
     const toml::table empty;
-    const Section s(file_, t ? *t : empty, "environment.gravity", {"model", "vector", "radius"});
+    const Section s(src_, t ? *t : empty, "environment.gravity", {"model", "vector", "radius"});
     g.kind = s.Choice("model", {"constant", "inverse_square"}, 0) == 0 ? GravityKind::kConstant
                                                                        : GravityKind::kInverseSquare;
     if (const std::optional<Vec3d> v = s.Vector3("vector", "[gx, gy, gz] (m/s^2, or ft/s^2 in US units)"))
@@ -537,7 +587,7 @@ class CaseParser {
     const toml::table* t = env_s.Table("wind");
     const toml::table empty;
     const std::vector<std::string> kinds = {"none", "constant", "power_law", "linear_shear", "table"};
-    const Section s(file_, t ? *t : empty, "environment.wind",
+    const Section s(src_, t ? *t : empty, "environment.wind",
                     {"model", "frame", "velocity", "ref_height", "exponent", "surface_altitude", "shear", "altitude",
                      "vx", "vy", "vz", "file"});
     const int kind = s.Choice("model", kinds, 0);
@@ -649,7 +699,7 @@ class CaseParser {
     IntegratorSettings& in = c_.model.integrator;
     const toml::table* t = top.Table("integrator");
     const toml::table empty;
-    const Section s(file_, t ? *t : empty, "integrator",
+    const Section s(src_, t ? *t : empty, "integrator",
                     {"method", "dof", "dt", "dt_min", "dt_max", "safety", "min_factor", "max_factor", "abs_tol",
                      "rel_tol", "steps_per_cell", "wall_steps"});
     in.method = static_cast<Method>(s.Choice("method", {"rk4", "rk4_doubling", "dopri54"}, 0));
@@ -703,7 +753,7 @@ class CaseParser {
       if (!(zero_ok ? v >= 0.0 : v > 0.0)) where.Fail(k, "expected a number " + rule + ", got " + Num(v));
     };
     if (const toml::table* t = n->as_table()) {
-      const Section g(file_, *t, s.Key(key), {"position", "velocity", "attitude", "rate"});
+      const Section g(src_, *t, s.Key(key), {"position", "velocity", "attitude", "rate"});
       const struct {
         const char* name;
         int first, count;
@@ -720,7 +770,7 @@ class CaseParser {
     }
     if (!AsDouble(*n)) {
       s.Fail(key, std::string("expected a number or a table {position, velocity, attitude, rate}, got ") +
-                      TypeName(*n));
+                      Shown(*n));
     }
     const double v = s.Number(key, def);
     check(s, key, v);
@@ -732,7 +782,7 @@ class CaseParser {
     AeroSettings& a = c_.model.dynamics.aero;
     const toml::table* t = top.Table("aero");
     const toml::table empty;
-    const Section s(file_, t ? *t : empty, "aero", {"out_of_table", "v_min_damping", "v_zero", "forces"});
+    const Section s(src_, t ? *t : empty, "aero", {"out_of_table", "v_min_damping", "v_zero", "forces"});
     a.out_of_table = s.Choice("out_of_table", {"clamp", "stop"}, 0) == 0 ? OutOfTablePolicy::kClamp
                                                                          : OutOfTablePolicy::kStop;
     a.v_min_damping_mps = PositiveIn(s, "v_min_damping", a.v_min_damping_mps, u_.velocity);
@@ -745,7 +795,7 @@ class CaseParser {
     EndConditions& e = c_.model.end;
     const toml::table* t = top.Table("end");
     const toml::table empty;
-    const Section s(file_, t ? *t : empty, "end",
+    const Section s(src_, t ? *t : empty, "end",
                     {"t_max", "ground", "ground_altitude", "box_min", "box_max", "max_steps", "event_tolerance"});
     e.t_max_s = s.Positive("t_max", e.t_max_s);
     e.ground = s.Bool("ground", e.ground);
@@ -774,14 +824,14 @@ class CaseParser {
     const toml::node* n = root.get("debris");
     if (!n) top.FailTable("missing required section [debris]");
     if (const toml::table* t = n->as_table()) {
-      ReadOneDebris(Section(file_, *t, "debris", DebrisKeys()), "debris");
+      ReadOneDebris(Section(src_, *t, "debris", DebrisKeys()), "debris");
     } else if (const toml::array* a = n->as_array(); a && a->is_array_of_tables() && !a->empty()) {
       for (std::size_t i = 0; i < a->size(); ++i) {
-        ReadOneDebris(Section(file_, *a->get(i)->as_table(), "debris[" + std::to_string(i + 1) + "]", DebrisKeys()),
+        ReadOneDebris(Section(src_, *a->get(i)->as_table(), "debris[" + std::to_string(i + 1) + "]", DebrisKeys()),
                       "debris" + std::to_string(i + 1));
       }
     } else {
-      top.Fail("debris", std::string("expected a [debris] table or [[debris]] tables, got ") + TypeName(*n));
+      top.Fail("debris", std::string("expected a [debris] table or [[debris]] tables, got ") + Shown(*n));
     }
   }
 
@@ -840,7 +890,7 @@ class CaseParser {
     const toml::node* n = s.Get("inertia");
     const toml::array* a = n->as_array();
     const char* expected = "expected [Ixx, Iyy, Izz] or a 3x3 array [[Ixx, Ixy, Ixz], [..], [..]] (kg m^2)";
-    if (!a || a->size() != 3) s.Fail("inertia", expected);
+    if (!a || a->size() != 3) s.Fail("inertia", expected + (", got " + s.Shown(*n)));
     Mat3d I{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
     if (a->get(0)->is_array()) {
       s.Forbid("products", "give products of inertia either in a 3x3 inertia or in products, not both");
@@ -868,7 +918,7 @@ class CaseParser {
   void ReadInitial(const Section& top) {
     const toml::table* t = top.Table("initial");
     if (!t) top.FailTable("missing required section [initial]");
-    const Section s(file_, *t, "initial",
+    const Section s(src_, *t, "initial",
                     {"id", "debris", "position", "latitude_deg", "longitude_deg", "altitude", "velocity",
                      "velocity_ned", "euler_deg", "body_rates_deg", "body_rates_frame", "releases"});
     InitialDefaults d;
@@ -1068,9 +1118,9 @@ class CaseParser {
     if (!n) return;
     const toml::array* a = n->as_array();
     if (!a || !a->is_array_of_tables() || a->empty())
-      top.Fail("surfaces", std::string("expected [[surfaces]] tables, got ") + TypeName(*n));
+      top.Fail("surfaces", std::string("expected [[surfaces]] tables, got ") + Shown(*n));
     for (std::size_t i = 0; i < a->size(); ++i) {
-      const Section s(file_, *a->get(i)->as_table(), "surfaces[" + std::to_string(i + 1) + "]",
+      const Section s(src_, *a->get(i)->as_table(), "surfaces[" + std::to_string(i + 1) + "]",
                       {"name", "mesh", "grid_boundary", "grid_wall", "role", "target_ends", "scale", "rotate_deg",
                        "translate", "rebound"});
       SurfaceSpec spec;
@@ -1096,13 +1146,15 @@ class CaseParser {
           spec.source = SurfaceSource::kPlot3dWall;
           const toml::table* w = s.Table("grid_wall");
           if (!w) s.Fail("grid_wall", "expected a table { block = B, axis = \"i\"|\"j\"|\"k\", index = N }");
-          const Section g(file_, *w, s.Key("grid_wall"), {"block", "axis", "index"});
+          const Section g(src_, *w, s.Key("grid_wall"), {"block", "axis", "index"});
           const long long block = g.Integer("block").value_or(1);
-          if (block < 1) g.Fail("block", "expected a block number >= 1");
+          if (block < 1) g.Fail("block", "expected a block number >= 1, got " + std::to_string(block));
           spec.block = static_cast<int>(block - 1);
           spec.axis = "ijk"[g.Choice("axis", {"i", "j", "k"}, 2)];
-          spec.index = static_cast<int>(g.Integer("index").value_or(0));
-          if (spec.index < -1) g.Fail("index", "expected a plane index >= 0 (or -1: the last)");
+          const long long index = g.Integer("index").value_or(0);
+          if (index < -1 || index > std::numeric_limits<int>::max())
+            g.Fail("index", "expected a plane index >= 0 (or -1: the last), got " + std::to_string(index));
+          spec.index = static_cast<int>(index);
         }
       }
       const int role = s.Choice("role", {"rebound", "absorb", "target"}, 0);
@@ -1123,7 +1175,7 @@ class CaseParser {
   ReboundModel ReadRebound(const Section& surface) {
     const toml::table* t = surface.Table("rebound");
     const toml::table empty;
-    const Section s(file_, t ? *t : empty, surface.Key("rebound"),
+    const Section s(src_, t ? *t : empty, surface.Key("rebound"),
                     {"model", "e", "tangential", "e_t", "mu", "v_rest", "rates", "rate_scale", "body_modulus",
                      "body_poisson", "body_density", "surface_modulus", "surface_poisson", "yield_stress",
                      "yield_pressure"});
@@ -1168,7 +1220,7 @@ class CaseParser {
   void ReadField(const Section& top) {
     const toml::table* t = top.Table("field");
     if (!t) return;
-    const Section s(file_, *t, "field",
+    const Section s(src_, *t, "field",
                     {"format", "grid", "solutions", "meta", "times", "length_unit", "origin", "layout", "reference",
                      "output", "case_name", "iterations", "pambient"});
     FieldSpec f;
@@ -1183,10 +1235,10 @@ class CaseParser {
       const toml::node* n = s.Get(key);
       if (!n) return out;
       const toml::array* a = n->as_array();
-      if (!a) s.Fail(key, std::string("expected an array of strings, got ") + TypeName(*n));
+      if (!a) s.Fail(key, std::string("expected an array of strings, got ") + Shown(*n));
       for (std::size_t i = 0; i < a->size(); ++i) {
         const auto* str = a->get(i)->as_string();
-        if (!str) s.Fail(key, "element " + std::to_string(i + 1) + ": expected a string");
+        if (!str) s.Fail(key, "element " + std::to_string(i + 1) + ": expected a string, got " + Shown(*a->get(i)));
         out.push_back(str->get());
       }
       return out;
@@ -1202,7 +1254,7 @@ class CaseParser {
         s.Require("solutions");
         f.grid = ExistingFile(s, "grid", *s.String("grid"));
         for (const std::string& q : strings("solutions")) f.solutions.push_back(ExistingFile(s, "solutions", q));
-        if (f.solutions.empty()) s.Fail("solutions", "expected at least one Q file");
+        if (f.solutions.empty()) s.Fail("solutions", "expected at least one Q file, got an empty array");
       }
       ReadPlot3dLayout(s, &f.hints);
       ReadReference(s, &f.reference);
@@ -1230,23 +1282,23 @@ class CaseParser {
   void ReadPlot3dLayout(const Section& field, Plot3dHints* h) {
     const toml::table* t = field.Table("layout");
     if (!t) return;
-    const Section s(file_, *t, "field.layout",
+    const Section s(src_, *t, "field.layout",
                     {"encoding", "byte_order", "record_markers", "multi_grid", "dims", "precision", "iblank", "records"});
     if (s.Has("encoding"))
       h->encoding = std::array{Plot3dEncoding::kFortran, Plot3dEncoding::kC, Plot3dEncoding::kAscii}[static_cast<std::size_t>(
           s.Choice("encoding", {"fortran", "c", "ascii"}, 0))];
     if (s.Has("byte_order")) h->byte_order = s.Choice("byte_order", {"little", "big"}, 0) == 0 ? ByteOrder::kLittle : ByteOrder::kBig;
     if (const auto m = s.Integer("record_markers")) {
-      if (*m != 4 && *m != 8) s.Fail("record_markers", "expected 4 or 8 (bytes)");
+      if (*m != 4 && *m != 8) s.Fail("record_markers", "expected 4 or 8 (bytes), got " + std::to_string(*m));
       h->marker_bytes = static_cast<int>(*m);
     }
     if (s.Has("multi_grid")) h->multi = s.Bool("multi_grid", true);
     if (const auto d = s.Integer("dims")) {
-      if (*d != 2 && *d != 3) s.Fail("dims", "expected 2 or 3");
+      if (*d != 2 && *d != 3) s.Fail("dims", "expected 2 or 3, got " + std::to_string(*d));
       h->ndim = static_cast<int>(*d);
     }
     if (const auto p = s.Integer("precision")) {
-      if (*p != 32 && *p != 64) s.Fail("precision", "expected 32 or 64 (bits)");
+      if (*p != 32 && *p != 64) s.Fail("precision", "expected 32 or 64 (bits), got " + std::to_string(*p));
       h->real_bytes = static_cast<int>(*p / 8);
     }
     if (s.Has("iblank")) h->iblank = s.Bool("iblank", false);
@@ -1258,11 +1310,11 @@ class CaseParser {
     const toml::table* t = field.Table("reference");
     if (!t) field.FailTable("missing [field.reference]: the free-stream state that scales the Q files "
                             "(two of pressure, temperature, density, speed_of_sound)");
-    const Section s(file_, *t, "field.reference",
+    const Section s(src_, *t, "field.reference",
                     {"pressure", "temperature", "density", "speed_of_sound", "gamma", "gas_constant", "mach",
                      "scaling", "allow_unnormalised", "freestream_box"});
     r->gamma = s.Positive("gamma", 1.4);
-    if (!(r->gamma > 1.0)) s.Fail("gamma", "expected a ratio of specific heats > 1");
+    if (!(r->gamma > 1.0)) s.Fail("gamma", "expected a ratio of specific heats > 1, got " + Num(r->gamma));
     r->R_JpkgK = s.Positive("gas_constant", 287.05);
     int given = 0;
     auto opt = [&](const char* key, double* dst) {
@@ -1308,7 +1360,7 @@ class CaseParser {
   void ReadOutput(const Section& top) {
     const toml::table* t = top.Table("output");
     const toml::table empty;
-    const Section s(file_, t ? *t : empty, "output",
+    const Section s(src_, t ? *t : empty, "output",
                     {"dir", "history", "history_every", "history_samples", "paraview", "animation_dt"});
     if (const std::optional<std::string> dir = s.String("dir")) {
       if (dir->empty()) s.Fail("dir", "expected a folder name, got an empty string");
@@ -1338,7 +1390,7 @@ class CaseParser {
   void ReadStatistics(const Section& top) {
     const toml::table* t = top.Table("statistics");
     if (!t) return;
-    const Section s(file_, *t, "statistics", {"enabled", "bin", "envelope", "envelope_step", "envelope_stations", "zones"});
+    const Section s(src_, *t, "statistics", {"enabled", "bin", "envelope", "envelope_step", "envelope_stations", "zones"});
     StatisticsSpec& st = c_.statistics;
     st.enabled = s.Bool("enabled", true);
     st.bin_m = s.Has("bin") ? s.Positive("bin", 1.0) : 0.0;
@@ -1352,15 +1404,15 @@ class CaseParser {
     if (!z) return;
     const toml::array* a = z->as_array();
     if (!a || !a->is_array_of_tables())
-      s.Fail("zones", std::string("expected [[statistics.zones]] tables, got ") + TypeName(*z));
+      s.Fail("zones", std::string("expected [[statistics.zones]] tables, got ") + Shown(*z));
     for (std::size_t i = 0; i < a->size(); ++i) {
-      const Section zs(file_, *a->get(i)->as_table(), "statistics.zones[" + std::to_string(i + 1) + "]",
+      const Section zs(src_, *a->get(i)->as_table(), "statistics.zones[" + std::to_string(i + 1) + "]",
                        {"name", "surface", "min", "max"});
       ZoneSpec zone;
       zs.Require("name");
       zone.name = *zs.String("name");
       if (zone.name.empty() || zone.name.find_first_of(",\"\r\n") != std::string::npos)
-        zs.Fail("name", "expected a non-empty name without commas, quotes or line breaks");
+        zs.Fail("name", "expected a non-empty name without commas, quotes or line breaks, got " + QuotedValue(zone.name));
       for (const ZoneSpec& other : st.zones)
         if (other.name == zone.name) zs.Fail("name", "zone name " + Quoted(zone.name) + " is used twice");
       zs.Require("surface");
@@ -1374,8 +1426,8 @@ class CaseParser {
       zs.Require("max");
       zone.min_W = *zs.Vector3("min", "[x, y, z] (m)");
       zone.max_W = *zs.Vector3("max", "[x, y, z] (m)");
-      if (!(zone.min_W.x <= zone.max_W.x && zone.min_W.y <= zone.max_W.y && zone.min_W.z <= zone.max_W.z))
-        zs.Fail("max", "expected max >= min on every axis");
+      if (const std::string why = BoxCornersOutOfOrder(zone.min_W, zone.max_W, true); !why.empty())
+        zs.Fail("max", "expected max >= min on every axis, but " + why);
       st.zones.push_back(std::move(zone));
     }
   }
@@ -1385,7 +1437,7 @@ class CaseParser {
   void ReadMonteCarlo(const Section& top) {
     const toml::table* t = top.Table("monte_carlo");
     if (!t) return;
-    const Section s(file_, *t, "monte_carlo", {"samples", "seed", "downrange"});
+    const Section s(src_, *t, "monte_carlo", {"samples", "seed", "downrange"});
     MonteCarloSpec& mc = c_.monte_carlo;
     mc.enabled = true;
     // a whole number, also as a float (people write 1e6)
@@ -1414,7 +1466,7 @@ class CaseParser {
   void ReadDispersions(const Section& top) {
     const toml::table* t = top.Table("dispersions");
     if (!t) return;
-    const Section s(file_, *t, "dispersions",
+    const Section s(src_, *t, "dispersions",
                     {"position", "velocity", "attitude", "rate_magnitude", "rate_direction", "mass_scale",
                      "inertia_scale", "cm_offset_scale", "debris"});
     if (!c_.monte_carlo.enabled) {
@@ -1426,7 +1478,7 @@ class CaseParser {
 
     if (const toml::node* n = s.Get("attitude")) {
       if (const toml::table* at = n->as_table()) {
-        const Section a(file_, *at, s.Key("attitude"), {"psi", "theta", "phi"});
+        const Section a(src_, *at, s.Key("attitude"), {"psi", "theta", "phi"});
         if (at->empty()) a.FailTable("expected at least one of psi, theta, phi (offsets in degrees)");
         const char* angles[3] = {"psi", "theta", "phi"};
         for (int i = 0; i < 3; ++i) {
@@ -1438,7 +1490,7 @@ class CaseParser {
         if (v != "uniform") {
           s.Fail("attitude", std::string("expected \"uniform\" or a table { psi = DIST, theta = DIST, phi = DIST }"
                                          " of Euler angle offsets [deg], got ") +
-                                 (v ? Quoted(*v) : std::string(TypeName(*n))));
+                                 Shown(*n));
         }
         d.attitude = AttitudeDispersion::kUniform;
       }
@@ -1474,7 +1526,7 @@ class CaseParser {
   void ReadAxes(const Section& s, std::string_view key, const char* unit, std::optional<Distribution> (&out)[3]) {
     const toml::table* t = s.Table(key);
     if (!t) return;
-    const Section a(file_, *t, s.Key(key), {"x", "y", "z"});
+    const Section a(src_, *t, s.Key(key), {"x", "y", "z"});
     if (t->empty()) a.FailTable(std::string("expected at least one of x, y, z (offsets in world axes [") + unit + "])");
     const char* axes[3] = {"x", "y", "z"};
     for (int i = 0; i < 3; ++i) {
@@ -1510,12 +1562,12 @@ class CaseParser {
   // debris = { names = ["a", "b"], weights = [0.7, 0.3] }
   void ReadDebrisChoice(const Section& s) {
     const toml::table* t = s.Table("debris");
-    const Section a(file_, *t, s.Key("debris"), {"names", "weights"});
+    const Section a(src_, *t, s.Key("debris"), {"names", "weights"});
     a.Require("names");
     const toml::node* n = a.Get("names");
     const toml::array* names = n->as_array();
     if (!names || names->empty()) {
-      a.Fail("names", std::string("expected a non-empty array of debris class names, got ") + TypeName(*n));
+      a.Fail("names", std::string("expected a non-empty array of debris class names, got ") + Shown(*n));
     }
     DispersionSpec& d = c_.dispersions;
     for (std::size_t i = 0; i < names->size(); ++i) {
@@ -1524,7 +1576,7 @@ class CaseParser {
       const auto* str = e.as_string();
       if (!str) {
         throw InputError(FileLoc{file_, LineOf(e)},
-                         a.Key("names") + elem + ": expected a debris class name, got " + TypeName(e));
+                         a.Key("names") + elem + ": expected a debris class name, got " + Shown(e));
       }
       const int index = DebrisIndex(str->get());
       if (index < 0) {
@@ -1567,9 +1619,9 @@ class CaseParser {
     const toml::table* t = n->as_table();
     if (!t) {
       parent.Fail(key, std::string("expected a distribution table such as { dist = \"normal\", mean = 0, sd = 1 }, "
-                                   "got ") + TypeName(*n));
+                                   "got ") + Shown(*n));
     }
-    const Section s(file_, *t, parent.Key(key),
+    const Section s(src_, *t, parent.Key(key),
                     {"dist", "value", "min", "max", "mean", "sd", "mu", "sigma", "median", "gsd", "values", "weights"});
     const std::vector<std::string> kinds = {"fixed", "uniform", "normal", "truncated_normal", "lognormal", "discrete"};
     const int kind = s.Choice("dist", kinds, -1);
@@ -1633,7 +1685,7 @@ class CaseParser {
       case DistKind::kDiscrete:
         s.Require("values");
         d.values = *s.NumberArray("values");
-        if (d.values.empty()) s.Fail("values", "expected at least one value");
+        if (d.values.empty()) s.Fail("values", "expected at least one value, got an empty array");
         d.cumulative = ReadWeights(s, "weights", d.values.size(), "values");
         break;
     }
@@ -1652,7 +1704,8 @@ class CaseParser {
     return JoinQuoted(names);
   }
 
-  std::string file_;
+  CaseSource src_;
+  const std::string& file_;  // src_.path
   fs::path dir_;
   Case c_;
   Units u_;  // the case's units (ReadUnits); SI factors of 1 by default
@@ -1678,7 +1731,7 @@ Case ParseCase(std::string_view toml_text, const std::string& path) {
     throw InputError(FileLoc{path, static_cast<int>(e.source().begin.line)},
                      "invalid TOML: " + std::string(e.description()));
   }
-  return CaseParser(path).Run(root);
+  return CaseParser(path, toml_text).Run(root);
 }
 
 Case ReadCase(const std::string& path) {

@@ -449,7 +449,7 @@ TEST_CASE("io case: every validation error names the file, the line and the key"
     const std::string d = "[debris]\naero = \"block.aero\"\ninertia = [0.01, 0.02, 0.025]\n";
     check(d + "mass = 0\n" + kInitial, "mass", {"debris.mass", "> 0", "got 0"});
     check(d + "mass = -1.5\n" + kInitial, "mass", {"debris.mass", "> 0", "got -1.5"});
-    check(d + "mass = \"heavy\"\n" + kInitial, "mass", {"debris.mass", "expected a number, got a string"});
+    check(d + "mass = \"heavy\"\n" + kInitial, "mass", {"debris.mass", "expected a number, got \"heavy\""});
     check(d + "mass = nan\n" + kInitial, "mass", {"debris.mass", "finite"});
     check(d + kInitial, "[debris]", {"missing required key \"debris.mass\""});
   }
@@ -717,7 +717,7 @@ TEST_CASE("io case: [field.reference] freestream_box: the free-stream check's me
   CheckError(f, base + "freestream_box = [[0, 0, 0], [1, 1, 1], [2, 2, 2]]\n", "freestream_box", shape);
   CheckError(f, base + "freestream_box = \"everywhere\"\n", "freestream_box", shape);
   CheckError(f, base + "freestream_box = [[0, 0, 0], [1, \"a\", 1]]\n", "freestream_box",
-             {"field.reference.freestream_box (element 5)", "expected a number, got a string"});
+             {"field.reference.freestream_box (element 5)", "expected a number, got \"a\""});
   CheckError(f, base + "freestream_box = [[0, 3, 0], [1, 1, 1]]\n", "freestream_box",
              {"field.reference.freestream_box", "expected the first corner <= the second", "y: 3 > 1"});
   // given in W metres by mistake: no grid point inside, an error at the key
@@ -807,6 +807,35 @@ TEST_CASE("io case: a release on the WGS-84 ground is accepted and flies off it 
                  {"starts below the ground"});
     }
   }
+}
+
+// Every type or range error quotes what the file holds at the key, as written:
+// numbers keep their spelling, strings are quoted with control bytes escaped
+// and long values cut (issue 14 item 10).
+TEST_CASE("io case: an error quotes the offending value as written") {
+  const Fixture f;
+  CheckError(f, kDebris + kInitial + "[output]\nhistory_every = 100.0\n", "history_every",
+             {"output.history_every: expected an integer, got 100.0"});
+  CheckError(f, kDebris + kInitial + "[output]\nhistory_every = 1e2\n", "history_every",
+             {"expected an integer, got 1e2"});
+  CheckError(f, kDebris + kInitial + "[output]\nhistory = \"yes\"\n", "history =",
+             {"output.history: expected true or false, got \"yes\""});
+  CheckError(f, kDebris + kInitial + "[integrator]\ndt = true\n", "dt =", {"integrator.dt: expected a number, got true"});
+  CheckError(f, kDebris + kInitial + "[integrator]\ndt = 1979-05-27\n", "dt =", {"got 1979-05-27"});
+  CheckError(f, kDebris + kInitial + "[integrator]\nmethod = 4\n", "method", {"integrator.method: expected a string, got 4"});
+  CheckError(f, kDebris + kInitial + "[integrator]\nmethod = \"rk\\u0001\\\"5\"\n", "method",
+             {"unknown value \"rk\\x01\\\"5\""});
+  const std::string long_name(200, 'z');
+  const std::string msg = ErrorOf(f.WriteCase(kDebris + kInitial + "[integrator]\nmethod = \"" + long_name + "\"\n"));
+  CHECK(msg.find("unknown value \"" + std::string(37, 'z') + "...\"") != std::string::npos);
+  CHECK(msg.find(std::string(38, 'z')) == std::string::npos);
+  CheckError(f, kDebris + "[initial]\nposition = [0, 0]\n", "position",
+             {"initial.position: expected an array of 3 numbers", "got 2: [ 0, 0 ]"});
+  CheckError(f, kDebris + "[initial]\nposition = \"up\"\n", "position", {"expected an array of numbers, got \"up\""});
+  CheckError(f, "[debris]\naero = \"block.aero\"\nmass = 2\ninertia = [1, 2]\n" + kInitial, "inertia",
+             {"debris.inertia: expected [Ixx, Iyy, Izz]", "got [ 1, 2 ]"});
+  CheckError(f, kDebris + kInitial + "[environment]\nwind = 3\n", "wind", {"environment.wind: expected a table, got 3"});
+  CheckError(f, kDebris + kInitial + "[end]\nt_max = -2.50\n", "t_max", {"end.t_max: expected a number > 0, got -2.5"});
 }
 
 TEST_CASE("io case: Earth-model key errors") {

@@ -335,11 +335,11 @@ TEST_CASE("io dispersions: validation errors name the file, the line and the key
                {"monte_carlo.samples: expected a whole number from 1 to 2^53, got 0"});
     CheckError(f, kBase + "[monte_carlo]\nsamples = 2.5\nseed = 1\n", "samples = 2.5", {"monte_carlo.samples", "2.5"});
     CheckError(f, kBase + "[monte_carlo]\nsamples = \"many\"\nseed = 1\n", "samples =",
-               {"monte_carlo.samples: expected a number, got a string"});
+               {"monte_carlo.samples: expected a number, got \"many\""});
     CheckError(f, kBase + "[monte_carlo]\nsamples = 10\nseed = -3\n", "seed = -3",
                {"monte_carlo.seed: expected an integer >= 0, got -3"});
     CheckError(f, kBase + "[monte_carlo]\nsamples = 10\nseed = 1.5\n", "seed = 1.5",
-               {"monte_carlo.seed: expected an integer, got a number"});
+               {"monte_carlo.seed: expected an integer, got 1.5"});
     CheckError(f, kBase + "[monte_carlo]\nsamples = 10\nseed = 1\ndownrange = [0, 0, 2]\n", "downrange",
                {"monte_carlo.downrange: expected a direction with a horizontal component"});
     CheckError(f, kBase + "[monte_carlo]\nsamples = 10\nseed = 1\ndownrange = [1, 0]\n", "downrange",
@@ -356,7 +356,7 @@ TEST_CASE("io dispersions: validation errors name the file, the line and the key
     CheckDispersionError(f, "position = { w = { dist = \"fixed\", value = 1 } }",
                          {"unknown key \"w\" in [dispersions.position]; expected one of: x, y, z"});
     CheckDispersionError(f, "velocity = {}", {"[dispersions.velocity]: expected at least one of x, y, z"});
-    CheckDispersionError(f, "position = [1, 2, 3]", {"dispersions.position: expected a table, got an array"});
+    CheckDispersionError(f, "position = [1, 2, 3]", {"dispersions.position: expected a table, got [ 1, 2, 3 ]"});
   }
   SUBCASE("distributions") {
     CheckDispersionError(f, "position = { x = 0.5 }",
@@ -408,7 +408,7 @@ TEST_CASE("io dispersions: validation errors name the file, the line and the key
     CheckDispersionError(f, "position = { x = { dist = \"discrete\", values = [] } }",
                          {"dispersions.position.x.values: expected at least one value"});
     CheckDispersionError(f, "position = { x = { dist = \"discrete\", values = [1, \"2\"] } }",
-                         {"dispersions.position.x.values (element 2): expected a number, got a string"});
+                         {"dispersions.position.x.values (element 2): expected a number, got \"2\""});
     CheckDispersionError(f, "position = { x = { dist = \"discrete\", values = [1, 2], weights = [1] } }",
                          {"dispersions.position.x.weights: expected 2 weights (one per entry of values), got 1"});
     CheckDispersionError(f, "position = { x = { dist = \"discrete\", values = [1, 2], weights = [1, -1] } }",
@@ -432,7 +432,7 @@ TEST_CASE("io dispersions: validation errors name the file, the line and the key
     CheckDispersionError(f, "attitude = \"random\"",
                          {"dispersions.attitude: expected \"uniform\" or a table { psi = DIST, theta = DIST, phi = "
                           "DIST }", "got \"random\""});
-    CheckDispersionError(f, "attitude = 5", {"dispersions.attitude: expected \"uniform\"", "got an integer"});
+    CheckDispersionError(f, "attitude = 5", {"dispersions.attitude: expected \"uniform\"", "got 5"});
     CheckDispersionError(f, "attitude = {}", {"[dispersions.attitude]: expected at least one of psi, theta, phi"});
     CheckDispersionError(f, "attitude = { yaw = { dist = \"fixed\", value = 1 } }",
                          {"unknown key \"yaw\" in [dispersions.attitude]; expected one of: psi, theta, phi"});
@@ -458,7 +458,7 @@ TEST_CASE("io dispersions: validation errors name the file, the line and the key
     CheckDispersionError(f, "debris = { names = [\"a\", \"a\"] }",
                          {"dispersions.debris.names (element 2): \"a\" is listed twice"});
     CheckDispersionError(f, "debris = { names = [\"a\", 2] }",
-                         {"dispersions.debris.names (element 2): expected a debris class name, got an integer"});
+                         {"dispersions.debris.names (element 2): expected a debris class name, got 2"});
     CheckDispersionError(f, "debris = { names = [\"a\", \"b\"], weights = [1, 2, 3] }",
                          {"dispersions.debris.weights: expected 2 weights (one per entry of names), got 3"});
     CheckDispersionError(f, "debris = { names = [\"a\", \"b\"], weights = [0, 0] }",
@@ -470,7 +470,7 @@ TEST_CASE("io dispersions: validation errors name the file, the line and the key
     CheckError(f, kBase + kMonteCarlo + "[output]\nhistory_samples = -1\n", "history_samples",
                {"output.history_samples: expected an integer >= 0, got -1"});
     CheckError(f, kBase + kMonteCarlo + "[output]\nhistory_samples = 1.0\n", "history_samples",
-               {"output.history_samples: expected an integer, got a number"});
+               {"output.history_samples: expected an integer, got 1.0"});
     const Case c = f.Read(kBase + kMonteCarlo + "[output]\nhistory_samples = 4\n");
     CHECK(c.output.history_samples == 4);
   }
