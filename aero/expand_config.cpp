@@ -6,15 +6,12 @@
 #include <toml++/toml.h>
 
 #include "io/input_error.hpp"
+#include "io/input_file.hpp"
 
 namespace dtraj::aero {
 
 ExpandConfig ReadExpandConfig(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(FileLoc{path, 0}, "cannot open the config file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::string text = ReadInputFile(path);
   toml::table root;
   try {
     root = toml::parse(text, path);

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/run_memory.hpp"
 #include "app/run_statistics.hpp"
 #include "io/case_reader.hpp"
 #include "io/dispersions.hpp"
@@ -334,6 +335,8 @@ int RunCase(const RunOptions& opt) {
   }
   const std::vector<std::vector<double>> references = PrepareEnvelopes(&c);
   const CaseSampleSource source(c);
+  // the ensemble holds every sample until it ends: refuse what cannot fit, before any output is made
+  CheckEnsembleFits(c, source.size(), PhysicalMemoryBytes());
 
   const std::size_t n = source.size();
   const std::size_t n_history = history ? static_cast<std::size_t>(std::min<std::uint64_t>(c.output.history_samples, n)) : 0;

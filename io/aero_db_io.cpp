@@ -20,6 +20,8 @@
 #include <utility>
 #include <vector>
 
+#include "io/input_file.hpp"
+
 namespace dtraj {
 namespace {
 
@@ -201,6 +203,13 @@ class Parser {
   }
 
   const Line* Cur() const { return li_ < lines_.size() ? &lines_[li_] : nullptr; }
+
+  // Words on the lines from the current one to the end: the most values a list can still get.
+  std::size_t WordsAhead() const {
+    std::size_t n = 0;
+    for (std::size_t i = li_; i < lines_.size(); ++i) n += lines_[i].tokens.size();
+    return n;
+  }
 
   // Remembers where a keyword was first given; a second one is an error.
   void MarkSeen(const Line& line, const std::string& what, std::string_view key) {
@@ -445,11 +454,15 @@ class Parser {
     c->value = 0.0;
     const std::size_t n_alpha = alpha_deg_.size();
     const std::size_t n_blocks = beta_deg_.size() * db_.mach.size();
-    c->table.reserve(n_alpha * n_blocks);
     const std::string layout = std::to_string(n_blocks) + " blocks (n_mach x n_beta = " +
                                std::to_string(db_.mach.size()) + " x " +
                                std::to_string(beta_deg_.size()) + ") of " + std::to_string(n_alpha) +
                                " values";
+    // the declared ordinates fix the table's size, but a damaged file may
+    // declare more than it holds (2000 x 1000 x 2000 ordinates are 32 GB):
+    // reserve no more than the values the rest of the file can give, and let
+    // a short table end in its located error below
+    c->table.reserve(std::min(n_alpha * n_blocks, WordsAhead()));
     for (std::size_t k = 0; k < n_blocks; ++k) {
       const Line* start = Cur();
       if (start == nullptr) {
@@ -655,12 +668,7 @@ AeroDatabase ParseAeroDatabase(std::string_view text, const std::string& name_fo
 }
 
 AeroDatabase ReadAeroDatabase(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(FileLoc{path, 0}, std::string("cannot open file: ") + std::strerror(errno));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError(FileLoc{path, 0}, "read error");
-  return ParseAeroDatabase(buffer.str(), path);
+  return ParseAeroDatabase(ReadInputFile(path), path);
 }
 
 void WriteAeroDatabase(const AeroDatabase& db, std::ostream& os) {

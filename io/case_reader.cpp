@@ -23,7 +23,9 @@
 
 #include "io/aero_db_io.hpp"
 #include "io/csv_table.hpp"
+#include "io/input_file.hpp"
 #include "io/units.hpp"
+#include "io/vtk_writers.hpp"
 #include "kernel/euler.hpp"
 
 namespace dtraj {
@@ -1383,6 +1385,15 @@ class CaseParser {
     }
     c_.output.paraview = s.Bool("paraview", true);
     c_.output.animation_dt_s = s.Positive("animation_dt", 0.1);
+    // a frame file per animation_dt over the flight: refuse, before the run, more than the series may have
+    const double frames = std::floor(c_.model.end.t_max_s / c_.output.animation_dt_s + 1e-9) + 1;
+    if (c_.output.paraview && c_.output.history && c_.output.history_samples > 0 && !(frames <= kMaxAnimationFrames)) {
+      s.Fail(s.Has("animation_dt") ? "animation_dt" : "paraview",
+             "a frame every " + Num(c_.output.animation_dt_s) + " s up to end.t_max = " + Num(c_.model.end.t_max_s) +
+                 " s makes " + Num(frames) + " frame files of paraview/bodies/, more than the limit of " +
+                 Num(kMaxAnimationFrames) + "; set animation_dt >= " +
+                 Num(c_.model.end.t_max_s / (kMaxAnimationFrames - 1)) + " (or paraview = false)");
+    }
   }
 
   // --- [statistics] ------------------------------------------------------------
@@ -1736,12 +1747,8 @@ Case ParseCase(std::string_view toml_text, const std::string& path) {
 
 Case ReadCase(const std::string& path) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(FileLoc{path, 0}, "case file not found");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(FileLoc{path, 0}, "cannot open the case file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseCase(ss.str(), path);
+  if (!fs::exists(path, ec)) throw InputError(FileLoc{path, 0}, "case file not found");
+  return ParseCase(ReadInputFile(path), path);
 }
 
 }  // namespace dtraj

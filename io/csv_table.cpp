@@ -8,6 +8,8 @@
 #include <sstream>
 #include <system_error>
 
+#include "io/input_file.hpp"
+
 namespace dtraj {
 namespace {
 
@@ -39,12 +41,7 @@ bool ParseFiniteNumber(std::string_view text, double* out) {
 }
 
 CsvTable CsvTable::Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(FileLoc{path, 0}, "cannot open the file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(FileLoc{path, 0}, "read error");
-  return Parse(ss.str(), path);
+  return Parse(ReadInputFile(path), path);
 }
 
 CsvTable CsvTable::Parse(std::string_view text, const std::string& name_for_messages) {

@@ -17,21 +17,14 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "io/input_file.hpp"
+
 namespace dtraj {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadWholeFile(const std::string& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError({path, 0}, "is a folder, expected a mesh file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0}, "cannot open the file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError({path, 0}, "read error");
-  return ss.str();
-}
+std::string ReadWholeFile(const std::string& path) { return ReadInputFile(path); }
 
 std::string Stem(const std::string& path) { return fs::path(path).stem().string(); }
 

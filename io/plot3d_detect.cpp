@@ -14,6 +14,8 @@
 #include <sstream>
 #include <utility>
 
+#include "io/input_file.hpp"
+
 namespace dtraj::plot3d {
 namespace {
 
@@ -69,6 +71,7 @@ std::string Evidence(const Bytes& bytes) {
 }
 
 Bytes ReadFileBytes(const std::string& path) {
+  CheckedInputFileSize(path, std::numeric_limits<std::uint64_t>::max());  // a regular file (the grid may be large)
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0}, "cannot open the file");
   in.seekg(0, std::ios::end);

@@ -163,7 +163,13 @@ std::string WriteBodiesSeries(const std::string& dir, const std::string& name, c
   double t_end = 0;
   for (const TrackHistory& tr : tracks)
     if (!tr.rows.empty()) t_end = std::max(t_end, tr.rows.back().t_s);
-  const int frames = static_cast<int>(std::floor(t_end / dt_s + 1e-9)) + 1;
+  const double frame_count = std::floor(t_end / dt_s + 1e-9) + 1;
+  if (!(frame_count <= kMaxAnimationFrames)) {
+    throw std::invalid_argument("bodies series: " + FormatNumber(frame_count) + " frames (every " + FormatNumber(dt_s) +
+                                " s up to " + FormatNumber(t_end) + " s), more than the " +
+                                FormatNumber(kMaxAnimationFrames) + " allowed");
+  }
+  const int frames = static_cast<int>(frame_count);
   const fs::path sub = fs::path(dir) / name;
   fs::create_directories(sub);
   std::string pvd = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n  <Collection>\n";

@@ -58,9 +58,14 @@ PolyData TrajectoriesPolyData(const std::vector<TrackHistory>& tracks);
 PolyData ImpactsPolyData(const std::vector<ImpactPoint>& points);
 PolyData ScenePolyData(const std::vector<TriangleMesh>& surfaces);
 
+// Most frames a bodies series may have (a file each): 10,000 frames are
+// minutes of animation; more are a frame interval far below the flight time.
+inline constexpr double kMaxAnimationFrames = 10000;
+
 // Writes dir/NAME.pvd and dir/NAME/NAME_NNNN.vtp: the positions of every
 // track at times 0, dt, 2 dt ... up to the last track's end (a track that has
-// ended stays at its end point). Returns the .pvd path.
+// ended stays at its end point). Returns the .pvd path. Throws
+// std::invalid_argument, writing nothing, for more than kMaxAnimationFrames.
 std::string WriteBodiesSeries(const std::string& dir, const std::string& name, const std::vector<TrackHistory>& tracks,
                               double dt_s);
 

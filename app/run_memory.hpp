@@ -1,0 +1,49 @@
+// What an ensemble run holds per sample until it ends, and the refusal of a
+// run that cannot fit in the machine's memory (README, "Memory"). The
+// ensemble keeps every sample's outcome, stations, summary row and contacts
+// until the writers run (streaming them is a later change); a run whose
+// sample count would not fit is refused before any output is made, instead
+// of ending in std::bad_alloc after creating its folder.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace dtraj {
+struct Case;
+}
+
+namespace dtraj::cli {
+
+// Bytes held per sample by a run of `c`, by what holds them (an estimate
+// from the types' sizes, checked against measured peaks in the tests).
+struct SampleBytes {
+  std::size_t outcome = 0;     // EnsembleResult::outcomes
+  std::size_t stations = 0;    // EnsembleResult::stations (envelope stations, float each)
+  std::size_t summary = 0;     // EnsembleSummary::rows, and the column copy the writers make of them
+  std::size_t statistics = 0;  // the statistics' per-sample records, group lists and envelope values
+  std::size_t events = 0;      // EventTable::sample_ids and an allowance for contacts (kContactsPerSample)
+  std::size_t paraview = 0;    // the points of impacts.vtp (contacts and ground ends)
+  std::size_t total() const { return outcome + stations + summary + statistics + events + paraview; }
+};
+
+// Contacts budgeted per sample of a case with facility surfaces (the pad
+// demo, a deck, tower and vehicle with rebounds, averages 3.1: 6283 contacts
+// of 2000 samples).
+inline constexpr std::size_t kContactsPerSample = 4;
+
+// Share of the physical memory a run may plan to hold.
+inline constexpr double kMemoryFraction = 0.5;
+
+SampleBytes BytesPerSample(const Case& c);
+
+// Physical memory of this machine [bytes] (sysconf), 0 if unknown.
+std::uint64_t PhysicalMemoryBytes();
+
+// Throws std::runtime_error with a one-line message when `samples` samples
+// of `c` need more than kMemoryFraction of `memory_bytes` (0: no check),
+// saying how many fit.
+void CheckEnsembleFits(const Case& c, std::uint64_t samples, std::uint64_t memory_bytes);
+
+}  // namespace dtraj::cli
