@@ -421,7 +421,7 @@ class CaseParser {
     Section top(src_, root, "",
                 {"units", "name", "description", "debris", "earth", "environment", "integrator", "aero", "initial",
                  "end", "monte_carlo", "dispersions", "output", "field", "surfaces", "statistics"});
-    ReadUnits(top, root);
+    ReadUnits(top);
     c_.name = top.String("name").value_or(fs::path(file_).stem().string());
     if (!IsSafeName(c_.name)) {
       if (top.Has("name")) top.Fail("name", "invalid case name " + Quoted(c_.name) + ": " + kSafeNameRule);
@@ -475,20 +475,12 @@ class CaseParser {
   // units = "SI" | "US": every dimensional value of the case (and of its
   // release and wind CSV files) is in these units, converted to SI here with
   // the factors of io/units.hpp; the outputs are written in them too.
-  void ReadUnits(const Section& top, const toml::table& root) {
+  void ReadUnits(const Section& top) {
     const std::optional<std::string> units = top.String("units");
     if (!units || *units == "SI") return;
     if (*units != "US") top.Fail("units", "unknown value " + QuotedValue(*units) + "; expected \"SI\" or \"US\"");
     u_ = UnitsOf(UnitSystem::kUS);
     c_.units = UnitSystem::kUS;
-    // sections whose dimensional values are not converted yet
-    for (const char* k : {"field", "surfaces", "dispersions", "statistics"}) {
-      if (const toml::node* n = root.get(k)) {
-        throw InputError(FileLoc{file_, LineOf(*n)},
-                         std::string("[") + k + "] is not supported with units = \"US\" yet; write the case in SI "
-                         "units (units = \"SI\")");
-      }
-    }
   }
 
   // A dimensional value in the case's units, as SI: `unit` times the file's
@@ -1135,9 +1127,10 @@ class CaseParser {
       if (s.Has("mesh")) {
         spec.source = SurfaceSource::kMeshFile;
         spec.mesh = ExistingFile(s, "mesh", *s.String("mesh"));
-        spec.scale = s.Positive("scale", 1.0);
+        // mesh units -> the case's length unit -> m
+        spec.scale = u_.length * s.Positive("scale", 1.0);
         spec.rotate_deg = s.Vector3("rotate_deg", "[yaw, pitch, roll] (deg)").value_or(Vec3d{0, 0, 0});
-        spec.translate_W = s.Vector3("translate", "[x, y, z] (m)").value_or(Vec3d{0, 0, 0});
+        spec.translate_W = u_.length * s.Vector3("translate", "[x, y, z] (m)").value_or(Vec3d{0, 0, 0});
       } else {
         for (const char* k : {"scale", "rotate_deg", "translate"})
           s.Forbid(k, "only used with mesh (grid surfaces are placed as the [field] is)");
@@ -1188,7 +1181,7 @@ class CaseParser {
     if (tang != 2) s.Forbid("mu", "only used with tangential = \"friction\"");
     o.tangential.e_t = s.NonNegative("e_t", 1.0);
     o.tangential.mu = s.NonNegative("mu", 0.0);
-    o.v_rest_m_s = s.NonNegative("v_rest", 0.05);
+    o.v_rest_m_s = NonNegativeIn(s, "v_rest", 0.05, u_.velocity);
     const int rates = s.Choice("rates", {"keep", "zero", "scale"}, 0);
     o.rates.rule = rates == 0 ? RateRule::kKeep : rates == 1 ? RateRule::kZero : RateRule::kScale;
     if (rates != 2) s.Forbid("rate_scale", "only used with rates = \"scale\"");
@@ -1205,13 +1198,13 @@ class CaseParser {
       ThorntonMaterials m;
       for (const char* k : {"body_modulus", "body_poisson", "body_density", "surface_modulus", "surface_poisson"}) s.Require(k);
       if (s.Has("yield_stress") == s.Has("yield_pressure")) s.FailTable("expected one of yield_stress, yield_pressure [Pa]");
-      m.E_body_Pa = s.Positive("body_modulus", 0.0);
+      m.E_body_Pa = u_.pressure * s.Positive("body_modulus", 0.0);
       m.nu_body = s.Number("body_poisson", 0.3);
-      m.rho_body_kg_m3 = s.Positive("body_density", 0.0);
-      m.E_surface_Pa = s.Positive("surface_modulus", 0.0);
+      m.rho_body_kg_m3 = u_.density * s.Positive("body_density", 0.0);
+      m.E_surface_Pa = u_.pressure * s.Positive("surface_modulus", 0.0);
       m.nu_surface = s.Number("surface_poisson", 0.3);
-      if (s.Has("yield_stress")) m.yield_stress_Pa = s.Positive("yield_stress", 0.0);
-      if (s.Has("yield_pressure")) m.p_y_Pa = s.Positive("yield_pressure", 0.0);
+      if (s.Has("yield_stress")) m.yield_stress_Pa = u_.pressure * s.Positive("yield_stress", 0.0);
+      if (s.Has("yield_pressure")) m.p_y_Pa = u_.pressure * s.Positive("yield_pressure", 0.0);
       return MakeThorntonRebound(m, o);
     } catch (const std::invalid_argument& e) {
       s.FailTable(e.what());
@@ -1229,8 +1222,9 @@ class CaseParser {
     f.where = FileLoc{file_, s.TableLine()};
     s.Require("format");
     f.format = s.Choice("format", {"plot3d", "loci"}, 0) == 1 ? FieldFormat::kLoci : FieldFormat::kPlot3d;
-    f.length_unit_m = s.Positive("length_unit", 1.0);
-    f.origin_W = s.Vector3("origin").value_or(Vec3d{0, 0, 0});
+    // grid units -> the case's length unit (m, or ft with units = "US") -> m
+    f.length_unit_m = u_.length * s.Positive("length_unit", 1.0);
+    f.origin_W = u_.length * s.Vector3("origin").value_or(Vec3d{0, 0, 0});
     if (const auto times = s.NumberArray("times")) f.times_s = *times;
     auto strings = [&](std::string_view key) {
       std::vector<std::string> out;
@@ -1271,7 +1265,7 @@ class CaseParser {
       if (!fs::is_directory(f.output_dir, ec)) s.Fail("output", "directory " + Quoted(f.output_dir) + " not found");
       f.case_name = s.String("case_name").value_or("");
       f.iterations = strings("iterations");
-      if (s.Has("pambient")) f.pambient_Pa = s.Positive("pambient", 0.0);
+      if (s.Has("pambient")) f.pambient_Pa = u_.pressure * s.Positive("pambient", 0.0);
     }
     LoadedField loaded = LoadField(f);
     c_.field = std::move(loaded.field);
@@ -1317,17 +1311,18 @@ class CaseParser {
                      "scaling", "allow_unnormalised", "freestream_box"});
     r->gamma = s.Positive("gamma", 1.4);
     if (!(r->gamma > 1.0)) s.Fail("gamma", "expected a ratio of specific heats > 1, got " + Num(r->gamma));
-    r->R_JpkgK = s.Positive("gas_constant", 287.05);
+    // R in J/(kg K), or ft lbf/(slug R) = ft^2/(s^2 R) with units = "US"
+    r->R_JpkgK = PositiveIn(s, "gas_constant", 287.05, u_.velocity * u_.velocity / u_.temperature);
     int given = 0;
-    auto opt = [&](const char* key, double* dst) {
+    auto opt = [&](const char* key, double* dst, double unit) {
       if (!s.Has(key)) return;
-      *dst = s.Positive(key, 0.0);
+      *dst = unit * s.Positive(key, 0.0);
       ++given;
     };
-    opt("pressure", &r->p_inf_Pa);
-    opt("temperature", &r->T_inf_K);
-    opt("density", &r->rho_inf_kgpm3);
-    opt("speed_of_sound", &r->a_inf_mps);
+    opt("pressure", &r->p_inf_Pa, u_.pressure);
+    opt("temperature", &r->T_inf_K, u_.temperature);
+    opt("density", &r->rho_inf_kgpm3, u_.density);
+    opt("speed_of_sound", &r->a_inf_mps, u_.velocity);
     if (given != 2)
       s.FailTable("expected exactly two of pressure, temperature, density, speed_of_sound, got " + std::to_string(given));
     if (s.Has("mach")) r->mach_inf = s.Positive("mach", 0.0);
@@ -1404,9 +1399,9 @@ class CaseParser {
     const Section s(src_, *t, "statistics", {"enabled", "bin", "envelope", "envelope_step", "envelope_stations", "zones"});
     StatisticsSpec& st = c_.statistics;
     st.enabled = s.Bool("enabled", true);
-    st.bin_m = s.Has("bin") ? s.Positive("bin", 1.0) : 0.0;
+    st.bin_m = s.Has("bin") ? u_.length * s.Positive("bin", 1.0) : 0.0;
     st.envelope = s.Bool("envelope", true);
-    st.envelope_step_m = s.Has("envelope_step") ? s.Positive("envelope_step", 1.0) : 0.0;
+    st.envelope_step_m = s.Has("envelope_step") ? u_.length * s.Positive("envelope_step", 1.0) : 0.0;
     if (const std::optional<long long> n = s.Integer("envelope_stations")) {
       if (*n < 1 || *n > 100000) s.Fail("envelope_stations", "expected an integer from 1 to 100000, got " + std::to_string(*n));
       st.envelope_stations = static_cast<int>(*n);
@@ -1435,10 +1430,12 @@ class CaseParser {
       zone.surface = static_cast<int>(it - names.begin()) - 1;
       zs.Require("min");
       zs.Require("max");
-      zone.min_W = *zs.Vector3("min", "[x, y, z] (m)");
-      zone.max_W = *zs.Vector3("max", "[x, y, z] (m)");
+      zone.min_W = *zs.Vector3("min", "[x, y, z] (m, or ft in US units)");
+      zone.max_W = *zs.Vector3("max", "[x, y, z] (m, or ft in US units)");
       if (const std::string why = BoxCornersOutOfOrder(zone.min_W, zone.max_W, true); !why.empty())
         zs.Fail("max", "expected max >= min on every axis, but " + why);
+      zone.min_W = u_.length * zone.min_W;
+      zone.max_W = u_.length * zone.max_W;
       st.zones.push_back(std::move(zone));
     }
   }
@@ -1484,8 +1481,8 @@ class CaseParser {
       s.FailTable("dispersions need a [monte_carlo] section (samples, seed) to draw them");
     }
     DispersionSpec& d = c_.dispersions;
-    ReadAxes(s, "position", "m", d.position_m);
-    ReadAxes(s, "velocity", "m/s", d.velocity_mps);
+    ReadAxes(s, "position", u_.length_text, u_.length, d.position_m);
+    ReadAxes(s, "velocity", u_.velocity_text, u_.velocity, d.velocity_mps);
 
     if (const toml::node* n = s.Get("attitude")) {
       if (const toml::table* at = n->as_table()) {
@@ -1534,14 +1531,16 @@ class CaseParser {
   }
 
   // position = { x = DIST, y = DIST, z = DIST } (any of them)
-  void ReadAxes(const Section& s, std::string_view key, const char* unit, std::optional<Distribution> (&out)[3]) {
+  // (offsets in the case's units `unit_text`, drawn in SI: `unit` times the distribution)
+  void ReadAxes(const Section& s, std::string_view key, const char* unit_text, double unit,
+                std::optional<Distribution> (&out)[3]) {
     const toml::table* t = s.Table(key);
     if (!t) return;
     const Section a(src_, *t, s.Key(key), {"x", "y", "z"});
-    if (t->empty()) a.FailTable(std::string("expected at least one of x, y, z (offsets in world axes [") + unit + "])");
+    if (t->empty()) a.FailTable(std::string("expected at least one of x, y, z (offsets in world axes [") + unit_text + "])");
     const char* axes[3] = {"x", "y", "z"};
     for (int i = 0; i < 3; ++i) {
-      if (a.Has(axes[i])) out[i] = ReadDistribution(a, axes[i]);
+      if (a.Has(axes[i])) out[i] = Scaled(ReadDistribution(a, axes[i]), unit);
     }
   }
 

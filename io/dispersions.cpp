@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "io/case_reader.hpp"
+#include "io/units.hpp"
 #include "kernel/euler.hpp"
 
 namespace dtraj {
@@ -110,6 +111,17 @@ double Distribution::Sample(SampleRng* rng) const {
   return value;
 }
 
+Distribution Scaled(Distribution d, double unit) {
+  d.value *= unit;
+  d.min *= unit;
+  d.max *= unit;
+  d.mean *= unit;
+  d.sd *= unit;
+  d.mu += std::log(unit);  // ln(unit X) = ln(unit) + ln X; sigma is unchanged
+  for (double& v : d.values) v *= unit;
+  return d;
+}
+
 Quatd UniformRotation(SampleRng* rng) {
   const double u1 = rng->Uniform01(), u2 = rng->Uniform01(), u3 = rng->Uniform01();
   const double r1 = std::sqrt(1.0 - u1), r2 = std::sqrt(u1);
@@ -150,17 +162,17 @@ std::vector<std::string> CaseSampleSource::ParameterNames() const {
   std::vector<std::string> names;
   if (!c_.monte_carlo.enabled) return names;
   const DispersionSpec& d = c_.dispersions;
-  const char* dp[3] = {"dx_m", "dy_m", "dz_m"};
-  const char* dv[3] = {"dvx_mps", "dvy_mps", "dvz_mps"};
+  const Units u = UnitsOf(c_.units);
+  const std::string L = u.length_name, V = u.velocity_name;
   for (int i = 0; i < 3; ++i) {
-    if (d.position_m[i]) names.push_back(dp[i]);
+    if (d.position_m[i]) names.push_back(std::string("d") + "xyz"[i] + "_" + L);
   }
   for (int i = 0; i < 3; ++i) {
-    if (d.velocity_mps[i]) names.push_back(dv[i]);
+    if (d.velocity_mps[i]) names.push_back(std::string("dv") + "xyz"[i] + "_" + V);
   }
   if (d.attitude != AttitudeDispersion::kNone) names.insert(names.end(), {"psi0_deg", "theta0_deg", "phi0_deg"});
   if (d.RateDispersed()) names.insert(names.end(), {"rate0_degps", "p0_degps", "q0_degps", "r0_degps"});
-  if (d.mass_scale) names.insert(names.end(), {"mass_scale", "mass_kg"});
+  if (d.mass_scale) names.insert(names.end(), {"mass_scale", std::string("mass_") + u.mass_name});
   if (d.inertia_scale) names.push_back("inertia_scale");
   if (d.cm_offset_scale) names.push_back("cm_offset_scale");
   return names;
@@ -193,6 +205,7 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
   auto put = [&](double v) {
     if (params) params->push_back(v);
   };
+  const Units u = UnitsOf(c_.units);  // the reported values are in the case's units
 
   // the body: the release's, or the drawn class's (per-row overrides of a
   // release CSV belong to the release's own class and do not carry over)
@@ -211,14 +224,14 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
     if (const std::optional<Distribution>& dist = d.position_m[i]) {
       const double dx = draw(*dist, kStreamPosition + i);
       *pc[i] += dx;
-      put(dx);
+      put(dx / u.length);
     }
   }
   for (std::uint32_t i = 0; i < 3; ++i) {
     if (const std::optional<Distribution>& dist = d.velocity_mps[i]) {
       const double dv = draw(*dist, kStreamVelocity + i);
       *vc[i] += dv;
-      put(dv);
+      put(dv / u.velocity);
     }
   }
   x.set_p_W(p);
@@ -274,7 +287,7 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
       const double s = draw(*d.mass_scale, kStreamMassScale);
       mass *= s;
       put(s);
-      put(mass);
+      put(mass / u.mass);
     }
     if (d.inertia_scale) {
       const double s = draw(*d.inertia_scale, kStreamInertiaScale);

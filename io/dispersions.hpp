@@ -44,6 +44,11 @@ struct Distribution {
   double Sample(SampleRng* rng) const;
 };
 
+// The distribution of unit * X for X drawn from `d` (unit > 0): how an offset
+// given in the case's units (ft, ft/s) is drawn in SI. Every draw is unit
+// times the draw of `d` from the same uniforms, to round-off.
+Distribution Scaled(Distribution d, double unit);
+
 // Truncated standard normal on [a, b] (a <= b, finite) from one uniform u in
 // [0, 1), by the inverse distribution function (increasing in u), computed
 // in the tail nearer to the interval so that far tails keep their accuracy.
@@ -129,6 +134,7 @@ class CaseSampleSource : public SampleSource {
 
   // Names of the drawn parameters Draw() reports, in order (empty without
   // [monte_carlo]); they become columns of the ensemble summary:
+  // in the case's units (dx_ft, dvx_ftps, mass_slug with units = "US"):
   //   dx_m dy_m dz_m             position offsets (the axes dispersed)
   //   dvx_mps dvy_mps dvz_mps    velocity offsets (the axes dispersed)
   //   psi0_deg theta0_deg phi0_deg  the initial attitude (any attitude dispersion): the

@@ -14,8 +14,7 @@ std::uint64_t CheckedInputFileSize(const std::string& path, std::uint64_t max_by
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
     const int err = errno;
-    throw InputError(FileLoc{path, 0}, err == ENOENT ? std::string("file not found")
-                                                     : std::string("cannot open the file: ") + std::strerror(err));
+    throw InputError(FileLoc{path, 0}, std::string("cannot open file: ") + std::strerror(err));
   }
   if (S_ISDIR(st.st_mode)) throw InputError(FileLoc{path, 0}, "is a folder, expected a file");
   if (!S_ISREG(st.st_mode)) {

@@ -34,6 +34,7 @@ struct Units {
   double viscosity = 1.0;    // [Pa s] per lbf s/ft^2
   // names in column headers
   const char* length_name = "m";
+  const char* mass_name = "kg";
   const char* velocity_name = "mps";
   const char* acceleration_name = "mps2";
   const char* force_name = "N";
@@ -69,6 +70,7 @@ inline Units UnitsOf(UnitSystem s) {
   u.temperature = kRankine_K;
   u.viscosity = kPoundForce_N / (ft * ft);
   u.length_name = "ft";
+  u.mass_name = "slug";
   u.velocity_name = "ftps";
   u.acceleration_name = "ftps2";
   u.force_name = "lbf";

@@ -123,7 +123,7 @@ TEST_CASE("app limits: devices, folders and oversized files are refused as input
   const TempDir tmp("dtraj-limits");
   CHECK(Has(ErrorOf([] { ReadInputFile("/dev/zero"); }), "/dev/zero: is not a regular file"));
   CHECK(Has(ErrorOf([&] { ReadInputFile(tmp.path().string()); }), "is a folder"));
-  CHECK(Has(ErrorOf([&] { ReadInputFile(tmp / "none.txt"); }), "file not found"));
+  CHECK(Has(ErrorOf([&] { ReadInputFile(tmp / "none.txt"); }), "cannot open file: No such file"));
   const std::string big = tmp.Write("big.txt", std::string(100, 'x'));
   CHECK(Has(ErrorOf([&] { ReadInputFile(big, 99); }), "is 100 bytes, more than the 99 bytes"));
   CHECK(ReadInputFile(big, 100) == std::string(100, 'x'));

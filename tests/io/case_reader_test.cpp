@@ -440,8 +440,6 @@ TEST_CASE("io case: every validation error names the file, the line and the key"
     check(base + "[gravity]\nmodel = \"constant\"\n", "[gravity]", {"unknown key \"gravity\""});
   }
   SUBCASE("units") {
-    check("units = \"US\"\n" + base + "[statistics]\nbin = 1\n", "[statistics]",
-          {"[statistics] is not supported with units = \"US\" yet"});
     check("units = \"furlongs\"\n" + base, "units", {"units", "\"furlongs\"", "\"SI\""});
   }
   SUBCASE("TOML syntax") { check(base + "[end]\nt_max = = 3\n", "t_max", {"invalid TOML"}); }
