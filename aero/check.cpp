@@ -84,9 +84,9 @@ CheckResult Coverage(const AeroDatabase& db) {
   const bool alpha_full = std::fabs(a0 + kPi) <= kSameAngleRad && std::fabs(a1 - kPi) <= kSameAngleRad;
   const bool beta_full = std::fabs(b0 + kPi / 2) <= kSameAngleRad && std::fabs(b1 - kPi / 2) <= kSameAngleRad;
   if (alpha_varies && !alpha_full)
-    r.where.push_back("alpha must span -180 .. 180 deg for the full-sphere lookup (PHYSICS.md 2.1)");
+    r.where.push_back("alpha must span -180 .. 180 deg for the full-sphere lookup (docs/physics.md 2.2)");
   if (beta_varies && !beta_full)
-    r.where.push_back("beta must span -90 .. 90 deg for the full-sphere lookup (PHYSICS.md 2.1)");
+    r.where.push_back("beta must span -90 .. 90 deg for the full-sphere lookup (docs/physics.md 2.2)");
   r.count = r.where.size();
   if (r.count > 0) r.status = CheckStatus::kFail;
   return r;
@@ -123,7 +123,7 @@ CheckResult PoleIndependence(const AeroDatabase& db, const CheckOptions& o) {
   } else if (r.count > 0) {
     r.status = CheckStatus::kFail;
     r.detail = std::to_string(r.count) + " values depend on alpha (largest deviation " + Num(col.worst()) +
-               ", tolerance " + Num(o.tolerance) + "); alpha is undefined there (PHYSICS.md 2.1)";
+               ", tolerance " + Num(o.tolerance) + "); alpha is undefined there (docs/conventions.md 6)";
   } else {
     r.detail = "within " + Num(o.tolerance);
   }
