@@ -2,7 +2,8 @@
 // matplotlib script report/dtraj_report.py from the run's tables (summary,
 // events, statistics/, trajectories/, paraview/scene.vtp). The script lives
 // in the source tree (DTRAJ_REPORT_SCRIPT, or the environment variable of
-// that name) and runs as a child process without a shell.
+// that name) and runs as a child process without a shell, while this process
+// holds the folder's lock (io/atomic_file.hpp).
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "io/atomic_file.hpp"
 
 extern char** environ;
 
@@ -40,6 +42,10 @@ int Report(const ReportOptions& opt) {
   const std::string script = ScriptPath();
   if (!fs::is_regular_file(script, ec))
     throw std::runtime_error(script + ": the report script is missing (set DTRAJ_REPORT_SCRIPT to report/dtraj_report.py)");
+
+  // a run still writing into the folder would be drawn half-done, and two
+  // reports would write report/ together
+  const FolderLock lock(opt.out_dir, "dtraj report");
 
   std::string python = opt.python;
   if (python.empty()) python = fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3";

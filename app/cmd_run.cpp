@@ -29,6 +29,7 @@
 
 #include "app/commands.hpp"
 #include "app/run_statistics.hpp"
+#include "io/atomic_file.hpp"
 #include "io/case_reader.hpp"
 #include "io/dispersions.hpp"
 #include "io/ensemble_writers.hpp"
@@ -243,6 +244,7 @@ int ReplaySample(const Case& c, const CaseSampleSource& source, const RunOptions
   const std::size_t k = static_cast<std::size_t>(opt.sample);
   const fs::path traj_dir = out / "trajectories";
   MakeDirs(history ? traj_dir : out);
+  const FolderLock lock(out.string(), "dtraj run");
 
   EnsembleOptions eo;
   eo.threads = 1;
@@ -339,6 +341,7 @@ int RunCase(const RunOptions& opt) {
   const std::size_t n_history = history ? static_cast<std::size_t>(std::min<std::uint64_t>(c.output.history_samples, n)) : 0;
   const fs::path traj_dir = out / "trajectories";
   MakeDirs(out);  // before the flight, so that a bad folder fails at once
+  const FolderLock lock(out.string(), "dtraj run");  // held until the last file is written
 
   const SigintGuard sigint;
   ProgressDisplay progress(isatty(fileno(stderr)) != 0);

@@ -1,7 +1,7 @@
 // The summary of a run: one row per finished sample (its drawn parameters,
 // release, debris class, end reason, end state, cross-range and counters),
 // written as CSV and as HDF5 (columns and layout in docs/case_format.md,
-// "Outputs"). Both files are written atomically (NAME.tmp, then renamed).
+// "Outputs"). Both files are written atomically (io/atomic_file.hpp).
 #pragma once
 
 #include <cstddef>

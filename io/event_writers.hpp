@@ -1,7 +1,7 @@
 // The events table of a run: one row per facility-surface contact (rebound,
 // target pass or hit, impact, coming to rest) of every finished sample,
 // written as CSV and as HDF5 beside the summary (io/ensemble_writers.hpp).
-// Both files are written atomically (NAME.tmp, then renamed), numbers with
+// Both files are written atomically (io/atomic_file.hpp), numbers with
 // the shortest text that reads back to the same double.
 #pragma once
 

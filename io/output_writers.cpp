@@ -1,17 +1,13 @@
 #include "io/output_writers.hpp"
 
 #include <charconv>
-#include <filesystem>
-#include <fstream>
 #include <ostream>
-#include <stdexcept>
-#include <system_error>
 
+#include "io/atomic_file.hpp"
 #include "io/units.hpp"
 #include "kernel/euler.hpp"
 
 namespace dtraj {
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -55,34 +51,6 @@ std::string FormatNumber(double x) {
   Line s;
   Append(&s, x);
   return s.text;
-}
-
-void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
-  const std::string tmp = path + ".tmp";
-  auto fail = [&](const std::string& why) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw std::runtime_error(path + ": " + why);
-  };
-  {
-    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    if (!os) fail("cannot create " + tmp);
-    try {
-      write(os);
-    } catch (...) {
-      os.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw;
-    }
-    os.flush();
-    if (!os) fail("write error (disk full?)");
-    os.close();
-    if (os.fail()) fail("write error on close");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) fail("cannot rename " + tmp + " onto it: " + ec.message());
 }
 
 const std::vector<std::string>& HistoryColumns() {

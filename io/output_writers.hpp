@@ -1,14 +1,14 @@
 // Run outputs: one history CSV per trajectory (columns in docs/case_format.md,
-// "Outputs"), and the atomic file writing every output uses, so that an
-// interrupted run leaves no half-written file. The run summary is written by
-// io/ensemble_writers.hpp.
+// "Outputs"), written atomically like every output (io/atomic_file.hpp, which
+// this header brings in for the writers that include it). The run summary is
+// written by io/ensemble_writers.hpp.
 #pragma once
 
-#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
 
+#include "io/atomic_file.hpp"
 #include "io/units.hpp"
 #include "kernel/trajectory.hpp"
 
@@ -16,11 +16,6 @@ namespace dtraj {
 
 // Shortest decimal text that reads back to exactly x (std::to_chars).
 std::string FormatNumber(double x);
-
-// Writes PATH.tmp in the same folder through `write`, flushes and checks the
-// stream, then renames it onto PATH (atomic on POSIX file systems). On any
-// failure the temporary file is removed and std::runtime_error names the path.
-void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 // History columns, in order: t_s, position x_m y_m z_m and velocity
 // vx_mps vy_mps vz_mps in W, attitude q0..q3 (q_WB, scalar first), Euler

@@ -1,0 +1,120 @@
+#include "io/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <stdexcept>
+#include <system_error>
+
+namespace dtraj {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Errno() { return std::strerror(errno); }
+
+// Creates a new, empty file `.NAME.<pid>-<serial>-<ticks>.tmp` beside `path`
+// with O_EXCL (so it is this writer's alone, whatever else writes into the
+// folder) and mode 0666 less the umask, as any new output file; returns its name.
+std::string CreateUniqueTemp(const std::string& path) {
+  static std::atomic<std::uint64_t> serial{0};
+  const fs::path target(path);
+  std::string stem = ".";  // appends only: GCC 12 gives a false -Wrestrict on "." + string&&
+  stem += target.filename().string();
+  stem += '.';
+  stem += std::to_string(::getpid());
+  stem += '-';
+  int last_errno = 0;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const auto ticks = static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+    std::string name = stem;
+    name += std::to_string(serial++);
+    name += '-';
+    name += std::to_string(ticks % 1000000);
+    name += ".tmp";
+    const std::string tmp = (target.parent_path() / name).string();
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      ::close(fd);
+      return tmp;
+    }
+    last_errno = errno;
+    if (last_errno != EEXIST) break;
+  }
+  throw std::runtime_error(path + ": cannot create a temporary file beside it: " + std::strerror(last_errno));
+}
+
+}  // namespace
+
+void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  const std::string tmp = CreateUniqueTemp(path);
+  auto remove_tmp = [&] {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+  };
+  auto fail = [&](const std::string& why) {
+    remove_tmp();
+    throw std::runtime_error(path + ": " + why);
+  };
+  {
+    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+    if (!os) fail("cannot open " + tmp);
+    try {
+      write(os);
+    } catch (...) {
+      os.close();
+      remove_tmp();
+      throw;
+    }
+    os.flush();
+    if (!os) fail("write error (disk full?)");
+    os.close();
+    if (os.fail()) fail("write error on close");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) fail("cannot rename " + tmp + " onto it: " + ec.message());
+}
+
+FolderLock::FolderLock(const std::string& folder, const std::string& who) {
+  const std::string lock_path = (fs::path(folder) / kFileName).string();
+  fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd_ < 0) throw std::runtime_error(folder + ": cannot create the lock file " + kFileName + ": " + Errno());
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    std::string holder;
+    char buf[32] = {};
+    const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+    for (ssize_t i = 0; i < n && buf[i] >= '0' && buf[i] <= '9'; ++i) holder += buf[i];
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK) {
+      throw std::runtime_error(folder + ": another dtraj process" + (holder.empty() ? "" : " (pid " + holder + ")") +
+                               " is writing into this folder (it holds " + kFileName + "); " + who +
+                               " refuses to share it: wait for that one to end, or choose another folder");
+    }
+    throw std::runtime_error(folder + ": cannot lock " + kFileName + ": " + std::strerror(err));
+  }
+  // the holder's pid, for the message of a refused run (best effort)
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) == 0) {
+    [[maybe_unused]] const ssize_t w = ::pwrite(fd_, pid.data(), pid.size(), 0);
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ < 0) return;
+  [[maybe_unused]] const int rc = ::ftruncate(fd_, 0);
+  ::close(fd_);  // releases the lock
+}
+
+}  // namespace dtraj
