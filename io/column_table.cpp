@@ -114,7 +114,6 @@ std::vector<const char*> Pointers(const std::vector<std::string>& v) {
 }  // namespace
 
 struct Hdf5Builder::Impl {
-  h5::Quiet quiet;
   h5::Id file;
 
   h5::Id Open(const std::string& path) const {
@@ -123,6 +122,7 @@ struct Hdf5Builder::Impl {
 };
 
 Hdf5Builder::Hdf5Builder() : impl_(std::make_unique<Impl>()) {
+  h5::QuietLibrary();
   const h5::Id fapl(Checked(H5Pcreate(H5P_FILE_ACCESS), "create a property list"), H5Pclose);
   CheckedRc(H5Pset_fapl_core(fapl.get(), 1 << 20, 0), "select the in-memory driver");
   // HDF5 refuses to create a file of a name it has open: one name per builder

@@ -74,6 +74,11 @@ std::string SuperblockDiagnosis(const std::string& path, std::uintmax_t size) {
 
 }  // namespace
 
+void QuietLibrary() {
+  // every time, not once: a thread-safe HDF5 keeps this setting per thread
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
 std::string ErrorStackText() {
   std::vector<std::string> descs;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, CollectError, &descs);
@@ -92,6 +97,7 @@ std::string ErrorStackText() {
 // --- File ---------------------------------------------------------------------
 
 File::File(std::string path) : path_(std::move(path)) {
+  QuietLibrary();
   // check existence and the signature ourselves, for a plain message
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path_, ec)) Fail("cannot open: no such file");
@@ -287,18 +293,18 @@ void CheckRc(herr_t rc, const std::string& what) {
 }  // namespace
 
 Id CreateFile(const std::string& path) {
-  const Quiet q;
+  QuietLibrary();
   return Id(Check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + path), H5Fclose);
 }
 
 Id CreateGroup(hid_t loc, const std::string& name) {
-  const Quiet q;
+  QuietLibrary();
   return Id(Check(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + name),
             H5Gclose);
 }
 
 void Dataset(hid_t loc, const std::string& name, hid_t file_type, hid_t mem_type, std::size_t n, const void* data) {
-  const Quiet q;
+  QuietLibrary();
   const hsize_t dims[1] = {static_cast<hsize_t>(n)};
   const Id space(Check(H5Screate_simple(1, dims, nullptr), "create a dataspace"), H5Sclose);
   const Id set(Check(H5Dcreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
@@ -309,7 +315,7 @@ void Dataset(hid_t loc, const std::string& name, hid_t file_type, hid_t mem_type
 
 void Attribute(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type, std::size_t n,
                const void* data) {
-  const Quiet q;
+  QuietLibrary();
   const hsize_t dims[1] = {static_cast<hsize_t>(n)};
   const Id space(Check(H5Screate_simple(1, dims, nullptr), "create a dataspace"), H5Sclose);
   const Id a(Check(H5Acreate2(obj, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
@@ -319,7 +325,7 @@ void Attribute(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_ty
 }
 
 void XyzDataset(hid_t loc, const std::string& name, hid_t real_type, const std::vector<Vec3d>& v) {
-  const Quiet q;
+  QuietLibrary();
   const std::size_t w = H5Tget_size(real_type);
   const Id file_type(Check(H5Tcreate(H5T_COMPOUND, 3 * w), "create a compound type"), H5Tclose);
   CheckRc(H5Tinsert(file_type.get(), "x", 0, real_type), "insert x");

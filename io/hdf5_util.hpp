@@ -1,5 +1,7 @@
 // Small HDF5 helpers for the readers (Loci .vog and output/ store files,
-// FORMATS.md §2): RAII ids, suppression of HDF5's own error-stack printing,
+// FORMATS.md §2): RAII ids (every HDF5 id dtraj opens is held by an Id from
+// the call that returns it, so every path out, errors included, closes it),
+// suppression of HDF5's own error-stack printing,
 // and reads that go through HDF5's type conversion into native types
 // (integers of any width and byte order, float32 or float64, compound members
 // by name), never a memcpy of raw file bytes. Every failure throws one
@@ -47,22 +49,15 @@ class Id {
   herr_t (*close_)(hid_t) = nullptr;
 };
 
-// Turns off HDF5's printing of its error stack while alive (restores the
-// previous handler after), so failures become one InputError message.
-class Quiet {
- public:
-  Quiet() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~Quiet() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  Quiet(const Quiet&) = delete;
-  Quiet& operator=(const Quiet&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
+// Turns off HDF5's automatic printing of its error stack in the calling
+// thread, for the rest of the process (every reader and writer calls it
+// before its first HDF5 call): dtraj turns each HDF5 failure into one message
+// of its own. It is never turned back on, because HDF5 1.10 keeps internal
+// objects alive after some failed opens of a corrupt file (a datatype message
+// it cannot decode), although every id dtraj holds is closed; its shutdown at
+// exit then prints "HDF5: infinite loop closing library" and a line of codes
+// after dtraj's error whenever automatic printing is on.
+void QuietLibrary();
 
 // The innermost descriptions of the current HDF5 error stack, joined by "; "
 // (empty when the stack is empty). Call right after the failing HDF5 call.
@@ -113,7 +108,6 @@ class File {
   std::size_t Length1D(hid_t space, const std::string& what) const;
 
   std::string path_;
-  Quiet quiet_;
   Id file_;
 };
 

@@ -86,6 +86,20 @@ TEST_CASE("app field info: the broken HDF5 grid and a truncated Plot3D file fail
   CHECK(Has(r.err, "dtraj: error: " + cut));
 }
 
+TEST_CASE("app field info: a damaged .vog fails with exactly one line on stderr") {
+  TempDir tmp("dtraj-field-cli");
+  for (const loci::VogDamage d : loci::kVogDamages) {
+    INFO(loci::Name(d));
+    const std::string path = tmp / "damaged.vog";
+    loci::WriteDamagedVog(path, loci::HexBox(2, 2, 1), d);
+    const Result r = Dtraj(tmp, "field info " + Quote(path));
+    INFO("stderr: " << r.err);
+    CHECK(r.status == 1);
+    CHECK(Lines(r.err).size() == 1);  // no "HDF5: infinite loop closing library" after it
+    CHECK(r.err.rfind("dtraj: error: " + path + ": ", 0) == 0);
+  }
+}
+
 TEST_CASE("app run: a case flies through a Plot3D field read from the sample files") {
   TempDir tmp("dtraj-field-cli");
   const std::string field = "[field]\nformat = \"plot3d\"\ngrid = \"" + kData + "/plot3d/vtkdata_multi-bin.xyz\"\n"

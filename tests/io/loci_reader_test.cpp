@@ -694,6 +694,18 @@ TEST_CASE("Loci output: count mismatches, missing stores and the only-group fall
   }
 }
 
+TEST_CASE("Loci: a damaged .vog fails with every HDF5 id dtraj opened closed") {
+  const TempDir dir("loci");
+  const PolyMesh m = loci::HexBox(2, 2, 1);
+  for (const loci::VogDamage d : loci::kVogDamages) {
+    INFO(loci::Name(d));
+    const std::string path = dir / "damaged.vog";
+    loci::WriteDamagedVog(path, m, d);
+    CHECK(Has(ErrorOf([&] { ReadVog(path); }), path + ": "));
+    CHECK(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0);  // no file, group, dataset, type or attribute left open
+  }
+}
+
 // Nodal iblank of HexBox(2, ny, nz): `blanked` (>= 2) on the nodes with i >= 1,
 // 1 (a fringe value, live) on the others, so only the cells of i = 1 are blanked.
 std::vector<std::uint8_t> BlankRightHalf(const PolyMesh& m, std::uint8_t blanked = 2) {

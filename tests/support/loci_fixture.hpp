@@ -19,6 +19,7 @@
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <optional>
@@ -376,6 +377,66 @@ inline void WriteVog(const std::string& path, const PolyMesh& m,
                      const std::vector<std::pair<std::int32_t, std::string>>& surfaces = {},
                      const std::vector<VolumeTagSpec>& volume_tags = {}) {
   WriteVogContents(path, MakeVogContents(m, surfaces, volume_tags));
+}
+
+// Ways a .vog gets damaged, for the tests of its error paths.
+enum class VogDamage {
+  kMissingGroup,       // no /face_info
+  kPositionsWrongType, // /node_info/positions a flat float64 array, not {x,y,z}
+  kCut,                // the last 100 bytes cut off
+  kUndecodableType,    // the positions' datatype message says member y has 17 dimensions
+};
+inline const VogDamage kVogDamages[] = {VogDamage::kMissingGroup, VogDamage::kPositionsWrongType, VogDamage::kCut,
+                                        VogDamage::kUndecodableType};
+inline const char* Name(VogDamage d) {
+  switch (d) {
+    case VogDamage::kMissingGroup: return "a missing group";
+    case VogDamage::kPositionsWrongType: return "positions of the wrong type";
+    case VogDamage::kCut: return "a cut file";
+    case VogDamage::kUndecodableType: return "a datatype message HDF5 cannot decode";
+  }
+  return "";
+}
+
+// Writes `m` as a .vog (float64 positions), then damages it as `d` says.
+inline void WriteDamagedVog(const std::string& path, const PolyMesh& m, VogDamage d) {
+  WriteVog(path, m);
+  namespace w = h5::write;
+  switch (d) {
+    case VogDamage::kMissingGroup: {
+      const h5::Id file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+      if (H5Ldelete(file.get(), "/face_info", H5P_DEFAULT) < 0) throw std::runtime_error("cannot delete /face_info");
+      break;
+    }
+    case VogDamage::kPositionsWrongType: {
+      const h5::Id file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+      if (H5Ldelete(file.get(), "/node_info/positions", H5P_DEFAULT) < 0) throw std::runtime_error("cannot delete positions");
+      const std::vector<double> flat(3 * m.num_nodes(), 0.5);
+      w::Dataset(file.get(), "/node_info/positions", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, flat.size(), flat.data());
+      break;
+    }
+    case VogDamage::kCut:
+      std::filesystem::resize_file(path, std::filesystem::file_size(path) - 100);
+      break;
+    case VogDamage::kUndecodableType: {
+      // the byte after member y's name (padded to 8) and byte offset 8 in the
+      // version-1 compound datatype message: its dimensionality, 0 -> 17. HDF5
+      // 1.10 keeps internal objects alive after failing to decode it.
+      std::string bytes;
+      {
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      }
+      const std::string member("y\0\0\0\0\0\0\0\x08\0\0\0", 12);
+      const std::size_t at = bytes.find(member);
+      if (at == std::string::npos || bytes.find(member, at + 1) != std::string::npos) {
+        throw std::runtime_error("WriteDamagedVog: member y of the positions' type not found once");
+      }
+      bytes[at + member.size()] = 17;
+      std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+      break;
+    }
+  }
 }
 
 // --- output/ writer (§2.6-2.7) -------------------------------------------------------
