@@ -6,9 +6,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "io/hdf5_util.hpp"
@@ -72,14 +74,50 @@ void CheckCount(const h5::File& f, const std::string& group, std::size_t n_data,
   }
 }
 
+// Non-finite nodal values are an error naming the file, the store, the count
+// and the first node: a NaN would otherwise pass the reader and end every lane
+// that meets it (`names[k]` names component k of a value in the message).
+void CheckFinite(const h5::File& f, const std::string& group, std::size_t num_values, std::size_t components,
+                 const std::function<double(std::size_t node, std::size_t k)>& value, const char* const* names) {
+  std::int64_t nan = 0, inf = 0;
+  std::size_t first = 0;
+  std::string first_what;
+  for (std::size_t i = 0; i < num_values; ++i) {
+    for (std::size_t k = 0; k < components; ++k) {
+      const double x = value(i, k);
+      if (std::isfinite(x)) continue;
+      if (nan + inf == 0) {
+        first = i;
+        first_what = std::string(names[k]) + (std::isnan(x) ? " NaN" : " infinite");
+      }
+      ++(std::isnan(x) ? nan : inf);
+    }
+  }
+  if (nan + inf == 0) return;
+  std::string counts;
+  if (nan > 0) counts += std::to_string(nan) + " NaN";
+  if (inf > 0) counts += (counts.empty() ? "" : ", ") + std::to_string(inf) + " infinite";
+  f.Fail(group + "/data: " + std::to_string(nan + inf) + " non-finite values (" + counts + "), the first at node " +
+         std::to_string(first) + " (" + first_what + "): expected finite solution values");
+}
+
 // The nodal values of the store of `var` in `path`, read by read(file, data
-// dataset) and checked to count one per node.
+// dataset) and checked to count one per node and to be finite.
 template <class Read>
 auto ReadStore(const std::string& path, const std::string& var, std::size_t num_nodes, Read&& read) {
   const h5::File f(path);
   const std::string group = StoreGroup(f, var);
   auto v = read(f, group + "/data");
   CheckCount(f, group, v.size(), num_nodes);
+  using Value = typename decltype(v)::value_type;
+  if constexpr (std::is_same_v<Value, double>) {
+    static const char* const kScalar[] = {"value"};
+    CheckFinite(f, group, v.size(), 1, [&](std::size_t i, std::size_t) { return v[i]; }, kScalar);
+  } else if constexpr (std::is_same_v<Value, Vec3d>) {
+    static const char* const kXyz[] = {"x", "y", "z"};
+    CheckFinite(f, group, v.size(), 3, [&](std::size_t i, std::size_t k) { return k == 0 ? v[i].x : k == 1 ? v[i].y : v[i].z; },
+                kXyz);
+  }
   return v;
 }
 

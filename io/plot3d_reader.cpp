@@ -383,6 +383,47 @@ void ReadAsciiQ(const std::string& path, const Bytes& bytes, const Plot3dGrid& g
   sol->layout.real_bytes = 8;
 }
 
+// Non-finite values of block `g` (variable-major, `nvar` variables over the
+// grid block's points): at a point the grid blanks (iblank 0, never served)
+// they are counted and the count returned; anywhere else they are an error
+// naming the file, the block, the count of each variable (q1 or f1 ...) and
+// the first point, rather than a NaN that ends every lane meeting it or that
+// the conversion takes for a normalisation fault.
+std::int64_t CheckFinite(const std::string& path, std::size_t g, const StructuredBlock& grid_block,
+                         const std::vector<double>& values, int nvar, char name) {
+  const std::size_t n = grid_block.p_W.size();
+  std::int64_t blanked = 0, total = 0;
+  std::size_t first = 0;
+  std::string counts;
+  for (int v = 0; v < nvar; ++v) {
+    std::int64_t nan = 0, inf = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = values[static_cast<std::size_t>(v) * n + i];
+      if (std::isfinite(x)) continue;
+      if (!grid_block.iblank.empty() && grid_block.iblank[i] == 0) {
+        ++blanked;
+        continue;
+      }
+      if (total++ == 0 || i < first) first = i;
+      ++(std::isnan(x) ? nan : inf);
+    }
+    if (nan + inf == 0) continue;
+    counts += (counts.empty() ? "" : "; ") + std::string(1, name) + std::to_string(v + 1) + ":";
+    if (nan > 0) counts += " " + std::to_string(nan) + " NaN";
+    if (inf > 0) counts += std::string(nan > 0 ? "," : "") + " " + std::to_string(inf) + " infinite";
+  }
+  if (total > 0) {
+    const auto ii = static_cast<std::int64_t>(first);
+    const std::int64_t ni = grid_block.ni, nj = grid_block.nj;
+    throw InputError({path, 0}, "block " + std::to_string(g) + ": " + std::to_string(total) +
+                                    " non-finite values at points the grid does not blank (" + counts +
+                                    "), the first at point " + std::to_string(first) + " (i, j, k = " +
+                                    std::to_string(ii % ni) + ", " + std::to_string(ii / ni % nj) + ", " +
+                                    std::to_string(ii / ni / nj) + "): expected finite solution values");
+  }
+  return blanked;
+}
+
 }  // namespace
 
 // --- grid ---------------------------------------------------------------------
@@ -446,7 +487,11 @@ Plot3dSolution ReadPlot3dSolution(const std::string& path, const Plot3dGrid& gri
       ReadAsciiQ(path, bytes, grid, &sol);
       break;
   }
-  for (std::size_t g = 0; g < grid.blocks.size(); ++g) sol.blocks[g].iblank = grid.blocks[g].iblank;
+  for (std::size_t g = 0; g < grid.blocks.size(); ++g) {
+    Plot3dQBlock& b = sol.blocks[g];
+    b.iblank = grid.blocks[g].iblank;
+    b.nonfinite_blanked = CheckFinite(path, g, grid.blocks[g], b.q, b.nvar, 'q');
+  }
   return sol;
 }
 
@@ -550,6 +595,10 @@ Plot3dFunction ReadPlot3dFunction(const std::string& path, const Plot3dGrid& gri
       fun.layout.real_bytes = 8;
       break;
     }
+  }
+  for (std::size_t g = 0; g < grid.blocks.size(); ++g) {
+    Plot3dFunctionBlock& b = fun.blocks[g];
+    b.nonfinite_blanked = CheckFinite(path, g, grid.blocks[g], b.f, b.nvar, 'f');
   }
   return fun;
 }
@@ -975,6 +1024,11 @@ namespace {
 
 bool GridValid(const StructuredBlock& b, std::size_t i) { return b.iblank.empty() || b.iblank[i] != 0; }
 
+// The reader refuses non-finite values elsewhere, so these are all at blanked points.
+std::string NonFiniteText(std::int64_t blanked) {
+  return blanked == 0 ? "none" : std::to_string(blanked) + ", all at blanked points (never served)";
+}
+
 }  // namespace
 
 std::string DescribePlot3d(const Plot3dGrid& grid, const std::vector<Plot3dSolution>& solutions,
@@ -1033,6 +1087,7 @@ std::string DescribePlot3d(const Plot3dGrid& grid, const std::vector<Plot3dSolut
       }
       for (std::size_t v = 0; v < ranges.size(); ++v) o << "    q" << v + 1 << " " << ranges[v].Text() << "\n";
       o << "    p* (gamma 1.4) " << pstar.Text() << ", Mach " << mach.Text() << "\n";
+      o << "    non-finite values: " << NonFiniteText(b.nonfinite_blanked) << "\n";
     }
     for (const std::string& w : s.warnings) o << "  warning: " << w << "\n";
   }
@@ -1051,6 +1106,7 @@ std::string DescribePlot3d(const Plot3dGrid& grid, const std::vector<Plot3dSolut
         }
         o << "    f" << v + 1 << " " << r.Text() << "\n";
       }
+      o << "    non-finite values: " << NonFiniteText(b.nonfinite_blanked) << "\n";
     }
     for (const std::string& w : f.warnings) o << "  warning: " << w << "\n";
   }

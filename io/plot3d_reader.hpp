@@ -66,6 +66,9 @@ struct Plot3dQBlock {
   int nvar = 0;              // q1..q_nvar
   std::vector<double> q;     // variable-major: q[v * npts + idx], v = 0 .. nvar-1
   std::vector<std::int32_t> iblank;  // copied from the grid block; empty: every point valid
+  // NaN or infinite values at blanked points (iblank 0, never served); at
+  // any other point they are an error of the reader
+  std::int64_t nonfinite_blanked = 0;
 
   std::size_t num_points() const { return static_cast<std::size_t>(ni) * nj * nk; }
 };
@@ -84,6 +87,7 @@ struct Plot3dFunctionBlock {
   int ni = 1, nj = 1, nk = 1;
   int nvar = 0;
   std::vector<double> f;     // variable-major, as Plot3dQBlock::q
+  std::int64_t nonfinite_blanked = 0;  // as Plot3dQBlock's
 };
 
 struct Plot3dFunction {
@@ -96,6 +100,8 @@ struct Plot3dFunction {
 Plot3dGrid ReadPlot3dGrid(const std::string& path, const Plot3dHints& hints = {});
 // Q and function files inherit byte order, markers, multi and ndim from the
 // grid (not the real width) and must match its blocks and dimensions.
+// A NaN or infinite value at a point the grid does not blank is an error
+// naming the file, the block, the count per variable and the first point.
 Plot3dSolution ReadPlot3dSolution(const std::string& path, const Plot3dGrid& grid);
 Plot3dFunction ReadPlot3dFunction(const std::string& path, const Plot3dGrid& grid);
 

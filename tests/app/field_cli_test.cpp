@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <string>
 
 #include "support/cli.hpp"
 #include "support/grids.hpp"
 #include "support/loci_fixture.hpp"
+#include "support/plot3d_fixture.hpp"
 #include "support/temp_dir.hpp"
 
 namespace dtraj::test {
@@ -97,6 +99,60 @@ TEST_CASE("app field info: a damaged .vog fails with exactly one line on stderr"
     CHECK(r.status == 1);
     CHECK(Lines(r.err).size() == 1);  // no "HDF5: infinite loop closing library" after it
     CHECK(r.err.rfind("dtraj: error: " + path + ": ", 0) == 0);
+  }
+}
+
+// The sample grid with its Q file rewritten with 50 NaN densities and 20
+// infinite energies at points of block 0 the grid does not blank; returns the Q path.
+std::string NonFiniteQ(const TempDir& tmp) {
+  const Plot3dGrid g = ReadPlot3dGrid(kData + "/plot3d/vtkdata_multi-bin.xyz");
+  Plot3dSolution s = ReadPlot3dSolution(kData + "/plot3d/vtkdata_multi-bin.q", g);
+  Plot3dQBlock& b = s.blocks[0];
+  const std::size_t n = b.num_points();
+  std::size_t nan = 0, inf = 0;
+  for (std::size_t i = 0; i < n && inf < 20; ++i) {
+    if (!g.blocks[0].iblank.empty() && g.blocks[0].iblank[i] == 0) continue;
+    if (nan < 50) {
+      b.q[i] = std::numeric_limits<double>::quiet_NaN();
+      ++nan;
+    } else {
+      b.q[4 * n + i] = std::numeric_limits<double>::infinity();
+      ++inf;
+    }
+  }
+  P3dFormat f;
+  f.encoding = g.layout.encoding;
+  f.order = g.layout.byte_order;
+  f.marker_bytes = g.layout.marker_bytes;
+  f.multi = g.layout.multi;
+  f.ndim = g.layout.ndim;
+  f.real_bytes = s.layout.real_bytes;
+  return tmp.Write("nonfinite.q", WriteP3dQ(s.blocks, f));
+}
+
+TEST_CASE("app field info and run: non-finite Q values are an error naming the file, block and count") {
+  TempDir tmp("dtraj-field-cli");
+  const std::string q = NonFiniteQ(tmp);
+  const std::string expected = "dtraj: error: " + q + ": block 0: 70 non-finite values at points the grid does not "
+                               "blank (q1: 50 NaN; q5: 20 infinite)";
+  const Result info = Dtraj(tmp, "field info " + Quote(kData + "/plot3d/vtkdata_multi-bin.xyz") + " " + Quote(q));
+  INFO("stderr: " << info.err);
+  CHECK(info.status == 1);
+  CHECK(Lines(info.err).size() == 1);
+  CHECK(info.err.rfind(expected, 0) == 0);
+
+  for (const std::string extra : {"", "allow_unnormalised = true\n"}) {
+    const std::string field = "[field]\nformat = \"plot3d\"\ngrid = \"" + kData + "/plot3d/vtkdata_multi-bin.xyz\"\n"
+                              "solutions = [\"" + q + "\"]\nlength_unit = 10.0\n"
+                              "[field.reference]\npressure = 101325.0\ntemperature = 288.15\n" + extra;
+    const std::string path = tmp.Write("case.toml", FieldCase(field, "[20.0, 40.0, 30.0]"));
+    const Result r = Dtraj(tmp, "run " + Quote(path) + " --out " + Quote(tmp / "out"));
+    INFO("stderr: " << r.err);
+    CHECK(r.status == 1);
+    CHECK(Lines(r.err).size() == 1);
+    CHECK(Has(r.err, q + ": block 0: 70 non-finite values"));
+    CHECK_FALSE(Has(r.err, "normalised"));  // the cause, not a symptom
+    CHECK_FALSE(fs::exists(tmp / "out"));
   }
 }
 

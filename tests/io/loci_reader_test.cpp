@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -692,6 +693,37 @@ TEST_CASE("Loci output: count mismatches, missing stores and the only-group fall
     std::ofstream(loci::LociOutputPath(out, "timestep_txt", "1", "c")) << "12\n";
     CHECK(Has(ErrorOf([&] { ReadLociSolution(out, "c", "1", 8); }), "expected 'ncycle stime'"));
   }
+}
+
+TEST_CASE("Loci output: non-finite nodal values are errors naming the file, the store, the count and the node") {
+  const TempDir dir("loci");
+  const PolyMesh m = loci::HexBox(2, 1, 1);  // 12 nodes
+  NodalGas gas = loci::LinearGas(m);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 2; i < 7; ++i) gas.rho_kgpm3[i] = nan;
+  const std::string out = dir / "output";
+  for (const bool float64 : {false, true}) {
+    loci::LociOutputOptions o;
+    o.float64 = float64;
+    loci::WriteLociOutput(out, "c", "1", gas, 1e5, 0.1, o);
+    CHECK(ErrorOf([&] { ReadLociSolution(out, "c", "1", 12); }) ==
+          loci::LociOutputPath(out, "r_sca", "1", "c") +
+              ": /r/data: 5 non-finite values (5 NaN), the first at node 2 (value NaN): expected finite solution values");
+  }
+  gas = loci::LinearGas(m);
+  gas.vy_mps[9] = -inf;
+  gas.vz_mps[4] = nan;
+  loci::WriteLociOutput(out, "c", "1", gas, 1e5, 0.1);
+  CHECK(Has(ErrorOf([&] { ReadLociSolution(out, "c", "1", 12); }),
+            loci::LociOutputPath(out, "v_vec", "1", "c") +
+                ": /v/data: 2 non-finite values (1 NaN, 1 infinite), the first at node 4 (z NaN)"));
+  // grid positions too
+  gas = loci::LinearGas(m);
+  loci::LociOutputOptions o;
+  o.grid_pos = m.p_W;
+  o.grid_pos[11].x = inf;
+  loci::WriteLociOutput(out, "c", "1", gas, 1e5, 0.1, o);
+  CHECK(Has(ErrorOf([&] { ReadLociSolution(out, "c", "1", 12); }), "/pos/data: 1 non-finite values (1 infinite)"));
 }
 
 TEST_CASE("Loci: a damaged .vog fails with every HDF5 id dtraj opened closed") {

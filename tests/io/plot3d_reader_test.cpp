@@ -1108,6 +1108,57 @@ TEST_CASE("plot3d: non-finite coordinates are errors") {
   CHECK(Has(msg, "block 1 point 5 (i, j, k = 1, 2, 0): non-finite"));
 }
 
+TEST_CASE("plot3d: non-finite Q and function values are errors naming the file, block and count") {
+  TempDir dir("p3d");
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  // (ASCII files cannot hold them: their tokens must be finite numbers)
+  for (const Plot3dEncoding enc : {Plot3dEncoding::kFortran, Plot3dEncoding::kC}) {
+    P3dFormat f;
+    f.encoding = enc;
+    const std::vector<StructuredBlock> blocks = MakeBlocks(3, false, true);
+    const Plot3dGrid g = ReadPlot3dGrid(dir.Write("nf.x", WriteP3dGrid(blocks, f, false)));
+    // block 1 (18 points): 10 NaN densities from point 3 and 2 infinite energies
+    std::vector<Plot3dQBlock> q = MakeQ(blocks, 3);
+    const std::size_t n = q[1].num_points();
+    for (std::size_t i = 3; i < 13; ++i) q[1].q[i] = nan;
+    q[1].q[4 * n + 7] = inf;
+    q[1].q[4 * n + 8] = -inf;
+    const std::string qpath = dir.Write("nf.q", WriteP3dQ(q, f));
+    const std::string msg = Message([&] { ReadPlot3dSolution(qpath, g); });
+    INFO(static_cast<int>(enc) << ": " << msg);
+    CHECK(msg == qpath + ": block 1: 12 non-finite values at points the grid does not blank (q1: 10 NaN; q5: 2 "
+                         "infinite), the first at point 3 (i, j, k = 1, 1, 0): expected finite solution values");
+    // a function file likewise
+    std::vector<Plot3dFunctionBlock> fn = MakeF(blocks);
+    fn[1].f[2 * n + 5] = nan;  // f3 of block 1
+    const std::string fpath = dir.Write("nf.f", WriteP3dFunction(fn, f));
+    const std::string fmsg = Message([&] { ReadPlot3dFunction(fpath, g); });
+    INFO(fmsg);
+    CHECK(Has(fmsg, fpath + ": block 1: 1 non-finite values at points the grid does not blank (f3: 1 NaN)"));
+  }
+}
+
+TEST_CASE("plot3d: non-finite values at blanked points are counted, and field info reports them") {
+  TempDir dir("p3d");
+  P3dFormat f;
+  const std::vector<StructuredBlock> blocks = MakeBlocks(3, true, true);  // iblank 1, 0, -2, 2 in turn
+  const Plot3dGrid g = ReadPlot3dGrid(dir.Write("ib.x", WriteP3dGrid(blocks, f, true)));
+  std::vector<Plot3dQBlock> q = MakeQ(blocks, 3);
+  for (std::size_t i = 0; i < q[0].num_points(); ++i) {
+    if (blocks[0].iblank[i] == 0) q[0].q[i] = std::numeric_limits<double>::quiet_NaN();  // holes: never served
+  }
+  const Plot3dSolution s = ReadPlot3dSolution(dir.Write("ib.q", WriteP3dQ(q, f)), g);
+  CHECK(s.blocks[0].nonfinite_blanked == 6);
+  CHECK(s.blocks[1].nonfinite_blanked == 0);
+  const std::string text = DescribePlot3d(g, {s}, {});
+  CHECK(Has(text, "    non-finite values: 6, all at blanked points (never served)\n"));
+  CHECK(Has(text, "    non-finite values: none\n"));
+  // one more at a fringe point (iblank -2, served) is an error
+  q[0].q[2] = std::numeric_limits<double>::quiet_NaN();
+  CHECK(Has(Message([&] { ReadPlot3dSolution(dir.Write("ib2.q", WriteP3dQ(q, f)), g); }),
+            "block 0: 1 non-finite values at points the grid does not blank (q1: 1 NaN), the first at point 2"));
+}
+
 TEST_CASE("plot3d: garbage and truncations never crash") {
   TempDir dir("p3d");
   std::mt19937 rng(12345);
