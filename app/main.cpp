@@ -11,18 +11,20 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands.hpp"
+#include "io/input_error.hpp"
 
 namespace {
 
 constexpr int kExitInput = 1;
 constexpr int kExitUsage = 2;
 
-// Messages are one line, so that scripts and editors can take them apart.
+// Messages are one line, so that scripts and editors can take them apart,
+// and any other control byte (from a file or a path) is shown as \xNN.
 std::string OneLine(std::string s) {
   for (char& c : s) {
     if (c == '\n' || c == '\r') c = ' ';
   }
-  return s;
+  return dtraj::Printable(s);
 }
 
 int Fail(const std::string& what) {

@@ -70,7 +70,7 @@ CsvTable CsvTable::Parse(std::string_view text, const std::string& name_for_mess
                                                                                     : comma - start));
       if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = Trim(f.substr(1, f.size() - 2));
       if (f.find('"') != std::string_view::npos) {
-        t.Fail(number, "quoted fields may not contain commas or quotes: '" + std::string(f) + "'");
+        t.Fail(number, "quoted fields may not contain commas or quotes: " + Quoted(f));
       }
       fields.emplace_back(f);
       if (comma == std::string_view::npos) break;
@@ -83,7 +83,7 @@ CsvTable CsvTable::Parse(std::string_view text, const std::string& name_for_mess
         if (fields[i].empty()) t.Fail(number, "header: column " + std::to_string(i + 1) + " has no name");
         for (std::size_t j = 0; j < i; ++j) {
           if (Lower(fields[j]) == Lower(fields[i])) {
-            t.Fail(number, "header: column '" + fields[i] + "' appears twice (columns " + std::to_string(j + 1) +
+            t.Fail(number, "header: column " + Quoted(fields[i]) + " appears twice (columns " + std::to_string(j + 1) +
                                " and " + std::to_string(i + 1) + ")");
           }
         }
@@ -116,7 +116,7 @@ void CsvTable::CheckColumns(const std::vector<std::string>& allowed) const {
     if (!known) {
       std::string list;
       for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      Fail(header_line_, "unknown column '" + c + "'; expected columns among: " + list);
+      Fail(header_line_, "unknown column " + Quoted(c) + "; expected columns among: " + list);
     }
   }
 }
@@ -127,8 +127,8 @@ std::optional<double> CsvTable::Number(const Row& row, int col) const {
   if (f.empty()) return std::nullopt;
   double v = 0.0;
   if (!ParseFiniteNumber(f, &v)) {
-    Fail(row.line, "column '" + columns_[static_cast<std::size_t>(col)] + "': expected a finite number, got '" + f +
-                       "'");
+    Fail(row.line, "column " + Quoted(columns_[static_cast<std::size_t>(col)]) + ": expected a finite number, got " +
+                       Quoted(f));
   }
   return v;
 }

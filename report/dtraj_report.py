@@ -31,6 +31,7 @@ import math
 import os
 import re
 import sys
+import tempfile
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -242,11 +243,23 @@ def draw_outline(ax, scene, u, v, own=None, label=True):
 
 
 def write_atomic(path, data):
+    """DATA into a temporary file of its own beside PATH, then renamed onto it
+    (as io/atomic_file.hpp does), with the permissions of a new file."""
     folder, name = os.path.split(path)
-    tmp = os.path.join(folder, "." + name + ".tmp")
-    with open(tmp, "wb") as f:
-        f.write(data)
-    os.replace(tmp, path)
+    fd, tmp = tempfile.mkstemp(dir=folder or ".", prefix="." + name + ".", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.remove(tmp)
+        except OSError:
+            pass
+        raise
 
 
 class Report:
@@ -888,7 +901,7 @@ def file_list(out_dir):
         if rel_root == "report" or rel_root.startswith("report" + os.sep):
             continue
         for f in sorted(files):
-            if f.endswith(".tmp"):
+            if f.endswith(".tmp") or f == ".dtraj.lock":
                 continue
             p = os.path.join(root, f)
             try:
@@ -965,6 +978,20 @@ def write_html(run, rep):
 # --------------------------------------------------------------------------- main
 
 
+def shown(text, limit=200):
+    """TEXT for a one-line message: control characters as \\xNN (a file's bytes
+    or a path must not drive the terminal or break the line), at most LIMIT
+    characters."""
+    out = "".join("\\x%02x" % ord(c) if ord(c) < 0x20 or ord(c) == 0x7f else c for c in str(text))
+    return out if len(out) <= limit else out[:limit] + "..."
+
+
+def error(where, what):
+    # the form every dtraj command uses (README, "Command line")
+    print("dtraj: error: %s: %s" % (shown(where), shown(what, 400)), file=sys.stderr)
+    return 1
+
+
 def main(argv):
     if len(argv) != 2:
         print("usage: dtraj_report.py OUTDIR", file=sys.stderr)
@@ -975,14 +1002,12 @@ def main(argv):
             raise NotARun("not a folder (expected a run's output folder)")
         run = Run(out)
     except NotARun as e:
-        print("dtraj report: error: %s: %s" % (out, e), file=sys.stderr)
-        return 1
+        return error(out, e)
     rep = Report(out)
     try:
         os.makedirs(rep.dir, exist_ok=True)
     except OSError as e:
-        print("dtraj report: error: %s: cannot create the report folder: %s" % (rep.dir, e.strerror or e), file=sys.stderr)
-        return 1
+        return error(rep.dir, "cannot create the report folder: %s" % (e.strerror or e))
     plt.rcParams.update(STYLE)
     for sec, fn in (("End reasons", plot_end_reasons), ("Probabilities", plot_probabilities),
                     ("Impact maps", plot_impacts), ("Cross-range envelopes", plot_envelopes),
@@ -993,12 +1018,11 @@ def main(argv):
             plt.close("all")
             msg = "%s: %s" % (type(e).__name__, e)
             rep.note(sec, "This plot failed (%s)." % msg)
-            print("dtraj report: warning: %s: %s" % (sec.lower(), msg), file=sys.stderr)
+            print("dtraj: warning: report: %s: %s" % (sec.lower(), shown(msg, 400)), file=sys.stderr)
     try:
         write_html(run, rep)
     except OSError as e:
-        print("dtraj report: error: %s: %s" % (rep.dir, e), file=sys.stderr)
-        return 1
+        return error(rep.dir, e)
     print("dtraj report: %s (%s)" % (os.path.join(rep.dir, "report.html"), plural(len(rep.plots), "plot")))
     return 0
 

@@ -198,4 +198,14 @@ TEST_CASE("app cli: bad aero input and usage errors") {
   }
 }
 
+TEST_CASE("app cli: control bytes of a bad CSV field are shown escaped, in a short quote") {
+  TempDir tmp("dtraj-cli");
+  const std::string csv = tmp.Write("cd.csv", "mach,cd\n0.5,0.4\x01\x1b[31m" + std::string(200, 'z') + "\n");
+  const Result r = Dtraj(tmp, "aero sphere --cd-table " + Quote(csv) + " --diameter 0.1 --out " + Quote(tmp / "s.aero"));
+  CHECK(r.status == 1);
+  CHECK(r.err == "dtraj: error: " + csv + ":2: column 'cd': expected a finite number, got '0.4\\x01\\x1b[31m" +
+                     std::string(31, 'z') + "'...\n");
+  CHECK_FALSE(fs::exists(tmp / "s.aero"));
+}
+
 }  // namespace dtraj::test

@@ -88,7 +88,7 @@ TEST_CASE("app report: a Monte Carlo run onto a deck and a tower gets its plots 
   REQUIRE(r.status == 0);
   CHECK(Has(r.out, "dtraj report: " + out + "/report/report.html ("));
   CHECK(Has(r.out, " plots)"));
-  CHECK_FALSE(Has(r.err, "dtraj report: warning"));  // no plot failed
+  CHECK_FALSE(Has(r.err, "warning"));  // no plot failed
 
   const std::vector<std::string> pngs = {"end_reasons.png",   "probabilities.png", "probabilities_groups.png",
                                          "impact_deck.png",   "envelope.png",      "trajectories.png"};
@@ -148,9 +148,26 @@ TEST_CASE("app report: a folder that is not a run's output is refused, naming it
     tmp.Write("odd/summary.csv", "hello,world\n1,2\n");
     const Result o = Dtraj(tmp, "report " + Quote(odd));
     CHECK(o.status == 1);
-    CHECK(Has(o.err, "dtraj report: error: " + odd + ":"));
+    // the form of every dtraj error (README, "Command line"), one line
+    CHECK(o.err.rfind("dtraj: error: " + odd + ": ", 0) == 0);
+    CHECK(Lines(o.err).size() == 1);
     CHECK_FALSE(fs::exists(odd + "/report/report.html"));
+
+    // control bytes of a path are shown as \xNN, never sent to the terminal
+    const std::string ctl = tmp / "odd\x01\x1b[2J";
+    fs::create_directories(ctl);
+    tmp.Write("odd\x01\x1b[2J/summary.csv", "hello,world\n1,2\n");
+    const Result c = Dtraj(tmp, "report " + Quote(ctl));
+    CHECK(c.status == 1);
+    CHECK(c.err.rfind("dtraj: error: " + (tmp / "odd\\x01\\x1b[2J") + ": ", 0) == 0);
+    CHECK(c.err.find('\x01') == std::string::npos);
+    CHECK(c.err.find('\x1b') == std::string::npos);
   }
+  // the C++ side's refusals too
+  const std::string ctl_missing = tmp / "gone\x02";
+  const Result g = Dtraj(tmp, "report " + Quote(ctl_missing));
+  CHECK(g.status == 1);
+  CHECK(g.err.rfind("dtraj: error: " + (tmp / "gone\\x02") + ": not a folder", 0) == 0);
 }
 
 }  // namespace
