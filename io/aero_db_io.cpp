@@ -2,6 +2,8 @@
 // The format is specified in docs/aero_format.md; keep the two in step.
 #include "io/aero_db_io.hpp"
 
+#include "io/atomic_file.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cerrno>
@@ -20,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/atomic_file.hpp"
 #include "io/input_file.hpp"
 
 namespace dtraj {
@@ -729,26 +732,7 @@ void WriteAeroDatabase(const AeroDatabase& db, std::ostream& os) {
 void WriteAeroDatabaseFile(const AeroDatabase& db, const std::string& path) {
   std::ostringstream text;
   WriteAeroDatabase(db, text);  // before touching the disk: a refusal leaves no file
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw std::runtime_error("cannot create " + tmp + ": " + std::strerror(errno));
-    }
-    const std::string s = text.str();
-    out.write(s.data(), static_cast<std::streamsize>(s.size()));
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write " + tmp);
-    }
-  }
-  // rename() replaces the target atomically on POSIX file systems.
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + why);
-  }
+  WriteFileAtomically(path, [&](std::ostream& os) { os << text.str(); });
 }
 
 std::string DescribeAeroDatabase(const AeroDatabase& db) {
