@@ -70,9 +70,10 @@ add_subdirectory(geometry)
 add_subdirectory(analysis)
 add_subdirectory(io)
 add_subdirectory(aero)
+add_subdirectory(run)
 
 add_library(dtraj INTERFACE)
-target_link_libraries(dtraj INTERFACE dtraj::kernel dtraj::geometry dtraj::analysis dtraj::io dtraj::aero)
+target_link_libraries(dtraj INTERFACE dtraj::kernel dtraj::geometry dtraj::analysis dtraj::io dtraj::aero dtraj::run)
 add_library(dtraj::dtraj ALIAS dtraj)
 
 if(DTRAJ_BUILD_APP)

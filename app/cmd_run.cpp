@@ -11,7 +11,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -24,12 +23,10 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
-#include <thread>
 #include <vector>
 
 #include "app/commands.hpp"
 #include "app/run_memory.hpp"
-#include "app/run_statistics.hpp"
 #include "io/atomic_file.hpp"
 #include "io/case_reader.hpp"
 #include "io/dispersions.hpp"
@@ -40,6 +37,10 @@
 #include "io/vtk_writers.hpp"
 #include "kernel/ensemble.hpp"
 #include "kernel/euler.hpp"
+#include "run/replay.hpp"
+#include "run/run_outputs.hpp"
+#include "run/run_scenario.hpp"
+#include "run/statistics.hpp"
 
 namespace dtraj::cli {
 namespace fs = std::filesystem;
@@ -104,110 +105,57 @@ std::string Duration(double s) {
   return buf;
 }
 
-// "dtraj: 1234/100000 samples (1%), 812/s, 2m02s left", redrawn in place at
-// most every 100 ms. Update() is called from worker threads: it reads the
-// clock and one atomic, and one caller at a time wins the right to print.
+// "dtraj: 1234/100000 samples (1%), 812/s, 2m02s left", redrawn in place;
+// RunScenario calls it on this thread, throttled.
 class ProgressDisplay {
  public:
-  using Clock = std::chrono::steady_clock;
-  static constexpr std::int64_t kIntervalNs = 100'000'000;
+  explicit ProgressDisplay(bool enabled) : enabled_(enabled) {}
 
-  explicit ProgressDisplay(bool enabled) : enabled_(enabled), start_(Clock::now()) {}
-
-  void Update(std::size_t done, std::size_t total) {
-    if (!enabled_) return;
-    const std::int64_t t = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start_).count();
-    std::int64_t last = last_ns_.load(std::memory_order_relaxed);
-    if (t - last < kIntervalNs) return;
-    if (!last_ns_.compare_exchange_strong(last, t, std::memory_order_relaxed)) return;  // another thread prints
-    const std::unique_lock<std::mutex> lock(print_, std::try_to_lock);
-    if (!lock.owns_lock()) return;
-    const double elapsed = 1e-9 * static_cast<double>(t);
-    const double rate = static_cast<double>(done) / elapsed;
-    const double pct = total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
-    const std::string left = done > 0 ? Duration(static_cast<double>(total - std::min(done, total)) / rate) : "?";
-    std::fprintf(stderr, "\rdtraj: %zu/%zu samples (%.0f%%), %.0f/s, %s left\033[K", done, total, pct, rate,
+  void Update(const RunProgress& p) {
+    if (!enabled_ || p.elapsed_s <= 0) return;
+    const double rate = static_cast<double>(p.done) / p.elapsed_s;
+    const double pct = p.total > 0 ? 100.0 * static_cast<double>(p.done) / static_cast<double>(p.total) : 100.0;
+    const std::string left = p.done > 0 ? Duration(static_cast<double>(p.total - std::min(p.done, p.total)) / rate) : "?";
+    std::fprintf(stderr, "\rdtraj: %zu/%zu samples (%.0f%%), %.0f/s, %s left\033[K", p.done, p.total, pct, rate,
                  left.c_str());
-    printed_.store(true, std::memory_order_relaxed);
+    printed_ = true;
   }
 
   void Clear() {
-    const std::lock_guard<std::mutex> lock(print_);
-    if (printed_.load()) std::fprintf(stderr, "\r\033[K");
-    printed_.store(false);
+    if (printed_) std::fprintf(stderr, "\r\033[K");
+    printed_ = false;
   }
 
  private:
   bool enabled_;
-  Clock::time_point start_;
-  std::atomic<std::int64_t> last_ns_{0};
-  std::atomic<bool> printed_{false};
-  std::mutex print_;
+  bool printed_ = false;
 };
 
 // --- histories ----------------------------------------------------------------------
-
-// One sample of another source, as an ensemble of one.
-class OneSample : public SampleSource {
- public:
-  OneSample(const SampleSource& source, std::size_t k) : source_(source), k_(k) {}
-  std::size_t size() const override { return 1; }
-  BodyInit Make(std::size_t) const override { return source_.Make(k_); }
-
- private:
-  const SampleSource& source_;
-  std::size_t k_;
-};
 
 std::string HistoryPath(const fs::path& traj_dir, const CaseSampleSource& source, std::size_t k) {
   return (traj_dir / (source.SampleId(k) + ".csv")).string();
 }
 
-// Replays the samples `ks` on the scalar path with histories and writes
-// trajectories/<id>.csv for each, on `threads` threads; with `tracks`, keeps
-// the histories too (in sample order). Stops early when `cancel` is set;
-// returns how many were written.
+// Replays the samples `ks` with histories and writes trajectories/<id>.csv
+// for each; with `tracks`, keeps the histories too (in sample order).
+// Returns how many were written (fewer once `cancel` is set).
 std::size_t WriteHistories(const Case& c, const CaseSampleSource& source, const std::vector<std::size_t>& ks,
                            const fs::path& traj_dir, int threads, const std::atomic<bool>* cancel,
                            std::vector<TrackHistory>* tracks = nullptr) {
-  HistoryOptions hopt;
-  hopt.enabled = true;
-  hopt.every_n_steps = c.output.history_every;
-  std::atomic<std::size_t> next{0}, written{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&]() {
-    for (std::size_t i = next++; i < ks.size(); i = next++) {
-      if (cancel && cancel->load()) return;
-      try {
-        TrajectoryResult t = SimulateTrajectory(c.model, source.Make(ks[i]), hopt);
-        WriteHistoryFile(HistoryPath(traj_dir, source, ks[i]), c.model.env, t.history, c.units,
-                         c.output.history_coefficients);
-        ++written;
-        if (tracks) {
-          const std::lock_guard<std::mutex> lock(error_mutex);
-          tracks->push_back({static_cast<std::int64_t>(ks[i]), std::move(t.history)});
-        }
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = ks.size();
-        return;
-      }
+  std::mutex tracks_mutex;
+  const std::size_t written = ReplayMany(c, source, ks, threads, cancel, [&](std::size_t k, TrajectoryResult&& t) {
+    WriteHistoryFile(HistoryPath(traj_dir, source, k), c.model.env, t.history, c.units, c.output.history_coefficients);
+    if (tracks) {
+      const std::lock_guard<std::mutex> lock(tracks_mutex);
+      tracks->push_back({static_cast<std::int64_t>(k), std::move(t.history)});
     }
-  };
-  unsigned n = threads > 0 ? static_cast<unsigned>(threads) : std::max(1u, std::thread::hardware_concurrency());
-  n = static_cast<unsigned>(std::min<std::size_t>(n, ks.size()));
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < n; ++i) pool.emplace_back(work);
-  if (n > 0) work();
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  });
   if (tracks) {
     std::sort(tracks->begin(), tracks->end(),
               [](const TrackHistory& a, const TrackHistory& b) { return a.sample < b.sample; });
   }
-  return written.load();
+  return written;
 }
 
 std::string DescribeCase(const Case& c, std::size_t samples) {
@@ -224,16 +172,6 @@ std::string DescribeCase(const Case& c, std::size_t samples) {
   return s;
 }
 
-// The contacts of a run with facility surfaces, as the events table.
-EventTable MakeEventTable(const Case& c, const CaseSampleSource& source, std::vector<SampleContact> contacts) {
-  EventTable t;
-  t.case_name = c.name;
-  for (const SurfaceSpec& s : c.surface_specs) t.surface_names.push_back(s.name);
-  for (std::size_t k = 0; k < source.size(); ++k) t.sample_ids.push_back(source.SampleId(k));
-  t.contacts = std::move(contacts);
-  return t;
-}
-
 // --sample K: the engine's outcome of sample K alone (the same numbers as its
 // row of the ensemble summary) and its history from the scalar path.
 int ReplaySample(const Case& c, const CaseSampleSource& source, const RunOptions& opt, const fs::path& out,
@@ -248,9 +186,14 @@ int ReplaySample(const Case& c, const CaseSampleSource& source, const RunOptions
   MakeDirs(history ? traj_dir : out);
   const FolderLock lock(out.string(), "dtraj run");
 
-  EnsembleOptions eo;
-  eo.threads = 1;
-  const EnsembleResult r = RunEnsemble(c.model, OneSample(source, k), eo);
+  RunScenarioOptions ro;
+  ro.threads = 1;
+  ro.begin = k;
+  ro.end = k + 1;
+  ResultCollector collected;
+  ro.sink = &collected;
+  RunScenario(c, source, ro);
+  const EnsembleResult& r = collected.result();
   EnsembleSummary s;
   s.case_name = c.name;
   s.monte_carlo = c.monte_carlo.enabled;
@@ -265,9 +208,7 @@ int ReplaySample(const Case& c, const CaseSampleSource& source, const RunOptions
   const fs::path summary = out / ("summary_" + id + ".csv");
   WriteEnsembleSummaryCsvFile(summary.string(), s);
   if (c.facility) {
-    std::vector<SampleContact> contacts = r.contacts;
-    for (SampleContact& x : contacts) x.sample = static_cast<std::int64_t>(k);  // sample 0 of the one-sample run
-    WriteEventsCsvFile((out / ("events_" + id + ".csv")).string(), MakeEventTable(c, source, std::move(contacts)));
+    WriteEventsCsvFile((out / ("events_" + id + ".csv")).string(), MakeEventTable(c, source, r.contacts));
   }
   if (history) WriteHistories(c, source, {k}, traj_dir, 1, nullptr);
 
@@ -295,29 +236,6 @@ void PrintProbabilities(const EnsembleStatistics& st, std::ostream& os) {
                   r.prob.p, r.prob.lo, r.prob.hi, static_cast<unsigned long long>(r.prob.k));
     os << line;
   }
-}
-
-// scene.vtp, impacts.vtp (contacts and ground ends), trajectories.vtp and
-// the bodies.pvd time series of the histories.
-void WriteParaView(const Case& c, const EnsembleResult& r, const std::vector<TrackHistory>& tracks, const fs::path& dir) {
-  MakeDirs(dir);
-  if (c.facility) WriteVtpFile((dir / "scene.vtp").string(), ScenePolyData(c.facility->scene().surfaces()));
-  std::vector<ImpactPoint> points;
-  for (const SampleContact& x : r.contacts)
-    points.push_back({x.event.p_W, x.sample, x.event.surface, static_cast<int>(x.event.kind), x.event.normal_speed_mps,
-                      x.event.kinetic_energy_J});
-  for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
-    const SampleOutcome& o = r.outcomes[k];
-    if (o.status != LaneStatus::kGround) continue;
-    const Vec3d v = o.x.v_W();
-    const Vec3d up = c.model.env.up_W();
-    // the body's mass is not in the outcome: the ground points carry the normal speed only
-    points.push_back({o.x.p_W(), static_cast<std::int64_t>(k), -1, static_cast<int>(ContactKind::kImpact),
-                      std::fabs(Dot(v, up)), std::nan("")});
-  }
-  WriteVtpFile((dir / "impacts.vtp").string(), ImpactsPolyData(points));
-  WriteVtpFile((dir / "trajectories.vtp").string(), TrajectoriesPolyData(tracks));
-  WriteBodiesSeries(dir.string(), "bodies", tracks, c.output.animation_dt_s);
 }
 
 }  // namespace
@@ -349,13 +267,15 @@ int RunCase(const RunOptions& opt) {
 
   const SigintGuard sigint;
   ProgressDisplay progress(isatty(fileno(stderr)) != 0);
-  EnsembleOptions eo;
-  eo.threads = opt.threads;
-  eo.cancel = &g_cancel;
-  eo.progress = [&progress](std::size_t done, std::size_t total) { progress.Update(done, total); };
-  const auto start = std::chrono::steady_clock::now();
-  const EnsembleResult result = RunEnsemble(c.model, source, eo);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  RunScenarioOptions ro;
+  ro.threads = opt.threads;
+  ro.cancel = &g_cancel;
+  ro.progress = [&progress](const RunProgress& p) { progress.Update(p); };
+  ResultCollector collected;
+  ro.sink = &collected;
+  const RunReport report = RunScenario(c, source, ro);
+  const EnsembleResult& result = collected.result();
+  const double seconds = report.seconds;
   progress.Clear();
 
   const EnsembleSummary s = MakeEnsembleSummary(c, source, result);
@@ -388,7 +308,7 @@ int RunCase(const RunOptions& opt) {
     WriteStatistics(stats_dir.string(), c.name, *stats);
   }
   const fs::path vtk_dir = out / "paraview";
-  if (c.output.paraview) WriteParaView(c, result, tracks, vtk_dir);
+  if (c.output.paraview) WriteParaView(c, result, 0, tracks, vtk_dir.string());
 
   std::map<std::string, std::size_t> by_reason;
   for (const EnsembleRow& r : s.rows) ++by_reason[LaneStatusName(r.outcome.status)];

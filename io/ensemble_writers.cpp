@@ -108,7 +108,8 @@ EnsembleRow MakeEnsembleRow(const Case& c, const CaseSampleSource& source, std::
   return row;
 }
 
-EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& source, const EnsembleResult& r) {
+EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,
+                                    std::size_t begin) {
   EnsembleSummary s;
   s.case_name = c.name;
   s.monte_carlo = c.monte_carlo.enabled;
@@ -119,9 +120,9 @@ EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& sourc
   s.units = c.units;
   s.parameter_names = source.ParameterNames();
   s.rows.reserve(r.finished);
-  for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
-    if (r.outcomes[k].status == LaneStatus::kRunning) continue;  // not flown
-    s.rows.push_back(MakeEnsembleRow(c, source, k, r.outcomes[k]));
+  for (std::size_t i = 0; i < r.outcomes.size(); ++i) {
+    if (r.outcomes[i].status == LaneStatus::kRunning) continue;  // not flown
+    s.rows.push_back(MakeEnsembleRow(c, source, begin + i, r.outcomes[i]));
   }
   return s;
 }

@@ -48,7 +48,9 @@ EnsembleRow MakeEnsembleRow(const Case& c, const CaseSampleSource& source, std::
 
 // Summary of an ensemble run: a row per finished sample (samples still
 // kRunning, left unflown by a cancel, are omitted).
-EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& source, const EnsembleResult& r);
+// `r` holds samples begin, begin + 1, ... (r.outcomes[k - begin]).
+EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,
+                                    std::size_t begin = 0);
 
 // Summary columns, in order: id, debris, end_reason (LaneStatusName), t_end_s
 // (the end time = the time of flight, releases start at t = 0), end position

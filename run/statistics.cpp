@@ -1,9 +1,9 @@
-#include "app/run_statistics.hpp"
+#include "run/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace dtraj::cli {
+namespace dtraj {
 namespace {
 
 std::vector<double> FlyReference(const SimulationModel& m3, const BodyInit& init, double* downrange_m) {
@@ -38,15 +38,16 @@ std::vector<std::vector<double>> PrepareEnvelopes(Case* c) {
 }
 
 EnsembleStatistics RunStatistics(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,
-                                 const std::vector<std::vector<double>>& references) {
+                                 const std::vector<std::vector<double>>& references, std::size_t begin) {
   StatisticsInput in;
   for (const ReleaseSpec& x : c.releases) in.release_names.push_back(x.id);
   for (const DebrisSpec& x : c.debris) in.debris_names.push_back(x.name);
   for (const SurfaceSpec& x : c.surface_specs) in.surface_names.push_back(x.name);
   in.samples = r.outcomes.size();
-  for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
-    const SampleOutcome& o = r.outcomes[k];
+  for (std::size_t i = 0; i < r.outcomes.size(); ++i) {
+    const SampleOutcome& o = r.outcomes[i];
     if (o.status == LaneStatus::kRunning) continue;
+    const std::size_t k = begin + i;
     SampleRecord s;
     s.sample = static_cast<std::int64_t>(k);
     BodyInit init;  // Draw always makes the body; only its indices are kept
@@ -54,7 +55,7 @@ EnsembleStatistics RunStatistics(const Case& c, const CaseSampleSource& source, 
     s.status = o.status;
     s.p_end_W = o.x.p_W();
     s.out_of_table = o.out_of_table_steps > 0;
-    s.stations = r.station_count > 0 ? r.StationsOf(k) : nullptr;
+    s.stations = r.station_count > 0 ? r.StationsOf(i) : nullptr;
     in.records.push_back(s);
   }
   for (const SampleContact& x : r.contacts)
@@ -71,4 +72,4 @@ EnsembleStatistics RunStatistics(const Case& c, const CaseSampleSource& source, 
   return ComputeStatistics(in);
 }
 
-}  // namespace dtraj::cli
+}  // namespace dtraj

@@ -1,6 +1,6 @@
-// The glue between a case, its ensemble run and the statistics
-// (analysis/statistics.hpp): the nominal 3-DOF reference trajectories that
-// envelopes are measured about, and the statistics' input from the run.
+// The statistics of a run as a library function (analysis/statistics.hpp
+// holds the maths): the nominal 3-DOF reference trajectories that envelopes
+// are measured about, and the statistics' input from a run's results.
 #pragma once
 
 #include <vector>
@@ -10,7 +10,7 @@
 #include "io/dispersions.hpp"
 #include "kernel/ensemble.hpp"
 
-namespace dtraj::cli {
+namespace dtraj {
 
 // With [statistics] envelopes on: flies each release's nominal body as a
 // 3-DOF point mass (no dispersions), sets c->model.stations (the spacing
@@ -20,8 +20,10 @@ namespace dtraj::cli {
 // model as it is and returns nothing.
 std::vector<std::vector<double>> PrepareEnvelopes(Case* c);
 
-// The statistics of a finished (or interrupted) run.
+// The statistics of a finished (or interrupted) run whose results `r` hold
+// samples begin, begin + 1, ... (r.outcomes[k - begin]; unflown samples,
+// status kRunning, are left out).
 EnsembleStatistics RunStatistics(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,
-                                 const std::vector<std::vector<double>>& references);
+                                 const std::vector<std::vector<double>>& references, std::size_t begin = 0);
 
-}  // namespace dtraj::cli
+}  // namespace dtraj

@@ -1,0 +1,6 @@
+# The run layer: RunScenario (sample ranges, batches to a SampleSink,
+# progress, cancellation), replays with histories, and the statistics of a
+# run; what the CLI and every embedding call.
+add_library(dtraj_run run_scenario.cpp replay.cpp run_outputs.cpp statistics.cpp)
+add_library(dtraj::run ALIAS dtraj_run)
+target_link_libraries(dtraj_run PUBLIC dtraj::io dtraj::kernel dtraj::analysis TBB::tbb PRIVATE dtraj_warnings)
