@@ -267,65 +267,54 @@ int RunCase(const RunOptions& opt) {
 
   const SigintGuard sigint;
   ProgressDisplay progress(isatty(fileno(stderr)) != 0);
+  RunFolderWriter folder(c, source, n, out.string());  // summary and events streamed as samples finish
+  folder.ListFinishedBelow(n_history);
   RunScenarioOptions ro;
   ro.threads = opt.threads;
   ro.cancel = &g_cancel;
   ro.progress = [&progress](const RunProgress& p) { progress.Update(p); };
-  ResultCollector collected;
-  ro.sink = &collected;
+  ro.sink = &folder;
   const RunReport report = RunScenario(c, source, ro);
-  const EnsembleResult& result = collected.result();
   const double seconds = report.seconds;
   progress.Clear();
-
-  const EnsembleSummary s = MakeEnsembleSummary(c, source, result);
-  const fs::path summary_csv = out / "summary.csv", summary_h5 = out / "summary.h5";
-  WriteEnsembleSummaryCsvFile(summary_csv.string(), s);
-  WriteEnsembleSummaryHdf5(summary_h5.string(), s);
-  const fs::path events_csv = out / "events.csv", events_h5 = out / "events.h5";
-  if (c.facility) {
-    const EventTable events = MakeEventTable(c, source, result.contacts);
-    WriteEventsCsvFile(events_csv.string(), events);
-    WriteEventsHdf5(events_h5.string(), events);
-  }
+  folder.Finish();
 
   std::size_t histories = 0;
   std::vector<TrackHistory> tracks;
   if (n_history > 0 && !g_cancel.load()) {
-    std::vector<std::size_t> ks;
-    for (std::size_t k = 0; k < n_history; ++k) {
-      if (result.outcomes[k].status != LaneStatus::kRunning) ks.push_back(k);
-    }
     MakeDirs(traj_dir);
-    histories = WriteHistories(c, source, ks, traj_dir, opt.threads, &g_cancel, c.output.paraview ? &tracks : nullptr);
+    histories = WriteHistories(c, source, folder.finished_below(), traj_dir, opt.threads, &g_cancel,
+                               c.output.paraview ? &tracks : nullptr);
   }
 
   std::optional<EnsembleStatistics> stats;
   const fs::path stats_dir = out / "statistics";
-  if (c.statistics.enabled) {
-    stats = RunStatistics(c, source, result, references);
+  if (folder.statistics()) {
+    stats = folder.statistics()->Compute(references);
     MakeDirs(stats_dir);
     WriteStatistics(stats_dir.string(), c.name, *stats);
   }
   const fs::path vtk_dir = out / "paraview";
-  if (c.output.paraview) WriteParaView(c, result, 0, tracks, vtk_dir.string());
+  if (c.output.paraview) WriteParaView(c, folder.impact_points(), tracks, vtk_dir.string());
 
-  std::map<std::string, std::size_t> by_reason;
-  for (const EnsembleRow& r : s.rows) ++by_reason[LaneStatusName(r.outcome.status)];
   std::cout << DescribeCase(c, n) << "\n";
-  std::cout << "finished: " << s.rows.size() << " of " << n << " in " << FormatNumber(std::round(seconds * 1e3) / 1e3)
-            << " s\n";
+  std::cout << "finished: " << folder.finished() << " of " << n << " in "
+            << FormatNumber(std::round(seconds * 1e3) / 1e3) << " s\n";
   std::cout << "end reasons:\n";
+  std::map<std::string, std::uint64_t> by_reason;  // by name, as listed before
+  for (int i = 0; i < kNumLaneStatus; ++i) {
+    const std::uint64_t count = folder.by_status()[static_cast<std::size_t>(i)];
+    if (count > 0) by_reason[LaneStatusName(static_cast<LaneStatus>(i))] = count;
+  }
   for (const auto& [reason, count] : by_reason) std::cout << "  " << reason << ": " << count << "\n";
-  std::size_t out_of_table = 0;
-  for (const EnsembleRow& r : s.rows) out_of_table += r.outcome.out_of_table_steps > 0;
+  const std::uint64_t out_of_table = folder.out_of_table();
   if (out_of_table > 0)
     std::cout << "out of table: " << out_of_table << (out_of_table == 1 ? " sample" : " samples")
               << " left the aero table's range (clamped; summary column out_of_table_steps)\n";
   if (stats) PrintProbabilities(*stats, std::cout);
-  std::cout << "summary: " << summary_csv.string() << ", " << summary_h5.string() << "\n";
+  std::cout << "summary: " << folder.summary_csv << ", " << folder.summary_h5 << "\n";
   if (c.facility)
-    std::cout << "events: " << events_csv.string() << ", " << events_h5.string() << " (" << result.contacts.size()
+    std::cout << "events: " << folder.events_csv << ", " << folder.events_h5 << " (" << folder.contacts()
               << " surface contacts)\n";
   if (histories > 0) {
     std::cout << "histories: " << traj_dir.string() << "/<id>.csv (" << histories
@@ -335,7 +324,7 @@ int RunCase(const RunOptions& opt) {
   if (c.output.paraview) std::cout << "ParaView: " << vtk_dir.string() << "/ (scene.vtp, impacts.vtp, trajectories.vtp, bodies.pvd)\n";
   std::cout << "plots: dtraj report " << out.string() << "\n";
   if (g_cancel.load()) {
-    std::cerr << "dtraj: interrupted: " << s.rows.size() << " of " << n << " samples finished; the summary lists those"
+    std::cerr << "dtraj: interrupted: " << folder.finished() << " of " << n << " samples finished; the summary lists those"
               << (histories < n_history ? " (histories were not all written)" : "") << "\n";
     return kExitInterrupted;
   }

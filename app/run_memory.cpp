@@ -16,15 +16,6 @@
 namespace dtraj::cli {
 namespace {
 
-// A small heap block as glibc's malloc hands it out (a vector's or a long string's storage).
-constexpr std::size_t kHeapBlock = 32;
-
-// Text columns of the summary: id, debris, end_reason, release.
-constexpr std::size_t kSummaryTextColumns = 4;
-
-// Columns of the events table (io/event_writers.hpp).
-constexpr std::size_t kEventColumns = 21;
-
 // Values per point of impacts.vtp: x, y, z, sample, surface, kind, speed, energy.
 constexpr std::size_t kImpactValues = 8;
 
@@ -37,38 +28,28 @@ std::string Gigabytes(double bytes) {
 }  // namespace
 
 SampleBytes BytesPerSample(const Case& c) {
-  const CaseSampleSource source(c);
-  const std::size_t params = source.ParameterNames().size();
-  const std::size_t columns = EnsembleSummaryColumns(source.ParameterNames()).size();
+  // The summary and the events are streamed to their files batch by batch
+  // (run/run_outputs.hpp RunFolderWriter): a sample's outcome, summary row
+  // and events live only while its batch is written. What stays until the
+  // run ends is what the statistics and impacts.vtp are computed from.
   const std::size_t stations = c.model.stations.enabled() ? static_cast<std::size_t>(c.model.stations.count) : 0;
+  const std::size_t contacts = c.surface_specs.empty() ? 0 : kContactsPerSample;
   SampleBytes b;
-  b.outcome = sizeof(SampleOutcome);
-  b.stations = sizeof(float) * stations;
-  // the row (its sample id "sample_K" and parameters on the heap), then the
-  // writers' column copy (a double per column, a string per text column) and,
-  // beside it, the HDF5 file image summary.h5 is built in (a double per
-  // column, a global-heap entry per text value)
-  b.summary = sizeof(EnsembleRow) + 2 * kHeapBlock + sizeof(double) * params +
-              2 * sizeof(double) * columns + kSummaryTextColumns * (sizeof(std::string) + 2 * kHeapBlock);
   if (c.statistics.enabled) {
+    b.stations = sizeof(float) * stations;
     // a record, its ground-end point, its index and hit flags, the member
     // lists of the groups (all, debris class, release) and the envelope's
-    // deviations (per release and pooled), vectors grown up to twice
-    b.statistics = sizeof(SampleRecord) + sizeof(ImpactRecord) + sizeof(std::int64_t) +
+    // deviations (per release and pooled), vectors grown up to twice; per
+    // contact its statistics point
+    b.statistics = 2 * sizeof(SampleRecord) + sizeof(ImpactRecord) + sizeof(std::int64_t) +
                    (c.surface_specs.size() + 1 + c.statistics.zones.size()) + 3 * 2 * sizeof(std::size_t) +
-                   (stations > 0 ? 2 * 2 * sizeof(double) : 0);
-  }
-  if (!c.surface_specs.empty()) {
-    // the sample's id in the events table; per contact the contact, its
-    // statistics point, and the events writers' column copy and HDF5 image
-    b.events = sizeof(std::string) + kHeapBlock +
-               kContactsPerSample * (sizeof(SampleContact) + sizeof(ImpactRecord) + 2 * sizeof(double) * kEventColumns);
+                   (stations > 0 ? 2 * 2 * sizeof(double) : 0) + contacts * 2 * sizeof(ImpactRecord);
   }
   if (c.output.paraview) {
-    // impacts.vtp: a point per contact and ground end, then its PolyData
-    // (point, sample, surface, kind, speed, energy) and the XML text
-    const std::size_t points = (c.surface_specs.empty() ? 0 : kContactsPerSample) + 1;
-    b.paraview = points * (sizeof(ImpactPoint) + 2 * sizeof(double) * kImpactValues);
+    // impacts.vtp: a point per contact and ground end (vector grown up to
+    // twice), then its PolyData (point, sample, surface, kind, speed, energy)
+    const std::size_t points = contacts + 1;
+    b.paraview = points * (2 * sizeof(ImpactPoint) + 2 * sizeof(double) * kImpactValues);
   }
   return b;
 }

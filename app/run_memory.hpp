@@ -1,9 +1,9 @@
 // What an ensemble run holds per sample until it ends, and the refusal of a
 // run that cannot fit in the machine's memory (README, "Memory"). The
-// ensemble keeps every sample's outcome, stations, summary row and contacts
-// until the writers run (streaming them is a later change); a run whose
-// sample count would not fit is refused before any output is made, instead
-// of ending in std::bad_alloc after creating its folder.
+// summary and events are streamed to their files as batches finish; what
+// stays per sample is what the statistics and impacts.vtp are computed from
+// at the end. A run whose sample count would not fit is refused before any
+// output is made, instead of ending in std::bad_alloc after creating its folder.
 #pragma once
 
 #include <cstddef>
@@ -19,13 +19,10 @@ namespace dtraj::cli {
 // Bytes held per sample by a run of `c`, by what holds them (an estimate
 // from the types' sizes, checked against measured peaks in the tests).
 struct SampleBytes {
-  std::size_t outcome = 0;     // EnsembleResult::outcomes
-  std::size_t stations = 0;    // EnsembleResult::stations (envelope stations, float each)
-  std::size_t summary = 0;     // EnsembleSummary::rows, and the column copy the writers make of them
-  std::size_t statistics = 0;  // the statistics' per-sample records, group lists and envelope values
-  std::size_t events = 0;      // EventTable::sample_ids and an allowance for contacts (kContactsPerSample)
+  std::size_t stations = 0;    // the statistics' copy of the envelope stations (float each)
+  std::size_t statistics = 0;  // the statistics' per-sample records, contact points (kContactsPerSample), group lists
   std::size_t paraview = 0;    // the points of impacts.vtp (contacts and ground ends)
-  std::size_t total() const { return outcome + stations + summary + statistics + events + paraview; }
+  std::size_t total() const { return stations + statistics + paraview; }
 };
 
 // Contacts budgeted per sample of a case with facility surfaces (the pad

@@ -55,34 +55,53 @@ std::string CreateUniqueTemp(const std::string& path) {
 
 }  // namespace
 
-void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
-  const std::string tmp = CreateUniqueTemp(path);
-  auto remove_tmp = [&] {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-  };
+struct AtomicFile::Stream {
+  std::ofstream os;
+};
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(CreateUniqueTemp(path_)) {}
+
+AtomicFile::~AtomicFile() {
+  if (committed_) return;
+  os_.reset();
+  std::error_code ec;
+  fs::remove(tmp_, ec);
+}
+
+std::ostream& AtomicFile::stream() {
+  if (!os_) {
+    os_ = std::make_unique<Stream>();
+    os_->os.open(tmp_, std::ios::binary | std::ios::trunc);
+    if (!os_->os) throw std::runtime_error(path_ + ": cannot open " + tmp_);
+  }
+  return os_->os;
+}
+
+void AtomicFile::Commit() {
   auto fail = [&](const std::string& why) {
-    remove_tmp();
-    throw std::runtime_error(path + ": " + why);
+    os_.reset();
+    std::error_code ec;
+    fs::remove(tmp_, ec);
+    committed_ = true;  // nothing left to remove
+    throw std::runtime_error(path_ + ": " + why);
   };
-  {
-    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    if (!os) fail("cannot open " + tmp);
-    try {
-      write(os);
-    } catch (...) {
-      os.close();
-      remove_tmp();
-      throw;
-    }
-    os.flush();
-    if (!os) fail("write error (disk full?)");
-    os.close();
-    if (os.fail()) fail("write error on close");
+  if (os_) {
+    os_->os.flush();
+    if (!os_->os) fail("write error (disk full?)");
+    os_->os.close();
+    if (os_->os.fail()) fail("write error on close");
+    os_.reset();
   }
   std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) fail("cannot rename " + tmp + " onto it: " + ec.message());
+  fs::rename(tmp_, path_, ec);
+  if (ec) fail("cannot rename " + tmp_ + " onto it: " + ec.message());
+  committed_ = true;
+}
+
+void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  AtomicFile f(path);
+  write(f.stream());  // an exception leaves f uncommitted: its temporary file is removed
+  f.Commit();
 }
 
 FolderLock::FolderLock(const std::string& folder, const std::string& who) {

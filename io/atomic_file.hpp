@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 
 namespace dtraj {
@@ -19,6 +20,32 @@ namespace dtraj {
 // including an exception from `write`, the temporary file is removed and the
 // error propagates; std::runtime_error names the path.
 void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+// A file written under a temporary name of its own beside PATH (as
+// WriteFileAtomically does) over several calls, for outputs that grow while
+// a run streams into them: stream() is the temporary file (opened on first
+// use; or write temp_path() with another library, e.g. HDF5), Commit()
+// flushes and renames it onto PATH, and a writer destroyed uncommitted
+// removes it, so an interrupted or failed run leaves no partial file.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::ostream& stream();
+  const std::string& path() const { return path_; }
+  const std::string& temp_path() const { return tmp_; }
+  // std::runtime_error naming the path on a write or rename failure (the temporary file is removed)
+  void Commit();
+
+ private:
+  struct Stream;
+  std::string path_, tmp_;
+  std::unique_ptr<Stream> os_;
+  bool committed_ = false;
+};
 
 // An exclusive lock on an output folder, held while the object lives: the
 // file FOLDER/.dtraj.lock, locked with flock(2). The kernel releases the lock

@@ -6,6 +6,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "io/atomic_file.hpp"
 #include "io/hdf5_util.hpp"
 #include "io/output_writers.hpp"
 
@@ -51,7 +52,7 @@ void CheckCsvText(const ColumnTable& t) {
   }
 }
 
-void WriteRows(std::ostream& os, const ColumnTable& t) {
+void WriteHeader(std::ostream& os, const ColumnTable& t) {
   std::string line;
   for (const ColumnTable::Column& c : t.columns()) {
     if (!line.empty()) line.push_back(',');
@@ -59,6 +60,10 @@ void WriteRows(std::ostream& os, const ColumnTable& t) {
   }
   line.push_back('\n');
   os << line;
+}
+
+void WriteBody(std::ostream& os, const ColumnTable& t) {
+  std::string line;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     line.clear();
     for (std::size_t i = 0; i < t.columns().size(); ++i) {
@@ -69,6 +74,11 @@ void WriteRows(std::ostream& os, const ColumnTable& t) {
     line.push_back('\n');
     os << line;
   }
+}
+
+void WriteRows(std::ostream& os, const ColumnTable& t) {
+  WriteHeader(os, t);
+  WriteBody(os, t);
 }
 
 }  // namespace
@@ -216,6 +226,158 @@ void Hdf5Builder::Write(const std::string& path) {
     throw std::runtime_error(path + ": " + e.what());
   }
   WriteFileAtomically(path, [&](std::ostream& os) { os.write(image.data(), static_cast<std::streamsize>(image.size())); });
+}
+
+
+
+// --- streamed tables ---------------------------------------------------------------
+
+struct TableStream::Impl {
+  std::vector<std::string> names;
+  std::vector<bool> is_text;
+  std::unique_ptr<AtomicFile> csv, h5;
+  h5::Id file, group;
+  std::vector<h5::Id> datasets;
+
+  void Attribute(const std::string& name, hid_t file_type, hid_t mem_type, const void* value) {
+    const h5::Id space(Checked(H5Screate(H5S_SCALAR), "create a dataspace"), H5Sclose);
+    const h5::Id a(Checked(H5Acreate2(group.get(), name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                           "create attribute " + name),
+                   H5Aclose);
+    CheckedRc(H5Awrite(a.get(), mem_type, value), "write attribute " + name);
+  }
+};
+
+TableStream::TableStream(const std::string& csv_path, const std::string& h5_path, const std::string& group,
+                         const ColumnTable& layout)
+    : impl_(std::make_unique<Impl>()) {
+  for (const ColumnTable::Column& c : layout.columns()) {
+    impl_->names.push_back(c.name);
+    impl_->is_text.push_back(c.is_text);
+  }
+  if (!csv_path.empty()) {
+    impl_->csv = std::make_unique<AtomicFile>(csv_path);
+    WriteHeader(impl_->csv->stream(), layout);
+  }
+  if (h5_path.empty()) return;
+  try {
+    h5::QuietLibrary();
+    impl_->h5 = std::make_unique<AtomicFile>(h5_path);
+    impl_->file = h5::Id(Checked(H5Fcreate(impl_->h5->temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                                 "create the file"),
+                         H5Fclose);
+    const h5::Id gcpl(Checked(H5Pcreate(H5P_GROUP_CREATE), "create a property list"), H5Pclose);
+    CheckedRc(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
+              "track the creation order");
+    impl_->group = h5::Id(Checked(H5Gcreate2(impl_->file.get(), group.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT),
+                                  "create group " + group),
+                          H5Gclose);
+    const hsize_t zero = 0, unlimited = H5S_UNLIMITED, chunk = 4096;
+    const h5::Id space(Checked(H5Screate_simple(1, &zero, &unlimited), "create a dataspace"), H5Sclose);
+    const h5::Id dcpl(Checked(H5Pcreate(H5P_DATASET_CREATE), "create a property list"), H5Pclose);
+    CheckedRc(H5Pset_chunk(dcpl.get(), 1, &chunk), "set the chunk size");
+    const h5::Id text = StringType();
+    for (std::size_t i = 0; i < impl_->names.size(); ++i) {
+      const hid_t type = impl_->is_text[i] ? text.get() : H5T_IEEE_F64LE;
+      impl_->datasets.emplace_back(Checked(H5Dcreate2(impl_->group.get(), impl_->names[i].c_str(), type, space.get(),
+                                                      H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                                           "create dataset " + impl_->names[i]),
+                                   H5Dclose);
+    }
+    const std::vector<const char*> p = Pointers(impl_->names);
+    const char* none = nullptr;
+    h5::write::Attribute(impl_->group.get(), "columns", text.get(), text.get(), p.size(), p.empty() ? &none : p.data());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(h5_path + ": " + e.what());
+  }
+}
+
+TableStream::~TableStream() {
+  // HDF5 ids close before the temporary files are removed
+  if (impl_) {
+    impl_->datasets.clear();
+    impl_->group = h5::Id();
+    impl_->file = h5::Id();
+  }
+}
+
+void TableStream::Append(const ColumnTable& t) {
+  if (t.columns().size() != impl_->names.size()) throw std::logic_error("TableStream: the rows' columns differ");
+  for (std::size_t i = 0; i < t.columns().size(); ++i) {
+    if (t.columns()[i].name != impl_->names[i] || t.columns()[i].is_text != impl_->is_text[i]) {
+      throw std::logic_error("TableStream: column " + t.columns()[i].name + " differs from the layout");
+    }
+  }
+  const hsize_t n = t.rows();
+  if (impl_->csv) {
+    try {
+      CheckCsvText(t);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(impl_->csv->path() + ": " + e.what());
+    }
+    WriteBody(impl_->csv->stream(), t);
+  }
+  if (impl_->file.get() >= 0 && n > 0) {
+    try {
+      const hsize_t start = rows_, total = rows_ + n;
+      const h5::Id text = StringType();
+      const h5::Id mem(Checked(H5Screate_simple(1, &n, nullptr), "create a dataspace"), H5Sclose);
+      for (std::size_t i = 0; i < impl_->datasets.size(); ++i) {
+        const hid_t d = impl_->datasets[i].get();
+        CheckedRc(H5Dset_extent(d, &total), "extend dataset " + impl_->names[i]);
+        const h5::Id file_space(Checked(H5Dget_space(d), "get a dataspace"), H5Sclose);
+        CheckedRc(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &start, nullptr, &n, nullptr), "select rows");
+        const ColumnTable::Column& c = t.columns()[i];
+        if (c.is_text) {
+          const std::vector<const char*> p = Pointers(c.text);
+          CheckedRc(H5Dwrite(d, text.get(), mem.get(), file_space.get(), H5P_DEFAULT, p.data()), "write " + c.name);
+        } else {
+          CheckedRc(H5Dwrite(d, H5T_NATIVE_DOUBLE, mem.get(), file_space.get(), H5P_DEFAULT, c.numbers.data()),
+                    "write " + c.name);
+        }
+      }
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(impl_->h5->path() + ": " + e.what());
+    }
+  }
+  rows_ += n;
+}
+
+void TableStream::SetText(const std::string& name, const std::string& value) {
+  if (impl_->group.get() < 0) return;
+  const h5::Id type = StringType();
+  const char* p = value.c_str();
+  impl_->Attribute(name, type.get(), type.get(), &p);
+}
+
+void TableStream::SetCount(const std::string& name, std::uint64_t value) {
+  if (impl_->group.get() >= 0) impl_->Attribute(name, H5T_STD_U64LE, H5T_NATIVE_UINT64, &value);
+}
+
+void TableStream::SetFlag(const std::string& name, bool value) {
+  const unsigned char v = value ? 1 : 0;
+  if (impl_->group.get() >= 0) impl_->Attribute(name, H5T_STD_U8LE, H5T_NATIVE_UCHAR, &v);
+}
+
+void TableStream::SetTexts(const std::string& name, const std::vector<std::string>& values) {
+  if (impl_->group.get() < 0) return;
+  const h5::Id type = StringType();
+  const std::vector<const char*> p = Pointers(values);
+  const char* none = nullptr;
+  h5::write::Attribute(impl_->group.get(), name, type.get(), type.get(), p.size(), p.empty() ? &none : p.data());
+}
+
+void TableStream::Commit() {
+  if (impl_->csv) impl_->csv->Commit();
+  if (impl_->h5) {
+    impl_->datasets.clear();
+    impl_->group = h5::Id();
+    if (impl_->file.get() >= 0 && H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL) < 0) {
+      throw std::runtime_error(impl_->h5->path() + ": HDF5: cannot flush the file");
+    }
+    impl_->file = h5::Id();
+    impl_->h5->Commit();
+  }
 }
 
 }  // namespace dtraj

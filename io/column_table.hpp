@@ -74,4 +74,37 @@ class Hdf5Builder {
   std::unique_ptr<Impl> impl_;
 };
 
+// A table written while a run streams its rows: CSV and/or HDF5 files
+// (either path may be empty) under temporary names, rows appended batch by
+// batch, renamed onto their names by Commit() (uncommitted, they are
+// removed). The HDF5 file is on disk, not in memory: group `group` holds one
+// extendible, chunked 1-D dataset per column (64-bit floats, text as
+// variable-length UTF-8 strings) in creation order, and a `columns`
+// attribute; memory is bounded by the batch appended, not the table.
+class TableStream {
+ public:
+  // `layout` gives the column names and kinds (its rows are ignored).
+  TableStream(const std::string& csv_path, const std::string& h5_path, const std::string& group,
+              const ColumnTable& layout);
+  ~TableStream();
+  TableStream(const TableStream&) = delete;
+  TableStream& operator=(const TableStream&) = delete;
+
+  // Rows with the layout's columns, in order (std::logic_error otherwise);
+  // CSV text is checked as WriteCsv does.
+  void Append(const ColumnTable& rows);
+  std::uint64_t rows() const { return rows_; }
+  // attributes of the HDF5 group (no effect without an HDF5 file)
+  void SetText(const std::string& name, const std::string& value);
+  void SetCount(const std::string& name, std::uint64_t value);
+  void SetFlag(const std::string& name, bool value);
+  void SetTexts(const std::string& name, const std::vector<std::string>& values);
+  void Commit();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::uint64_t rows_ = 0;
+};
+
 }  // namespace dtraj

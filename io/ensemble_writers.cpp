@@ -142,21 +142,42 @@ void WriteEnsembleSummaryCsvFile(const std::string& path, const EnsembleSummary&
 }
 
 void WriteEnsembleSummaryHdf5(const std::string& path, const EnsembleSummary& s) {
+  EnsembleSummaryStream stream("", path, s);
+  stream.Append(s.rows);
+  stream.Finish();
+}
+
+EnsembleSummaryStream::EnsembleSummaryStream(const std::string& csv_path, const std::string& h5_path,
+                                             const EnsembleSummary& header)
+    : h5_(h5_path) {
+  s_ = header;
+  s_.rows.clear();
+  table_ = std::make_unique<TableStream>(csv_path, h5_path, "/summary", ToColumns(s_));
+}
+
+EnsembleSummaryStream::~EnsembleSummaryStream() = default;
+
+std::uint64_t EnsembleSummaryStream::rows() const { return table_->rows(); }
+
+void EnsembleSummaryStream::Append(std::vector<EnsembleRow> rows) {
+  s_.rows = std::move(rows);
+  table_->Append(ToColumns(s_));
+  s_.rows.clear();
+}
+
+void EnsembleSummaryStream::Finish() {
   try {
-    Hdf5Builder h5;
-    h5.AddTable("/summary", ToColumns(s));
-    h5.SetText("/summary", "case", s.case_name);
-    h5.SetText("/summary", "dtraj_version", DTRAJ_VERSION);
-    h5.SetFlag("/summary", "monte_carlo", s.monte_carlo);
-    if (s.monte_carlo) h5.SetCount("/summary", "seed", s.seed);
-    h5.SetCount("/summary", "samples", s.samples);
-    h5.SetCount("/summary", "samples_finished", s.rows.size());
-    h5.SetFlag("/summary", "interrupted", s.interrupted());
-    h5.Write(path);
+    table_->SetText("case", s_.case_name);
+    table_->SetText("dtraj_version", DTRAJ_VERSION);
+    table_->SetFlag("monte_carlo", s_.monte_carlo);
+    if (s_.monte_carlo) table_->SetCount("seed", s_.seed);
+    table_->SetCount("samples", s_.samples);
+    table_->SetCount("samples_finished", table_->rows());
+    table_->SetFlag("interrupted", table_->rows() < s_.samples);
   } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    throw std::runtime_error(what.rfind(path, 0) == 0 ? what : path + ": " + what);
+    throw std::runtime_error(h5_ + ": " + e.what());
   }
+  table_->Commit();
 }
 
 }  // namespace dtraj

@@ -7,9 +7,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "io/column_table.hpp"
 #include "io/dispersions.hpp"
 #include "io/units.hpp"
 #include "kernel/earth.hpp"
@@ -74,5 +76,24 @@ void WriteEnsembleSummaryCsvFile(const std::string& path, const EnsembleSummary&
 //   samples_finished (uint64), interrupted (uint8 0/1).
 // Throws std::runtime_error naming the path on failure (no file is left).
 void WriteEnsembleSummaryHdf5(const std::string& path, const EnsembleSummary& s);
+
+// The summary written while a run streams: each batch's rows appended to
+// summary.csv and summary.h5 (either path may be empty) in the layout above;
+// Finish() writes the attributes (samples_finished: the rows appended) and
+// renames both into place (destroyed unfinished, neither is left).
+class EnsembleSummaryStream {
+ public:
+  // `header`: everything but the rows (which are ignored)
+  EnsembleSummaryStream(const std::string& csv_path, const std::string& h5_path, const EnsembleSummary& header);
+  ~EnsembleSummaryStream();
+  void Append(std::vector<EnsembleRow> rows);
+  void Finish();
+  std::uint64_t rows() const;
+
+ private:
+  EnsembleSummary s_;  // the header; rows: the batch being appended
+  std::unique_ptr<TableStream> table_;
+  std::string h5_;
+};
 
 }  // namespace dtraj

@@ -22,7 +22,7 @@ const std::vector<Column>& Columns() {
   using C = const SampleContact&;
   static const std::vector<Column> cols = {
       {"sample", nullptr, [](C c) { return static_cast<double>(c.sample); }},
-      {"id", [](T t, C c) { return t.sample_ids[static_cast<std::size_t>(c.sample)]; }, nullptr},
+      {"id", [](T t, C c) { return t.sample_ids[static_cast<std::size_t>(c.sample - t.first_sample)]; }, nullptr},
       {"t_s", nullptr, [](C c) { return c.event.t_s; }},
       {"surface", [](T t, C c) { return t.surface_names[static_cast<std::size_t>(c.event.surface)]; }, nullptr},
       {"kind", [](T, C c) { return std::string(ContactKindName(c.event.kind)); }, nullptr},
@@ -58,7 +58,7 @@ void CheckTable(const EventTable& t, bool csv, const std::string& where) {
   };
   for (std::size_t i = 0; i < t.contacts.size(); ++i) {
     const SampleContact& c = t.contacts[i];
-    if (c.sample < 0 || static_cast<std::uint64_t>(c.sample) >= t.sample_ids.size()) {
+    if (c.sample < t.first_sample || static_cast<std::uint64_t>(c.sample - t.first_sample) >= t.sample_ids.size()) {
       fail(i, "sample " + std::to_string(c.sample) + " has no id (" + std::to_string(t.sample_ids.size()) +
                   " sample ids)");
     }
@@ -66,7 +66,7 @@ void CheckTable(const EventTable& t, bool csv, const std::string& where) {
       fail(i, "surface " + std::to_string(c.event.surface) + " has no name (" +
                   std::to_string(t.surface_names.size()) + " surfaces)");
     }
-    check_text(i, "id", t.sample_ids[static_cast<std::size_t>(c.sample)]);
+    check_text(i, "id", t.sample_ids[static_cast<std::size_t>(c.sample - t.first_sample)]);
     check_text(i, "surface", t.surface_names[static_cast<std::size_t>(c.event.surface)]);
   }
 }
@@ -112,18 +112,38 @@ void WriteEventsCsvFile(const std::string& path, const EventTable& t) {
 }
 
 void WriteEventsHdf5(const std::string& path, const EventTable& t) {
-  CheckTable(t, false, path + ": ");
+  EventsStream stream("", path, t.case_name, t.surface_names);
+  stream.Append(t);
+  stream.Finish();
+}
+
+EventsStream::EventsStream(const std::string& csv_path, const std::string& h5_path, const std::string& case_name,
+                           std::vector<std::string> surface_names)
+    : case_name_(case_name), surface_names_(std::move(surface_names)), csv_(csv_path), h5_(h5_path) {
+  EventTable empty;
+  table_ = std::make_unique<TableStream>(csv_path, h5_path, "/events", ToColumns(empty));
+}
+
+EventsStream::~EventsStream() = default;
+
+std::uint64_t EventsStream::rows() const { return table_->rows(); }
+
+void EventsStream::Append(const EventTable& batch) {
+  EventTable t = batch;
+  t.surface_names = surface_names_;
+  CheckTable(t, !csv_.empty(), (csv_.empty() ? h5_ : csv_) + ": ");
+  table_->Append(ToColumns(t));
+}
+
+void EventsStream::Finish() {
   try {
-    Hdf5Builder h5;
-    h5.AddTable("/events", ToColumns(t));
-    h5.SetText("/events", "case", t.case_name);
-    h5.SetText("/events", "dtraj_version", DTRAJ_VERSION);
-    h5.SetTexts("/events", "surfaces", t.surface_names);
-    h5.Write(path);
+    table_->SetText("case", case_name_);
+    table_->SetText("dtraj_version", DTRAJ_VERSION);
+    table_->SetTexts("surfaces", surface_names_);
   } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    throw std::runtime_error(what.rfind(path, 0) == 0 ? what : path + ": " + what);
+    throw std::runtime_error(h5_ + ": " + e.what());
   }
+  table_->Commit();
 }
 
 }  // namespace dtraj

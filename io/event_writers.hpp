@@ -6,9 +6,11 @@
 #pragma once
 
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "io/column_table.hpp"
 #include "kernel/ensemble.hpp"
 
 namespace dtraj {
@@ -16,7 +18,8 @@ namespace dtraj {
 struct EventTable {
   std::string case_name;
   std::vector<std::string> surface_names;  // index = ContactEvent::surface
-  std::vector<std::string> sample_ids;     // index = sample (CaseSampleSource::SampleId)
+  std::vector<std::string> sample_ids;     // index = sample - first_sample (CaseSampleSource::SampleId)
+  std::int64_t first_sample = 0;           // the sample of sample_ids[0]
   std::vector<SampleContact> contacts;     // the rows, in order (EnsembleResult::contacts: by sample, then time)
 };
 
@@ -41,5 +44,26 @@ void WriteEventsCsvFile(const std::string& path, const EventTable& t);
 //   order), surfaces (strings: surface_names).
 // Throws std::runtime_error naming the path on failure (no file is left).
 void WriteEventsHdf5(const std::string& path, const EventTable& t);
+
+// The events written while a run streams: the contacts of each batch
+// appended to events.csv and events.h5 (either path may be empty), in the
+// layout above; Finish() writes the attributes and renames both into place
+// (destroyed unfinished, neither is left).
+class EventsStream {
+ public:
+  EventsStream(const std::string& csv_path, const std::string& h5_path, const std::string& case_name,
+               std::vector<std::string> surface_names);
+  ~EventsStream();
+  // `t` holds a batch's contacts and the ids of its samples (its surface names are the stream's)
+  void Append(const EventTable& t);
+  void Finish();
+  std::uint64_t rows() const;
+
+ private:
+  std::string case_name_;
+  std::vector<std::string> surface_names_;
+  std::unique_ptr<TableStream> table_;
+  std::string csv_, h5_;
+};
 
 }  // namespace dtraj

@@ -54,7 +54,9 @@ struct RunScenarioOptions {
   int threads = 0;  // engine threads (oneTBB); 0: all cores
   // the samples to fly: global ids [begin, end), clipped to the ensemble
   std::size_t begin = 0, end = std::numeric_limits<std::size_t>::max();
-  std::size_t batch_samples = std::size_t{1} << 16;  // samples per batch handed to the sink
+  // samples per batch handed to the sink: what a run holds in flight (a few
+  // KB each with their summary rows and events) besides what the sink keeps
+  std::size_t batch_samples = 8192;
   // Called on the calling thread at most every progress_interval_s (and once
   // at the end); may be empty.
   std::function<void(const RunProgress&)> progress;

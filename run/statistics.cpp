@@ -37,39 +37,65 @@ std::vector<std::vector<double>> PrepareEnvelopes(Case* c) {
   return refs;
 }
 
-EnsembleStatistics RunStatistics(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,
-                                 const std::vector<std::vector<double>>& references, std::size_t begin) {
-  StatisticsInput in;
-  for (const ReleaseSpec& x : c.releases) in.release_names.push_back(x.id);
-  for (const DebrisSpec& x : c.debris) in.debris_names.push_back(x.name);
-  for (const SurfaceSpec& x : c.surface_specs) in.surface_names.push_back(x.name);
-  in.samples = r.outcomes.size();
-  for (std::size_t i = 0; i < r.outcomes.size(); ++i) {
-    const SampleOutcome& o = r.outcomes[i];
-    if (o.status == LaneStatus::kRunning) continue;
-    const std::size_t k = begin + i;
+StatisticsCollector::StatisticsCollector(const Case& c, const CaseSampleSource& source, std::uint64_t samples)
+    : c_(c), source_(source) {
+  for (const ReleaseSpec& x : c.releases) in_.release_names.push_back(x.id);
+  for (const DebrisSpec& x : c.debris) in_.debris_names.push_back(x.name);
+  for (const SurfaceSpec& x : c.surface_specs) in_.surface_names.push_back(x.name);
+  in_.samples = samples;
+  for (const ZoneSpec& z : c.statistics.zones) in_.zones.push_back({z.name, z.surface, z.min_W, z.max_W});
+  in_.up_W = c.model.env.up_W();
+  const TrackAxes axes = c.model.Axes();
+  in_.downrange_W = axes.d_W;
+  in_.cross_W = axes.c_W;
+  in_.station_step_m = c.model.stations.step_m;
+  in_.bin_m = c.statistics.bin_m;
+}
+
+void StatisticsCollector::Consume(const SampleBatch& batch) {
+  station_count_ = batch.station_count;
+  for (std::size_t k = batch.begin; k < batch.end; ++k) {
+    const SampleOutcome& o = batch.outcome(k);
+    if (o.status == LaneStatus::kRunning) continue;  // not flown
     SampleRecord s;
     s.sample = static_cast<std::int64_t>(k);
     BodyInit init;  // Draw always makes the body; only its indices are kept
-    source.Draw(k, &init, nullptr, &s.release, &s.debris);
+    source_.Draw(k, &init, nullptr, &s.release, &s.debris);
     s.status = o.status;
     s.p_end_W = o.x.p_W();
     s.out_of_table = o.out_of_table_steps > 0;
-    s.stations = r.station_count > 0 ? r.StationsOf(i) : nullptr;
-    in.records.push_back(s);
+    in_.records.push_back(s);
+    if (station_count_ > 0) {
+      const float* row = batch.StationsOf(k);
+      stations_.insert(stations_.end(), row, row + station_count_);
+    }
   }
-  for (const SampleContact& x : r.contacts)
-    in.contacts.push_back({x.sample, x.event.surface, x.event.kind, x.event.p_W, x.event.n_W});
-  for (const ZoneSpec& z : c.statistics.zones) in.zones.push_back({z.name, z.surface, z.min_W, z.max_W});
-  in.up_W = c.model.env.up_W();
-  const TrackAxes axes = c.model.Axes();
-  in.downrange_W = axes.d_W;
-  in.cross_W = axes.c_W;
-  in.station_step_m = c.model.stations.step_m;
-  in.station_count = r.station_count;
-  in.reference_stations = references;
-  in.bin_m = c.statistics.bin_m;
-  return ComputeStatistics(in);
+  for (const SampleContact& x : batch.contacts)
+    in_.contacts.push_back({x.sample, x.event.surface, x.event.kind, x.event.p_W, x.event.n_W});
+}
+
+EnsembleStatistics StatisticsCollector::Compute(const std::vector<std::vector<double>>& references) {
+  in_.station_count = station_count_;
+  in_.reference_stations = references;
+  for (std::size_t i = 0; i < in_.records.size(); ++i) {
+    in_.records[i].stations =
+        station_count_ > 0 ? stations_.data() + i * static_cast<std::size_t>(station_count_) : nullptr;
+  }
+  return ComputeStatistics(in_);
+}
+
+EnsembleStatistics RunStatistics(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,
+                                 const std::vector<std::vector<double>>& references, std::size_t begin) {
+  SampleBatch batch;
+  batch.begin = begin;
+  batch.end = begin + r.outcomes.size();
+  batch.outcomes = r.outcomes;
+  batch.contacts = r.contacts;
+  batch.station_count = r.station_count;
+  batch.stations = r.stations;
+  StatisticsCollector collector(c, source, r.outcomes.size());
+  collector.Consume(batch);
+  return collector.Compute(references);
 }
 
 }  // namespace dtraj

@@ -9,6 +9,7 @@
 #include "io/case_reader.hpp"
 #include "io/dispersions.hpp"
 #include "kernel/ensemble.hpp"
+#include "run/run_scenario.hpp"
 
 namespace dtraj {
 
@@ -19,6 +20,27 @@ namespace dtraj {
 // cross-range at those stations, one row per release. Otherwise leaves the
 // model as it is and returns nothing.
 std::vector<std::vector<double>> PrepareEnvelopes(Case* c);
+
+// The statistics' input gathered batch by batch while a run streams (a
+// SampleSink): per finished sample its record (release, debris class, end
+// state) and envelope stations, and its contacts; Compute() gives the
+// statistics of the samples seen. Holds ~100 bytes per sample, 4 per station
+// and ~64 per contact, nothing else of the run.
+class StatisticsCollector final : public SampleSink {
+ public:
+  // `c` and `source` must outlive the collector; `samples`: the samples the
+  // run was to fly (finished ones may be fewer: an interrupted run)
+  StatisticsCollector(const Case& c, const CaseSampleSource& source, std::uint64_t samples);
+  void Consume(const SampleBatch& batch) override;
+  EnsembleStatistics Compute(const std::vector<std::vector<double>>& references);
+
+ private:
+  const Case& c_;
+  const CaseSampleSource& source_;
+  StatisticsInput in_;
+  std::vector<float> stations_;  // station_count per record, in record order
+  int station_count_ = 0;
+};
 
 // The statistics of a finished (or interrupted) run whose results `r` hold
 // samples begin, begin + 1, ... (r.outcomes[k - begin]; unflown samples,

@@ -71,11 +71,11 @@ TEST_CASE("app limits: bytes per sample and the refusal's arithmetic") {
   const TempDir tmp("dtraj-limits");
   const Case c = ReadCase(tmp.Write("case.toml", DropCase("10")));
   const cli::SampleBytes b = cli::BytesPerSample(c);
-  CHECK(b.outcome == sizeof(SampleOutcome));
-  CHECK(b.events == 0);  // no surfaces
-  // measured on this case (1e5 and 4e5 samples, peak RSS): 1844 bytes per sample
-  CHECK(b.total() > 1000);
-  CHECK(b.total() < 4000);
+  // the summary is streamed to its files: what stays is the statistics' (and
+  // impacts.vtp's) share; measured on this case (README, "Memory")
+  CHECK(b.stations == 0);  // no envelope stations without [statistics] envelopes on a flat drop
+  CHECK(b.total() > 100);
+  CHECK(b.total() < 600);
   const std::uint64_t memory = 1000000000;  // 1 GB: half of it holds this many samples
   const std::uint64_t fit = static_cast<std::uint64_t>(0.5 * 1e9 / static_cast<double>(b.total()));
   CHECK_NOTHROW(cli::CheckEnsembleFits(c, fit, memory));
