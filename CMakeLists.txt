@@ -20,7 +20,6 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(hwy REQUIRED)
@@ -31,33 +30,47 @@ if(DTRAJ_BUILD_APP)
 endif()
 if(DTRAJ_BUILD_TESTS)
   find_package(doctest REQUIRED)
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)  # test-only, not a dependency of the package
 endif()
 
 # --- flag targets ---------------------------------------------------------
+# They apply to dtraj's own sources (libraries, CLI, tests, benchmarks) only:
+# every option is a $<BUILD_INTERFACE:...>, so the installed package exports
+# them as empty targets (dtraj::internal_warnings, dtraj::internal_fp) and no
+# -march, -ffp-contract or Highway setting reaches a consumer's compile line
+# (tests/package checks the consumer's compile commands). A library may link
+# them PUBLIC or PRIVATE alike.
 add_library(dtraj_warnings INTERFACE)
-target_compile_options(dtraj_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-  -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
+target_compile_options(dtraj_warnings INTERFACE $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic -Wshadow
+  -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion>)
 if(DTRAJ_WARNINGS_AS_ERRORS)
-  target_compile_options(dtraj_warnings INTERFACE -Werror)
+  target_compile_options(dtraj_warnings INTERFACE $<BUILD_INTERFACE:-Werror>)
 endif()
 
 # Floating-point policy: no silent contraction of a*b+c into FMA, so that the
 # scalar oracle and every lane instantiation round identically; kernels write
 # MulAdd where a fused operation is intended.
 add_library(dtraj_fp INTERFACE)
-target_compile_options(dtraj_fp INTERFACE -ffp-contract=off -fno-fast-math)
+target_compile_options(dtraj_fp INTERFACE $<BUILD_INTERFACE:-ffp-contract=off -fno-fast-math>)
 # GCC 12's SLP vectorizer turns a*b-c / a*b+c pairs into vfmaddsub even with
 # -ffp-contract=off, so the scalar path would round differently from the
 # lanes; scalar code is not worth that.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(dtraj_fp INTERFACE -fno-tree-slp-vectorize)
+  target_compile_options(dtraj_fp INTERFACE $<BUILD_INTERFACE:-fno-tree-slp-vectorize>)
 endif()
 if(DTRAJ_ARCH)
-  target_compile_options(dtraj_fp INTERFACE -march=${DTRAJ_ARCH})
+  target_compile_options(dtraj_fp INTERFACE $<BUILD_INTERFACE:-march=${DTRAJ_ARCH}>)
 endif()
 # Highway: only the target the compiler flags select (static dispatch); its
 # dynamic-target list does not know every -march=native of GCC 12.
-target_compile_definitions(dtraj_fp INTERFACE HWY_COMPILE_ONLY_STATIC=1)
+target_compile_definitions(dtraj_fp INTERFACE $<BUILD_INTERFACE:HWY_COMPILE_ONLY_STATIC=1>)
+set_target_properties(dtraj_warnings PROPERTIES EXPORT_NAME internal_warnings)
+set_target_properties(dtraj_fp PROPERTIES EXPORT_NAME internal_fp)
+
+# dtraj/version.hpp: the project version, and `git describe` when the source
+# is a git checkout at configure time (empty otherwise).
+include(cmake/DtrajVersion.cmake)
+include(cmake/DtrajHeaders.cmake)
 
 if(DTRAJ_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
@@ -72,9 +85,10 @@ add_subdirectory(io)
 add_subdirectory(aero)
 add_subdirectory(run)
 
-add_library(dtraj INTERFACE)
-target_link_libraries(dtraj INTERFACE dtraj::kernel dtraj::geometry dtraj::analysis dtraj::io dtraj::aero dtraj::run)
-add_library(dtraj::dtraj ALIAS dtraj)
+# The libraries of the package: adding one is its add_subdirectory above and
+# its name here (cmake/DtrajInstall.cmake installs, exports and aggregates them).
+set(DTRAJ_LIBRARIES dtraj_kernel dtraj_geometry dtraj_analysis dtraj_io dtraj_aero dtraj_run)
+include(cmake/DtrajInstall.cmake)
 
 if(DTRAJ_BUILD_APP)
   add_subdirectory(app)

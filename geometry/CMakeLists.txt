@@ -1,5 +1,28 @@
-file(GLOB DTRAJ_GEOMETRY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(dtraj_geometry ${DTRAJ_GEOMETRY_SOURCES})
+add_library(dtraj_geometry
+  box_tree.cpp
+  embree_scene.cpp
+  facility.cpp
+  gas_snapshots.cpp
+  poly_mesh.cpp
+  rebound.cpp
+  structured_field.cpp
+  surface_from_grid.cpp
+  unstructured_field.cpp)
 add_library(dtraj::geometry ALIAS dtraj_geometry)
 # Embree 3: the facility scene (geometry/embree_scene.cpp)
 target_link_libraries(dtraj_geometry PUBLIC dtraj::kernel PRIVATE dtraj_warnings TBB::tbb embree)
+
+# structured_field.hpp (its lane-group lookup is on Highway vectors) is internal.
+dtraj_install_headers(geometry
+  box_tree.hpp
+  embree_scene.hpp
+  facility.hpp
+  gas_nodes.hpp
+  gas_snapshots.hpp
+  poly_mesh.hpp
+  rebound.hpp
+  structured_grid.hpp
+  surface_from_grid.hpp
+  triangle_mesh.hpp
+  trilinear.hpp
+  unstructured_field.hpp)

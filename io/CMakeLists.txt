@@ -1,8 +1,53 @@
-file(GLOB DTRAJ_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # HDF5's C library reads Loci grids and solutions and writes the ensemble summary.
 find_package(HDF5 REQUIRED COMPONENTS C)
-add_library(dtraj_io ${DTRAJ_IO_SOURCES})
+add_library(dtraj_io
+  aero_db_io.cpp
+  atomic_file.cpp
+  case_reader.cpp
+  column_table.cpp
+  csv_table.cpp
+  dispersions.cpp
+  ensemble_writers.cpp
+  event_writers.cpp
+  facility_loader.cpp
+  field_loader.cpp
+  hdf5_util.cpp
+  input_file.cpp
+  loci_output.cpp
+  loci_vog.cpp
+  mesh_reader.cpp
+  output_writers.cpp
+  plot3d_ascii.cpp
+  plot3d_detect.cpp
+  plot3d_reader.cpp
+  statistics_writers.cpp
+  vtk_writers.cpp)
 add_library(dtraj::io ALIAS dtraj_io)
-target_link_libraries(dtraj_io PUBLIC dtraj::kernel dtraj::geometry dtraj::analysis PRIVATE nlohmann_json::nlohmann_json dtraj_warnings tomlplusplus::tomlplusplus HDF5::HDF5)
+# nlohmann_json is header-only and used by one source file: not part of the package's interface
+target_link_libraries(dtraj_io PUBLIC dtraj::kernel dtraj::geometry dtraj::analysis
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> dtraj_warnings tomlplusplus::tomlplusplus HDF5::HDF5)
 # the version recorded in output files
 target_compile_definitions(dtraj_io PRIVATE DTRAJ_VERSION="${PROJECT_VERSION}")
+
+# hdf5_util.hpp (HDF5's C API) is internal.
+dtraj_install_headers(io
+  aero_db_io.hpp
+  atomic_file.hpp
+  case_reader.hpp
+  column_table.hpp
+  csv_table.hpp
+  dispersions.hpp
+  ensemble_writers.hpp
+  event_writers.hpp
+  facility_loader.hpp
+  field_loader.hpp
+  input_error.hpp
+  input_file.hpp
+  loci_reader.hpp
+  mesh_reader.hpp
+  output_writers.hpp
+  plot3d_detect.hpp
+  plot3d_reader.hpp
+  statistics_writers.hpp
+  units.hpp
+  vtk_writers.hpp)

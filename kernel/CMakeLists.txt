@@ -1,7 +1,51 @@
-file(GLOB DTRAJ_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(dtraj_kernel ${DTRAJ_KERNEL_SOURCES})
+add_library(dtraj_kernel
+  aero_sphere.cpp
+  aero_table.cpp
+  batch_engine.cpp
+  earth.cpp
+  ensemble.cpp
+  frames.cpp
+  random.cpp
+  trajectory.cpp)
 add_library(dtraj::kernel ALIAS dtraj_kernel)
+# In the source tree "kernel/x.hpp" from the project root; installed, both
+# "dtraj/kernel/x.hpp" and "kernel/x.hpp" (cmake/DtrajHeaders.cmake).
 target_include_directories(dtraj_kernel PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(dtraj_kernel PUBLIC dtraj_fp hwy::hwy TBB::tbb PRIVATE dtraj_warnings)
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dtraj>)
+# Highway and the fp policy reach dtraj's own sources (and the internal header
+# kernel/simd_lanes.hpp in its tests and benchmarks), never an installed consumer.
+target_link_libraries(dtraj_kernel
+  PUBLIC dtraj_fp $<BUILD_INTERFACE:hwy::hwy>
+  PRIVATE hwy::hwy TBB::tbb dtraj_warnings)
 target_compile_features(dtraj_kernel PUBLIC cxx_std_20)
+
+# simd_lanes.hpp (Highway) is internal.
+dtraj_install_headers(kernel
+  aero_database.hpp
+  aero_loads.hpp
+  aero_sphere.hpp
+  aero_table.hpp
+  atmosphere_us76.hpp
+  body_state.hpp
+  body_system.hpp
+  config.hpp
+  earth.hpp
+  ensemble.hpp
+  environment.hpp
+  euler.hpp
+  flow_field.hpp
+  integrators.hpp
+  interp.hpp
+  lane_math.hpp
+  lane_status.hpp
+  lanes.hpp
+  quat.hpp
+  random.hpp
+  rigid_body.hpp
+  stepper.hpp
+  surface_scene.hpp
+  track.hpp
+  trajectory.hpp
+  vec3.hpp)

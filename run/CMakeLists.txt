@@ -3,4 +3,10 @@
 # run; what the CLI and every embedding call.
 add_library(dtraj_run run_scenario.cpp replay.cpp run_outputs.cpp statistics.cpp)
 add_library(dtraj::run ALIAS dtraj_run)
-target_link_libraries(dtraj_run PUBLIC dtraj::io dtraj::kernel dtraj::analysis TBB::tbb PRIVATE dtraj_warnings)
+target_link_libraries(dtraj_run PUBLIC dtraj::io dtraj::kernel dtraj::analysis PRIVATE TBB::tbb dtraj_warnings)
+
+dtraj_install_headers(run
+  replay.hpp
+  run_outputs.hpp
+  run_scenario.hpp
+  statistics.hpp)

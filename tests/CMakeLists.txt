@@ -16,11 +16,85 @@ function(dtraj_add_test name)
   doctest_discover_tests(${name} ADD_LABELS 1 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
+# The test files of each suite, listed (no glob): a new tests/<suite>/*_test.cpp
+# must be added to its list here. A new suite is a list and its name in the loop.
+set(DTRAJ_TESTS_KERNEL
+  kernel/aero_loads_test.cpp
+  kernel/aero_sphere_test.cpp
+  kernel/aero_table_test.cpp
+  kernel/atmosphere_test.cpp
+  kernel/batch_engine_test.cpp
+  kernel/earth_test.cpp
+  kernel/environment_test.cpp
+  kernel/euler_test.cpp
+  kernel/lane_math_test.cpp
+  kernel/random_test.cpp
+  kernel/stepper_test.cpp
+  kernel/track_test.cpp
+)
+set(DTRAJ_TESTS_GEOMETRY
+  geometry/embree_scene_test.cpp
+  geometry/facility_test.cpp
+  geometry/field_ensemble_test.cpp
+  geometry/rebound_test.cpp
+  geometry/structured_field_test.cpp
+  geometry/surface_from_grid_test.cpp
+  geometry/unstructured_field_test.cpp
+)
+set(DTRAJ_TESTS_ANALYSIS
+  analysis/statistics_test.cpp
+)
+set(DTRAJ_TESTS_IO
+  io/aero_db_io_test.cpp
+  io/atomic_file_test.cpp
+  io/case_reader_test.cpp
+  io/csv_table_test.cpp
+  io/dispersions_test.cpp
+  io/ensemble_writers_test.cpp
+  io/event_writers_test.cpp
+  io/field_loader_test.cpp
+  io/loci_reader_test.cpp
+  io/mesh_reader_test.cpp
+  io/plot3d_reader_test.cpp
+  io/statistics_writers_test.cpp
+  io/vtk_writers_test.cpp
+)
+set(DTRAJ_TESTS_AERO
+  aero/check_test.cpp
+  aero/estimate_test.cpp
+  aero/forces_to_coefficients_test.cpp
+  aero/newtonian_test.cpp
+  aero/symmetry_test.cpp
+)
+set(DTRAJ_TESTS_ORACLE
+  oracle/convergence_test.cpp
+  oracle/damping_oracle_test.cpp
+  oracle/earth_oracle_test.cpp
+  oracle/invariance_test.cpp
+  oracle/rotation_test.cpp
+  oracle/translation_test.cpp
+)
+set(DTRAJ_TESTS_RUN
+  run/run_scenario_test.cpp
+)
+set(DTRAJ_TESTS_APP
+  app/aero_estimate_cli_test.cpp
+  app/aero_tools_cli_test.cpp
+  app/checkcases_test.cpp
+  app/cli_test.cpp
+  app/ensemble_cli_test.cpp
+  app/field_cli_test.cpp
+  app/limits_cli_test.cpp
+  app/output_lock_cli_test.cpp
+  app/pad_demo_test.cpp
+  app/report_cli_test.cpp
+  app/surfaces_cli_test.cpp
+  app/units_cli_test.cpp
+)
 foreach(suite kernel geometry analysis io aero oracle run app)
-  file(GLOB suite_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/*_test.cpp)
-  if(suite_sources)
-    dtraj_add_test(${suite}_tests SOURCES ${suite_sources} LABELS ${suite})
-  endif()
+  string(TOUPPER ${suite} SUITE)
+  list(TRANSFORM DTRAJ_TESTS_${SUITE} PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+  dtraj_add_test(${suite}_tests SOURCES ${DTRAJ_TESTS_${SUITE}} LABELS ${suite})
 endforeach()
 if(TARGET app_tests AND TARGET dtraj_cli)
   add_dependencies(app_tests dtraj_cli)
