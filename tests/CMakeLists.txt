@@ -108,3 +108,15 @@ foreach(suite io_tests app_tests)
     target_link_libraries(${suite} PRIVATE HDF5::HDF5)
   endif()
 endforeach()
+
+# The installed package, used by a consumer project (tests/package): not in
+# sanitizer builds, whose libraries would need the consumer to link the
+# sanitizer runtimes too.
+if(TARGET dtraj_cli AND NOT DTRAJ_SANITIZE AND NOT CMAKE_CONFIGURATION_TYPES)
+  add_test(NAME package_consumer COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCLI=$<TARGET_FILE:dtraj_cli>
+    -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DC_COMPILER=${CMAKE_C_COMPILER}
+    -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
+  set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 300)
+endif()
