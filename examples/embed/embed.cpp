@@ -1,5 +1,5 @@
-// Embedding dtraj in a C++ program: a Monte Carlo ensemble built in code, no
-// input files. 200 spheres (10 cm, 0.5 kg) are released 12 m up in a 4 m/s
+// Embedding dtraj in a C++ program: a Monte Carlo ensemble built in code (no
+// input files), flown with RunScenario, its samples streamed to a sink. 200 spheres (10 cm, 0.5 kg) are released 12 m up in a 4 m/s
 // wind with dispersed position, vertical velocity, attitude, body rates and
 // inertia; an 8 m x 8 m plate 3 m above the ground rebounds them (e = 0.6).
 // case.toml in this folder is the same scenario for the CLI (`dtraj run
@@ -25,8 +25,8 @@
 #include "dtraj/io/case_reader.hpp"       // Case: the model, debris classes, releases, dispersions
 #include "dtraj/io/dispersions.hpp"       // CaseSampleSource: sample k of a Case, replayable alone
 #include "dtraj/kernel/aero_sphere.hpp"   // MakeSphereDatabase: an aero table from a drag curve
-#include "dtraj/kernel/ensemble.hpp"      // RunEnsemble: the SIMD batch engine over all cores
 #include "dtraj/kernel/euler.hpp"
+#include "dtraj/run/run_scenario.hpp"     // RunScenario: the ensemble in batches to a SampleSink
 #include "dtraj/version.hpp"
 
 namespace {
@@ -131,34 +131,55 @@ std::string Text(double v) {
   return std::string(buf, end);
 }
 
-void WriteCsv(const std::string& path, const EnsembleResult& r) {
-  std::vector<int> contacts(r.outcomes.size(), 0);
-  for (const SampleContact& sc : r.contacts) ++contacts[static_cast<std::size_t>(sc.sample)];
-  std::ofstream os(path);
-  os << "sample,end_reason,t_end_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,steps,max_cross_range_m,contacts\n";
-  for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
-    const SampleOutcome& o = r.outcomes[k];
-    os << k << ',' << LaneStatusName(o.status) << ',' << Text(o.t_s);
-    for (int i = 0; i < 6; ++i) os << ',' << Text(o.x.s[i]);
-    os << ',' << Text(o.steps) << ',' << Text(o.max_cross_range_m) << ',' << contacts[k] << '\n';
+// Receives the finished samples in batches, in sample order, on the calling
+// thread (so memory stays bounded by a batch): counts the end reasons and
+// contacts, and writes one CSV row per sample when given a stream.
+class Tally final : public SampleSink {
+ public:
+  explicit Tally(std::ostream* csv) : csv_(csv) {
+    if (csv_) *csv_ << "sample,end_reason,t_end_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,steps,max_cross_range_m,contacts\n";
   }
-}
+
+  void Consume(const SampleBatch& batch) override {
+    std::vector<int> contacts(batch.size(), 0);
+    for (const SampleContact& sc : batch.contacts) ++contacts[static_cast<std::size_t>(sc.sample) - batch.begin];
+    contacts_ += batch.contacts.size();
+    for (std::size_t k = batch.begin; k < batch.end; ++k) {
+      const SampleOutcome& o = batch.outcome(k);
+      ++reasons_[LaneStatusName(o.status)];
+      if (!csv_) continue;
+      *csv_ << k << ',' << LaneStatusName(o.status) << ',' << Text(o.t_s);
+      for (int i = 0; i < 6; ++i) *csv_ << ',' << Text(o.x.s[i]);  // p_W, v_W
+      *csv_ << ',' << Text(o.steps) << ',' << Text(o.max_cross_range_m) << ',' << contacts[k - batch.begin] << '\n';
+    }
+  }
+
+  const std::map<std::string, int>& reasons() const { return reasons_; }
+  std::size_t contacts() const { return contacts_; }
+
+ private:
+  std::ostream* csv_;
+  std::map<std::string, int> reasons_;
+  std::size_t contacts_ = 0;
+};
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const Case scenario = MakeScenario();
   const CaseSampleSource samples(scenario);
-  EnsembleOptions options;  // all cores; any thread count gives the same outcomes
-  const EnsembleResult result = RunEnsemble(scenario.model, samples, options);
 
-  std::map<std::string, int> reasons;
-  for (const SampleOutcome& o : result.outcomes) ++reasons[LaneStatusName(o.status)];
-  std::printf("dtraj %s %s: %zu of %zu samples flown\n", kVersionString, kGitDescribe, result.finished,
-              result.outcomes.size());
-  for (const auto& [reason, n] : reasons) std::printf("  %s: %d\n", reason.c_str(), n);
-  std::printf("  %zu contacts with the plate\n", result.contacts.size());
+  std::ofstream csv;
+  if (argc == 3 && std::string(argv[1]) == "--csv") csv.open(argv[2]);
+  Tally tally(csv.is_open() ? &csv : nullptr);
+  RunScenarioOptions options;  // all cores; any thread count or batch size gives the same outcomes
+  options.batch_samples = 64;
+  options.sink = &tally;
+  const RunReport report = RunScenario(scenario, samples, options);
 
-  if (argc == 3 && std::string(argv[1]) == "--csv") WriteCsv(argv[2], result);
-  return result.finished == result.outcomes.size() ? 0 : 1;
+  std::printf("dtraj %s %s: %zu of %zu samples flown in %.3f s\n", kVersionString, kGitDescribe, report.finished,
+              report.end - report.begin, report.seconds);
+  for (const auto& [reason, n] : tally.reasons()) std::printf("  %s: %d\n", reason.c_str(), n);
+  std::printf("  %zu contacts with the plate\n", tally.contacts());
+  return report.finished == report.end - report.begin ? 0 : 1;
 }
