@@ -11,6 +11,7 @@ option(DTRAJ_BUILD_APP "Build the dtraj command-line program" ${PROJECT_IS_TOP_L
 option(DTRAJ_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI)" OFF)
 option(DTRAJ_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(DTRAJ_BUILD_BENCH "Build the benchmark harness dtraj-bench" ${PROJECT_IS_TOP_LEVEL})
+option(DTRAJ_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; everything under ASan + UBSan)" OFF)
 # The SIMD batch engine is compiled for one instruction set (Highway static
 # dispatch): "native" for the build machine, or any -march value.
 set(DTRAJ_ARCH "native" CACHE STRING "Target instruction set (-march value; empty: compiler default)")
@@ -63,6 +64,15 @@ if(DTRAJ_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
+# The fuzz build (scripts/fuzz.sh): every library with libFuzzer's coverage
+# hooks and ASan + UBSan; the fuzz/ executables add libFuzzer's main.
+if(DTRAJ_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DTRAJ_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
 
 # --- the engine -------------------------------------------------------------
 add_subdirectory(kernel)
@@ -81,6 +91,9 @@ endif()
 if(DTRAJ_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(DTRAJ_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(DTRAJ_BUILD_TESTS)
   enable_testing()

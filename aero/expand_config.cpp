@@ -22,7 +22,8 @@ ExpandConfig ReadExpandConfig(const std::string& path) {
     throw InputError(FileLoc{path, static_cast<int>(e.source().begin.line)}, std::string(e.description()));
   }
   ExpandConfig c;
-  for (const auto& [key, node] : root) {
+  for (const auto& [key, value] : root) {
+    const toml::node& node = value;  // clang 14 cannot capture a structured binding in a lambda
     const std::string k(key.str());
     const int line = static_cast<int>(node.source().begin.line);
     auto fail = [&](const std::string& what) { throw InputError(FileLoc{path, line}, k + ": expected " + what); };

@@ -228,4 +228,69 @@ inline std::string WriteP3dFunction(const std::vector<Plot3dFunctionBlock>& bloc
   return e.Finish();
 }
 
+// Small blocks for round trips: one (3x4x2) or two (3x4x2, 2x3x3) blocks,
+// 2D (nk = 1, planar) or 3D, with an iblank pattern 1, 0, -2, 2 when asked;
+// a Q of ndim + 2 variables (or nvar) normalised as PLOT3D expects; a
+// function file of 1, 3, ... variables per block.
+inline std::vector<StructuredBlock> MakeBlocks(int ndim, bool iblank, bool multi) {
+  const int dims[2][3] = {{3, 4, 2}, {2, 3, 3}};
+  std::vector<StructuredBlock> blocks;
+  const std::int32_t kIblank[4] = {1, 0, -2, 2};
+  for (int g = 0; g < (multi ? 2 : 1); ++g) {
+    StructuredBlock b;
+    b.ni = dims[g][0];
+    b.nj = dims[g][1];
+    b.nk = ndim == 3 ? dims[g][2] : 1;
+    b.planar = ndim == 2;
+    for (int k = 0; k < b.nk; ++k) {
+      for (int j = 0; j < b.nj; ++j) {
+        for (int i = 0; i < b.ni; ++i) {
+          b.p_W.push_back({0.125 + 0.25 * i + 4 * g, -0.375 + 0.5 * j, ndim == 3 ? 0.0625 + 0.75 * k : 0.0});
+          if (iblank) b.iblank.push_back(kIblank[(b.p_W.size() - 1) % 4]);
+        }
+      }
+    }
+    blocks.push_back(std::move(b));
+  }
+  return blocks;
+}
+
+inline std::vector<Plot3dQBlock> MakeQ(const std::vector<StructuredBlock>& grid, int ndim, int nvar = 0) {
+  std::vector<Plot3dQBlock> out;
+  for (std::size_t g = 0; g < grid.size(); ++g) {
+    Plot3dQBlock q;
+    q.ni = grid[g].ni;
+    q.nj = grid[g].nj;
+    q.nk = grid[g].nk;
+    q.fsmach = 0.5;
+    q.alpha_deg = 2.5;
+    q.re = 1e5;
+    q.time = 0.25 + static_cast<double>(g);
+    q.nvar = nvar ? nvar : ndim + 2;
+    const std::size_t n = q.num_points();
+    for (int v = 0; v < q.nvar; ++v) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double di = static_cast<double>(i);
+        q.q.push_back(v == 0 ? 1.0 + 0.03125 * di : v == ndim + 1 ? 20 + 0.0625 * di : 0.5 * v + 0.0625 * di);
+      }
+    }
+    out.push_back(std::move(q));
+  }
+  return out;
+}
+
+inline std::vector<Plot3dFunctionBlock> MakeF(const std::vector<StructuredBlock>& grid) {
+  std::vector<Plot3dFunctionBlock> out;
+  for (std::size_t g = 0; g < grid.size(); ++g) {
+    Plot3dFunctionBlock f;
+    f.ni = grid[g].ni;
+    f.nj = grid[g].nj;
+    f.nk = grid[g].nk;
+    f.nvar = 1 + static_cast<int>(g) * 2;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(f.nvar) * f.ni * f.nj * f.nk; ++i) f.f.push_back(-2.5 + 0.125 * static_cast<double>(i));
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
 }  // namespace dtraj::test
