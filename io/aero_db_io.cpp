@@ -263,14 +263,31 @@ class Parser {
     return std::string(Trim(line.content.substr(after)));
   }
 
+  // Free text of shape and provenance: no control bytes (tab aside). A lone
+  // '\r' or a NUL inside a line would be kept by RestOfLine, but the writer
+  // cannot hold a '\r' and `aero info` would print the bytes raw.
+  std::string FreeText(const Line& line, const std::string& key) const {
+    std::string s = RestOfLine(line);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const auto c = static_cast<unsigned char>(s[i]);
+      if ((c < 0x20 && c != '\t') || c == 0x7f) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "0x%02x", c);
+        Fail(line.number, key + ": expected printable text, found the control byte " + hex + " at character " +
+                              std::to_string(i + 1));
+      }
+    }
+    return s;
+  }
+
   void ParseHeaderKey(const Line& line) {
     const std::string key(line.tokens[0]);
     MarkSeen(line, Quoted(key), key);
     if (key == "shape") {
-      db_.shape = RestOfLine(line);
+      db_.shape = FreeText(line, "shape");
       if (db_.shape.empty()) Fail(line.number, "shape: expected a shape name");
     } else if (key == "provenance") {
-      db_.provenance = RestOfLine(line);
+      db_.provenance = FreeText(line, "provenance");
     } else if (key == "units") {
       if (line.tokens.size() != 2 || (line.tokens[1] != "SI" && line.tokens[1] != "US")) {
         Fail(line.number, "units: expected 'SI' (m, m^2) or 'US' (ft, ft^2), got " +

@@ -31,6 +31,38 @@ std::string JoinPath(const std::string& a, const std::string& b) {
   return a + "/" + b;
 }
 
+// Why the numbers of dataset `d` (file type `type`) cannot be real data, or ""
+// when they can: a number type of an impossible width, or more elements than
+// the file stores bytes for (unless a filter such as deflate shrinks them). A
+// damaged file can declare either, and HDF5 allocates for them (gigabytes for
+// a few kB of file) before it fails.
+std::string ImplausibleNumbers(hid_t d, hid_t type, std::size_t n) {
+  const H5T_class_t cls = H5Tget_class(type);
+  const std::size_t width = H5Tget_size(type);
+  auto number_ok = [](H5T_class_t c, std::size_t w) {
+    return c == H5T_FLOAT ? w == 4 || w == 8 : c == H5T_INTEGER && (w == 1 || w == 2 || w == 4 || w == 8);
+  };
+  if (cls == H5T_COMPOUND) {
+    const int members = H5Tget_nmembers(type);
+    if (members < 0 || members > 64) return "a compound type of " + std::to_string(members) + " members";
+    for (int m = 0; m < members; ++m) {
+      const Id mt(H5Tget_member_type(type, static_cast<unsigned>(m)), H5Tclose);
+      const std::size_t w = H5Tget_size(mt.get());
+      if (!number_ok(H5Tget_class(mt.get()), w)) return "a compound member " + std::to_string(w) + " bytes wide";
+    }
+  } else if (!number_ok(cls, width)) {
+    return "numbers " + std::to_string(width) + " bytes wide";
+  }
+  const Id dcpl(H5Dget_create_plist(d), H5Pclose);
+  if (n == 0 || (dcpl.valid() && H5Pget_nfilters(dcpl.get()) > 0)) return "";
+  const hsize_t stored = H5Dget_storage_size(d);
+  if (width == 0 || stored / width < n) {
+    return std::to_string(n) + " elements of " + std::to_string(width) + " bytes declared, but only " +
+           std::to_string(stored) + " bytes stored";
+  }
+  return "";
+}
+
 // What the superblock at offset 0 says about an unfinished file: its
 // end-of-file address against the real size, and the open-for-write flag.
 std::string SuperblockDiagnosis(const std::string& path, std::uintmax_t size) {
@@ -210,11 +242,17 @@ H5T_class_t File::TypeClass(const std::string& dataset) const {
   return H5Tget_class(type.get());
 }
 
+void File::CheckNumbers(hid_t d, hid_t type, std::size_t n, const std::string& dataset) const {
+  const std::string why = ImplausibleNumbers(d, type, n);
+  if (!why.empty()) Fail("dataset " + dataset + " cannot be read: " + why + " (a damaged file)");
+}
+
 std::vector<std::int64_t> File::ReadInts(const std::string& dataset) const {
   const Id d = OpenDataset(dataset);
   const Id type(H5Dget_type(d.get()), H5Tclose);
   if (H5Tget_class(type.get()) != H5T_INTEGER) Fail("dataset " + dataset + " is not an integer array");
   const Id space(H5Dget_space(d.get()), H5Sclose);
+  CheckNumbers(d.get(), type.get(), Length1D(space.get(), "dataset " + dataset), dataset);
   std::vector<std::int64_t> v(Length1D(space.get(), "dataset " + dataset));
   if (!v.empty() && H5Dread(d.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) {
     Fail("cannot read dataset " + dataset + ": " + ErrorStackText());
@@ -229,6 +267,7 @@ std::vector<std::uint8_t> File::ReadBytes(const std::string& dataset) const {
     Fail("dataset " + dataset + " is not a byte (uint8) array");
   }
   const Id space(H5Dget_space(d.get()), H5Sclose);
+  CheckNumbers(d.get(), type.get(), Length1D(space.get(), "dataset " + dataset), dataset);
   std::vector<std::uint8_t> v(Length1D(space.get(), "dataset " + dataset));
   if (!v.empty() && H5Dread(d.get(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) {
     Fail("cannot read dataset " + dataset + ": " + ErrorStackText());
@@ -242,6 +281,7 @@ std::vector<double> File::ReadReals(const std::string& dataset) const {
   const H5T_class_t cls = H5Tget_class(type.get());
   if (cls != H5T_FLOAT && cls != H5T_INTEGER) Fail("dataset " + dataset + " is not a real (float32/float64) array");
   const Id space(H5Dget_space(d.get()), H5Sclose);
+  CheckNumbers(d.get(), type.get(), Length1D(space.get(), "dataset " + dataset), dataset);
   std::vector<double> v(Length1D(space.get(), "dataset " + dataset));
   if (!v.empty() && H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) {
     Fail("cannot read dataset " + dataset + ": " + ErrorStackText());
@@ -266,6 +306,7 @@ std::vector<Vec3d> File::ReadXyz(const std::string& dataset) const {
   H5Tinsert(mem.get(), "y", offsetof(Vec3d, y), H5T_NATIVE_DOUBLE);
   H5Tinsert(mem.get(), "z", offsetof(Vec3d, z), H5T_NATIVE_DOUBLE);
   const Id space(H5Dget_space(d.get()), H5Sclose);
+  CheckNumbers(d.get(), type.get(), Length1D(space.get(), "dataset " + dataset), dataset);
   std::vector<Vec3d> v(Length1D(space.get(), "dataset " + dataset));
   if (!v.empty() && H5Dread(d.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) {
     Fail("cannot read dataset " + dataset + ": " + ErrorStackText());

@@ -111,6 +111,9 @@ class File {
  private:
   Id OpenDataset(const std::string& dataset) const;
   std::size_t Length1D(hid_t space, const std::string& what) const;
+  // Fails when `n` elements of `type` cannot be the data of `d` (a damaged
+  // file): a number type of an impossible width, or more than it stores.
+  void CheckNumbers(hid_t d, hid_t type, std::size_t n, const std::string& dataset) const;
 
   std::string path_;
   Quiet quiet_;

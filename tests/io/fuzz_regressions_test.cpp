@@ -1,0 +1,69 @@
+// Inputs the fuzz targets (fuzz/, README.md "Fuzzing") found to crash, hang
+// or exhaust memory in a reader, each refused now with an InputError. The
+// binary ones are in tests/data/fuzz_regressions/ (tests/data/README.md).
+#include <doctest/doctest.h>
+
+#include <hdf5.h>
+
+#include <string>
+
+#include "io/aero_db_io.hpp"
+#include "io/hdf5_util.hpp"
+#include "io/loci_reader.hpp"
+#include "support/errors.hpp"
+#include "support/temp_dir.hpp"
+
+namespace dtraj::test {
+namespace {
+
+const std::string kRegressions = std::string(DTRAJ_TEST_DATA_DIR) + "/fuzz_regressions/";
+
+constexpr const char* kAeroHead = "dtraj-aero 1\nshape plate\nunits SI\nref_area 1\nref_length 1\nref_point 0 0 0\n";
+constexpr const char* kAeroBody =
+    "alpha_deg 1 0\nbeta_deg 1 0\nmach 1 0\n"
+    "CX constant 0\nCY constant 0\nCZ constant 0\nCl constant 0\nCm constant 0\nCn constant 0\n";
+
+// fuzz_aero: a lone '\r' inside the provenance line was kept; the writer then
+// refused the database with std::invalid_argument (it cannot hold a '\r').
+TEST_CASE("fuzz regressions: aero free text with a control byte is refused at its line") {
+  const std::string cr = std::string(kAeroHead) + "provenance wind \r tunnel\n" + kAeroBody;
+  const std::string e = ErrorOf([&] { ParseAeroDatabase(cr, "t.aero"); });
+  CHECK(Has(e, "t.aero:7: provenance: expected printable text, found the control byte 0x0d at character 6"));
+  std::string nul = std::string(kAeroHead) + kAeroBody;
+  nul.replace(nul.find("plate"), 5, std::string("pl\0te", 5));
+  CHECK(Has(ErrorOf([&] { ParseAeroDatabase(nul, "t.aero"); }), "t.aero:2: shape: expected printable text, found "
+                                                                  "the control byte 0x00 at character 3"));
+  // a tab is text
+  const std::string tab = std::string(kAeroHead) + "provenance a\tb\n" + kAeroBody;
+  CHECK(ParseAeroDatabase(tab, "t.aero").provenance == "a\tb");
+}
+
+// fuzz_vog: a mutated positions type (a float member about 4 GB wide) made
+// HDF5's type conversion allocate 4 GB before it failed.
+TEST_CASE("fuzz regressions: a .vog whose positions have an impossible number type is refused") {
+  const std::string e = ErrorOf([&] { ReadVog(kRegressions + "vog_positions_huge_member.vog"); });
+  CAPTURE(e);
+  CHECK(Has(e, "dataset /node_info/positions cannot be read"));
+  CHECK(Has(e, "(a damaged file)"));
+}
+
+// The same bound for a dataset that declares more elements than the file
+// stores: HDF5 would allocate for all of them (and return fill values).
+TEST_CASE("fuzz regressions: an HDF5 dataset declaring more values than it stores is refused") {
+  const TempDir dir("fuzzreg");
+  const std::string path = dir.Write("unwritten.h5", "");
+  {
+    const h5::Id file = h5::write::CreateFile(path);
+    const hsize_t dims[1] = {1000};
+    const h5::Id space(H5Screate_simple(1, dims, nullptr), H5Sclose);
+    const h5::Id set(H5Dcreate2(file.get(), "d", H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                     H5Dclose);
+    REQUIRE(set.valid());  // never written: no storage allocated
+  }
+  const h5::File f(path);
+  const std::string e = ErrorOf([&] { f.ReadReals("d"); });
+  CHECK(Has(e, "dataset d cannot be read: 1000 elements of 8 bytes declared, but only 0 bytes stored (a damaged file)"));
+}
+
+}  // namespace
+}  // namespace dtraj::test
