@@ -34,6 +34,7 @@ if [ ${#targets[@]} -eq 0 ]; then
   for src in fuzz/fuzz_*.cpp; do targets+=("$(basename "$src" .cpp)"); done
 fi
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0"
 failed=()
 for t in "${targets[@]}"; do
   corpus="build-fuzz/corpus/$t" findings="build-fuzz/findings/$t"
@@ -43,7 +44,7 @@ for t in "${targets[@]}"; do
       -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" "fuzz/corpus/$t" >"build-fuzz/$t.log" 2>&1; then
     failed+=("$t")
     echo "dtraj fuzz: $t: FINDING (build-fuzz/$t.log, reproducer in $findings/)" >&2
-    grep -E "^(==[0-9]+==ERROR|SUMMARY|.*runtime error|.*ERROR: libFuzzer)" "build-fuzz/$t.log" | head -5 >&2 || true
+    grep -v -E "^#[0-9]+[[:space:]]+(NEW|REDUCE|pulse)|NEW_FUNC" "build-fuzz/$t.log" | tail -n 40 >&2 || true
   else
     grep -E "^stat::number_of_executed_units" "build-fuzz/$t.log" | sed "s/^/dtraj fuzz: $t: /" >&2 || true
   fi
