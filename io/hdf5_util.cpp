@@ -1,5 +1,6 @@
 #include "io/hdf5_util.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <filesystem>
@@ -33,10 +34,10 @@ std::string JoinPath(const std::string& a, const std::string& b) {
 
 // Why the numbers of dataset `d` (file type `type`) cannot be real data, or ""
 // when they can: a number type of an impossible width, or more elements than
-// the file stores bytes for (unless a filter such as deflate shrinks them). A
+// the file stores bytes for (or than a filter such as deflate could expand). A
 // damaged file can declare either, and HDF5 allocates for them (gigabytes for
 // a few kB of file) before it fails.
-std::string ImplausibleNumbers(hid_t d, hid_t type, std::size_t n) {
+std::string ImplausibleNumbers(hid_t d, hid_t type, std::size_t n, hsize_t file_bytes) {
   const H5T_class_t cls = H5Tget_class(type);
   const std::size_t width = H5Tget_size(type);
   auto number_ok = [](H5T_class_t c, std::size_t w) {
@@ -53,12 +54,16 @@ std::string ImplausibleNumbers(hid_t d, hid_t type, std::size_t n) {
   } else if (!number_ok(cls, width)) {
     return "numbers " + std::to_string(width) + " bytes wide";
   }
+  if (n == 0) return "";
   const Id dcpl(H5Dget_create_plist(d), H5Pclose);
-  if (n == 0 || (dcpl.valid() && H5Pget_nfilters(dcpl.get()) > 0)) return "";
-  const hsize_t stored = H5Dget_storage_size(d);
-  if (width == 0 || stored / width < n) {
+  const bool filtered = dcpl.valid() && H5Pget_nfilters(dcpl.get()) > 0;
+  // what the layout message claims, which a damaged file can inflate; never more than the file
+  const hsize_t stored = std::min(H5Dget_storage_size(d), file_bytes);
+  // deflate, the usual filter, shrinks data by at most about 1032:1
+  const hsize_t limit = filtered ? stored * 1032 + 65536 : stored;
+  if (width == 0 || limit / width < n) {
     return std::to_string(n) + " elements of " + std::to_string(width) + " bytes declared, but only " +
-           std::to_string(stored) + " bytes stored";
+           std::to_string(stored) + " bytes stored" + (filtered ? " (filtered)" : "");
   }
   return "";
 }
@@ -243,7 +248,9 @@ H5T_class_t File::TypeClass(const std::string& dataset) const {
 }
 
 void File::CheckNumbers(hid_t d, hid_t type, std::size_t n, const std::string& dataset) const {
-  const std::string why = ImplausibleNumbers(d, type, n);
+  hsize_t file_bytes = 0;
+  if (H5Fget_filesize(file_.get(), &file_bytes) < 0) Fail("cannot read the file's size: " + ErrorStackText());
+  const std::string why = ImplausibleNumbers(d, type, n, file_bytes);
   if (!why.empty()) Fail("dataset " + dataset + " cannot be read: " + why + " (a damaged file)");
 }
 

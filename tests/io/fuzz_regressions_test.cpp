@@ -47,6 +47,14 @@ TEST_CASE("fuzz regressions: a .vog whose positions have an impossible number ty
   CHECK(Has(e, "(a damaged file)"));
 }
 
+// fuzz_vog: a mutated dataspace of /face_info/cluster_info declared 2^59
+// bytes (and its layout message as many stored): the reader allocated for them.
+TEST_CASE("fuzz regressions: a .vog whose cluster bytes declare 2^59 elements is refused") {
+  const std::string e = ErrorOf([&] { ReadVog(kRegressions + "vog_cluster_info_huge_count.vog"); });
+  CAPTURE(e);
+  CHECK(Has(e, "dataset /face_info/cluster_info cannot be read: 576460752303433005 elements of 1 bytes declared"));
+}
+
 // The same bound for a dataset that declares more elements than the file
 // stores: HDF5 would allocate for all of them (and return fill values).
 TEST_CASE("fuzz regressions: an HDF5 dataset declaring more values than it stores is refused") {
