@@ -53,6 +53,7 @@ set(DTRAJ_TESTS_IO
   io/ensemble_writers_test.cpp
   io/event_writers_test.cpp
   io/field_loader_test.cpp
+  io/fuzz_regressions_test.cpp
   io/loci_reader_test.cpp
   io/mesh_reader_test.cpp
   io/plot3d_reader_test.cpp
