@@ -135,6 +135,8 @@ std::vector<std::string> EnsembleSummaryColumns(const std::vector<std::string>& 
   return names;
 }
 
+ColumnTable EnsembleSummaryTable(const EnsembleSummary& s) { return ToColumns(s); }
+
 void WriteEnsembleSummaryCsv(std::ostream& os, const EnsembleSummary& s) { WriteCsv(os, ToColumns(s)); }
 
 void WriteEnsembleSummaryCsvFile(const std::string& path, const EnsembleSummary& s) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "io/column_table.hpp"
 #include "io/dispersions.hpp"
 #include "io/units.hpp"
 #include "kernel/earth.hpp"
@@ -61,6 +62,10 @@ EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& sourc
 // max_cross_range_m, then the drawn parameters (CaseSampleSource::ParameterNames).
 // id, debris, end_reason and release are text, the others numbers.
 std::vector<std::string> EnsembleSummaryColumns(const std::vector<std::string>& parameter_names);
+
+// The summary as the table both writers write (those columns, a row per
+// finished sample): what an embedding reads without files.
+ColumnTable EnsembleSummaryTable(const EnsembleSummary& s);
 
 void WriteEnsembleSummaryCsv(std::ostream& os, const EnsembleSummary& s);
 void WriteEnsembleSummaryCsvFile(const std::string& path, const EnsembleSummary& s);

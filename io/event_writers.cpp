@@ -71,7 +71,7 @@ void CheckTable(const EventTable& t, bool csv, const std::string& where) {
   }
 }
 
-// The events as a table of columns, in the order of Columns().
+// The events as a table of columns, in the order of Columns(), unchecked.
 ColumnTable ToColumns(const EventTable& t) {
   ColumnTable out;
   for (const Column& c : Columns()) {
@@ -99,6 +99,11 @@ const std::vector<std::string>& EventColumns() {
     return v;
   }();
   return names;
+}
+
+ColumnTable EventColumnTable(const EventTable& t) {
+  CheckTable(t, false, "");
+  return ToColumns(t);
 }
 
 void WriteEventsCsv(std::ostream& os, const EventTable& t) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "io/column_table.hpp"
 #include "kernel/ensemble.hpp"
 
 namespace dtraj {
@@ -32,6 +33,9 @@ const std::vector<std::string>& EventColumns();
 // and its surface a name (std::runtime_error otherwise, naming the contact),
 // and for CSV no id or name may hold a comma, a double quote or a line break.
 void WriteEventsCsv(std::ostream& os, const EventTable& t);
+// The events as the table both writers write (EventColumns(), a row per
+// contact), checked like the HDF5 writer's.
+ColumnTable EventColumnTable(const EventTable& t);
 void WriteEventsCsvFile(const std::string& path, const EventTable& t);
 
 // HDF5 file: group /events holding one 1-D dataset per column (64-bit

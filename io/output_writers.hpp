@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/column_table.hpp"
 #include "io/units.hpp"
 #include "kernel/trajectory.hpp"
 
@@ -44,6 +45,9 @@ std::vector<std::string> HistoryColumns(const Environment& env, UnitSystem units
 
 void WriteHistoryCsv(std::ostream& os, const Environment& env, const std::vector<HistoryRow>& rows,
                      UnitSystem units = UnitSystem::kSI, bool coefficients = false);
+// The same values as a table (numbers only): what an embedding reads.
+ColumnTable HistoryTable(const Environment& env, const std::vector<HistoryRow>& rows, UnitSystem units = UnitSystem::kSI,
+                         bool coefficients = false);
 void WriteHistoryFile(const std::string& path, const Environment& env, const std::vector<HistoryRow>& rows,
                       UnitSystem units = UnitSystem::kSI, bool coefficients = false);
 

@@ -107,6 +107,12 @@ ColumnTable Bins(const ImpactDensity& d) {
 
 }  // namespace
 
+ColumnTable ProbabilityTable(const EnsembleStatistics& s) { return Probabilities(s); }
+ColumnTable EnvelopeTable(const EnsembleStatistics& s) { return Envelope(s); }
+ColumnTable ImpactPlaneTable(const EnsembleStatistics& s) { return Planes(s); }
+ColumnTable ZoneTable(const EnsembleStatistics& s) { return Zones(s); }
+ColumnTable ImpactBinTable(const ImpactDensity& d) { return Bins(d); }
+
 std::string SafeName(const std::string& surface) {
   std::string s = surface;
   for (char& c : s)

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "analysis/statistics.hpp"
+#include "io/column_table.hpp"
 
 namespace dtraj {
 
@@ -24,6 +25,14 @@ namespace dtraj {
 std::string SafeName(const std::string& surface);
 // The file name of a surface's density table: impacts_<SafeName>.csv.
 std::string ImpactTableName(const std::string& surface);
+
+// The tables the files hold (the CSV columns above), for an embedding that
+// reads them without files.
+ColumnTable ProbabilityTable(const EnsembleStatistics& s);
+ColumnTable EnvelopeTable(const EnsembleStatistics& s);
+ColumnTable ImpactPlaneTable(const EnsembleStatistics& s);
+ColumnTable ZoneTable(const EnsembleStatistics& s);
+ColumnTable ImpactBinTable(const ImpactDensity& d);  // impacts_<surface>.csv
 
 // Writes every table into `dir` (which must exist); returns the paths written.
 // Throws std::runtime_error naming the file on failure.

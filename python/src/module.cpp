@@ -1,0 +1,185 @@
+// The extension module dtraj._dtraj: pybind11 bindings of the case reader,
+// RunSession (session.hpp) and the column tables. Type conversion only, so
+// that a port to nanobind is mechanical; the Python API and its documentation
+// are dtraj/__init__.py's.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "io/case_reader.hpp"
+#include "io/column_table.hpp"
+#include "io/statistics_writers.hpp"
+#include "session.hpp"
+
+namespace py = pybind11;
+
+namespace dtraj::python {
+namespace {
+
+// dtraj.InputError (a ValueError), made at import; raised with the file,
+// the line and the message as attributes.
+PyObject* g_input_error = nullptr;
+
+// A table as [(name, values)]: numbers as float64 arrays viewing the table's
+// own vectors (no copy: each array keeps the table alive), text as lists of str.
+py::list Columns(ColumnTable&& table) {
+  const auto owner = std::make_shared<const ColumnTable>(std::move(table));
+  py::list out;
+  for (const ColumnTable::Column& c : owner->columns()) {
+    if (c.is_text) {
+      out.append(py::make_tuple(c.name, py::cast(c.text)));
+    } else {
+      py::capsule keep(new std::shared_ptr<const ColumnTable>(owner),
+                       [](void* p) { delete static_cast<std::shared_ptr<const ColumnTable>*>(p); });
+      out.append(py::make_tuple(
+          c.name, py::array_t<double>({static_cast<py::ssize_t>(c.numbers.size())}, c.numbers.data(), keep)));
+    }
+  }
+  return out;
+}
+
+// Statistics tables, or None without [statistics].
+template <class F>
+py::object StatisticsColumns(const RunSession& s, F table) {
+  if (!s.Statistics()) return py::none();
+  return Columns(table(*s.Statistics()));
+}
+
+}  // namespace
+}  // namespace dtraj::python
+
+PYBIND11_MODULE(_dtraj, m) {
+  using namespace dtraj;
+  using namespace dtraj::python;
+  m.doc() = "dtraj's engine (the Python API is the dtraj package)";
+
+  g_input_error = PyErr_NewException("dtraj.InputError", PyExc_ValueError, nullptr);
+  m.add_object("InputError", py::handle(g_input_error));
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      py::object err = py::reinterpret_borrow<py::object>(g_input_error)(e.what());
+      err.attr("file") = e.loc().file;
+      err.attr("line") = e.loc().line;
+      err.attr("message") = InputErrorMessage(e);
+      PyErr_SetObject(g_input_error, err.ptr());
+    }
+  });
+
+  py::class_<Case>(m, "Case")
+      .def(py::init<const Case&>())
+      .def_readonly("path", &Case::path)
+      .def_readwrite("name", &Case::name)
+      .def_readonly("warnings", &Case::warnings)
+      .def_property_readonly("monte_carlo", [](const Case& c) { return c.monte_carlo.enabled; })
+      .def_property(
+          "samples", [](const Case& c) { return c.monte_carlo.samples; },
+          [](Case& c, std::uint64_t n) { c.monte_carlo.samples = n; })
+      .def_property(
+          "seed", [](const Case& c) { return c.monte_carlo.seed; },
+          [](Case& c, std::uint64_t s) { c.monte_carlo.seed = s; })
+      .def_property(
+          "statistics", [](const Case& c) { return c.statistics.enabled; },
+          [](Case& c, bool on) { c.statistics.enabled = on; })
+      .def_property_readonly("size", [](const Case& c) { return CaseSampleSource(c).size(); })
+      .def_property_readonly("releases",
+                             [](const Case& c) {
+                               std::vector<std::string> v;
+                               for (const ReleaseSpec& r : c.releases) v.push_back(r.id);
+                               return v;
+                             })
+      .def_property_readonly("debris",
+                             [](const Case& c) {
+                               std::vector<std::string> v;
+                               for (const DebrisSpec& d : c.debris) v.push_back(d.name);
+                               return v;
+                             })
+      .def_property_readonly("surfaces", [](const Case& c) {
+        std::vector<std::string> v;
+        for (const SurfaceSpec& s : c.surface_specs) v.push_back(s.name);
+        return v;
+      });
+
+  m.def("read_case", &ReadCase, py::arg("path"), py::call_guard<py::gil_scoped_release>());
+  m.def(
+      "parse_case", [](const std::string& text, const std::string& path) { return ParseCase(text, path); },
+      py::arg("text"), py::arg("path"), py::call_guard<py::gil_scoped_release>());
+
+  py::class_<RunSession>(m, "RunSession")
+      .def_property_readonly("begin", [](const RunSession& s) { return s.report().begin; })
+      .def_property_readonly("end", [](const RunSession& s) { return s.report().end; })
+      .def_property_readonly("finished", [](const RunSession& s) { return s.report().finished; })
+      .def_property_readonly("cancelled", [](const RunSession& s) { return s.report().cancelled; })
+      .def_property_readonly("seconds", [](const RunSession& s) { return s.report().seconds; })
+      .def_property_readonly("samples", &RunSession::samples)
+      .def_property_readonly("interrupted", &RunSession::interrupted)
+      .def("summary", [](const RunSession& s) { return Columns(s.Summary()); })
+      .def("events", [](const RunSession& s) { return Columns(s.Events()); })
+      .def("probabilities", [](const RunSession& s) { return StatisticsColumns(s, ProbabilityTable); })
+      .def("envelopes", [](const RunSession& s) { return StatisticsColumns(s, EnvelopeTable); })
+      .def("impact_planes", [](const RunSession& s) { return StatisticsColumns(s, ImpactPlaneTable); })
+      .def("zones", [](const RunSession& s) { return StatisticsColumns(s, ZoneTable); })
+      .def("impacts",
+           [](const RunSession& s) -> py::object {
+             if (!s.Statistics()) return py::none();
+             py::list out;
+             for (const ImpactDensity& d : s.Statistics()->densities) {
+               out.append(py::make_tuple(d.surface, Columns(ImpactBinTable(d))));
+             }
+             return out;
+           })
+      .def("replay", [](const RunSession& s, std::size_t k) {
+        ColumnTable t;
+        {
+          const py::gil_scoped_release nogil;
+          t = s.Replay(k);
+        }
+        return Columns(std::move(t));
+      });
+
+  // Flies the run with the GIL released. `poll(done, total, elapsed_s)` is
+  // called on this thread at each progress report (RunScenario's throttle)
+  // after a check for signals (Ctrl-C); it returns True to stop. An
+  // exception from either stops the run and is returned beside the session
+  // (whose finished samples are kept), not raised.
+  m.def(
+      "run",
+      [](const Case& c, int threads, std::size_t begin, std::size_t end, std::size_t batch_samples,
+         const py::object& poll) {
+        RunRequest request;
+        request.threads = threads;
+        request.begin = begin;
+        request.end = end;
+        request.batch_samples = batch_samples;
+        std::atomic<bool> cancel{false};
+        py::object error = py::none();
+        auto progress = [&](const RunProgress& p) {
+          const py::gil_scoped_acquire gil;
+          if (cancel.load()) return;
+          try {
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+            if (!poll.is_none() && poll(p.done, p.total, p.elapsed_s).cast<bool>()) cancel.store(true);
+          } catch (py::error_already_set& e) {
+            error = e.value();
+            cancel.store(true);
+          }
+        };
+        std::unique_ptr<RunSession> session;
+        {
+          const py::gil_scoped_release nogil;
+          session = std::make_unique<RunSession>(c, request, progress, &cancel);
+        }
+        return py::make_tuple(std::move(session), error);
+      },
+      py::arg("case"), py::arg("threads"), py::arg("begin"), py::arg("end"), py::arg("batch_samples"),
+      py::arg("poll"));
+}
