@@ -25,7 +25,10 @@ RunSession::RunSession(const Case& c, const RunRequest& request,
   ro.cancel = cancel;
   ro.sink = &collected_;
   report_ = RunScenario(*case_, *source_, ro);
-  if (case_->statistics.enabled) {
+  // RunStatistics counts a range's samples from 0 (its StatisticsInput::samples is
+  // the range's size, the records keep global ids): a range that starts past 0
+  // is refused by ComputeStatistics, so it has no statistics until run/ renumbers.
+  if (case_->statistics.enabled && report_.begin == 0) {
     statistics_ = RunStatistics(*case_, *source_, collected_.result(), references, report_.begin);
   }
 }

@@ -49,7 +49,8 @@ class RunSession {
   // over the run's finished samples. Events: none without [[surfaces]].
   ColumnTable Summary() const;
   ColumnTable Events() const;
-  // Without [statistics] (enabled = false): nullopt.
+  // Without [statistics] (enabled = false), or for a range that does not
+  // start at sample 0 (see the constructor): nullopt.
   const std::optional<EnsembleStatistics>& Statistics() const { return statistics_; }
 
   // Sample k (a global id of the ensemble) flown again alone with its time

@@ -1,0 +1,146 @@
+"""Runs from Python: cases edited in code, errors, cancellation, threads."""
+
+import os
+import signal
+import threading
+
+import numpy as np
+import pytest
+
+import dtraj
+from conftest import ROOT
+
+
+def _assert_runs_identical(one, two, tables):
+    for table in tables:
+        a, b = getattr(one, table), getattr(two, table)
+        assert list(a) == list(b)
+        for name in a:
+            if a[name].dtype == object:
+                assert list(a[name]) == list(b[name]), (table, name)
+            else:
+                assert a[name].tobytes() == b[name].tobytes(), (table, name)
+
+
+def test_threads_give_identical_arrays(mc_case, pad_case):
+    case = mc_case.copy()
+    case.samples = 2000
+    one = dtraj.run(case, threads=1, batch_samples=300)
+    two = dtraj.run(case, threads=2)
+    _assert_runs_identical(one, two, ("summary", "probabilities", "envelopes"))
+    case = pad_case.copy()
+    case.samples = 100
+    _assert_runs_identical(dtraj.run(case, threads=1), dtraj.run(case, threads=2),
+                           ("summary", "events", "probabilities", "envelopes"))
+
+
+def test_samples_and_seed_change_the_run(mc_case):
+    case = mc_case.copy()
+    case.samples = 30
+    base = dtraj.run(case).summary
+    assert base.rows == 30 and mc_case.samples != 30  # copies are independent
+    case.seed = case.seed + 1
+    other = dtraj.run(case).summary
+    assert not np.array_equal(base["x_m"], other["x_m"])
+    with pytest.raises(ValueError):
+        case.samples = 0
+
+
+def test_parse_case_builds_a_case_from_toml_text(mc_case):
+    path = ROOT / "examples/monte_carlo/case.toml"
+    text = path.read_text().replace("[monte_carlo]", "[monte_carlo]\n# generated in code", 1)
+    case = dtraj.parse_case(text, path)  # relative paths resolve against the file's folder
+    case.samples = 25
+    ref = mc_case.copy()
+    ref.samples = 25
+    a, b = dtraj.run(case).summary, dtraj.run(ref).summary
+    for name in a:
+        assert list(a[name]) == list(b[name]), name
+
+
+def test_a_bad_case_raises_input_error_with_file_and_line(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('name = "bad"\n\n[debris]\nmass = 1.0\nwingspan = 3\n')
+    with pytest.raises(dtraj.InputError) as e:
+        dtraj.load_case(bad)
+    assert isinstance(e.value, ValueError)
+    assert e.value.file == str(bad)
+    assert e.value.line > 0
+    assert str(e.value) == f"{e.value.file}:{e.value.line}: {e.value.message}"
+    with pytest.raises(dtraj.InputError) as e:
+        dtraj.parse_case("name = [1,\n", "made.toml")
+    assert e.value.file == "made.toml" and e.value.line >= 1
+    with pytest.raises(dtraj.InputError) as e:
+        dtraj.load_case(tmp_path / "missing.toml")
+    assert e.value.line == 0
+
+
+def _big(mc_case):
+    case = mc_case.copy()
+    case.samples = 5_000_000  # far more than the tests wait for
+    return case
+
+
+def _check_kept(result, mc_case):
+    """The samples an interrupted run kept are those of an uninterrupted run."""
+    assert result.interrupted and 0 < result.finished < result.end - result.begin
+    s = result.summary
+    assert s.rows == result.finished
+    last = int(s["sample"][-1])
+    ref_case = mc_case.copy()
+    ref_case.samples = last + 1
+    ref = dtraj.run(ref_case, threads=2).summary
+    rows = s["sample"].astype(int)
+    for name in ("x_m", "y_m", "z_m", "t_end_s", "end_reason"):
+        assert list(s[name]) == list(ref[name][rows]), name
+
+
+def test_keyboard_interrupt_from_progress_keeps_finished_samples(mc_case):
+    def progress(p):
+        if p.done > 0:
+            raise KeyboardInterrupt
+
+    with pytest.warns(RuntimeWarning, match="interrupted"):
+        r = dtraj.run(_big(mc_case), threads=2, progress=progress, batch_samples=4096)
+    _check_kept(r, mc_case)
+
+
+def test_cancel_callable_stops_the_run(mc_case):
+    seen = []
+    r = dtraj.run(_big(mc_case), threads=2, progress=seen.append, batch_samples=4096,
+                  cancel=lambda: bool(seen) and seen[-1].done > 0)
+    assert seen and all(isinstance(p, dtraj.Progress) for p in seen)
+    _check_kept(r, mc_case)
+
+
+def test_ctrl_c_stops_the_run_and_keeps_finished_samples(mc_case):
+    # SIGINT once samples have finished, while the engine runs without the GIL
+    timers = []
+
+    def progress(p):
+        if p.done > 0 and not timers:
+            timers.append(threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT)))
+            timers[0].start()
+
+    with pytest.warns(RuntimeWarning, match="interrupted"):
+        r = dtraj.run(_big(mc_case), threads=2, progress=progress, batch_samples=4096)
+    timers[0].join()
+    _check_kept(r, mc_case)
+
+
+def test_other_errors_from_progress_are_raised(mc_case):
+    def progress(p):
+        raise ZeroDivisionError("from the callback")
+
+    with pytest.raises(ZeroDivisionError, match="from the callback"):
+        dtraj.run(mc_case, progress=progress)
+
+
+def test_bad_arguments_are_refused(mc_case):
+    with pytest.raises(ValueError):
+        dtraj.run(mc_case, threads=-1)
+    with pytest.raises(ValueError):
+        dtraj.run(mc_case, begin=mc_case.size + 5)  # past the ensemble (RunScenario's check)
+    r = dtraj.run(mc_case, end=3)
+    with pytest.raises(IndexError):
+        r.replay(mc_case.size)
