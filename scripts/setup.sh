@@ -18,7 +18,10 @@ packages=(
   doctest-dev                         # unit tests
   libhdf5-dev                         # HDF5 C library: Loci grids/solutions, the ensemble summary
   nlohmann-json3-dev                  # JSON: ParaView .p3d meta files of Plot3D time series
-  python3-matplotlib python3-numpy    # `dtraj report` plots; the launch-pad demo's generator
+  python3-matplotlib python3-numpy    # `dtraj report` plots; the launch-pad demo's generator; the Python package's arrays
+  pybind11-dev python3-pybind11       # the Python package's bindings (python/src, CMake's pybind11 config)
+  python3-pandas                      # the Python package's Table.to_pandas()
+  python3-pytest                      # the Python package's tests (ctest python_tests)
 )
 
 missing=()
