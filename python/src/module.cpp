@@ -173,10 +173,11 @@ PYBIND11_MODULE(_dtraj, m) {
             cancel.store(true);
           }
         };
+        Case copy = c;  // while the GIL keeps other Python threads off `c`
         std::unique_ptr<RunSession> session;
         {
           const py::gil_scoped_release nogil;
-          session = std::make_unique<RunSession>(c, request, progress, &cancel);
+          session = std::make_unique<RunSession>(std::move(copy), request, progress, &cancel);
         }
         return py::make_tuple(std::move(session), error);
       },

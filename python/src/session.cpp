@@ -1,6 +1,7 @@
 #include "session.hpp"
 
 #include <stdexcept>
+#include <utility>
 
 #include "io/ensemble_writers.hpp"
 #include "io/event_writers.hpp"
@@ -11,9 +12,9 @@
 
 namespace dtraj::python {
 
-RunSession::RunSession(const Case& c, const RunRequest& request,
+RunSession::RunSession(Case c, const RunRequest& request,
                        const std::function<void(const RunProgress&)>& progress, std::atomic<bool>* cancel)
-    : case_(std::make_unique<Case>(c)) {
+    : case_(std::make_unique<Case>(std::move(c))) {
   const std::vector<std::vector<double>> references = PrepareEnvelopes(case_.get());
   source_ = std::make_unique<CaseSampleSource>(*case_);
   RunScenarioOptions ro;

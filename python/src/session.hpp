@@ -32,10 +32,10 @@ struct RunRequest {
 // One run of a case: flown by the constructor, immutable after.
 class RunSession {
  public:
-  // Copies `c` (the envelope set-up changes the model) and flies the samples
-  // of `request`. `progress` is called on this thread (RunScenario's
+  // Takes its own copy of the case (the envelope set-up changes the model)
+  // and flies the samples of `request`. `progress` is called on this thread (RunScenario's
   // throttle); setting `cancel` stops the run, keeping the finished samples.
-  RunSession(const Case& c, const RunRequest& request, const std::function<void(const RunProgress&)>& progress,
+  RunSession(Case c, const RunRequest& request, const std::function<void(const RunProgress&)>& progress,
              std::atomic<bool>* cancel);
   RunSession(const RunSession&) = delete;
   RunSession& operator=(const RunSession&) = delete;

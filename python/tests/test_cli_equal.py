@@ -18,6 +18,9 @@ def test_monte_carlo_summary_and_statistics_equal_the_cli(mc_case, tmp_path):
     assert_table_equals_csv(r.envelopes, out / "statistics/envelope.csv")
     assert_table_equals_csv(r.impact_planes, out / "statistics/impact_planes.csv")
     assert_table_equals_csv(r.impacts["ground"], out / "statistics/impacts_ground.csv")
+    # number columns view the engine's table (no copy); text columns are object arrays
+    assert not r.summary["x_m"].flags.owndata and r.summary["x_m"].base is not None
+    assert r.summary["id"].dtype == object
 
 
 def test_pad_summary_and_events_equal_the_cli(pad_case, tmp_path):
