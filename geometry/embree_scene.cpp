@@ -108,7 +108,11 @@ EmbreeScene::EmbreeScene(std::vector<TriangleMesh> surfaces) : surfaces_(std::mo
   const double extent = std::max({half.x, half.y, half.z, 1.0});
   clearance_m_ = kClearanceUlps * kFloatEps * extent;
 
-  h_->device = rtcNewDevice("threads=1");  // queries run on the caller's threads; build is small
+  // Default device settings: queries run on the caller's threads, and the
+  // (small) scene build uses oneTBB as the engine does. "threads=1" would make
+  // Embree hold a oneTBB global_control capping the whole process at one
+  // thread for the device's lifetime: every ensemble with surfaces ran serial.
+  h_->device = rtcNewDevice(nullptr);
   if (!h_->device) throw std::runtime_error("Embree: cannot create a device");
   h_->scene = rtcNewScene(h_->device);
   // robust traversal: no hit is lost at shared edges for speed

@@ -87,6 +87,7 @@ RunReport RunScenario(const Case& c, const CaseSampleSource& source, const RunSc
   const Clock::time_point t0 = Clock::now();
 
   std::atomic<std::size_t> in_batch{0};  // finished samples of the batch in flight
+  Clock::time_point last_report = t0;
   auto progress = [&](std::size_t done) {
     if (opt.progress) opt.progress({done, total, Since(t0)});
   };
@@ -106,7 +107,11 @@ RunReport RunScenario(const Case& c, const CaseSampleSource& source, const RunSc
     const std::size_t before = report.finished;
     auto fly = [&] { r = RunEnsemble(c.model, range, eo); };
     if (opt.progress) {
-      FlyReporting(fly, [&] { progress(before + in_batch.load(std::memory_order_relaxed)); },
+      FlyReporting(fly,
+                   [&] {
+                     progress(before + in_batch.load(std::memory_order_relaxed));
+                     last_report = Clock::now();
+                   },
                    opt.progress_interval_s);
     } else {
       fly();
@@ -121,6 +126,11 @@ RunReport RunScenario(const Case& c, const CaseSampleSource& source, const RunSc
     batch.station_count = r.station_count;
     batch.stations = std::move(r.stations);
     if (opt.sink) opt.sink->Consume(batch);
+    // between batches too (a run of short batches reports, and can be cancelled, as it goes)
+    if (opt.progress && Since(last_report) >= opt.progress_interval_s) {
+      progress(report.finished);
+      last_report = Clock::now();
+    }
     if (r.cancelled) {
       report.cancelled = true;
       break;

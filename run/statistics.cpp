@@ -53,12 +53,16 @@ StatisticsCollector::StatisticsCollector(const Case& c, const CaseSampleSource& 
 }
 
 void StatisticsCollector::Consume(const SampleBatch& batch) {
+  if (!started_) {
+    begin_ = batch.begin;
+    started_ = true;
+  }
   station_count_ = batch.station_count;
   for (std::size_t k = batch.begin; k < batch.end; ++k) {
     const SampleOutcome& o = batch.outcome(k);
     if (o.status == LaneStatus::kRunning) continue;  // not flown
     SampleRecord s;
-    s.sample = static_cast<std::int64_t>(k);
+    s.sample = static_cast<std::int64_t>(k - begin_);  // numbered within the run's range (0 .. samples - 1)
     BodyInit init;  // Draw always makes the body; only its indices are kept
     source_.Draw(k, &init, nullptr, &s.release, &s.debris);
     s.status = o.status;
@@ -70,8 +74,10 @@ void StatisticsCollector::Consume(const SampleBatch& batch) {
       stations_.insert(stations_.end(), row, row + station_count_);
     }
   }
-  for (const SampleContact& x : batch.contacts)
-    in_.contacts.push_back({x.sample, x.event.surface, x.event.kind, x.event.p_W, x.event.n_W});
+  for (const SampleContact& x : batch.contacts) {
+    in_.contacts.push_back({x.sample - static_cast<std::int64_t>(begin_), x.event.surface, x.event.kind, x.event.p_W,
+                            x.event.n_W});
+  }
 }
 
 EnsembleStatistics StatisticsCollector::Compute(const std::vector<std::vector<double>>& references) {

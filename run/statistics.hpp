@@ -24,7 +24,8 @@ std::vector<std::vector<double>> PrepareEnvelopes(Case* c);
 // The statistics' input gathered batch by batch while a run streams (a
 // SampleSink): per finished sample its record (release, debris class, end
 // state) and envelope stations, and its contacts; Compute() gives the
-// statistics of the samples seen. Holds ~100 bytes per sample, 4 per station
+// statistics of the samples seen (numbered from the run's first sample, so a
+// range [begin, end) is an ensemble of end - begin). Holds ~100 bytes per sample, 4 per station
 // and ~64 per contact, nothing else of the run.
 class StatisticsCollector final : public SampleSink {
  public:
@@ -40,6 +41,8 @@ class StatisticsCollector final : public SampleSink {
   StatisticsInput in_;
   std::vector<float> stations_;  // station_count per record, in record order
   int station_count_ = 0;
+  std::size_t begin_ = 0;  // the run's first sample: records are numbered from it
+  bool started_ = false;
 };
 
 // The statistics of a finished (or interrupted) run whose results `r` hold

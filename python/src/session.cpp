@@ -29,7 +29,7 @@ RunSession::RunSession(Case c, const RunRequest& request,
   // RunStatistics counts a range's samples from 0 (its StatisticsInput::samples is
   // the range's size, the records keep global ids): a range that starts past 0
   // is refused by ComputeStatistics, so it has no statistics until run/ renumbers.
-  if (case_->statistics.enabled && report_.begin == 0) {
+  if (case_->statistics.enabled) {
     statistics_ = RunStatistics(*case_, *source_, collected_.result(), references, report_.begin);
   }
 }

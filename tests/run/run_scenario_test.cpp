@@ -11,6 +11,7 @@
 
 #include "run/replay.hpp"
 #include "run/run_scenario.hpp"
+#include "run/statistics.hpp"
 
 namespace dtraj {
 namespace {
@@ -125,7 +126,7 @@ TEST_CASE("run layer: a cancel stops the run and the finished samples are still 
   std::atomic<bool> cancel{false};
   Recorder rec;
   RunScenarioOptions o;
-  o.batch_samples = 100;
+  o.batch_samples = 16;  // short batches: progress (and so the cancel) comes between them too
   o.cancel = &cancel;
   o.sink = &rec;
   o.progress_interval_s = 0.001;
@@ -168,6 +169,34 @@ TEST_CASE("run layer: a bad range or batch size is refused; replays end where th
   });
   CHECK(n == 3);
   CHECK(seen[0] + seen[3] + seen[9] == 3);
+}
+
+}  // namespace dtraj
+
+namespace dtraj {
+
+TEST_CASE("run layer: the statistics of a range are those of its samples, however it is batched") {
+  Case c = ReadCase(std::string(DTRAJ_SOURCE_DIR) + "/examples/pad/case.toml");
+  c.monte_carlo.samples = 200;
+  const CaseSampleSource source(c);
+  auto stats = [&](std::size_t begin, std::size_t end, std::size_t batch) {
+    StatisticsCollector collector(c, source, end - begin);
+    RunScenarioOptions o;
+    o.begin = begin;
+    o.end = end;
+    o.batch_samples = batch;
+    o.sink = &collector;
+    RunScenario(c, source, o);
+    return collector.Compute({});
+  };
+  const EnsembleStatistics a = stats(50, 150, 100), b = stats(50, 150, 9);
+  REQUIRE(!a.probabilities.empty());
+  REQUIRE(a.probabilities.size() == b.probabilities.size());
+  for (std::size_t i = 0; i < a.probabilities.size(); ++i) {
+    CHECK(a.probabilities[i].prob.k == b.probabilities[i].prob.k);
+    CHECK(a.probabilities[i].prob.n == b.probabilities[i].prob.n);
+  }
+  CHECK(a.probabilities.front().prob.n == 100);
 }
 
 }  // namespace dtraj
