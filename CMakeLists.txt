@@ -68,11 +68,12 @@ endif()
 add_subdirectory(kernel)
 add_subdirectory(geometry)
 add_subdirectory(analysis)
+add_subdirectory(model)
 add_subdirectory(io)
 add_subdirectory(aero)
 
 add_library(dtraj INTERFACE)
-target_link_libraries(dtraj INTERFACE dtraj::kernel dtraj::geometry dtraj::analysis dtraj::io dtraj::aero)
+target_link_libraries(dtraj INTERFACE dtraj::kernel dtraj::geometry dtraj::analysis dtraj::model dtraj::io dtraj::aero)
 add_library(dtraj::dtraj ALIAS dtraj)
 
 if(DTRAJ_BUILD_APP)

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "io/dispersions.hpp"
 #include "io/units.hpp"
 #include "kernel/earth.hpp"
 #include "kernel/ensemble.hpp"
+#include "model/sample_source.hpp"
 
 namespace dtraj {
 

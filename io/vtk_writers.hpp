@@ -16,6 +16,7 @@
 
 #include "geometry/triangle_mesh.hpp"
 #include "kernel/trajectory.hpp"
+#include "model/checks.hpp"
 
 namespace dtraj {
 
@@ -58,9 +59,7 @@ PolyData TrajectoriesPolyData(const std::vector<TrackHistory>& tracks);
 PolyData ImpactsPolyData(const std::vector<ImpactPoint>& points);
 PolyData ScenePolyData(const std::vector<TriangleMesh>& surfaces);
 
-// Most frames a bodies series may have (a file each): 10,000 frames are
-// minutes of animation; more are a frame interval far below the flight time.
-inline constexpr double kMaxAnimationFrames = 10000;
+// kMaxAnimationFrames (model/checks.hpp): the most frames a bodies series may have.
 
 // Writes dir/NAME.pvd and dir/NAME/NAME_NNNN.vtp: the positions of every
 // track at times 0, dt, 2 dt ... up to the last track's end (a track that has

@@ -9,7 +9,7 @@
 // SampleRng keys Philox with the ensemble seed and runs its counter over
 // (block, stream, sample): sample k's draws depend only on (seed, k, stream)
 // and their order within that stream. Several streams per sample let each
-// dispersed quantity draw from its own sequence (io/dispersions.hpp), so that
+// dispersed quantity draw from its own sequence (model/dispersion_spec.hpp), so that
 // adding or removing one dispersion leaves the draws of the others unchanged.
 #pragma once
 

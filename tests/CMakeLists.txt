@@ -16,7 +16,7 @@ function(dtraj_add_test name)
   doctest_discover_tests(${name} ADD_LABELS 1 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
-foreach(suite kernel geometry analysis io aero oracle app)
+foreach(suite kernel geometry analysis model io aero oracle app)
   file(GLOB suite_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/*_test.cpp)
   if(suite_sources)
     dtraj_add_test(${suite}_tests SOURCES ${suite_sources} LABELS ${suite})

@@ -1,0 +1,67 @@
+// The Monte Carlo part of a model: the ensemble ([monte_carlo]) and the
+// dispersed quantities ([dispersions], docs/case_format.md) with the stream
+// ids their draws use. Sample k of an ensemble starts from release
+// k % n_releases and applies the draws of SampleRng(seed, k, stream), one
+// stream per dispersed quantity, so sample k is a pure function of
+// (model, seed, k): reproducible whatever the thread count, and replayable alone.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "kernel/sampling.hpp"
+
+namespace dtraj {
+
+// [monte_carlo]
+struct MonteCarloSpec {
+  bool enabled = false;       // the section is present
+  std::uint64_t samples = 0;  // ensemble size (> 0)
+  std::uint64_t seed = 0;     // Philox key
+};
+
+enum class AttitudeDispersion {
+  kNone,     // the release's attitude
+  kUniform,  // uniformly random on SO(3), replacing the release's
+  kEuler,    // offsets added to the release's Euler angles (each optional)
+};
+enum class RateDirection {
+  kNominal,  // along the release's body rate vector
+  kUniform,  // uniform on the unit sphere, in body axes
+};
+
+// [dispersions]: every entry optional; absent means "the release's value".
+struct DispersionSpec {
+  std::optional<Distribution> position_m[3];        // offsets along world x, y, z [m]
+  std::optional<Distribution> velocity_mps[3];      // offsets along world x, y, z [m/s]
+  AttitudeDispersion attitude = AttitudeDispersion::kNone;
+  std::optional<Distribution> euler_deg[3];         // kEuler: offsets of psi, theta, phi [deg]
+  std::optional<Distribution> rate_magnitude_degps; // |w_B| [deg/s] (a negative draw reverses w_B)
+  bool rate_direction_given = false;
+  RateDirection rate_direction = RateDirection::kNominal;
+  std::optional<Distribution> mass_scale;           // factor on the mass
+  std::optional<Distribution> inertia_scale;        // factor on the whole inertia tensor
+  std::optional<Distribution> cm_offset_scale;      // factor on the CM offset vector
+  std::vector<int> debris_classes;                  // classes to choose from (empty: the release's)
+  std::vector<double> debris_cumulative;            // running sums of their weights
+
+  bool RateDispersed() const { return rate_magnitude_degps.has_value() || rate_direction_given; }
+};
+
+// Stream ids of SampleRng per dispersed quantity (docs/case_format.md).
+// Fixed ids, so that each quantity's draws do not depend on which others are
+// dispersed. Position and velocity use id + axis (0, 1, 2), Euler offsets
+// id + angle (psi, theta, phi); a uniform attitude draws three uniforms and a
+// uniform rate direction two from their one stream.
+inline constexpr std::uint32_t kStreamDebris = 1;
+inline constexpr std::uint32_t kStreamPosition = 2;  // 2, 3, 4
+inline constexpr std::uint32_t kStreamVelocity = 5;  // 5, 6, 7
+inline constexpr std::uint32_t kStreamAttitude = 8;  // 8 (uniform), or 8, 9, 10 (Euler offsets)
+inline constexpr std::uint32_t kStreamRateMagnitude = 11;
+inline constexpr std::uint32_t kStreamRateDirection = 12;
+inline constexpr std::uint32_t kStreamMassScale = 13;
+inline constexpr std::uint32_t kStreamInertiaScale = 14;
+inline constexpr std::uint32_t kStreamCmOffsetScale = 15;
+
+}  // namespace dtraj
