@@ -7,9 +7,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "io/column_table.hpp"
 #include "io/units.hpp"
 #include "kernel/earth.hpp"
 #include "kernel/ensemble.hpp"
@@ -48,7 +50,9 @@ EnsembleRow MakeEnsembleRow(const Case& c, const CaseSampleSource& source, std::
 
 // Summary of an ensemble run: a row per finished sample (samples still
 // kRunning, left unflown by a cancel, are omitted).
-EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& source, const EnsembleResult& r);
+// `r` holds samples begin, begin + 1, ... (r.outcomes[k - begin]).
+EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,
+                                    std::size_t begin = 0);
 
 // Summary columns, in order: id, debris, end_reason (LaneStatusName), t_end_s
 // (the end time = the time of flight, releases start at t = 0), end position
@@ -72,5 +76,24 @@ void WriteEnsembleSummaryCsvFile(const std::string& path, const EnsembleSummary&
 //   samples_finished (uint64), interrupted (uint8 0/1).
 // Throws std::runtime_error naming the path on failure (no file is left).
 void WriteEnsembleSummaryHdf5(const std::string& path, const EnsembleSummary& s);
+
+// The summary written while a run streams: each batch's rows appended to
+// summary.csv and summary.h5 (either path may be empty) in the layout above;
+// Finish() writes the attributes (samples_finished: the rows appended) and
+// renames both into place (destroyed unfinished, neither is left).
+class EnsembleSummaryStream {
+ public:
+  // `header`: everything but the rows (which are ignored)
+  EnsembleSummaryStream(const std::string& csv_path, const std::string& h5_path, const EnsembleSummary& header);
+  ~EnsembleSummaryStream();
+  void Append(std::vector<EnsembleRow> rows);
+  void Finish();
+  std::uint64_t rows() const;
+
+ private:
+  EnsembleSummary s_;  // the header; rows: the batch being appended
+  std::unique_ptr<TableStream> table_;
+  std::string h5_;
+};
 
 }  // namespace dtraj

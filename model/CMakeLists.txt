@@ -8,3 +8,14 @@ add_library(dtraj_model
   sample_source.cpp)
 add_library(dtraj::model ALIAS dtraj_model)
 target_link_libraries(dtraj_model PUBLIC dtraj::kernel dtraj::geometry PRIVATE dtraj_warnings)
+
+dtraj_install_headers(model
+  aero_check.hpp
+  body.hpp
+  checks.hpp
+  dispersion_spec.hpp
+  inertia.hpp
+  model.hpp
+  sample_source.hpp
+  scenario.hpp
+  surface_spec.hpp)

@@ -12,6 +12,19 @@ BodyParams<double> MakeBody(const BodySpec& b) {
   return p;
 }
 
+BodySpec BodySpecOf(const BodyParams<double>& p) {
+  BodySpec b;
+  b.aero_id = static_cast<int>(p.aero_id);
+  b.mass_kg = p.mass_kg;
+  b.I_B = p.I_B;
+  b.ref_area_m2 = p.ref_area_m2;
+  b.ref_length_m = p.ref_length_m;
+  b.ref_lengths_m = p.ref_lengths_B;
+  b.cm_offset_B_m = -p.p_BcmRef_B;
+  b.cd_3dof = p.cd_3dof;
+  return b;
+}
+
 Quatd ReleaseAttitude(const Environment& env, const Vec3d& p_W, const Vec3d& euler_deg) {
   const Euler321 e{euler_deg.x * kDegToRad, euler_deg.y * kDegToRad, euler_deg.z * kDegToRad};
   return Normalized(LevelFrameAt(env, p_W) * QuatFromEuler321(e));

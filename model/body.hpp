@@ -30,6 +30,9 @@ struct BodySpec {
 // docs/physics.md §2).
 BodyParams<double> MakeBody(const BodySpec& b);
 
+// The description MakeBody made `p` from (MakeBody(BodySpecOf(p)) == p).
+BodySpec BodySpecOf(const BodyParams<double>& p);
+
 // The attitude q_WB of a release at p_W given as 3-2-1 Euler angles
 // (psi, theta, phi) [deg] relative to the level frame there (local NED with
 // the Earth model, docs/conventions.md).

@@ -280,8 +280,8 @@ class Builder {
       r.debris_index = in.debris;
       r.where = in.where;
       r.euler_deg = in.euler_deg;
-      r.body = ReleaseBody(k, deb);
-      diagonal = diagonal && IsDiagonal(r.body.I_B);
+      const BodySpec body = ReleaseBody(k, deb);
+      diagonal = diagonal && IsDiagonal(body.I_B);
       BodyState<double>& x = r.init.x0;
       x.set_p_W(position);
       // Euler angles relative to the level frame at the release: local NED with the Earth model
@@ -292,7 +292,7 @@ class Builder {
       if (in.rates_relative_to_earth) w_B = w_B + RotateInv(ToMatrix(x.q_WB()), EarthRateW(env.earth));
       x.set_w_B(w_B);
       r.init.t0_s = 0.0;
-      r.init.params = MakeBody(r.body);
+      r.init.params = MakeBody(body);
       c_.releases.push_back(std::move(r));
     }
     // the diagonal fast path only if every body a sample can fly has a diagonal tensor

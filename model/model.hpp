@@ -31,10 +31,9 @@ struct DebrisSpec : BodySpec {
 // One trajectory to fly: where it starts and the body it flies.
 struct ReleaseSpec {
   std::string id;        // unique in the case; names the history file
-  int debris_index = 0;  // into Case::debris (per-row overrides are already in body and init.params)
+  int debris_index = 0;  // into Case::debris (per-row overrides are already in init.params)
   FileLoc where;         // the case line or CSV row that defined it (for messages)
   Vec3d euler_deg{0, 0, 0};  // the attitude as given: psi, theta, phi [deg] (init.x0 holds q_WB)
-  BodySpec body;         // the body it flies (init.params = MakeBody(body))
   BodyInit init;
 };
 

@@ -74,11 +74,9 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
 
   // the body: the release's, or the drawn class's (per-row overrides of a
   // release CSV belong to the release's own class and do not carry over)
-  const BodySpec* body = &rel.body;
   if (!d.debris_classes.empty()) {
     SampleRng rng(seed, sample, kStreamDebris);
     const int cls = d.debris_classes[DiscreteIndex(d.debris_cumulative, rng.Uniform01())];
-    body = &c_.debris[static_cast<std::size_t>(cls)];
     init->params = class_params_[static_cast<std::size_t>(cls)];
     if (debris_index) *debris_index = cls;
   }
@@ -145,7 +143,7 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
   }
 
   if (d.mass_scale || d.inertia_scale || d.cm_offset_scale) {
-    BodySpec b = *body;
+    BodySpec b = BodySpecOf(init->params);
     if (d.mass_scale) {
       const double s = draw(*d.mass_scale, kStreamMassScale);
       b.mass_kg *= s;

@@ -1,0 +1,101 @@
+#include "run/statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dtraj {
+namespace {
+
+std::vector<double> FlyReference(const SimulationModel& m3, const BodyInit& init, double* downrange_m) {
+  const TrajectoryResult t = SimulateTrajectory(m3, init);
+  *downrange_m = Dot(t.lane.x.p_W() - init.x0.p_W(), m3.Axes().d_W);
+  return t.stations;
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> PrepareEnvelopes(Case* c) {
+  if (!c->statistics.enabled || !c->statistics.envelope || c->releases.empty()) return {};
+  SimulationModel m3 = c->model;
+  m3.dynamics.dof = Dof::k3;
+  m3.stations = {};
+  double step = c->statistics.envelope_step_m;
+  const int count = c->statistics.envelope_stations;
+  if (!(step > 0)) {
+    double longest = 0, d = 0;
+    for (const ReleaseSpec& r : c->releases) {
+      FlyReference(m3, r.init, &d);
+      longest = std::max(longest, d);
+    }
+    step = NiceCeil(std::max(2.0 * longest, 1.0) / count);
+  }
+  m3.stations = {step, count};
+  c->model.stations = m3.stations;
+  std::vector<std::vector<double>> refs;
+  double d = 0;
+  for (const ReleaseSpec& r : c->releases) refs.push_back(FlyReference(m3, r.init, &d));
+  return refs;
+}
+
+StatisticsCollector::StatisticsCollector(const Case& c, const CaseSampleSource& source, std::uint64_t samples)
+    : c_(c), source_(source) {
+  for (const ReleaseSpec& x : c.releases) in_.release_names.push_back(x.id);
+  for (const DebrisSpec& x : c.debris) in_.debris_names.push_back(x.name);
+  for (const SurfaceSpec& x : c.surface_specs) in_.surface_names.push_back(x.name);
+  in_.samples = samples;
+  for (const ZoneSpec& z : c.statistics.zones) in_.zones.push_back({z.name, z.surface, z.min_W, z.max_W});
+  in_.up_W = c.model.env.up_W();
+  const TrackAxes axes = c.model.Axes();
+  in_.downrange_W = axes.d_W;
+  in_.cross_W = axes.c_W;
+  in_.station_step_m = c.model.stations.step_m;
+  in_.bin_m = c.statistics.bin_m;
+}
+
+void StatisticsCollector::Consume(const SampleBatch& batch) {
+  station_count_ = batch.station_count;
+  for (std::size_t k = batch.begin; k < batch.end; ++k) {
+    const SampleOutcome& o = batch.outcome(k);
+    if (o.status == LaneStatus::kRunning) continue;  // not flown
+    SampleRecord s;
+    s.sample = static_cast<std::int64_t>(k);
+    BodyInit init;  // Draw always makes the body; only its indices are kept
+    source_.Draw(k, &init, nullptr, &s.release, &s.debris);
+    s.status = o.status;
+    s.p_end_W = o.x.p_W();
+    s.out_of_table = o.out_of_table_steps > 0;
+    in_.records.push_back(s);
+    if (station_count_ > 0) {
+      const float* row = batch.StationsOf(k);
+      stations_.insert(stations_.end(), row, row + station_count_);
+    }
+  }
+  for (const SampleContact& x : batch.contacts)
+    in_.contacts.push_back({x.sample, x.event.surface, x.event.kind, x.event.p_W, x.event.n_W});
+}
+
+EnsembleStatistics StatisticsCollector::Compute(const std::vector<std::vector<double>>& references) {
+  in_.station_count = station_count_;
+  in_.reference_stations = references;
+  for (std::size_t i = 0; i < in_.records.size(); ++i) {
+    in_.records[i].stations =
+        station_count_ > 0 ? stations_.data() + i * static_cast<std::size_t>(station_count_) : nullptr;
+  }
+  return ComputeStatistics(in_);
+}
+
+EnsembleStatistics RunStatistics(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,
+                                 const std::vector<std::vector<double>>& references, std::size_t begin) {
+  SampleBatch batch;
+  batch.begin = begin;
+  batch.end = begin + r.outcomes.size();
+  batch.outcomes = r.outcomes;
+  batch.contacts = r.contacts;
+  batch.station_count = r.station_count;
+  batch.stations = r.stations;
+  StatisticsCollector collector(c, source, r.outcomes.size());
+  collector.Consume(batch);
+  return collector.Compute(references);
+}
+
+}  // namespace dtraj
