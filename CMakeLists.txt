@@ -91,13 +91,14 @@ endif()
 add_subdirectory(kernel)
 add_subdirectory(geometry)
 add_subdirectory(analysis)
+add_subdirectory(model)
 add_subdirectory(io)
 add_subdirectory(aero)
 add_subdirectory(run)
 
 # The libraries of the package: adding one is its add_subdirectory above and
 # its name here (cmake/DtrajInstall.cmake installs, exports and aggregates them).
-set(DTRAJ_LIBRARIES dtraj_kernel dtraj_geometry dtraj_analysis dtraj_io dtraj_aero dtraj_run)
+set(DTRAJ_LIBRARIES dtraj_kernel dtraj_geometry dtraj_analysis dtraj_model dtraj_io dtraj_aero dtraj_run)
 include(cmake/DtrajInstall.cmake)
 
 if(DTRAJ_BUILD_APP)

@@ -3,10 +3,13 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 add_library(dtraj_io
   aero_db_io.cpp
   atomic_file.cpp
+  case_bodies.cpp
+  case_ensemble.cpp
+  case_field.cpp
+  case_physics.cpp
   case_reader.cpp
   column_table.cpp
   csv_table.cpp
-  dispersions.cpp
   ensemble_writers.cpp
   event_writers.cpp
   facility_loader.cpp
@@ -24,12 +27,13 @@ add_library(dtraj_io
   vtk_writers.cpp)
 add_library(dtraj::io ALIAS dtraj_io)
 # nlohmann_json is header-only and used by one source file: not part of the package's interface
-target_link_libraries(dtraj_io PUBLIC dtraj::kernel dtraj::geometry dtraj::analysis
+target_link_libraries(dtraj_io PUBLIC dtraj::kernel dtraj::geometry dtraj::analysis dtraj::model
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> dtraj_warnings tomlplusplus::tomlplusplus HDF5::HDF5)
 # the version recorded in output files
 target_compile_definitions(dtraj_io PRIVATE DTRAJ_VERSION="${PROJECT_VERSION}")
 
-# hdf5_util.hpp (HDF5's C API) is internal.
+# hdf5_util.hpp (HDF5's C API) and the case reader's case_parser.hpp and
+# case_schema.hpp (toml++) are internal.
 dtraj_install_headers(io
   aero_db_io.hpp
   atomic_file.hpp

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "io/column_table.hpp"
-#include "io/dispersions.hpp"
 #include "io/units.hpp"
 #include "kernel/earth.hpp"
 #include "kernel/ensemble.hpp"
+#include "model/sample_source.hpp"
 
 namespace dtraj {
 

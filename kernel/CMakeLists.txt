@@ -6,6 +6,7 @@ add_library(dtraj_kernel
   ensemble.cpp
   frames.cpp
   random.cpp
+  sampling.cpp
   trajectory.cpp)
 add_library(dtraj::kernel ALIAS dtraj_kernel)
 # In the source tree "kernel/x.hpp" from the project root; installed, both
@@ -44,6 +45,7 @@ dtraj_install_headers(kernel
   quat.hpp
   random.hpp
   rigid_body.hpp
+  sampling.hpp
   stepper.hpp
   surface_scene.hpp
   track.hpp

@@ -44,6 +44,10 @@ set(DTRAJ_TESTS_GEOMETRY
 set(DTRAJ_TESTS_ANALYSIS
   analysis/statistics_test.cpp
 )
+set(DTRAJ_TESTS_MODEL
+  model/build_model_test.cpp
+  model/embedding_snippet_test.cpp
+)
 set(DTRAJ_TESTS_IO
   io/aero_db_io_test.cpp
   io/atomic_file_test.cpp
@@ -92,7 +96,7 @@ set(DTRAJ_TESTS_APP
   app/surfaces_cli_test.cpp
   app/units_cli_test.cpp
 )
-foreach(suite kernel geometry analysis io aero oracle run app)
+foreach(suite kernel geometry analysis model io aero oracle run app)
   string(TOUPPER ${suite} SUITE)
   list(TRANSFORM DTRAJ_TESTS_${SUITE} PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
   dtraj_add_test(${suite}_tests SOURCES ${DTRAJ_TESTS_${SUITE}} LABELS ${suite})
