@@ -6,7 +6,6 @@
 //
 // Ctrl-C stops the ensemble: no new samples start, the ones that finished
 // are written, and the exit status is 130. A second Ctrl-C ends at once.
-#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,6 +25,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/run_console.hpp"
 #include "app/run_memory.hpp"
 #include "io/atomic_file.hpp"
 #include "io/case_reader.hpp"
@@ -59,78 +59,6 @@ void MakeDirs(const fs::path& dir) {
   if (ec) throw std::runtime_error(dir.string() + ": cannot create the folder: " + ec.message());
 }
 
-// --- Ctrl-C -----------------------------------------------------------------------
-
-// Set by the SIGINT handler; the engine polls it (EnsembleOptions::cancel).
-std::atomic<bool> g_cancel{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler may only touch a lock-free atomic");
-
-extern "C" void OnSigint(int) { g_cancel.store(true); }
-
-// Installs the handler for its lifetime. SA_RESETHAND restores the default
-// action on delivery, so a second Ctrl-C ends the program at once.
-class SigintGuard {
- public:
-  SigintGuard() {
-    g_cancel.store(false);
-    struct sigaction sa {};
-    sa.sa_handler = OnSigint;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND;
-    installed_ = sigaction(SIGINT, &sa, &old_) == 0;
-  }
-  ~SigintGuard() {
-    if (installed_) sigaction(SIGINT, &old_, nullptr);
-  }
-  SigintGuard(const SigintGuard&) = delete;
-  SigintGuard& operator=(const SigintGuard&) = delete;
-
- private:
-  struct sigaction old_ {};
-  bool installed_ = false;
-};
-
-// --- progress on stderr ---------------------------------------------------------
-
-std::string Duration(double s) {
-  const long long t = static_cast<long long>(s + 0.5);
-  char buf[64];
-  if (t >= 3600) {
-    std::snprintf(buf, sizeof buf, "%lldh%02lldm", t / 3600, (t / 60) % 60);
-  } else if (t >= 60) {
-    std::snprintf(buf, sizeof buf, "%lldm%02llds", t / 60, t % 60);
-  } else {
-    std::snprintf(buf, sizeof buf, "%llds", t);
-  }
-  return buf;
-}
-
-// "dtraj: 1234/100000 samples (1%), 812/s, 2m02s left", redrawn in place;
-// RunScenario calls it on this thread, throttled.
-class ProgressDisplay {
- public:
-  explicit ProgressDisplay(bool enabled) : enabled_(enabled) {}
-
-  void Update(const RunProgress& p) {
-    if (!enabled_ || p.elapsed_s <= 0) return;
-    const double rate = static_cast<double>(p.done) / p.elapsed_s;
-    const double pct = p.total > 0 ? 100.0 * static_cast<double>(p.done) / static_cast<double>(p.total) : 100.0;
-    const std::string left = p.done > 0 ? Duration(static_cast<double>(p.total - std::min(p.done, p.total)) / rate) : "?";
-    std::fprintf(stderr, "\rdtraj: %zu/%zu samples (%.0f%%), %.0f/s, %s left\033[K", p.done, p.total, pct, rate,
-                 left.c_str());
-    printed_ = true;
-  }
-
-  void Clear() {
-    if (printed_) std::fprintf(stderr, "\r\033[K");
-    printed_ = false;
-  }
-
- private:
-  bool enabled_;
-  bool printed_ = false;
-};
-
 // --- histories ----------------------------------------------------------------------
 
 std::string HistoryPath(const fs::path& traj_dir, const CaseSampleSource& source, std::size_t k) {
@@ -156,20 +84,6 @@ std::size_t WriteHistories(const Case& c, const CaseSampleSource& source, const 
               [](const TrackHistory& a, const TrackHistory& b) { return a.sample < b.sample; });
   }
   return written;
-}
-
-std::string DescribeCase(const Case& c, std::size_t samples) {
-  std::string s = "dtraj: case '" + c.name + "' (" + c.path + "): ";
-  const std::size_t n = c.releases.size();
-  if (c.monte_carlo.enabled) {
-    s += "Monte Carlo, " + std::to_string(samples) + (samples == 1 ? " sample" : " samples") + " of " +
-         std::to_string(n) + (n == 1 ? " release" : " releases") + ", seed " + std::to_string(c.monte_carlo.seed) +
-         ", ";
-  } else {
-    s += std::to_string(n) + (n == 1 ? " trajectory, " : " trajectories, ");
-  }
-  s += std::string(c.model.dynamics.dof == Dof::k3 ? "3-DOF, " : "6-DOF, ") + MethodName(c.model.integrator.method);
-  return s;
 }
 
 // --sample K: the engine's outcome of sample K alone (the same numbers as its
@@ -219,23 +133,6 @@ int ReplaySample(const Case& c, const CaseSampleSource& source, const RunOptions
   std::cout << "summary: " << summary.string() << "\n";
   if (history) std::cout << "history: " << HistoryPath(traj_dir, source, k) << "\n";
   return 0;
-}
-
-// The probabilities an analyst looks for first: every surface and zone hit,
-// over all samples, with the 95 % Wilson interval.
-void PrintProbabilities(const EnsembleStatistics& st, std::ostream& os) {
-  bool header = false;
-  for (const ProbabilityRow& r : st.probabilities) {
-    if (r.group != "all" || (r.event != "hit" && r.event != "zone")) continue;
-    if (!header) {
-      os << "probabilities (95 % Wilson intervals, " << r.prob.n << " samples):\n";
-      header = true;
-    }
-    char line[256];
-    std::snprintf(line, sizeof line, "  %-5s %-24s %9.5f  [%.5f, %.5f]  (%llu)\n", r.event.c_str(), r.name.c_str(),
-                  r.prob.p, r.prob.lo, r.prob.hi, static_cast<unsigned long long>(r.prob.k));
-    os << line;
-  }
 }
 
 }  // namespace

@@ -1,0 +1,91 @@
+#include "app/run_console.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "io/case_reader.hpp"
+
+namespace dtraj::cli {
+
+std::atomic<bool> g_cancel{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler may only touch a lock-free atomic");
+
+namespace {
+
+extern "C" void OnSigint(int) { g_cancel.store(true); }
+
+std::string Duration(double s) {
+  const long long t = static_cast<long long>(s + 0.5);
+  char buf[64];
+  if (t >= 3600) {
+    std::snprintf(buf, sizeof buf, "%lldh%02lldm", t / 3600, (t / 60) % 60);
+  } else if (t >= 60) {
+    std::snprintf(buf, sizeof buf, "%lldm%02llds", t / 60, t % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%llds", t);
+  }
+  return buf;
+}
+
+}  // namespace
+
+SigintGuard::SigintGuard() {
+  g_cancel.store(false);
+  struct sigaction sa {};
+  sa.sa_handler = OnSigint;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  installed_ = sigaction(SIGINT, &sa, &old_) == 0;
+}
+
+SigintGuard::~SigintGuard() {
+  if (installed_) sigaction(SIGINT, &old_, nullptr);
+}
+
+void ProgressDisplay::Update(const RunProgress& p) {
+  if (!enabled_ || p.elapsed_s <= 0) return;
+  const double rate = static_cast<double>(p.done) / p.elapsed_s;
+  const double pct = p.total > 0 ? 100.0 * static_cast<double>(p.done) / static_cast<double>(p.total) : 100.0;
+  const std::string left = p.done > 0 ? Duration(static_cast<double>(p.total - std::min(p.done, p.total)) / rate) : "?";
+  std::fprintf(stderr, "\rdtraj: %zu/%zu samples (%.0f%%), %.0f/s, %s left\033[K", p.done, p.total, pct, rate,
+               left.c_str());
+  printed_ = true;
+}
+
+void ProgressDisplay::Clear() {
+  if (printed_) std::fprintf(stderr, "\r\033[K");
+  printed_ = false;
+}
+
+std::string DescribeCase(const Case& c, std::size_t samples) {
+  std::string s = "dtraj: case '" + c.name + "' (" + c.path + "): ";
+  const std::size_t n = c.releases.size();
+  if (c.monte_carlo.enabled) {
+    s += "Monte Carlo, " + std::to_string(samples) + (samples == 1 ? " sample" : " samples") + " of " +
+         std::to_string(n) + (n == 1 ? " release" : " releases") + ", seed " + std::to_string(c.monte_carlo.seed) +
+         ", ";
+  } else {
+    s += std::to_string(n) + (n == 1 ? " trajectory, " : " trajectories, ");
+  }
+  s += std::string(c.model.dynamics.dof == Dof::k3 ? "3-DOF, " : "6-DOF, ") + MethodName(c.model.integrator.method);
+  return s;
+}
+
+void PrintProbabilities(const EnsembleStatistics& st, std::ostream& os) {
+  bool header = false;
+  for (const ProbabilityRow& r : st.probabilities) {
+    if (r.group != "all" || (r.event != "hit" && r.event != "zone")) continue;
+    if (!header) {
+      os << "probabilities (95 % Wilson intervals, " << r.prob.n << " samples):\n";
+      header = true;
+    }
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-5s %-24s %9.5f  [%.5f, %.5f]  (%llu)\n", r.event.c_str(), r.name.c_str(),
+                  r.prob.p, r.prob.lo, r.prob.hi, static_cast<unsigned long long>(r.prob.k));
+    os << line;
+  }
+}
+
+}  // namespace dtraj::cli
