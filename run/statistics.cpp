@@ -38,7 +38,7 @@ std::vector<std::vector<double>> PrepareEnvelopes(Case* c) {
 }
 
 StatisticsCollector::StatisticsCollector(const Case& c, const CaseSampleSource& source, std::uint64_t samples)
-    : c_(c), source_(source) {
+    : source_(source) {
   for (const ReleaseSpec& x : c.releases) in_.release_names.push_back(x.id);
   for (const DebrisSpec& x : c.debris) in_.debris_names.push_back(x.name);
   for (const SurfaceSpec& x : c.surface_specs) in_.surface_names.push_back(x.name);

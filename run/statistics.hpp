@@ -29,14 +29,13 @@ std::vector<std::vector<double>> PrepareEnvelopes(Case* c);
 // and ~64 per contact, nothing else of the run.
 class StatisticsCollector final : public SampleSink {
  public:
-  // `c` and `source` must outlive the collector; `samples`: the samples the
+  // `source` must outlive the collector; `samples`: the samples the
   // run was to fly (finished ones may be fewer: an interrupted run)
   StatisticsCollector(const Case& c, const CaseSampleSource& source, std::uint64_t samples);
   void Consume(const SampleBatch& batch) override;
   EnsembleStatistics Compute(const std::vector<std::vector<double>>& references);
 
  private:
-  const Case& c_;
   const CaseSampleSource& source_;
   StatisticsInput in_;
   std::vector<float> stations_;  // station_count per record, in record order
