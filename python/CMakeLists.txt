@@ -11,8 +11,8 @@ if(Python3_FOUND)
   find_package(pybind11 CONFIG QUIET)
 endif()
 set(dtraj_python_default OFF)
-# a sanitized extension only loads into an interpreter started with the sanitizer runtime
-if(pybind11_FOUND AND NOT DTRAJ_SANITIZE)
+# a sanitized (or fuzz-instrumented) extension only loads into an interpreter started with the sanitizer runtime
+if(pybind11_FOUND AND NOT DTRAJ_SANITIZE AND NOT DTRAJ_FUZZ)
   set(dtraj_python_default ON)
 endif()
 option(DTRAJ_BUILD_PYTHON "Build the Python package (needs pybind11)" ${dtraj_python_default})

@@ -27,7 +27,7 @@ fi
 
 # the project's own packages (and its configure + build of the fuzz targets)
 scripts/setup.sh build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DDTRAJ_FUZZ=ON -DDTRAJ_BUILD_TESTS=OFF -DDTRAJ_BUILD_APP=OFF -DDTRAJ_BUILD_BENCH=OFF
+  -DDTRAJ_FUZZ=ON -DDTRAJ_BUILD_TESTS=OFF -DDTRAJ_BUILD_APP=OFF -DDTRAJ_BUILD_BENCH=OFF -DDTRAJ_BUILD_PYTHON=OFF
 
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then

@@ -40,7 +40,8 @@ py::list Columns(ColumnTable&& table) {
       py::capsule keep(new std::shared_ptr<const ColumnTable>(owner),
                        [](void* p) { delete static_cast<std::shared_ptr<const ColumnTable>*>(p); });
       out.append(py::make_tuple(
-          c.name, py::array_t<double>({static_cast<py::ssize_t>(c.numbers.size())}, c.numbers.data(), keep)));
+          c.name, py::array_t<double>(std::vector<py::ssize_t>{static_cast<py::ssize_t>(c.numbers.size())},
+                                      c.numbers.data(), keep)));
     }
   }
   return out;
