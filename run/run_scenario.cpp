@@ -1,14 +1,10 @@
 #include "run/run_scenario.hpp"
 
-#include <tbb/task_arena.h>
-#include <tbb/task_group.h>
-
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
-#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace dtraj {
 namespace {
@@ -29,48 +25,6 @@ using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// Runs `fly` on a oneTBB worker while the calling thread reports progress
-// every `interval_s` (so that the callback runs where its caller is, e.g.
-// under Python's GIL). Where no worker can take the task (one core), the
-// calling thread flies it and progress waits for its end.
-template <class Fly, class Report>
-void FlyReporting(const Fly& fly, const Report& report, double interval_s) {
-  if (tbb::this_task_arena::max_concurrency() < 2) {
-    fly();
-    return;
-  }
-  std::mutex m;
-  std::condition_variable cv;
-  bool started = false, finished = false;
-  tbb::task_group tasks;
-  tasks.run([&] {
-    {
-      const std::lock_guard<std::mutex> lock(m);
-      started = true;
-    }
-    fly();
-    {
-      const std::lock_guard<std::mutex> lock(m);
-      finished = true;
-    }
-    cv.notify_all();
-  });
-  const auto interval = std::chrono::duration<double>(interval_s);
-  const Clock::time_point t0 = Clock::now();
-  std::unique_lock<std::mutex> lock(m);
-  while (!finished) {
-    cv.wait_for(lock, interval);
-    if (finished) break;
-    // a task no worker has taken within a second: fly it here (wait() below)
-    if (!started && Since(t0) > 1.0) break;
-    lock.unlock();
-    report();
-    lock.lock();
-  }
-  lock.unlock();
-  tasks.wait();
-}
-
 }  // namespace
 
 RunReport RunScenario(const Case& c, const CaseSampleSource& source, const RunScenarioOptions& opt) {
@@ -86,7 +40,7 @@ RunReport RunScenario(const Case& c, const CaseSampleSource& source, const RunSc
   const std::size_t total = report.end - report.begin;
   const Clock::time_point t0 = Clock::now();
 
-  std::atomic<std::size_t> in_batch{0};  // finished samples of the batch in flight
+  const std::thread::id caller = std::this_thread::get_id();
   Clock::time_point last_report = t0;
   auto progress = [&](std::size_t done) {
     if (opt.progress) opt.progress({done, total, Since(t0)});
@@ -101,21 +55,18 @@ RunReport RunScenario(const Case& c, const CaseSampleSource& source, const RunSc
     EnsembleOptions eo;
     eo.threads = opt.threads;
     eo.cancel = opt.cancel;
-    in_batch.store(0);
-    eo.progress = [&](std::size_t done, std::size_t) { in_batch.store(done, std::memory_order_relaxed); };
-    EnsembleResult r;
+    // The engine reports from whichever thread retires a sample; only the
+    // calling thread's reports go on (it flies a share of every batch, as
+    // the arena's master), so the callback runs where its caller is (e.g.
+    // under Python's GIL) and no thread is kept from the flight to report.
     const std::size_t before = report.finished;
-    auto fly = [&] { r = RunEnsemble(c.model, range, eo); };
-    if (opt.progress) {
-      FlyReporting(fly,
-                   [&] {
-                     progress(before + in_batch.load(std::memory_order_relaxed));
-                     last_report = Clock::now();
-                   },
-                   opt.progress_interval_s);
-    } else {
-      fly();
-    }
+    eo.progress = [&](std::size_t done, std::size_t) {
+      if (!opt.progress || std::this_thread::get_id() != caller) return;
+      if (Since(last_report) < opt.progress_interval_s) return;
+      progress(before + done);
+      last_report = Clock::now();
+    };
+    EnsembleResult r = RunEnsemble(c.model, range, eo);
     report.finished += r.finished;
     SampleBatch batch;
     batch.begin = b;
