@@ -1,5 +1,6 @@
 #include "run/run_outputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -13,7 +14,15 @@ EventTable MakeEventTable(const Case& c, const CaseSampleSource& source, std::ve
   EventTable t;
   t.case_name = c.name;
   for (const SurfaceSpec& s : c.surface_specs) t.surface_names.push_back(s.name);
-  for (std::size_t k = 0; k < source.size(); ++k) t.sample_ids.push_back(source.SampleId(k));
+  // ids of the samples the contacts span only (--sample K of a huge ensemble needs one)
+  if (!contacts.empty()) {
+    const auto by_sample = [](const SampleContact& a, const SampleContact& b) { return a.sample < b.sample; };
+    const auto [lo, hi] = std::minmax_element(contacts.begin(), contacts.end(), by_sample);
+    t.first_sample = lo->sample;
+    for (std::int64_t k = lo->sample; k <= hi->sample; ++k) {
+      t.sample_ids.push_back(source.SampleId(static_cast<std::size_t>(k)));
+    }
+  }
   t.contacts = std::move(contacts);
   return t;
 }

@@ -78,6 +78,22 @@ TEST_CASE("app run: a ball dropped on an STL deck bounces, comes to rest, and ev
   CHECK(fs::exists(tmp / "out/events.h5"));
 }
 
+TEST_CASE("app run: --sample K of a huge ensemble with surfaces writes its events without naming every sample") {
+  // the events table once held an id for every sample of the ensemble (1e9 strings here)
+  TempDir tmp("dtraj-surf");
+  tmp.Write("deck.stl", kDeckStl);
+  const std::string surf = "[[surfaces]]\nname = \"deck\"\nmesh = \"deck.stl\"\nrole = \"rebound\"\n"
+                           "[surfaces.rebound]\nmodel = \"generic\"\ne = 0.7\nv_rest = 0.1\n"
+                           "[monte_carlo]\nsamples = 1000000000\nseed = 1\n";
+  const std::string path = tmp.Write("case.toml", BallCase(surf));
+  const Result r = Dtraj(tmp, "run " + Quote(path) + " --sample 7 --no-history --out " + Quote(tmp / "out"));
+  INFO("stdout: " << r.out << "\nstderr: " << r.err);
+  REQUIRE(r.status == 0);
+  const std::vector<std::string> events = Lines(ReadText(tmp / "out/events_sample_7.csv"));
+  REQUIRE(events.size() > 10);
+  for (std::size_t i = 1; i < events.size(); ++i) CHECK(events[i].rfind("7,sample_7,", 0) == 0);
+}
+
 TEST_CASE("app run: a steel ball on a steel deck rebounds with Thornton's e(V) of its materials") {
   TempDir tmp("dtraj-surf");
   tmp.Write("deck.stl", kDeckStl);
