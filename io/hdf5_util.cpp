@@ -175,7 +175,11 @@ bool File::Exists(const std::string& obj_path) const {
     const std::string part = obj_path.substr(pos, next - pos);
     if (!part.empty()) {
       prefix = JoinPath(prefix, part);
-      if (H5Lexists(file_.get(), prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+      const htri_t exists = H5Lexists(file_.get(), prefix.c_str(), H5P_DEFAULT);
+      // an error is not absence: a damaged group (or a buffer sized from a
+      // damaged header that cannot be allocated) must not read as "missing"
+      if (exists < 0) Fail("cannot look up " + prefix + " (a damaged group?): " + ErrorStackText());
+      if (exists == 0) return false;
     }
     pos = next + 1;
   }

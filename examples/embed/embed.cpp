@@ -1,6 +1,7 @@
-// Embedding dtraj in a C++ program: a Monte Carlo ensemble built in code (no
-// input files), flown with RunScenario, its samples streamed to a sink. 200 spheres (10 cm, 0.5 kg) are released 12 m up in a 4 m/s
-// wind with dispersed position, vertical velocity, attitude, body rates and
+// Embedding dtraj in a C++ program: a Monte Carlo ensemble built in code as a
+// Scenario (no input files), checked by BuildModel, flown with RunScenario,
+// its samples streamed to a sink. 200 spheres (10 cm, 0.5 kg) are released
+// 12 m up in a 4 m/s wind with dispersed position, vertical velocity, attitude, body rates and
 // inertia; an 8 m x 8 m plate 3 m above the ground rebounds them (e = 0.6).
 // case.toml in this folder is the same scenario for the CLI (`dtraj run
 // case.toml` gives the same outcomes, bit for bit: tests/package checks it).
@@ -15,18 +16,16 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <limits>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "dtraj/geometry/facility.hpp"    // Facility: surfaces and what they do to debris
-#include "dtraj/io/case_reader.hpp"       // Case: the model, debris classes, releases, dispersions
-#include "dtraj/io/dispersions.hpp"       // CaseSampleSource: sample k of a Case, replayable alone
-#include "dtraj/kernel/aero_sphere.hpp"   // MakeSphereDatabase: an aero table from a drag curve
-#include "dtraj/kernel/euler.hpp"
-#include "dtraj/run/run_scenario.hpp"     // RunScenario: the ensemble in batches to a SampleSink
+#include "dtraj/geometry/facility.hpp"     // Facility: surfaces and what they do to debris
+#include "dtraj/kernel/aero_sphere.hpp"    // MakeSphereDatabase: an aero table from a drag curve
+#include "dtraj/model/sample_source.hpp"   // CaseSampleSource: sample k of a model, replayable alone
+#include "dtraj/model/scenario.hpp"        // Scenario, BuildModel: the run's input, checked
+#include "dtraj/run/run_scenario.hpp"      // RunScenario: the ensemble in batches to a SampleSink
 #include "dtraj/version.hpp"
 
 namespace {
@@ -49,56 +48,46 @@ Distribution Uniform(double min, double max) {
   return d;
 }
 
-// The scenario. Everything is SI; the Case must outlive the sample source and
-// owns the facility that model.env.surfaces points at.
-Case MakeScenario() {
-  Case c;
-  c.name = "embed";
-  SimulationModel& m = c.model;
+// The scenario, filled in code (SI units throughout); BuildModel checks it
+// and applies the documented defaults, as the case reader does for case.toml.
+Scenario MakeScenario() {
+  Scenario s;
+  s.name = "embed";
 
   // Aero: a sphere with CD = 0.47 on S = pi (5 cm)^2, L = 0.1 m, nodes every 30 deg.
-  c.databases.push_back(MakeSphereDatabase({0.0}, {0.47}, 0.007853981633974483, 0.1, 30.0, 30.0, "embed example"));
-  const int aero_id = m.tables.Add(c.databases.back());
+  s.databases.push_back(MakeSphereDatabase({0.0}, {0.47}, 0.007853981633974483, 0.1, 30.0, 30.0, "embed example"));
 
-  // Environment: US 1976 atmosphere, constant wind, flat Earth with standard gravity.
-  m.env.atmosphere = AtmosphereKind::kUs76;
-  m.env.wind.kind = WindKind::kConstant;
-  m.env.wind.v_ref_W = {4.0, 1.0, 0.0};
+  // Environment: US 1976 atmosphere, a constant wind, flat Earth with standard gravity (the default).
+  s.env.atmosphere = AtmosphereKind::kUs76;
+  s.env.wind.kind = WindKind::kConstant;
+  s.env.wind.v_ref_W = {4.0, 1.0, 0.0};
 
-  // RK4 with a fixed 5 ms step, 10 s at most, ground at z = 0 (the defaults).
-  m.integrator.method = Method::kRk4;
-  m.integrator.dt_s = 0.005;
-  m.end.t_max_s = 10.0;
-  m.dynamics.inertia_diagonal = true;  // every body's inertia tensor is diagonal (the fast path)
+  // RK4 with a fixed 5 ms step, 10 s at most, ground at z = 0 (the default).
+  s.integrator.method = Method::kRk4;
+  s.integrator.dt_s = 0.005;
+  s.end.t_max_s = 10.0;
 
-  // The debris class.
-  DebrisSpec d;
-  d.name = "debris";
-  d.aero_id = aero_id;
-  d.mass_kg = 0.5;
-  d.I_B = {{5e-4, 0, 0, 0, 5e-4, 0, 0, 0, 5e-4}};
-  d.ref_area_m2 = c.databases.back().ref_area_m2;
-  d.ref_length_m = c.databases.back().ref_length_m;
-  d.ref_lengths_m = {d.ref_length_m, d.ref_length_m, d.ref_length_m};
-  d.cd_3dof = std::numeric_limits<double>::quiet_NaN();  // 3-DOF drag from the table
-  c.debris.push_back(d);
+  // The debris class: S and L default to the table's; the inertia is about the CM.
+  DebrisClass ball;
+  ball.name = "debris";
+  ball.aero = 0;  // s.databases[0]
+  ball.mass_kg = 0.5;
+  ball.I_B = {{5e-4, 0, 0, 0, 5e-4, 0, 0, 0, 5e-4}};
+  s.debris.push_back(ball);
 
   // The nominal release: 12 m up, moving at (2, 0, 3) m/s, level, pitching at 30 deg/s.
-  ReleaseSpec r;
+  Release r;
   r.id = "tower";
-  BodyState<double>& x = r.init.x0;
-  x.set_p_W({0.0, 0.0, 12.0});
-  x.set_v_W({2.0, 0.0, 3.0});
-  x.set_q_WB(Normalized(LevelFrameAt(m.env, x.p_W()) * QuatFromEuler321({0.0, 0.0, 0.0})));
-  x.set_w_B(kDegToRad * Vec3d{0.0, 30.0, 0.0});
-  // BodyParams holds the aero reference point seen from the CM (here the CM itself)
-  r.init.params = MakeBodyParams(d.mass_kg, d.I_B, d.ref_area_m2, d.ref_length_m, -d.cm_offset_B_m, aero_id, d.cd_3dof);
-  r.init.params.ref_lengths_B = d.ref_lengths_m;
-  c.releases.push_back(r);
+  r.debris = 0;
+  r.position_W = {0.0, 0.0, 12.0};
+  r.velocity = {2.0, 0.0, 3.0};
+  r.euler_deg = {0.0, 0.0, 0.0};  // psi, theta, phi from the level frame
+  r.rates_degps = {0.0, 30.0, 0.0};
+  s.releases.push_back(r);
 
   // Monte Carlo: 200 samples, each a pure function of (seed, sample number).
-  c.monte_carlo = {true, 200, 15};
-  DispersionSpec& dsp = c.dispersions;
+  s.monte_carlo = {true, 200, 15};
+  DispersionSpec& dsp = s.dispersions;
   dsp.position_m[0] = Normal(0.0, 2.0);
   dsp.position_m[1] = Normal(0.0, 2.0);
   dsp.velocity_mps[2] = Uniform(-1.0, 1.0);
@@ -119,9 +108,8 @@ Case MakeScenario() {
   SurfaceBehaviour bounce;
   bounce.role = SurfaceRole::kRebound;
   bounce.rebound = MakeGenericRebound(0.6);
-  c.facility = std::make_shared<Facility>(std::vector<TriangleMesh>{plate}, std::vector<SurfaceBehaviour>{bounce});
-  m.env.surfaces = c.facility.get();
-  return c;
+  s.facility = std::make_shared<Facility>(std::vector<TriangleMesh>{plate}, std::vector<SurfaceBehaviour>{bounce});
+  return s;
 }
 
 // Shortest text that reads back to exactly v (as the CLI writes its CSV files).
@@ -166,8 +154,9 @@ class Tally final : public SampleSink {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Case scenario = MakeScenario();
-  const CaseSampleSource samples(scenario);
+  // throws InputError naming the offending field ("debris[1].inertia: ...")
+  const Case model = BuildModel(MakeScenario());
+  const CaseSampleSource samples(model);  // sample k of the ensemble, replayable alone
 
   std::ofstream csv;
   if (argc == 3 && std::string(argv[1]) == "--csv") csv.open(argv[2]);
@@ -175,7 +164,7 @@ int main(int argc, char** argv) {
   RunScenarioOptions options;  // all cores; any thread count or batch size gives the same outcomes
   options.batch_samples = 64;
   options.sink = &tally;
-  const RunReport report = RunScenario(scenario, samples, options);
+  const RunReport report = RunScenario(model, samples, options);
 
   std::printf("dtraj %s %s: %zu of %zu samples flown in %.3f s\n", kVersionString, kGitDescribe, report.finished,
               report.end - report.begin, report.seconds);

@@ -55,6 +55,17 @@ TEST_CASE("fuzz regressions: a .vog whose cluster bytes declare 2^59 elements is
   CHECK(Has(e, "dataset /face_info/cluster_info cannot be read: 576460752303433005 elements of 1 bytes declared"));
 }
 
+// fuzz_vog (CI): a group's local heap declares 3 GiB of data. HDF5 sizes a
+// buffer from that field (libFuzzer stopped the 3 GiB malloc; a plain build's
+// succeeds lazily and the read past the end of the file fails); the lookup
+// error then read as "missing dataset". It is named as a damaged group now.
+TEST_CASE("fuzz regressions: a .vog whose group heap declares 3 GiB is refused as damaged, not as missing") {
+  const std::string e = ErrorOf([&] { ReadVog(kRegressions + "vog_local_heap_3GiB.vog"); });
+  CAPTURE(e);
+  CHECK(Has(e, "vog_local_heap_3GiB.vog: cannot look up /face_info/cluster_sizes (a damaged group?)"));
+  CHECK_FALSE(Has(e, "missing"));
+}
+
 // The same bound for a dataset that declares more elements than the file
 // stores: HDF5 would allocate for all of them (and return fill values).
 TEST_CASE("fuzz regressions: an HDF5 dataset declaring more values than it stores is refused") {
