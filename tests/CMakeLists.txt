@@ -80,6 +80,7 @@ set(DTRAJ_TESTS_ORACLE
   oracle/translation_test.cpp
 )
 set(DTRAJ_TESTS_RUN
+  run/run_folder_test.cpp
   run/run_scenario_test.cpp
 )
 set(DTRAJ_TESTS_APP
@@ -103,8 +104,6 @@ foreach(suite kernel geometry analysis model io aero oracle run app)
 endforeach()
 if(TARGET app_tests AND TARGET dtraj_cli)
   add_dependencies(app_tests dtraj_cli)
-  # the run's memory estimate is tested directly, beside its refusal through the CLI
-  target_sources(app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/run_memory.cpp)
 endif()
 # io and app tests read HDF5 back and write Loci fixtures through the C API
 find_package(HDF5 REQUIRED COMPONENTS C)

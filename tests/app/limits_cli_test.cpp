@@ -12,7 +12,7 @@
 #include <vector>
 #include <string>
 
-#include "app/run_memory.hpp"
+#include "run/run_memory.hpp"
 #include "io/aero_db_io.hpp"
 #include "io/case_reader.hpp"
 #include "io/csv_table.hpp"
@@ -70,7 +70,7 @@ TEST_CASE("app limits: an ensemble that cannot fit in memory is refused before a
 TEST_CASE("app limits: bytes per sample and the refusal's arithmetic") {
   const TempDir tmp("dtraj-limits");
   const Case c = ReadCase(tmp.Write("case.toml", DropCase("10")));
-  const cli::SampleBytes b = cli::BytesPerSample(c);
+  const SampleBytes b = BytesPerSample(c);
   // the summary is streamed to its files: what stays is the statistics' (and
   // impacts.vtp's) share; measured on this case (README, "Memory")
   CHECK(b.stations == 0);  // no envelope stations without [statistics] envelopes on a flat drop
@@ -78,14 +78,14 @@ TEST_CASE("app limits: bytes per sample and the refusal's arithmetic") {
   CHECK(b.total() < 600);
   const std::uint64_t memory = 1000000000;  // 1 GB: half of it holds this many samples
   const std::uint64_t fit = static_cast<std::uint64_t>(0.5 * 1e9 / static_cast<double>(b.total()));
-  CHECK_NOTHROW(cli::CheckEnsembleFits(c, fit, memory));
+  CHECK_NOTHROW(CheckEnsembleFits(c, fit, memory));
   try {
-    cli::CheckEnsembleFits(c, fit + 2, memory);
+    CheckEnsembleFits(c, fit + 2, memory);
     FAIL("expected a refusal");
   } catch (const std::runtime_error& e) {
     CHECK(Has(e.what(), "at most " + std::to_string(fit) + " samples fit in one run"));
   }
-  CHECK_NOTHROW(cli::CheckEnsembleFits(c, 1u << 30, 0));  // unknown memory: no check
+  CHECK_NOTHROW(CheckEnsembleFits(c, 1u << 30, 0));  // unknown memory: no check
 }
 
 TEST_CASE("app limits: an aero table declaring more values than its file holds ends in a located error") {

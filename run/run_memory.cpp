@@ -1,4 +1,4 @@
-#include "app/run_memory.hpp"
+#include "run/run_memory.hpp"
 
 #include <unistd.h>
 
@@ -13,7 +13,7 @@
 #include "io/vtk_writers.hpp"
 #include "kernel/ensemble.hpp"
 
-namespace dtraj::cli {
+namespace dtraj {
 namespace {
 
 // Values per point of impacts.vtp: x, y, z, sample, surface, kind, speed, energy.
@@ -73,4 +73,4 @@ void CheckEnsembleFits(const Case& c, std::uint64_t samples, std::uint64_t memor
                            std::to_string(fit) + " samples fit in one run");
 }
 
-}  // namespace dtraj::cli
+}  // namespace dtraj

@@ -11,10 +11,8 @@
 #include <string>
 
 namespace dtraj {
-struct Case;
-}
 
-namespace dtraj::cli {
+struct Case;
 
 // Bytes held per sample by a run of `c`, by what holds them (an estimate
 // from the types' sizes, checked against measured peaks in the tests).
@@ -43,4 +41,4 @@ std::uint64_t PhysicalMemoryBytes();
 // saying how many fit.
 void CheckEnsembleFits(const Case& c, std::uint64_t samples, std::uint64_t memory_bytes);
 
-}  // namespace dtraj::cli
+}  // namespace dtraj

@@ -1,0 +1,66 @@
+// `dtraj run` as a library function: a case's ensemble flown into an output
+// folder (summary and events streamed as samples finish, then the replayed
+// histories, the statistics and the ParaView files), or one sample replayed
+// alone. The CLI only parses its arguments, calls these and prints the
+// report; a program that wants the same folder calls them too (one that
+// wants no files uses RunScenario and its own sink, run/run_scenario.hpp).
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/statistics.hpp"
+#include "io/case_reader.hpp"
+#include "run/run_scenario.hpp"
+
+namespace dtraj {
+
+struct FolderRunOptions {
+  int threads = 0;                      // engine and replay threads (oneTBB); 0: all cores
+  bool history = true;                  // false: no trajectories/<id>.csv whatever the case asks
+  std::uint64_t memory_bytes = 0;       // > 0: refuse a run that cannot fit (run/run_memory.hpp)
+  std::atomic<bool>* cancel = nullptr;  // set to stop: what finished is written, histories are cut short
+  std::function<void(const RunProgress&)> progress;  // on the calling thread, throttled; may be empty
+};
+
+// What a folder run wrote and found. Paths are "" for files not written.
+struct FolderRunReport {
+  std::size_t samples = 0;              // in the ensemble
+  double seconds = 0;                   // wall time of the flight
+  bool cancelled = false;
+  std::uint64_t finished = 0;           // samples flown to their end
+  std::uint64_t contacts = 0;           // surface contacts (events rows)
+  std::uint64_t out_of_table = 0;       // samples that left the aero table's range
+  std::vector<std::uint64_t> by_status; // finished samples by end reason (index: LaneStatus)
+  std::size_t histories = 0;            // trajectories/<id>.csv written
+  std::size_t histories_wanted = 0;     // ... of these
+  std::optional<EnsembleStatistics> statistics;
+  std::string summary_csv, summary_h5, events_csv, events_h5;
+  std::string trajectories_dir, statistics_dir, paraview_dir;
+};
+
+// Flies every sample of `c` into `dir` (made if missing, locked against a
+// concurrent run while it is written; every file appears whole or not at
+// all). Throws before anything is written when the case cannot be run there.
+FolderRunReport RunIntoFolder(Case c, const std::string& dir, const FolderRunOptions& opt);
+
+// What the replay of one sample wrote.
+struct SampleRunReport {
+  std::size_t sample = 0;
+  std::string id;                       // its id (names its files)
+  std::string release, debris;
+  SampleOutcome outcome;                // the ensemble's outcome of it, bit for bit
+  std::string summary_csv, events_csv, history_csv;  // "" when not written
+};
+
+// Sample k of `c` alone: summary_<id>.csv (its row of the ensemble summary),
+// events_<id>.csv with surfaces, and with `history` trajectories/<id>.csv.
+// Throws std::out_of_range naming the ensemble's size for a k past its end.
+SampleRunReport RunSampleIntoFolder(const Case& c, std::size_t k, const std::string& dir, bool history);
+
+}  // namespace dtraj
