@@ -9,6 +9,7 @@
 
 #include "io/aero_db_io.hpp"
 #include "io/case_parser.hpp"
+#include "io/case_reader.hpp"
 #include "io/csv_table.hpp"
 
 namespace dtraj::case_io {
@@ -46,14 +47,23 @@ void CaseParser::ReadOneDebris(const Section& s, const std::string& default_name
 
   // the aero database, loaded once per distinct file
   s.Require("aero");
-  d.aero_path = ExistingFile(s, "aero", *s.String("aero"));
-  std::error_code ec;
-  const std::string canon = std::filesystem::weakly_canonical(d.aero_path, ec).string();
-  const std::string key = ec ? d.aero_path : canon;
+  const std::string aero_name = *s.String("aero");
+  const auto held = inputs_ ? inputs_->aero.find(aero_name) : std::map<std::string, AeroDatabase>::const_iterator{};
+  const bool in_memory = inputs_ && held != inputs_->aero.end();
+  std::string key;
+  if (in_memory) {
+    d.aero_path = aero_name;  // reported only
+    key = "\n" + aero_name;  // apart from every path
+  } else {
+    d.aero_path = ExistingFile(s, "aero", aero_name);
+    std::error_code ec;
+    const std::string canon = std::filesystem::weakly_canonical(d.aero_path, ec).string();
+    key = ec ? d.aero_path : canon;
+  }
   if (auto it = aero_ids_.find(key); it != aero_ids_.end()) {
     d.aero = it->second;
   } else {
-    sc_.databases.push_back(ReadAeroDatabase(d.aero_path));
+    sc_.databases.push_back(in_memory ? held->second : ReadAeroDatabase(d.aero_path));
     d.aero = static_cast<int>(sc_.databases.size()) - 1;
     aero_ids_.emplace(key, d.aero);
   }

@@ -5,8 +5,11 @@
 #include <array>
 #include <filesystem>
 #include <limits>
+#include <map>
+#include <memory>
 
 #include "io/case_parser.hpp"
+#include "io/case_reader.hpp"
 #include "io/facility_loader.hpp"
 
 namespace dtraj::case_io {
@@ -32,7 +35,14 @@ void CaseParser::ReadSurfaces(const Section& top, const toml::table& root) {
     if (sources != 1) s.FailTable("expected exactly one of mesh, grid_boundary, grid_wall");
     if (s.Has("mesh")) {
       spec.source = SurfaceSource::kMeshFile;
-      spec.mesh = ExistingFile(s, "mesh", *s.String("mesh"));
+      const std::string mesh_name = *s.String("mesh");
+      const auto held = inputs_ ? inputs_->meshes.find(mesh_name) : std::map<std::string, TriangleMesh>::const_iterator{};
+      if (inputs_ && held != inputs_->meshes.end()) {
+        spec.mesh = mesh_name;  // reported only
+        spec.mesh_data = std::make_shared<const TriangleMesh>(held->second);
+      } else {
+        spec.mesh = ExistingFile(s, "mesh", mesh_name);
+      }
       // mesh units -> the case's length unit -> m
       spec.scale = u_.length * s.Positive("scale", 1.0);
       spec.rotate_deg = s.Vector3("rotate_deg", "[yaw, pitch, roll] (deg)").value_or(Vec3d{0, 0, 0});

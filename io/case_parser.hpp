@@ -22,6 +22,10 @@
 #include "io/units.hpp"
 #include "model/scenario.hpp"
 
+namespace dtraj {
+struct ScenarioInputs;  // io/case_reader.hpp
+}
+
 namespace dtraj::case_io {
 
 // Per-release values of [initial]: the one release it defines, or the
@@ -39,7 +43,7 @@ struct InitialDefaults {
 
 class CaseParser {
  public:
-  CaseParser(const std::string& path, std::string_view text);
+  CaseParser(const std::string& path, std::string_view text, const ScenarioInputs* inputs);
 
   Scenario Run(const toml::table& root);
 
@@ -102,7 +106,8 @@ class CaseParser {
   std::filesystem::path dir_;
   Scenario sc_;
   Units u_;  // the case's units (ReadUnits); SI factors of 1 by default
-  std::map<std::string, int> aero_ids_;  // canonical aero path -> database index
+  const ScenarioInputs* inputs_;         // in-memory tables and meshes by name, or null
+  std::map<std::string, int> aero_ids_;  // canonical aero path (or in-memory name) -> database index
 };
 
 }  // namespace dtraj::case_io

@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 namespace case_io {
 
-CaseParser::CaseParser(const std::string& path, std::string_view text) : src_(path, text), file_(src_.path) {
+CaseParser::CaseParser(const std::string& path, std::string_view text, const ScenarioInputs* inputs)
+    : src_(path, text), file_(src_.path), inputs_(inputs) {
   dir_ = fs::path(path).parent_path();
   sc_.path = path;
 }
@@ -183,7 +184,7 @@ const char* MethodName(Method m) {
   return "unknown";
 }
 
-Scenario ParseScenario(std::string_view toml_text, const std::string& path) {
+Scenario ParseScenario(std::string_view toml_text, const std::string& path, const ScenarioInputs* inputs) {
   toml::table root;
   try {
     root = toml::parse(toml_text, path);
@@ -191,7 +192,7 @@ Scenario ParseScenario(std::string_view toml_text, const std::string& path) {
     throw InputError(FileLoc{path, static_cast<int>(e.source().begin.line)},
                      "invalid TOML: " + std::string(e.description()));
   }
-  return case_io::CaseParser(path, toml_text).Run(root);
+  return case_io::CaseParser(path, toml_text, inputs).Run(root);
 }
 
 Scenario ReadScenario(const std::string& path) {
@@ -200,7 +201,9 @@ Scenario ReadScenario(const std::string& path) {
   return ParseScenario(ReadInputFile(path), path);
 }
 
-Case ParseCase(std::string_view toml_text, const std::string& path) { return BuildModel(ParseScenario(toml_text, path)); }
+Case ParseCase(std::string_view toml_text, const std::string& path, const ScenarioInputs* inputs) {
+  return BuildModel(ParseScenario(toml_text, path, inputs));
+}
 
 Case ReadCase(const std::string& path) { return BuildModel(ReadScenario(path)); }
 

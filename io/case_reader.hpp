@@ -7,6 +7,7 @@
 // it names, and builds the model (Case, model/model.hpp) with BuildModel.
 #pragma once
 
+#include <map>
 #include <string>
 #include <string_view>
 
@@ -19,6 +20,15 @@
 
 namespace dtraj {
 
+// Aero tables and surface meshes a program already holds in memory, by
+// name: a case text's `aero = "NAME"` or `mesh = "NAME"` takes the one of
+// that name instead of reading a file (the Python package builds scenarios
+// this way). A name that is not here is a path, as in a case file.
+struct ScenarioInputs {
+  std::map<std::string, AeroDatabase> aero;
+  std::map<std::string, TriangleMesh> meshes;  // in mesh units: scale, rotate_deg, translate apply
+};
+
 // Reads and validates a case file and everything it refers to (aero
 // databases, release and wind CSV files). Throws InputError naming the file,
 // the line and what was expected; nothing is written anywhere.
@@ -26,13 +36,13 @@ Case ReadCase(const std::string& path);
 
 // Same, from TOML text in memory; `path` names the file in messages, and
 // relative paths inside resolve against its folder.
-Case ParseCase(std::string_view toml_text, const std::string& path);
+Case ParseCase(std::string_view toml_text, const std::string& path, const ScenarioInputs* inputs = nullptr);
 
 // The Scenario of a case file (every file it names loaded, origins recorded
 // for messages), before BuildModel: ReadCase(path) = BuildModel(ReadScenario(path)).
 // A program may adjust it before building the model.
 Scenario ReadScenario(const std::string& path);
-Scenario ParseScenario(std::string_view toml_text, const std::string& path);
+Scenario ParseScenario(std::string_view toml_text, const std::string& path, const ScenarioInputs* inputs = nullptr);
 
 // Names of the enum choices as they appear in case files.
 const char* MethodName(Method m);

@@ -51,7 +51,7 @@ TriangleMesh GridSurface(const SurfaceSpec& s, const FieldSpec* field) {
 }
 
 TriangleMesh MeshSurface(const SurfaceSpec& s, std::vector<std::string>* warnings) {
-  TriangleMesh m = ReadMesh(s.mesh, warnings);
+  TriangleMesh m = s.mesh_data ? *s.mesh_data : ReadMesh(s.mesh, warnings);
   m.name = s.name;
   const Quatd q = QuatFromEuler321({s.rotate_deg.x * kDegToRad, s.rotate_deg.y * kDegToRad, s.rotate_deg.z * kDegToRad});
   const Mat3d R = ToMatrix(q);

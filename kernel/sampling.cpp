@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace dtraj {
 
@@ -89,6 +90,56 @@ std::size_t DiscreteIndex(const std::vector<double>& cumulative, double u) {
     while (i > 0 && cumulative[i - 1] == cumulative[i]) --i;
   }
   return i;
+}
+
+Distribution Distribution::Fixed(double value) {
+  Distribution d;
+  d.value = value;
+  return d;
+}
+
+Distribution Distribution::Uniform(double min, double max) {
+  Distribution d;
+  d.kind = DistKind::kUniform;
+  d.min = min;
+  d.max = max;
+  return d;
+}
+
+Distribution Distribution::Normal(double mean, double sd) {
+  Distribution d;
+  d.kind = DistKind::kNormal;
+  d.mean = mean;
+  d.sd = sd;
+  return d;
+}
+
+Distribution Distribution::TruncatedNormal(double mean, double sd, double min, double max) {
+  Distribution d = Normal(mean, sd);
+  d.kind = DistKind::kTruncatedNormal;
+  d.min = min;
+  d.max = max;
+  return d;
+}
+
+Distribution Distribution::Lognormal(double mu, double sigma) {
+  Distribution d;
+  d.kind = DistKind::kLognormal;
+  d.mu = mu;
+  d.sigma = sigma;
+  return d;
+}
+
+Distribution Distribution::Discrete(std::vector<double> values, const std::vector<double>& weights) {
+  Distribution d;
+  d.kind = DistKind::kDiscrete;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    sum += weights.empty() ? 1.0 : i < weights.size() ? weights[i] : 0.0;
+    d.cumulative.push_back(sum);
+  }
+  d.values = std::move(values);
+  return d;
 }
 
 double Distribution::Sample(SampleRng* rng) const {

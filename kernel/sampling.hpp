@@ -33,6 +33,16 @@ struct Distribution {
   // truncated_normal 1 (inverse distribution function), lognormal 2,
   // discrete 1. Deterministic and of bounded work for any valid parameters.
   double Sample(SampleRng* rng) const;
+
+  // Each kind, as a program fills a scenario in code (BuildModel checks the
+  // parameters as the case reader does).
+  static Distribution Fixed(double value);
+  static Distribution Uniform(double min, double max);
+  static Distribution Normal(double mean, double sd);
+  static Distribution TruncatedNormal(double mean, double sd, double min, double max);
+  static Distribution Lognormal(double mu, double sigma);  // of ln X
+  // `weights` (one per value, >= 0; empty: equal) become the running sums
+  static Distribution Discrete(std::vector<double> values, const std::vector<double>& weights = {});
 };
 
 // The distribution of unit * X for X drawn from `d` (unit > 0): how an offset

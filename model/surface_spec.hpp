@@ -4,6 +4,7 @@
 // (geometry/facility.hpp) from a list of these.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "geometry/facility.hpp"
@@ -17,7 +18,8 @@ struct SurfaceSpec {
   std::string name;
   FileLoc where;                          // the [[surfaces]] table, for messages
   SurfaceSource source = SurfaceSource::kMeshFile;
-  std::string mesh;                       // kMeshFile: the STL/OBJ file (resolved)
+  std::string mesh;                       // kMeshFile: the STL/OBJ file (resolved), or a name for mesh_data
+  std::shared_ptr<const TriangleMesh> mesh_data;  // kMeshFile: the mesh itself instead of the file (in mesh units)
   std::string boundary;                   // kLociBoundary: the boundary's name in the .vog
   int block = 0;                          // kPlot3dWall: 0-based block
   char axis = 'k';                        //   index direction of the plane

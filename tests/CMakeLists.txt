@@ -29,6 +29,7 @@ set(DTRAJ_TESTS_KERNEL
   kernel/euler_test.cpp
   kernel/lane_math_test.cpp
   kernel/random_test.cpp
+  kernel/sampling_test.cpp
   kernel/stepper_test.cpp
   kernel/track_test.cpp
 )

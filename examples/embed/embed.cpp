@@ -32,22 +32,6 @@ namespace {
 
 using namespace dtraj;
 
-Distribution Normal(double mean, double sd) {
-  Distribution d;
-  d.kind = DistKind::kNormal;
-  d.mean = mean;
-  d.sd = sd;
-  return d;
-}
-
-Distribution Uniform(double min, double max) {
-  Distribution d;
-  d.kind = DistKind::kUniform;
-  d.min = min;
-  d.max = max;
-  return d;
-}
-
 // The scenario, filled in code (SI units throughout); BuildModel checks it
 // and applies the documented defaults, as the case reader does for case.toml.
 Scenario MakeScenario() {
@@ -88,20 +72,14 @@ Scenario MakeScenario() {
   // Monte Carlo: 200 samples, each a pure function of (seed, sample number).
   s.monte_carlo = {true, 200, 15};
   DispersionSpec& dsp = s.dispersions;
-  dsp.position_m[0] = Normal(0.0, 2.0);
-  dsp.position_m[1] = Normal(0.0, 2.0);
-  dsp.velocity_mps[2] = Uniform(-1.0, 1.0);
+  dsp.position_m[0] = Distribution::Normal(0.0, 2.0);
+  dsp.position_m[1] = Distribution::Normal(0.0, 2.0);
+  dsp.velocity_mps[2] = Distribution::Uniform(-1.0, 1.0);
   dsp.attitude = AttitudeDispersion::kUniform;
-  Distribution rate;  // |w_B| [deg/s], truncated normal
-  rate.kind = DistKind::kTruncatedNormal;
-  rate.mean = 90.0;
-  rate.sd = 45.0;
-  rate.min = 0.0;
-  rate.max = 360.0;
-  dsp.rate_magnitude_degps = rate;
+  dsp.rate_magnitude_degps = Distribution::TruncatedNormal(90.0, 45.0, 0.0, 360.0);  // |w_B| [deg/s]
   dsp.rate_direction_given = true;
   dsp.rate_direction = RateDirection::kUniform;
-  dsp.inertia_scale = Uniform(0.9, 1.1);
+  dsp.inertia_scale = Distribution::Uniform(0.9, 1.1);
 
   // The facility: one square plate, two triangles counter-clockwise seen from above.
   TriangleMesh plate{"plate", {{-1, -4, 3}, {7, -4, 3}, {7, 4, 3}, {-1, 4, 3}}, {{{0, 1, 2}}, {{0, 2, 3}}}};

@@ -2,6 +2,7 @@
 
     import dtraj
     case = dtraj.load_case("examples/pad/case.toml")   # or dtraj.parse_case(toml_text, path)
+    case = dtraj.scenario({"debris": {...}, ...})       # or built in Python (dtraj.scenario's doc)
     case.samples = 2000                                # the [monte_carlo] ensemble size
     result = dtraj.run(case, threads=2, progress=print)
     result.summary.to_pandas()                         # summary.csv's columns
@@ -28,8 +29,10 @@ import warnings
 import numpy as np
 
 from . import _dtraj
+from .scenario import AeroTable, Mesh, mesh, parse_aero, read_aero, scenario_text, sphere_aero, write_scenario
 
-__all__ = ["Case", "InputError", "Progress", "Result", "Table", "load_case", "parse_case", "run"]
+__all__ = ["AeroTable", "Case", "InputError", "Mesh", "Progress", "Result", "Table", "load_case", "mesh",
+           "parse_aero", "parse_case", "read_aero", "run", "scenario", "scenario_text", "sphere_aero", "write_scenario"]
 
 # A bad input file: a ValueError with `file`, `line` (0: the file as a whole)
 # and `message` (str(e) is "FILE:LINE: message", as the CLI prints it).
@@ -146,6 +149,18 @@ def parse_case(text, path="case.toml"):
     """A case from TOML text: `path` names it in messages, and relative paths
     inside the text resolve against its folder."""
     return Case(_dtraj.parse_case(text, str(path)))
+
+
+def scenario(tables, path="scenario.toml"):
+    """A case built in Python: `tables` are the case file's sections as dicts
+    (docs/case_format.md), with AeroTable and Mesh objects where files would
+    be named (see dtraj.scenario_text and the dtraj.scenario module's doc).
+    Validated as a case file is; an InputError names `path` and the line of
+    scenario_text(tables) with the offending key. Relative paths in it
+    (a CFD field, a release CSV) resolve against the folder of `path`."""
+    from .scenario import scenario_native
+
+    return Case(scenario_native(tables, path))
 
 
 class Result:

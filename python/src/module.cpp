@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <memory>
@@ -14,9 +15,13 @@
 #include <utility>
 #include <vector>
 
+#include <sstream>
+
+#include "io/aero_db_io.hpp"
 #include "io/case_reader.hpp"
 #include "io/column_table.hpp"
 #include "io/statistics_writers.hpp"
+#include "kernel/aero_sphere.hpp"
 #include "session.hpp"
 
 namespace py = pybind11;
@@ -110,10 +115,49 @@ PYBIND11_MODULE(_dtraj, m) {
         return v;
       });
 
+  // what a scenario built in Python holds in memory: aero tables and meshes
+  py::class_<AeroDatabase>(m, "AeroTable")
+      .def_readonly("ref_area_m2", &AeroDatabase::ref_area_m2)
+      .def_readonly("ref_length_m", &AeroDatabase::ref_length_m)
+      .def_readonly("provenance", &AeroDatabase::provenance)
+      .def("text", [](const AeroDatabase& db) {  // the .aero file's text
+        std::ostringstream os;
+        WriteAeroDatabase(db, os);
+        return os.str();
+      })
+      .def("describe", &DescribeAeroDatabase);
+  m.def("sphere_aero", &MakeSphereDatabase, py::arg("mach"), py::arg("cd"), py::arg("ref_area_m2"),
+        py::arg("ref_length_m"), py::arg("alpha_step_deg"), py::arg("beta_step_deg"), py::arg("provenance"));
+  m.def("parse_aero", &ParseAeroDatabase, py::arg("text"), py::arg("name"));
+  m.def("read_aero", &ReadAeroDatabase, py::arg("path"));
+  py::class_<TriangleMesh>(m, "Mesh")
+      .def(py::init([](std::string name, const std::vector<std::array<double, 3>>& vertices,
+                       const std::vector<std::array<std::int32_t, 3>>& triangles) {
+             TriangleMesh mesh{std::move(name), {}, triangles};
+             for (const auto& v : vertices) mesh.vertices.push_back({v[0], v[1], v[2]});
+             return mesh;
+           }),
+           py::arg("name"), py::arg("vertices"), py::arg("triangles"))
+      .def_readonly("name", &TriangleMesh::name)
+      .def_property_readonly("vertices",
+                             [](const TriangleMesh& mesh) {
+                               std::vector<std::array<double, 3>> v;
+                               for (const Vec3d& p : mesh.vertices) v.push_back({p.x, p.y, p.z});
+                               return v;
+                             })
+      .def_readonly("triangles", &TriangleMesh::triangles);
+  py::class_<ScenarioInputs>(m, "ScenarioInputs")
+      .def(py::init<>())
+      .def("add_aero", [](ScenarioInputs& in, const std::string& name, const AeroDatabase& db) { in.aero[name] = db; })
+      .def("add_mesh", [](ScenarioInputs& in, const std::string& name, const TriangleMesh& mesh) { in.meshes[name] = mesh; });
+
   m.def("read_case", &ReadCase, py::arg("path"), py::call_guard<py::gil_scoped_release>());
   m.def(
-      "parse_case", [](const std::string& text, const std::string& path) { return ParseCase(text, path); },
-      py::arg("text"), py::arg("path"), py::call_guard<py::gil_scoped_release>());
+      "parse_case",
+      [](const std::string& text, const std::string& path, const ScenarioInputs* inputs) {
+        return ParseCase(text, path, inputs);
+      },
+      py::arg("text"), py::arg("path"), py::arg("inputs") = nullptr, py::call_guard<py::gil_scoped_release>());
 
   py::class_<RunSession>(m, "RunSession")
       .def_property_readonly("begin", [](const RunSession& s) { return s.report().begin; })

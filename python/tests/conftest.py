@@ -56,6 +56,5 @@ def mc_case():
 
 @pytest.fixture
 def pad_case():
-    # per test: while a case with [[surfaces]] lives, its Embree device
-    # (rtcNewDevice "threads=1") caps oneTBB at one thread process-wide
+    # per test: a test may change it
     return dtraj.load_case(ROOT / "examples" / "pad" / "case.toml")

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "io/aero_db_io.hpp"
 #include "io/case_reader.hpp"
 #include "kernel/euler.hpp"
 #include "kernel/trajectory.hpp"
@@ -861,4 +862,42 @@ TEST_CASE("io case: Earth-model key errors") {
              {"debris.ref_length", "not both"});
 }
 
+}  // namespace dtraj::test
+
+namespace dtraj::test {
+namespace {
+
+// ScenarioInputs: tables and meshes held in memory, named where a case text
+// names files (what the Python package's dtraj.scenario passes).
+TEST_CASE("io case: aero tables and meshes in memory are taken by name; other names are paths") {
+  ScenarioInputs in;
+  in.aero["<ball>"] = ParseAeroDatabase(kAeroText, "block.aero");
+  in.meshes["<plate>"] = TriangleMesh{"plate", {{-5, -5, 1}, {5, -5, 1}, {5, 5, 1}, {-5, 5, 1}}, {{{0, 1, 2}}, {{0, 2, 3}}}};
+  const std::string text = std::string("[debris]\naero = \"<ball>\"\nmass = 2.0\ninertia = [0.01, 0.02, 0.025]\n") +
+                           kInitial + "[[surfaces]]\nname = \"deck\"\nmesh = \"<plate>\"\nscale = 2.0\n";
+  const Case c = ParseCase(text, "/nowhere/case.toml", &in);
+  REQUIRE(c.databases.size() == 1);
+  CHECK(c.databases[0].ref_length_m == 0.1);
+  CHECK(c.debris[0].aero_path == "<ball>");
+  REQUIRE(c.facility);
+  REQUIRE(c.surface_specs.size() == 1);
+  CHECK(c.surface_specs[0].mesh == "<plate>");
+  // scale applies to an in-memory mesh as to a file's: the plate spans +-10 m at z = 2 m
+  SurfaceHit hit;
+  REQUIRE(c.facility->FirstHit({9, 0, 5}, {9, 0, -5}, &hit));
+  CHECK(hit.p_W.z == doctest::Approx(2.0).epsilon(1e-12));
+  CHECK_FALSE(c.facility->FirstHit({11, 0, 5}, {11, 0, -5}, &hit));
+
+  // a name not held is a path, which must exist
+  std::string e;
+  try {
+    ParseCase(text, "/nowhere/case.toml", nullptr);
+  } catch (const InputError& err) {
+    e = err.what();
+  }
+  CHECK(e.find("/nowhere/case.toml:2:") != std::string::npos);
+  CHECK(e.find("<ball>") != std::string::npos);
+}
+
+}  // namespace
 }  // namespace dtraj::test

@@ -21,6 +21,7 @@
 #include "io/case_reader.hpp"
 #include "io/dispersions.hpp"
 #include "kernel/euler.hpp"
+#include "support/sample_statistics.hpp"
 #include "support/temp_dir.hpp"
 
 namespace dtraj::test {
@@ -114,66 +115,6 @@ void CheckError(const Fixture& f, const std::string& text, const std::string& at
 void CheckDispersionError(const Fixture& f, const std::string& lines, const std::vector<std::string>& parts) {
   CheckError(f, kBase + kMonteCarlo + "[dispersions]\n" + lines + "\n", lines.substr(0, lines.find('\n')), parts);
 }
-
-// --- statistics ------------------------------------------------------------------
-
-struct Moments {
-  double n = 0, mean = 0, var = 0, m4 = 0, min = INFINITY, max = -INFINITY;
-};
-Moments MomentsOf(const std::vector<double>& x) {
-  Moments m;
-  m.n = static_cast<double>(x.size());
-  for (double v : x) {
-    m.mean += v;
-    m.min = std::min(m.min, v);
-    m.max = std::max(m.max, v);
-  }
-  m.mean /= m.n;
-  for (double v : x) {
-    const double d = v - m.mean;
-    m.var += d * d;
-    m.m4 += d * d * d * d;
-  }
-  m.var /= m.n;
-  m.m4 /= m.n;
-  return m;
-}
-
-// sample mean and variance against the analytic ones, within 5 standard errors
-void CheckMoments(const std::vector<double>& x, double mean, double var) {
-  const Moments m = MomentsOf(x);
-  const double se_mean = std::sqrt(var / m.n);
-  const double se_var = std::sqrt(std::max(m.m4 - m.var * m.var, 0.0) / m.n);
-  CHECK_MESSAGE(std::fabs(m.mean - mean) < 5.0 * se_mean, "mean " << m.mean << " vs " << mean << " (SE " << se_mean << ")");
-  CHECK_MESSAGE(std::fabs(m.var - var) < 5.0 * se_var, "variance " << m.var << " vs " << var << " (SE " << se_var << ")");
-}
-
-// Kolmogorov-Smirnov distance of the sample from the distribution function F
-double KsDistance(std::vector<double> x, const std::function<double(double)>& F) {
-  std::sort(x.begin(), x.end());
-  const double n = static_cast<double>(x.size());
-  double d = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double f = F(x[i]);
-    d = std::max({d, std::fabs(f - static_cast<double>(i) / n), std::fabs(f - static_cast<double>(i + 1) / n)});
-  }
-  return d;
-}
-double KsLimit(std::size_t n) { return 1.95 / std::sqrt(static_cast<double>(n)); }
-
-// n draws, one from each of samples 0 .. n-1 (stream 3)
-std::vector<double> Draws(const Distribution& d, int n, std::uint64_t seed = 99) {
-  std::vector<double> x;
-  x.reserve(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    SampleRng rng(seed, static_cast<std::uint64_t>(k), 3);
-    x.push_back(d.Sample(&rng));
-  }
-  return x;
-}
-
-double Phi(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
-double phi(double x) { return std::exp(-0.5 * x * x) / std::sqrt(2.0 * kPi); }
 
 // the distribution parsed from `position = { x = DIST }`
 Distribution Parsed(const Fixture& f, const std::string& dist) {
@@ -478,134 +419,21 @@ TEST_CASE("io dispersions: validation errors name the file, the line and the key
 
 // --- the distributions ----------------------------------------------------------------
 
-TEST_CASE("io dispersions: each distribution's moments and bounds match the analytic ones") {
+// The case file's ways of giving a distribution (the draws themselves:
+// tests/kernel/sampling_test.cpp).
+TEST_CASE("io dispersions: a lognormal as median and gsd, a discrete without weights") {
   Fixture f;
-  const int n = 200000;
-  SUBCASE("fixed") {
-    const std::vector<double> x = Draws(Parsed(f, "{ dist = \"fixed\", value = -2.5 }"), 1000);
-    CHECK(std::all_of(x.begin(), x.end(), [](double v) { return v == -2.5; }));
-  }
-  SUBCASE("uniform") {
-    const std::vector<double> x = Draws(Parsed(f, "{ dist = \"uniform\", min = 2, max = 5 }"), n);
-    CheckMoments(x, 3.5, 9.0 / 12.0);
-    const Moments m = MomentsOf(x);
-    CHECK(m.min >= 2.0);
-    CHECK(m.max < 5.0);
-    CHECK(KsDistance(x, [](double v) { return (v - 2.0) / 3.0; }) < KsLimit(x.size()));
-  }
-  SUBCASE("normal") {
-    const std::vector<double> x = Draws(Parsed(f, "{ dist = \"normal\", mean = 1.5, sd = 0.3 }"), n);
-    CheckMoments(x, 1.5, 0.09);
-    CHECK(KsDistance(x, [](double v) { return Phi((v - 1.5) / 0.3); }) < KsLimit(x.size()));
-  }
-  SUBCASE("truncated_normal") {
-    struct TN {
-      double mean, sd, min, max;
-    };
-    // straddling the mean, in the upper tail, in the lower tail, narrow, one-sided wide
-    for (const TN& t : {TN{0, 1, -1, 2}, TN{0, 1, 2.5, 4}, TN{10, 2, -100, 4}, TN{3, 0.5, 2.99999, 3.00002},
-                        TN{-1, 2, -1, 1e6}, TN{5, 1, 5 - 6, 5 - 5.5}}) {
-      CAPTURE(t.mean);
-      CAPTURE(t.min);
-      CAPTURE(t.max);
-      const std::string text = "{ dist = \"truncated_normal\", mean = " + std::to_string(t.mean) + ", sd = " +
-                               std::to_string(t.sd) + ", min = " + std::to_string(t.min) + ", max = " +
-                               std::to_string(t.max) + " }";
-      const Distribution d = Parsed(f, text);
-      const std::vector<double> x = Draws(d, n);
-      const double a = (d.min - d.mean) / d.sd, b = (d.max - d.mean) / d.sd;
-      const double Z = Phi(b) - Phi(a);
-      const double r = (phi(a) - phi(b)) / Z;
-      const double mean = d.mean + d.sd * r;
-      const double var = d.sd * d.sd * (1.0 + (a * phi(a) - b * phi(b)) / Z - r * r);
-      CheckMoments(x, mean, var);
-      const Moments m = MomentsOf(x);
-      CHECK(m.min >= d.min);
-      CHECK(m.max <= d.max);
-      CHECK(KsDistance(x, [&](double v) { return (Phi((v - d.mean) / d.sd) - Phi(a)) / Z; }) < KsLimit(x.size()));
-    }
-    // an interval of 1e-7 sd: the density is flat to 1e-12 across it, so the draws are uniform
-    const Distribution d = Parsed(f, "{ dist = \"truncated_normal\", mean = 0, sd = 1e7, min = 20, max = 21 }");
-    const std::vector<double> x = Draws(d, n);
-    CheckMoments(x, 20.5, 1.0 / 12.0);
-    CHECK(MomentsOf(x).min >= 20.0);
-    CHECK(MomentsOf(x).max <= 21.0);
-    CHECK(KsDistance(x, [](double v) { return v - 20.0; }) < KsLimit(x.size()));
-  }
-  SUBCASE("truncated_normal far in the tails stays in bounds, in bounded work") {
-    // asymptotic tail beyond 30 sd: E[X | X > t] = t + 1/t - 2/t^3 + ..., and the
-    // sampler's y exp(-y^2/2) shape differs from it by about 1/t^3
-    for (double t : {31.0, 40.0, 1e3}) {
-      CAPTURE(t);
-      Distribution d;
-      d.kind = DistKind::kTruncatedNormal;
-      d.mean = 0.0;
-      d.sd = 1.0;
-      d.min = t;
-      d.max = t + 1.0;
-      const std::vector<double> x = Draws(d, 20000);
-      const Moments m = MomentsOf(x);
-      CHECK(m.min >= t);
-      CHECK(m.max <= t + 1.0);
-      const double se = (1.0 / t) / std::sqrt(20000.0);
-      CHECK(std::fabs(m.mean - (t + 1.0 / t - 2.0 / (t * t * t))) < 5.0 * se + 1.0 / (t * t * t));
-      // mirrored into the lower tail
-      d.min = -t - 1.0;
-      d.max = -t;
-      const Moments l = MomentsOf(Draws(d, 20000));
-      CHECK(l.min >= -t - 1.0);
-      CHECK(l.max <= -t);
-      CHECK(std::fabs(l.mean + (t + 1.0 / t - 2.0 / (t * t * t))) < 5.0 * se + 1.0 / (t * t * t));
-    }
-    // the transform is monotone in u and maps [0, 1) onto [a, b] for any valid bounds
-    for (const auto& [a, b] : std::vector<std::pair<double, double>>{
-             {-1, 1}, {0, 1e-300}, {-1e-12, 1e-12}, {5, 5.0000001}, {-3.0000002, -3}, {-1e9 - 1e-6, -1e9},
-             {2, 2}, {36, 39}, {-40, -37}, {-1e300, 1e300}, {1e10, 1e300}, {-1e300, -1e299}}) {
-      CAPTURE(a);
-      CAPTURE(b);
-      double prev = -INFINITY;
-      for (int i = 0; i <= 1000; ++i) {
-        const double u = i == 1000 ? 1.0 - 0x1.0p-53 : i / 1000.0;
-        const double x = TruncatedStandardNormal(a, b, u);
-        CHECK(x >= a);
-        CHECK(x <= b);
-        CHECK(x >= prev);
-        prev = x;
-      }
-    }
-  }
-  SUBCASE("lognormal, as mu and sigma or as median and gsd") {
-    const double mu = 0.2, sigma = 0.25;
-    const Distribution d = Parsed(f, "{ dist = \"lognormal\", mu = 0.2, sigma = 0.25 }");
-    const std::vector<double> x = Draws(d, n);
-    CheckMoments(x, std::exp(mu + 0.5 * sigma * sigma), (std::exp(sigma * sigma) - 1.0) * std::exp(2 * mu + sigma * sigma));
-    CHECK(MomentsOf(x).min > 0.0);
-    const Distribution g = Parsed(f, "{ dist = \"lognormal\", median = 1.2214027581601699, gsd = 1.2840254166877414 }");
-    CHECK(g.mu == doctest::Approx(mu).epsilon(1e-15));
-    CHECK(g.sigma == doctest::Approx(sigma).epsilon(1e-15));
-    const std::vector<double> y = Draws(g, 100);
-    for (std::size_t i = 0; i < y.size(); ++i) CHECK(y[i] == doctest::Approx(x[i]).epsilon(1e-14));
-  }
-  SUBCASE("discrete") {
-    const Distribution d = Parsed(f, "{ dist = \"discrete\", values = [1, 2, 5, 7], weights = [0.1, 0, 0.6, 0.3] }");
-    const std::vector<double> x = Draws(d, n);
-    const double p[4] = {0.1, 0.0, 0.6, 0.3}, v[4] = {1, 2, 5, 7};
-    double mean = 0, m2 = 0;
-    for (int i = 0; i < 4; ++i) {
-      mean += p[i] * v[i];
-      m2 += p[i] * v[i] * v[i];
-      const double freq = static_cast<double>(std::count(x.begin(), x.end(), v[i])) / n;
-      CHECK(std::fabs(freq - p[i]) <= 5.0 * std::sqrt(p[i] * (1 - p[i]) / n));  // exact 0 for weight 0
-    }
-    CheckMoments(x, mean, m2 - mean * mean);
-    // equal weights when they are left out
-    const Distribution e = Parsed(f, "{ dist = \"discrete\", values = [-1, 1] }");
-    CheckMoments(Draws(e, n), 0.0, 1.0);
-    // u just below 1 picks the last value of nonzero weight
-    CHECK(DiscreteIndex({1.0, 1.0, 2.0, 2.0}, 1.0 - 0x1.0p-53) == 2);
-    CHECK(DiscreteIndex({1.0, 1.0, 2.0, 2.0}, 0.0) == 0);
-    CHECK(DiscreteIndex({0.0, 1.0}, 0.0) == 1);
-  }
+  const Distribution g = Parsed(f, "{ dist = \"lognormal\", median = 1.2214027581601699, gsd = 1.2840254166877414 }");
+  CHECK(g.kind == DistKind::kLognormal);
+  CHECK(g.mu == doctest::Approx(0.2).epsilon(1e-15));
+  CHECK(g.sigma == doctest::Approx(0.25).epsilon(1e-15));
+  const Distribution e = Parsed(f, "{ dist = \"discrete\", values = [-1, 1] }");
+  CHECK(e.values == std::vector<double>{-1, 1});
+  CHECK(e.cumulative == std::vector<double>{1, 2});  // equal weights
+  const Distribution w = Parsed(f, "{ dist = \"discrete\", values = [1, 2, 5, 7], weights = [0.1, 0, 0.6, 0.3] }");
+  REQUIRE(w.cumulative.size() == 4);
+  CHECK(w.cumulative[1] == w.cumulative[0]);  // a zero weight adds nothing
+  CHECK(w.cumulative[3] == doctest::Approx(1.0).epsilon(1e-15));
 }
 
 // --- attitudes, rates, bodies ------------------------------------------------------------

@@ -29,10 +29,7 @@ dtraj::Case MakeDropCase() {
   s.integrator.method = Method::kDormandPrince54;  // tolerances default to 1e-6
   s.end.t_max_s = 10;
   s.monte_carlo = {true, 1000, 42};  // enabled, samples, seed
-  Distribution dz;                   // a height offset, normal with sd 1 m
-  dz.kind = DistKind::kNormal;
-  dz.sd = 1.0;
-  s.dispersions.position_m[2] = dz;
+  s.dispersions.position_m[2] = Distribution::Normal(0.0, 1.0);  // a height offset [m]
   return BuildModel(s);  // throws InputError naming the field, e.g. "debris[1].inertia: ..."
 }
 
