@@ -30,7 +30,7 @@ endforeach()
 
 set(DTRAJ_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/dtraj)
 # NO_EXTRAS: no link-time optimisation (the engine is in the static libraries) nor stripping
-pybind11_add_module(_dtraj NO_EXTRAS src/module.cpp src/session.cpp)
+pybind11_add_module(_dtraj NO_EXTRAS src/module.cpp)
 target_link_libraries(_dtraj PRIVATE dtraj::run dtraj::io dtraj_warnings)
 target_include_directories(_dtraj PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set_target_properties(_dtraj PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${DTRAJ_PYTHON_DIR})

@@ -2,11 +2,12 @@
 # progress, cancellation), replays with histories, the statistics of a run,
 # its memory estimate and `dtraj run`'s folder of results; what the CLI and
 # every embedding call.
-add_library(dtraj_run run_scenario.cpp replay.cpp run_outputs.cpp statistics.cpp run_memory.cpp run_folder.cpp)
+add_library(dtraj_run run_scenario.cpp replay.cpp run_outputs.cpp statistics.cpp run_memory.cpp run_folder.cpp in_memory_run.cpp)
 add_library(dtraj::run ALIAS dtraj_run)
 target_link_libraries(dtraj_run PUBLIC dtraj::io dtraj::kernel dtraj::analysis PRIVATE TBB::tbb dtraj_warnings)
 
 dtraj_install_headers(run
+  in_memory_run.hpp
   replay.hpp
   run_folder.hpp
   run_memory.hpp

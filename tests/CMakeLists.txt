@@ -81,6 +81,7 @@ set(DTRAJ_TESTS_ORACLE
   oracle/translation_test.cpp
 )
 set(DTRAJ_TESTS_RUN
+  run/in_memory_run_test.cpp
   run/run_folder_test.cpp
   run/run_scenario_test.cpp
 )

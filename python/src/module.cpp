@@ -1,5 +1,5 @@
 // The extension module dtraj._dtraj: pybind11 bindings of the case reader,
-// RunSession (session.hpp) and the column tables. Type conversion only, so
+// InMemoryRun (run/in_memory_run.hpp) and the column tables. Type conversion only, so
 // that a port to nanobind is mechanical; the Python API and its documentation
 // are dtraj/__init__.py's.
 #include <pybind11/functional.h>
@@ -22,12 +22,24 @@
 #include "io/column_table.hpp"
 #include "io/statistics_writers.hpp"
 #include "kernel/aero_sphere.hpp"
-#include "session.hpp"
+#include "run/in_memory_run.hpp"
 
 namespace py = pybind11;
 
 namespace dtraj::python {
 namespace {
+
+// An InputError's message without its "FILE:LINE: " prefix.
+std::string InputErrorMessage(const InputError& e) {
+  std::string prefix = e.loc().file;
+  if (e.loc().line > 0) {  // appends only: GCC 12's false -Wrestrict on "..." + string&&
+    prefix += ':';
+    prefix += std::to_string(e.loc().line);
+  }
+  prefix += ": ";
+  const std::string what = e.what();
+  return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
+}
 
 // dtraj.InputError (a ValueError), made at import; raised with the file,
 // the line and the message as attributes.
@@ -54,7 +66,7 @@ py::list Columns(ColumnTable&& table) {
 
 // Statistics tables, or None without [statistics].
 template <class F>
-py::object StatisticsColumns(const RunSession& s, F table) {
+py::object StatisticsColumns(const InMemoryRun& s, F table) {
   if (!s.Statistics()) return py::none();
   return Columns(table(*s.Statistics()));
 }
@@ -159,22 +171,22 @@ PYBIND11_MODULE(_dtraj, m) {
       },
       py::arg("text"), py::arg("path"), py::arg("inputs") = nullptr, py::call_guard<py::gil_scoped_release>());
 
-  py::class_<RunSession>(m, "RunSession")
-      .def_property_readonly("begin", [](const RunSession& s) { return s.report().begin; })
-      .def_property_readonly("end", [](const RunSession& s) { return s.report().end; })
-      .def_property_readonly("finished", [](const RunSession& s) { return s.report().finished; })
-      .def_property_readonly("cancelled", [](const RunSession& s) { return s.report().cancelled; })
-      .def_property_readonly("seconds", [](const RunSession& s) { return s.report().seconds; })
-      .def_property_readonly("samples", &RunSession::samples)
-      .def_property_readonly("interrupted", &RunSession::interrupted)
-      .def("summary", [](const RunSession& s) { return Columns(s.Summary()); })
-      .def("events", [](const RunSession& s) { return Columns(s.Events()); })
-      .def("probabilities", [](const RunSession& s) { return StatisticsColumns(s, ProbabilityTable); })
-      .def("envelopes", [](const RunSession& s) { return StatisticsColumns(s, EnvelopeTable); })
-      .def("impact_planes", [](const RunSession& s) { return StatisticsColumns(s, ImpactPlaneTable); })
-      .def("zones", [](const RunSession& s) { return StatisticsColumns(s, ZoneTable); })
+  py::class_<InMemoryRun>(m, "InMemoryRun")
+      .def_property_readonly("begin", [](const InMemoryRun& s) { return s.report().begin; })
+      .def_property_readonly("end", [](const InMemoryRun& s) { return s.report().end; })
+      .def_property_readonly("finished", [](const InMemoryRun& s) { return s.report().finished; })
+      .def_property_readonly("cancelled", [](const InMemoryRun& s) { return s.report().cancelled; })
+      .def_property_readonly("seconds", [](const InMemoryRun& s) { return s.report().seconds; })
+      .def_property_readonly("samples", &InMemoryRun::samples)
+      .def_property_readonly("interrupted", &InMemoryRun::interrupted)
+      .def("summary", [](const InMemoryRun& s) { return Columns(s.Summary()); })
+      .def("events", [](const InMemoryRun& s) { return Columns(s.Events()); })
+      .def("probabilities", [](const InMemoryRun& s) { return StatisticsColumns(s, ProbabilityTable); })
+      .def("envelopes", [](const InMemoryRun& s) { return StatisticsColumns(s, EnvelopeTable); })
+      .def("impact_planes", [](const InMemoryRun& s) { return StatisticsColumns(s, ImpactPlaneTable); })
+      .def("zones", [](const InMemoryRun& s) { return StatisticsColumns(s, ZoneTable); })
       .def("impacts",
-           [](const RunSession& s) -> py::object {
+           [](const InMemoryRun& s) -> py::object {
              if (!s.Statistics()) return py::none();
              py::list out;
              for (const ImpactDensity& d : s.Statistics()->densities) {
@@ -182,7 +194,7 @@ PYBIND11_MODULE(_dtraj, m) {
              }
              return out;
            })
-      .def("replay", [](const RunSession& s, std::size_t k) {
+      .def("replay", [](const InMemoryRun& s, std::size_t k) {
         ColumnTable t;
         {
           const py::gil_scoped_release nogil;
@@ -200,7 +212,7 @@ PYBIND11_MODULE(_dtraj, m) {
       "run",
       [](const Case& c, int threads, std::size_t begin, std::size_t end, std::size_t batch_samples,
          const py::object& poll) {
-        RunRequest request;
+        RunScenarioOptions request;
         request.threads = threads;
         request.begin = begin;
         request.end = end;
@@ -219,10 +231,12 @@ PYBIND11_MODULE(_dtraj, m) {
           }
         };
         Case copy = c;  // while the GIL keeps other Python threads off `c`
-        std::unique_ptr<RunSession> session;
+        std::unique_ptr<InMemoryRun> session;
         {
           const py::gil_scoped_release nogil;
-          session = std::make_unique<RunSession>(std::move(copy), request, progress, &cancel);
+          request.progress = progress;
+          request.cancel = &cancel;
+          session = std::make_unique<InMemoryRun>(std::move(copy), std::move(request));
         }
         return py::make_tuple(std::move(session), error);
       },

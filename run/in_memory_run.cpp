@@ -1,0 +1,47 @@
+#include "run/in_memory_run.hpp"
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "io/ensemble_writers.hpp"
+#include "io/event_writers.hpp"
+#include "io/output_writers.hpp"
+#include "run/replay.hpp"
+#include "run/run_outputs.hpp"
+#include "run/statistics.hpp"
+
+namespace dtraj {
+
+InMemoryRun::InMemoryRun(Case c, RunScenarioOptions opt) : case_(std::make_unique<Case>(std::move(c))) {
+  const std::vector<std::vector<double>> references = PrepareEnvelopes(case_.get());
+  source_ = std::make_unique<CaseSampleSource>(*case_);
+  opt.sink = &collected_;
+  report_ = RunScenario(*case_, *source_, opt);
+  if (case_->statistics.enabled) {
+    statistics_ = RunStatistics(*case_, *source_, collected_.result(), references, report_.begin);
+  }
+}
+
+ColumnTable InMemoryRun::Summary() const {
+  return EnsembleSummaryTable(MakeEnsembleSummary(*case_, *source_, collected_.result(), report_.begin));
+}
+
+ColumnTable InMemoryRun::Events() const {
+  return EventColumnTable(MakeEventTable(*case_, *source_, collected_.result().contacts));
+}
+
+ColumnTable InMemoryRun::Replay(std::size_t k) const {
+  if (k >= source_->size()) {
+    std::string what = "sample ";
+    what += std::to_string(k);
+    what += ": the case has ";
+    what += std::to_string(source_->size());
+    what += " samples";
+    throw std::out_of_range(what);
+  }
+  const TrajectoryResult t = dtraj::Replay(*case_, *source_, k);
+  return HistoryTable(case_->model.env, t.history, case_->units, case_->output.history_coefficients);
+}
+
+}  // namespace dtraj
