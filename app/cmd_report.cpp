@@ -26,8 +26,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// DTRAJ_REPORT_SCRIPT from the environment, else the installed copy
+// (share/dtraj/ beside the installed bin/dtraj), else the source tree's.
 std::string ScriptPath() {
   if (const char* env = std::getenv("DTRAJ_REPORT_SCRIPT"); env && *env) return env;
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = self.parent_path() / DTRAJ_INSTALLED_REPORT_SCRIPT;
+    if (fs::is_regular_file(installed, ec)) return installed.lexically_normal().string();
+  }
   return DTRAJ_REPORT_SCRIPT;
 }
 

@@ -2,7 +2,7 @@
 # BUILD_DIR/package-prefix, check the installed headers, configure
 # tests/package against the prefix with plain flags, check that none of
 # dtraj's own flags reached its compile commands, build it, and compare
-# examples/embed's ensemble with the CLI's run of examples/embed/case.toml.
+# examples/embed's ensemble with the installed CLI's run of examples/embed/case.toml.
 #   -DBUILD_DIR= -DSOURCE_DIR= -DCLI= -DGENERATOR= -DCXX_COMPILER= -DC_COMPILER= [-DLAUNCHER=]
 cmake_minimum_required(VERSION 3.22)
 
@@ -66,7 +66,12 @@ endforeach()
 
 # 5. build, run the CLI and embed on the same scenario, compare
 run("building tests/package" "${CMAKE_COMMAND}" --build "${consumer}")
-run("dtraj run" "${CLI}" run "${SOURCE_DIR}/examples/embed/case.toml" --out "${work}/cli")
+# the installed CLI (bin/dtraj), and its installed report script
+set(installed_cli "${prefix}/bin/dtraj")
+if(NOT EXISTS "${installed_cli}" OR NOT EXISTS "${prefix}/share/dtraj/dtraj_report.py")
+  message(FATAL_ERROR "cmake --install did not install bin/dtraj and share/dtraj/dtraj_report.py")
+endif()
+run("dtraj run" "${installed_cli}" run "${SOURCE_DIR}/examples/embed/case.toml" --out "${work}/cli")
 run("embed" "${consumer}/embed/embed" --csv "${work}/embed.csv")
 message(STATUS "${run_output}")
 run("compare_with_cli" "${consumer}/compare_with_cli" "${work}/embed.csv" "${work}/cli")
