@@ -1,5 +1,5 @@
 # The `dtraj` command-line program, built as build/dtraj.
-add_executable(dtraj_cli main.cpp cmd_run.cpp run_console.cpp cmd_aero.cpp cmd_field.cpp cmd_report.cpp)
+add_executable(dtraj_cli main.cpp cmd_run.cpp run_console.cpp cmd_aero.cpp cmd_field.cpp cmd_report.cpp cmd_merge.cpp)
 set_target_properties(dtraj_cli PROPERTIES
   OUTPUT_NAME dtraj
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -18,8 +18,22 @@ struct RunOptions {
   long long sample = -1;    // >= 0: replay this sample alone (summary_<id>.csv and its history)
   int threads = 0;          // ensemble worker threads; 0: all cores
   long long samples = -1;   // >= 1: replaces [monte_carlo] samples (a quick look at a big case)
+  std::string resume_dir;   // finish the interrupted run in this folder
+  std::string range;        // "A:B": a shard of samples A .. B-1 into out_dir
+  std::string shard;        // "i/N": part i of N, as a range
+  long long batch = 0;      // > 0: samples per batch (per checkpoint or shard part)
 };
 int RunCase(const RunOptions& opt);
+
+// `dtraj merge OUT SHARD...`: the result set of an ensemble flown as shards.
+struct MergeOptions {
+  std::string out_dir;
+  std::vector<std::string> shards;
+  std::string case_path;  // empty: the manifests'
+  int threads = 0;
+  bool no_history = false;
+};
+int Merge(const MergeOptions& opt);
 
 // `dtraj report OUTDIR`: PNG plots and an HTML page of a finished run's
 // outputs, drawn by report/dtraj_report.py (matplotlib).

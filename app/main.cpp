@@ -52,6 +52,24 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--no-history", run.no_history, "Write the summary only, no per-trajectory histories");
   run_cmd->add_option("--samples", run.samples, "Ensemble size, replacing the case's [monte_carlo] samples")
       ->check(CLI::PositiveNumber);
+  run_cmd->add_option("--resume", run.resume_dir,
+                      "Finish the interrupted run in DIR (its checkpoint/): fly only the missing samples");
+  run_cmd->add_option("--range", run.range,
+                      "A shard: fly samples A to B-1 (A:B) as part files into --out, for `dtraj merge`");
+  run_cmd->add_option("--shard", run.shard,
+                      "A shard: part i of N (i/N, i from 0) of the ensemble, as --range");
+  run_cmd->add_option("--batch", run.batch, "Samples per batch (what a checkpoint or shard part holds; default 8192)")
+      ->check(CLI::PositiveNumber);
+
+  dtraj::cli::MergeOptions merge;
+  CLI::App* merge_cmd = app.add_subcommand(
+      "merge", "Write the result set of an ensemble flown as shards (dtraj run --shard/--range) into OUT");
+  merge_cmd->add_option("out", merge.out_dir, "Output folder of the merged run")->required();
+  merge_cmd->add_option("shards", merge.shards, "The shard folders")->required();
+  merge_cmd->add_option("--case", merge.case_path, "The case file (default: the one the shards' manifests name)");
+  merge_cmd->add_option("--threads", merge.threads, "Threads of the history replays (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  merge_cmd->add_flag("--no-history", merge.no_history, "Write no per-trajectory histories");
 
   dtraj::cli::ReportOptions report;
   CLI::App* report_cmd =
@@ -158,6 +176,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
     if (*o_pamb) field_info.pambient_Pa = pambient;
+    if (run_cmd->parsed()) {
+      const int modes = int(run.sample >= 0) + int(!run.resume_dir.empty()) + int(!run.range.empty()) + int(!run.shard.empty());
+      if (modes > 1) throw CLI::ValidationError("run", "give at most one of --sample, --resume, --range, --shard");
+    }
     if (sphere_cmd->parsed()) {
       if (!*o_cd && !*o_table) throw CLI::ValidationError("aero sphere", "give --cd or --cd-table");
       if (!*o_diam && !*o_area) throw CLI::ValidationError("aero sphere", "give --diameter, or --area and --length");
@@ -169,6 +191,7 @@ int main(int argc, char** argv) {
 
   try {
     if (run_cmd->parsed()) return dtraj::cli::RunCase(run);
+    if (merge_cmd->parsed()) return dtraj::cli::Merge(merge);
     if (report_cmd->parsed()) return dtraj::cli::Report(report);
     if (sphere_cmd->parsed()) return dtraj::cli::AeroSphere(sphere);
     if (info_cmd->parsed()) return dtraj::cli::AeroInfo(info_path);

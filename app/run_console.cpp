@@ -3,9 +3,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <iostream>
+#include <map>
+#include <string>
 
 #include "io/case_reader.hpp"
+#include "io/output_writers.hpp"
+#include "run/run_memory.hpp"
 
 namespace dtraj::cli {
 
@@ -86,6 +93,44 @@ void PrintProbabilities(const EnsembleStatistics& st, std::ostream& os) {
                   r.prob.p, r.prob.lo, r.prob.hi, static_cast<unsigned long long>(r.prob.k));
     os << line;
   }
+}
+
+FolderRunOptions ConsoleFolderOptions(int threads, bool no_history, ProgressDisplay* progress) {
+  FolderRunOptions fo;
+  fo.threads = threads;
+  fo.history = !no_history;
+  fo.memory_bytes = PhysicalMemoryBytes();
+  fo.cancel = &g_cancel;
+  fo.progress = [progress](const RunProgress& p) { progress->Update(p); };
+  return fo;
+}
+
+void PrintReport(const Case& c, const FolderRunReport& r, const std::string& out) {
+  std::cout << DescribeCase(c, r.samples) << "\n";
+  std::cout << "finished: " << r.finished << " of " << r.samples << " in "
+            << FormatNumber(std::round(r.seconds * 1e3) / 1e3) << " s\n";
+  std::cout << "end reasons:\n";
+  std::map<std::string, std::uint64_t> by_reason;  // by name, as listed before
+  for (int i = 0; i < kNumLaneStatus; ++i) {
+    const std::uint64_t count = r.by_status[static_cast<std::size_t>(i)];
+    if (count > 0) by_reason[LaneStatusName(static_cast<LaneStatus>(i))] = count;
+  }
+  for (const auto& [reason, count] : by_reason) std::cout << "  " << reason << ": " << count << "\n";
+  if (r.out_of_table > 0)
+    std::cout << "out of table: " << r.out_of_table << (r.out_of_table == 1 ? " sample" : " samples")
+              << " left the aero table's range (clamped; summary column out_of_table_steps)\n";
+  if (r.statistics) PrintProbabilities(*r.statistics, std::cout);
+  std::cout << "summary: " << r.summary_csv << ", " << r.summary_h5 << "\n";
+  if (!r.events_csv.empty())
+    std::cout << "events: " << r.events_csv << ", " << r.events_h5 << " (" << r.contacts << " surface contacts)\n";
+  if (r.histories > 0) {
+    std::cout << "histories: " << r.trajectories_dir << "/<id>.csv (" << r.histories
+              << (r.histories == 1 ? " trajectory" : " trajectories") << ")\n";
+  }
+  if (r.statistics) std::cout << "statistics: " << r.statistics_dir << "/ (probabilities, envelopes, impact densities)\n";
+  if (!r.paraview_dir.empty())
+    std::cout << "ParaView: " << r.paraview_dir << "/ (scene.vtp, impacts.vtp, trajectories.vtp, bodies.pvd)\n";
+  std::cout << "plots: dtraj report " << out << "\n";
 }
 
 }  // namespace dtraj::cli

@@ -11,6 +11,7 @@
 
 #include "analysis/statistics.hpp"
 #include "model/model.hpp"
+#include "run/run_folder.hpp"
 #include "run/run_scenario.hpp"
 
 namespace dtraj::cli {
@@ -51,5 +52,13 @@ std::string DescribeCase(const Case& c, std::size_t samples);
 // The probabilities an analyst looks for first: every surface and zone hit,
 // over all samples, with the 95 % Wilson interval.
 void PrintProbabilities(const EnsembleStatistics& st, std::ostream& os);
+
+// The folder-run options of a command run from a terminal: its threads and
+// histories, this machine's memory for the fit check, Ctrl-C as the cancel
+// flag, progress on `progress`.
+FolderRunOptions ConsoleFolderOptions(int threads, bool no_history, ProgressDisplay* progress);
+
+// What a folder run (dtraj run, dtraj merge) wrote and found, on stdout.
+void PrintReport(const Case& c, const FolderRunReport& r, const std::string& out);
 
 }  // namespace dtraj::cli

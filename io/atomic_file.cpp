@@ -1,6 +1,7 @@
 #include "io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -54,6 +55,49 @@ std::string CreateUniqueTemp(const std::string& path) {
 }
 
 }  // namespace
+
+namespace {
+
+// Whether process `pid` still runs: it exists and is not a zombie (a killed
+// writer stays one until its parent reaps it).
+bool ProcessRuns(pid_t pid) {
+  if (::kill(pid, 0) != 0 && errno == ESRCH) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return true;  // cannot tell: leave its files alone
+  const std::size_t paren = line.rfind(')');  // "pid (comm) S ...": the state follows the name
+  return paren == std::string::npos || paren + 2 >= line.size() || line[paren + 2] != 'Z';
+}
+
+}  // namespace
+
+std::size_t RemoveStaleTemporaries(const std::string& dir) {
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() < 6 || name[0] != '.' || name.compare(name.size() - 4, 4, ".tmp") != 0) continue;
+    // .NAME.<pid>-<serial>-<ticks>.tmp: the pid follows the last '.' before the suffix
+    const std::string body = name.substr(0, name.size() - 4);
+    const std::size_t dot = body.rfind('.');
+    if (dot == std::string::npos || dot == 0) continue;
+    const std::string tail = body.substr(dot + 1);
+    const std::size_t dash = tail.find('-');
+    if (dash == std::string::npos || dash == 0) continue;
+    long pid = 0;
+    bool digits = true;
+    for (std::size_t k = 0; k < dash; ++k) {
+      if (tail[k] < '0' || tail[k] > '9') digits = false;
+      else pid = pid * 10 + (tail[k] - '0');
+      if (pid > 1 << 30) digits = false;
+    }
+    if (!digits || pid <= 0) continue;
+    if (ProcessRuns(static_cast<pid_t>(pid))) continue;
+    std::error_code rm;
+    if (fs::remove(e.path(), rm)) ++removed;
+  }
+  return removed;
+}
 
 struct AtomicFile::Stream {
   std::ofstream os;

@@ -47,6 +47,11 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// Removes from `dir` (not its subfolders) the temporary files AtomicFile
+// makes (`.NAME.<pid>-<serial>-<ticks>.tmp`) whose process has ended: what a
+// writer killed outright (SIGKILL, a crash) leaves. Returns how many.
+std::size_t RemoveStaleTemporaries(const std::string& dir);
+
 // An exclusive lock on an output folder, held while the object lives: the
 // file FOLDER/.dtraj.lock, locked with flock(2). The kernel releases the lock
 // when the process ends in any way (exit, crash, SIGKILL), so a stale lock

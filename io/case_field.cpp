@@ -176,6 +176,7 @@ void CaseParser::ReadField(const Section& top) {
     s.Require("output");
     f.grid = ExistingFile(s, "grid", *s.String("grid"));
     f.output_dir = Resolve(*s.String("output")).string();
+    sc_.inputs.push_back(f.output_dir);
     std::error_code ec;
     if (!fs::is_directory(f.output_dir, ec)) s.Fail("output", "directory " + Quoted(f.output_dir) + " not found");
     f.case_name = s.String("case_name").value_or("");

@@ -51,7 +51,8 @@ class CaseParser {
   std::string Shown(const toml::node& n) const { return Got(src_, n); }
   std::filesystem::path Resolve(const std::string& rel) const;
   // A file named by `key`, resolved against the case folder; must exist.
-  std::string ExistingFile(const Section& s, std::string_view key, const std::string& rel) const;
+  // Recorded in Scenario::inputs.
+  std::string ExistingFile(const Section& s, std::string_view key, const std::string& rel);
   void Locate(const std::string& field, Origin origin) { sc_.origins[field] = std::move(origin); }
 
   // A dimensional value in the case's units, as SI: `unit` times the file's

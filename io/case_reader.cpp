@@ -7,6 +7,7 @@
 // a silently ignored setting, and every value error names the dotted key and the line.
 #include "io/case_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -23,6 +24,7 @@ CaseParser::CaseParser(const std::string& path, std::string_view text, const Sce
     : src_(path, text), file_(src_.path), inputs_(inputs) {
   dir_ = fs::path(path).parent_path();
   sc_.path = path;
+  sc_.text = std::string(text);
 }
 
 Scenario CaseParser::Run(const toml::table& root) {
@@ -57,7 +59,7 @@ Scenario CaseParser::Run(const toml::table& root) {
 
 fs::path CaseParser::Resolve(const std::string& rel) const { return (dir_ / fs::path(rel)).lexically_normal(); }
 
-std::string CaseParser::ExistingFile(const Section& s, std::string_view key, const std::string& rel) const {
+std::string CaseParser::ExistingFile(const Section& s, std::string_view key, const std::string& rel) {
   if (rel.empty()) s.Fail(key, "expected a file name, got an empty string");
   const fs::path p = Resolve(rel);
   std::error_code ec;
@@ -65,6 +67,7 @@ std::string CaseParser::ExistingFile(const Section& s, std::string_view key, con
     s.Fail(key, "file " + Quoted(rel) + " not found (looked for " + Quoted(p.string()) +
                     "; paths are relative to the case file's folder)");
   }
+  if (std::find(sc_.inputs.begin(), sc_.inputs.end(), p.string()) == sc_.inputs.end()) sc_.inputs.push_back(p.string());
   return p.string();
 }
 

@@ -138,14 +138,15 @@ Hdf5Builder::Hdf5Builder() : impl_(std::make_unique<Impl>()) {
   // HDF5 refuses to create a file of a name it has open: one name per builder
   static std::atomic<std::uint64_t> serial{0};
   const std::string name = "dtraj_image_" + std::to_string(serial++) + ".h5";
-  impl_->file = h5::Id(Checked(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "create the file"),
+  const h5::Id fcpl = h5::write::UntimedCreation(H5P_FILE_CREATE);
+  impl_->file = h5::Id(Checked(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), "create the file"),
                        H5Fclose);
 }
 
 Hdf5Builder::~Hdf5Builder() = default;
 
 void Hdf5Builder::AddGroup(const std::string& path) {
-  const h5::Id gcpl(Checked(H5Pcreate(H5P_GROUP_CREATE), "create a property list"), H5Pclose);
+  const h5::Id gcpl = h5::write::UntimedCreation(H5P_GROUP_CREATE);
   CheckedRc(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
             "track the creation order");
   const h5::Id g(Checked(H5Gcreate2(impl_->file.get(), path.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT),
@@ -232,12 +233,48 @@ void Hdf5Builder::Write(const std::string& path) {
 
 // --- streamed tables ---------------------------------------------------------------
 
+// Rows reach the HDF5 file a whole chunk at a time (the rest at Commit), so
+// that its bytes depend on the rows only, not on how they were batched: a
+// run merged from shards writes the single run's file.
+constexpr hsize_t kStreamChunkRows = 4096;
+
 struct TableStream::Impl {
   std::vector<std::string> names;
   std::vector<bool> is_text;
   std::unique_ptr<AtomicFile> csv, h5;
   h5::Id file, group;
   std::vector<h5::Id> datasets;
+  std::vector<std::vector<std::string>> text_rows;  // per column: rows not yet written
+  std::vector<std::vector<double>> number_rows;
+  hsize_t buffered = 0, written = 0;
+
+  // Writes the first n buffered rows after the `written` ones.
+  void WriteBuffered(hsize_t n) {
+    if (n == 0) return;
+    const hsize_t start = written, total = written + n;
+    const h5::Id text = StringType();
+    const h5::Id mem(Checked(H5Screate_simple(1, &n, nullptr), "create a dataspace"), H5Sclose);
+    for (std::size_t i = 0; i < datasets.size(); ++i) {
+      const hid_t d = datasets[i].get();
+      CheckedRc(H5Dset_extent(d, &total), "extend dataset " + names[i]);
+      const h5::Id file_space(Checked(H5Dget_space(d), "get a dataspace"), H5Sclose);
+      CheckedRc(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &start, nullptr, &n, nullptr), "select rows");
+      if (is_text[i]) {
+        std::vector<std::string>& col = text_rows[i];
+        std::vector<const char*> p;
+        for (hsize_t r = 0; r < n; ++r) p.push_back(col[r].c_str());
+        CheckedRc(H5Dwrite(d, text.get(), mem.get(), file_space.get(), H5P_DEFAULT, p.data()), "write " + names[i]);
+        col.erase(col.begin(), col.begin() + static_cast<std::ptrdiff_t>(n));
+      } else {
+        std::vector<double>& col = number_rows[i];
+        CheckedRc(H5Dwrite(d, H5T_NATIVE_DOUBLE, mem.get(), file_space.get(), H5P_DEFAULT, col.data()),
+                  "write " + names[i]);
+        col.erase(col.begin(), col.begin() + static_cast<std::ptrdiff_t>(n));
+      }
+    }
+    written = total;
+    buffered -= n;
+  }
 
   void Attribute(const std::string& name, hid_t file_type, hid_t mem_type, const void* value) {
     const h5::Id space(Checked(H5Screate(H5S_SCALAR), "create a dataspace"), H5Sclose);
@@ -255,6 +292,8 @@ TableStream::TableStream(const std::string& csv_path, const std::string& h5_path
     impl_->names.push_back(c.name);
     impl_->is_text.push_back(c.is_text);
   }
+  impl_->text_rows.resize(impl_->names.size());
+  impl_->number_rows.resize(impl_->names.size());
   if (!csv_path.empty()) {
     impl_->csv = std::make_unique<AtomicFile>(csv_path);
     WriteHeader(impl_->csv->stream(), layout);
@@ -263,18 +302,19 @@ TableStream::TableStream(const std::string& csv_path, const std::string& h5_path
   try {
     h5::QuietLibrary();
     impl_->h5 = std::make_unique<AtomicFile>(h5_path);
-    impl_->file = h5::Id(Checked(H5Fcreate(impl_->h5->temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+    const h5::Id fcpl = h5::write::UntimedCreation(H5P_FILE_CREATE);
+    impl_->file = h5::Id(Checked(H5Fcreate(impl_->h5->temp_path().c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT),
                                  "create the file"),
                          H5Fclose);
-    const h5::Id gcpl(Checked(H5Pcreate(H5P_GROUP_CREATE), "create a property list"), H5Pclose);
+    const h5::Id gcpl = h5::write::UntimedCreation(H5P_GROUP_CREATE);
     CheckedRc(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
               "track the creation order");
     impl_->group = h5::Id(Checked(H5Gcreate2(impl_->file.get(), group.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT),
                                   "create group " + group),
                           H5Gclose);
-    const hsize_t zero = 0, unlimited = H5S_UNLIMITED, chunk = 4096;
+    const hsize_t zero = 0, unlimited = H5S_UNLIMITED, chunk = kStreamChunkRows;
     const h5::Id space(Checked(H5Screate_simple(1, &zero, &unlimited), "create a dataspace"), H5Sclose);
-    const h5::Id dcpl(Checked(H5Pcreate(H5P_DATASET_CREATE), "create a property list"), H5Pclose);
+    const h5::Id dcpl = h5::write::UntimedCreation(H5P_DATASET_CREATE);
     CheckedRc(H5Pset_chunk(dcpl.get(), 1, &chunk), "set the chunk size");
     const h5::Id text = StringType();
     for (std::size_t i = 0; i < impl_->names.size(); ++i) {
@@ -319,23 +359,16 @@ void TableStream::Append(const ColumnTable& t) {
   }
   if (impl_->file.get() >= 0 && n > 0) {
     try {
-      const hsize_t start = rows_, total = rows_ + n;
-      const h5::Id text = StringType();
-      const h5::Id mem(Checked(H5Screate_simple(1, &n, nullptr), "create a dataspace"), H5Sclose);
-      for (std::size_t i = 0; i < impl_->datasets.size(); ++i) {
-        const hid_t d = impl_->datasets[i].get();
-        CheckedRc(H5Dset_extent(d, &total), "extend dataset " + impl_->names[i]);
-        const h5::Id file_space(Checked(H5Dget_space(d), "get a dataspace"), H5Sclose);
-        CheckedRc(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &start, nullptr, &n, nullptr), "select rows");
+      for (std::size_t i = 0; i < t.columns().size(); ++i) {
         const ColumnTable::Column& c = t.columns()[i];
         if (c.is_text) {
-          const std::vector<const char*> p = Pointers(c.text);
-          CheckedRc(H5Dwrite(d, text.get(), mem.get(), file_space.get(), H5P_DEFAULT, p.data()), "write " + c.name);
+          impl_->text_rows[i].insert(impl_->text_rows[i].end(), c.text.begin(), c.text.end());
         } else {
-          CheckedRc(H5Dwrite(d, H5T_NATIVE_DOUBLE, mem.get(), file_space.get(), H5P_DEFAULT, c.numbers.data()),
-                    "write " + c.name);
+          impl_->number_rows[i].insert(impl_->number_rows[i].end(), c.numbers.begin(), c.numbers.end());
         }
       }
+      impl_->buffered += n;
+      while (impl_->buffered >= kStreamChunkRows) impl_->WriteBuffered(kStreamChunkRows);
     } catch (const std::runtime_error& e) {
       throw std::runtime_error(impl_->h5->path() + ": " + e.what());
     }
@@ -370,6 +403,11 @@ void TableStream::SetTexts(const std::string& name, const std::vector<std::strin
 void TableStream::Commit() {
   if (impl_->csv) impl_->csv->Commit();
   if (impl_->h5) {
+    try {
+      impl_->WriteBuffered(impl_->buffered);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(impl_->h5->path() + ": " + e.what());
+    }
     impl_->datasets.clear();
     impl_->group = h5::Id();
     if (impl_->file.get() >= 0 && H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL) < 0) {

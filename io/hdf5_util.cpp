@@ -344,14 +344,21 @@ void CheckRc(herr_t rc, const std::string& what) {
 }
 }  // namespace
 
-Id CreateFile(const std::string& path) {
+Id UntimedCreation(hid_t cls) {
   QuietLibrary();
-  return Id(Check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + path), H5Fclose);
+  Id p(Check(H5Pcreate(cls), "create a property list"), H5Pclose);
+  CheckRc(H5Pset_obj_track_times(p.get(), false), "switch off the time stamps");
+  return p;
+}
+
+Id CreateFile(const std::string& path) {
+  const Id fcpl = UntimedCreation(H5P_FILE_CREATE);
+  return Id(Check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), "create " + path), H5Fclose);
 }
 
 Id CreateGroup(hid_t loc, const std::string& name) {
-  QuietLibrary();
-  return Id(Check(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + name),
+  const Id gcpl = UntimedCreation(H5P_GROUP_CREATE);
+  return Id(Check(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), "create group " + name),
             H5Gclose);
 }
 
@@ -359,7 +366,8 @@ void Dataset(hid_t loc, const std::string& name, hid_t file_type, hid_t mem_type
   QuietLibrary();
   const hsize_t dims[1] = {static_cast<hsize_t>(n)};
   const Id space(Check(H5Screate_simple(1, dims, nullptr), "create a dataspace"), H5Sclose);
-  const Id set(Check(H5Dcreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  const Id dcpl = UntimedCreation(H5P_DATASET_CREATE);
+  const Id set(Check(H5Dcreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                      "create dataset " + name),
                H5Dclose);
   if (n > 0) CheckRc(H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);

@@ -117,6 +117,11 @@ class File {
 // Writer-side helpers used by test fixtures (tests/support/loci_fixture.hpp).
 // They throw std::runtime_error on failure.
 namespace write {
+// A creation property list of class `cls` (H5P_FILE_CREATE, H5P_GROUP_CREATE,
+// H5P_DATASET_CREATE) whose objects carry no modification times, so that
+// equal contents written in the same order give equal bytes (README,
+// "Outputs": a merged or distributed run's files equal a single run's).
+Id UntimedCreation(hid_t cls);
 Id CreateFile(const std::string& path);
 Id CreateGroup(hid_t loc, const std::string& name);
 // 1-D dataset of `n` elements of file type `file_type`, written from `data` in `mem_type`.

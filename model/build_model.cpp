@@ -39,6 +39,8 @@ class Builder {
     BuildOutput();
     BuildStatistics();
     c_.warnings = s_.warnings;
+    c_.text = s_.text;
+    c_.inputs = s_.inputs;
     return std::move(c_);
   }
 

@@ -85,6 +85,10 @@ struct Case {
   std::vector<SurfaceSpec> surface_specs;      // [[surfaces]]
   std::shared_ptr<const Facility> facility;    // model.env.surfaces points here
   std::vector<std::string> warnings;           // load-time findings for the user (not errors)
+  // the case file's text and every file (or folder: a Loci output/) it names:
+  // what a shard's manifest hashes (run/shards.hpp); empty when built in code
+  std::string text;
+  std::vector<std::string> inputs;
 };
 
 }  // namespace dtraj

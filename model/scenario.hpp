@@ -118,6 +118,8 @@ struct Scenario {
   std::vector<SurfaceSpec> surface_specs;      // the facility's surfaces (names, roles)
   std::shared_ptr<const Facility> facility;    // built from them (io/facility_loader.hpp), or none
   std::vector<std::string> warnings;           // passed on to the built model
+  std::string text;                            // the case file's text (Case::text)
+  std::vector<std::string> inputs;             // the files it names (Case::inputs)
 
   // field name ("debris[1].inertia", "integrator.abs_tol", ...) -> where it came from
   std::map<std::string, Origin> origins;

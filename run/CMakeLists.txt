@@ -2,9 +2,11 @@
 # progress, cancellation), replays with histories, the statistics of a run,
 # its memory estimate and `dtraj run`'s folder of results; what the CLI and
 # every embedding call.
-add_library(dtraj_run run_scenario.cpp replay.cpp run_outputs.cpp statistics.cpp run_memory.cpp run_folder.cpp in_memory_run.cpp)
+add_library(dtraj_run run_scenario.cpp replay.cpp run_outputs.cpp statistics.cpp run_memory.cpp run_folder.cpp in_memory_run.cpp shards.cpp)
 add_library(dtraj::run ALIAS dtraj_run)
-target_link_libraries(dtraj_run PUBLIC dtraj::io dtraj::kernel dtraj::analysis PRIVATE TBB::tbb dtraj_warnings)
+target_link_libraries(dtraj_run PUBLIC dtraj::io dtraj::kernel dtraj::analysis PRIVATE TBB::tbb dtraj_warnings
+  # header-only, in one source file (the shard manifest): not part of the package's interface
+  $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:dtraj_version>)
 
 dtraj_install_headers(run
   in_memory_run.hpp
@@ -13,4 +15,5 @@ dtraj_install_headers(run
   run_memory.hpp
   run_outputs.hpp
   run_scenario.hpp
+  shards.hpp
   statistics.hpp)

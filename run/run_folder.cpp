@@ -1,13 +1,17 @@
 #include "run/run_folder.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
 
 #include "io/atomic_file.hpp"
+#include "io/input_error.hpp"
 #include "io/dispersions.hpp"
 #include "io/ensemble_writers.hpp"
 #include "io/event_writers.hpp"
@@ -18,6 +22,7 @@
 #include "run/replay.hpp"
 #include "run/run_memory.hpp"
 #include "run/run_outputs.hpp"
+#include "run/shards.hpp"
 #include "run/statistics.hpp"
 
 namespace dtraj {
@@ -59,9 +64,18 @@ std::size_t WriteHistories(const Case& c, const CaseSampleSource& source, const 
   return written;
 }
 
-}  // namespace
 
-FolderRunReport RunIntoFolder(Case c, const std::string& dir, const FolderRunOptions& opt) {
+const char* const kCheckpoint = "checkpoint";  // DIR/checkpoint/: the parts of a run in DIR
+
+// How a folder's batches are made: flown (and checkpointed), or read from
+// part files. Called with the folder locked and its writer ready; hands the
+// batches to `folder` in sample order.
+using Producer = std::function<RunReport(const Case& c, const CaseSampleSource& source, SampleSink& folder)>;
+
+// The result set of `c` in `dir` from the batches `produce` gives: the
+// summary and events streamed, then the replayed histories, the statistics
+// and the ParaView files.
+FolderRunReport WriteFolder(Case c, const std::string& dir, const FolderRunOptions& opt, const Producer& produce) {
   const std::vector<std::vector<double>> references = PrepareEnvelopes(&c);
   const CaseSampleSource source(c);
   const std::size_t n = source.size();
@@ -73,15 +87,15 @@ FolderRunReport RunIntoFolder(Case c, const std::string& dir, const FolderRunOpt
   const fs::path out(dir);
   MakeDirs(out);  // before the flight, so that a bad folder fails at once
   const FolderLock lock(out.string(), "dtraj run");  // held until the last file is written
+  // what a run killed in this folder left half-written (never renamed into place)
+  for (const char* sub : {"", "statistics", "trajectories", "paraview", kCheckpoint}) {
+    std::error_code ec;
+    if (fs::is_directory(out / sub, ec)) RemoveStaleTemporaries((out / sub).string());
+  }
 
   RunFolderWriter folder(c, source, n, out.string());  // summary and events streamed as samples finish
   folder.ListFinishedBelow(n_history);
-  RunScenarioOptions ro;
-  ro.threads = opt.threads;
-  ro.cancel = opt.cancel;
-  ro.progress = opt.progress;
-  ro.sink = &folder;
-  const RunReport run = RunScenario(c, source, ro);
+  const RunReport run = produce(c, source, folder);
   folder.Finish();
 
   FolderRunReport report;
@@ -120,6 +134,226 @@ FolderRunReport RunIntoFolder(Case c, const std::string& dir, const FolderRunOpt
   }
   report.cancelled = run.cancelled || cancelled();
   return report;
+}
+
+RunScenarioOptions FlightOptions(const FolderRunOptions& opt, std::size_t begin, std::size_t end, SampleSink* sink) {
+  RunScenarioOptions ro;
+  ro.threads = opt.threads;
+  ro.begin = begin;
+  ro.end = end;
+  ro.batch_samples = opt.batch_samples;
+  ro.cancel = opt.cancel;
+  ro.progress = opt.progress;
+  ro.sink = sink;
+  return ro;
+}
+
+// Flies the samples of [begin, end) that no part in `dir` holds, as parts
+// there; returns the report of the flights (seconds summed, finished counted).
+RunReport FillParts(const Case& c, const CaseSampleSource& source, const std::string& dir, std::size_t begin,
+                    std::size_t end, std::uint64_t digest, const FolderRunOptions& opt) {
+  RunReport total;
+  total.begin = begin;
+  total.end = end;
+  PartWriter parts(dir, digest);
+  for (const auto& [a, b] : MissingRanges(ListParts(dir), begin, end)) {
+    if (opt.cancel && opt.cancel->load()) {
+      total.cancelled = true;
+      break;
+    }
+    const RunReport r = RunScenario(c, source, FlightOptions(opt, a, b, &parts));
+    total.seconds += r.seconds;
+    total.finished += r.finished;
+    total.cancelled = total.cancelled || r.cancelled;
+  }
+  return total;
+}
+
+// Checks every part in `dir` (the whole file: checksum, digest, range,
+// stations) and removes the damaged ones, whose samples are then missing
+// and flown again; says so in `warnings`.
+void DropDamagedParts(const std::string& dir, std::uint64_t digest, int station_count,
+                      std::vector<std::string>* warnings) {
+  for (const PartRange& p : ListParts(dir)) {
+    try {
+      const PartFile part = ReadPartFile(p.path);
+      if (part.case_digest != digest || part.batch.begin != p.begin || part.batch.end != p.end ||
+          part.batch.station_count != station_count)
+        throw InputError(FileLoc{p.path, 0}, "a part of another case, or its name and contents disagree");
+    } catch (const InputError& e) {
+      std::error_code ec;
+      fs::remove(p.path, ec);
+      warnings->push_back(std::string(e.what()) + ": removed; its samples " + std::to_string(p.begin) + ".." +
+                          std::to_string(p.end - 1) + " are flown again");
+    }
+  }
+}
+
+// Reads the parts in order and hands their batches to `sink`, checking each
+// against the case; progress as a flight's.
+void FeedParts(const std::vector<PartRange>& parts, std::uint64_t digest, int station_count, SampleSink& sink,
+               const FolderRunOptions& opt, std::size_t total) {
+  std::size_t done = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (const PartRange& p : parts) {
+    PartFile part;
+    try {
+      part = ReadPartFile(p.path);
+    } catch (const InputError& e) {
+      throw std::runtime_error(std::string(e.what()) +
+                               "; run the command that made it again (dtraj run --shard/--range, or --resume): it "
+                               "keeps the sound parts and flies this one's samples anew");
+    }
+    if (part.case_digest != digest)
+      throw InputError(FileLoc{p.path, 0}, "this part is of another case or of other inputs (digest " +
+                                               DigestHex(part.case_digest) + ", the case's " + DigestHex(digest) + ")");
+    if (part.batch.begin != p.begin || part.batch.end != p.end)
+      throw InputError(FileLoc{p.path, 0}, "its name says samples " + std::to_string(p.begin) + ".." +
+                                               std::to_string(p.end - 1) + ", it holds " + std::to_string(part.batch.begin) +
+                                               ".." + std::to_string(part.batch.end - 1));
+    if (part.batch.station_count != station_count)
+      throw InputError(FileLoc{p.path, 0}, "it holds " + std::to_string(part.batch.station_count) +
+                                               " envelope stations per sample, the case " + std::to_string(station_count));
+    sink.Consume(part.batch);
+    done += part.batch.size();
+    if (opt.progress)
+      opt.progress(RunProgress{done, total, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  }
+}
+
+}  // namespace
+
+FolderRunReport RunIntoFolder(Case c, const std::string& dir, const FolderRunOptions& opt) {
+  const fs::path checkpoint = fs::path(dir) / kCheckpoint;
+  FolderRunReport report = WriteFolder(std::move(c), dir, opt, [&](const Case& m, const CaseSampleSource& source,
+                                                                   SampleSink& folder) {
+    std::optional<PartWriter> parts;
+    std::vector<SampleSink*> sinks{&folder};
+    if (opt.checkpoint) {  // a fresh start: an earlier run's parts are not this one's
+      std::error_code ec;
+      fs::remove_all(checkpoint, ec);
+      MakeDirs(checkpoint);
+      const ShardManifest manifest = MakeManifest(m, source.size(), 0, source.size());
+      WriteManifest(checkpoint.string(), manifest);
+      parts.emplace(checkpoint.string(), manifest.digest);
+      sinks.push_back(&*parts);
+    }
+    TeeSink tee(sinks);
+    return RunScenario(m, source, FlightOptions(opt, 0, source.size(), &tee));
+  });
+  if (opt.checkpoint && !report.cancelled) {
+    std::error_code ec;
+    fs::remove_all(checkpoint, ec);  // the result set is whole: nothing to resume
+  }
+  return report;
+}
+
+namespace {
+
+// The manifest of a folder of parts, checked against the case `c` (whose
+// ensemble size is set to the manifest's): same version, digest and seed.
+ShardManifest CheckedManifest(const std::string& dir, Case* c) {
+  const ShardManifest m = ReadManifest(dir);
+  const std::string where = (fs::path(dir) / "manifest.json").string();
+  if (m.dtraj_version != CurrentVersion())
+    throw InputError(FileLoc{where, 0}, "written by dtraj " + m.dtraj_version + ", this is dtraj " + CurrentVersion() +
+                                            " (parts are read by the build that wrote them)");
+  if (c->monte_carlo.enabled) c->monte_carlo.samples = m.samples;
+  const std::uint64_t digest = CaseDigest(*c);
+  if (digest != m.digest)
+    throw InputError(FileLoc{where, 0}, "of case " + Quoted(m.case_path) + " with digest " + DigestHex(m.digest) +
+                                            "; " + Quoted(c->path) + " and its inputs now give " + DigestHex(digest) +
+                                            " (the case or a file it reads has changed)");
+  return m;
+}
+
+}  // namespace
+
+FolderRunReport ResumeIntoFolder(Case c, const std::string& dir, const FolderRunOptions& opt) {
+  const fs::path checkpoint = fs::path(dir) / kCheckpoint;
+  const ShardManifest m = CheckedManifest(checkpoint.string(), &c);
+  std::vector<std::string> warnings;
+  FolderRunReport report = WriteFolder(std::move(c), dir, opt, [&](const Case& model, const CaseSampleSource& source,
+                                                                   SampleSink& folder) {
+    DropDamagedParts(checkpoint.string(), m.digest, model.model.stations.count, &warnings);
+    RunReport run = FillParts(model, source, checkpoint.string(), 0, source.size(), m.digest, opt);
+    // what is there, in order: the whole ensemble unless the resume was cancelled too
+    FeedParts(ListParts(checkpoint.string()), m.digest, model.model.stations.count, folder, opt, source.size());
+    return run;
+  });
+  if (!report.cancelled) {
+    std::error_code ec;
+    fs::remove_all(checkpoint, ec);
+  }
+  report.warnings = std::move(warnings);
+  return report;
+}
+
+ShardReport RunShard(Case c, std::size_t begin, std::size_t end, const std::string& dir, const FolderRunOptions& opt) {
+  PrepareEnvelopes(&c);  // the stations the parts carry, as the merged run's
+  const CaseSampleSource source(c);
+  const std::size_t n = source.size();
+  if (begin >= end || end > n)
+    throw std::out_of_range("range " + std::to_string(begin) + ":" + std::to_string(end) + ": expected 0 <= A < B <= " +
+                            std::to_string(n) + " (the case's samples)");
+  MakeDirs(dir);
+  const FolderLock lock(dir, "dtraj run --shard");
+  RemoveStaleTemporaries(dir);
+  const ShardManifest m = MakeManifest(c, n, begin, end);
+  std::error_code ec;
+  if (fs::is_regular_file(fs::path(dir) / "manifest.json", ec)) {  // a shard run again: keep its parts if they are this one's
+    const ShardManifest old = ReadManifest(dir);
+    if (old.digest != m.digest || old.dtraj_version != m.dtraj_version || old.begin != begin || old.end != end)
+      throw InputError(FileLoc{(fs::path(dir) / "manifest.json").string(), 0},
+                       "this folder holds another shard (samples " + std::to_string(old.begin) + ":" +
+                           std::to_string(old.end) + " of digest " + DigestHex(old.digest) + "); use an empty folder");
+  } else {
+    WriteManifest(dir, m);
+  }
+  ShardReport r;
+  DropDamagedParts(dir, m.digest, c.model.stations.count, &r.warnings);
+  const RunReport run = FillParts(c, source, dir, begin, end, m.digest, opt);
+  r.begin = begin;
+  r.end = end;
+  r.seconds = run.seconds;
+  r.flown = run.finished;
+  r.cancelled = run.cancelled;
+  r.missing = MissingRanges(ListParts(dir), begin, end);
+  return r;
+}
+
+FolderRunReport MergeIntoFolder(Case c, const std::vector<std::string>& shards, const std::string& out,
+                                const FolderRunOptions& opt) {
+  if (shards.empty()) throw std::invalid_argument("merge: no shard folders given");
+  std::vector<PartRange> parts;
+  std::uint64_t digest = 0;
+  for (const std::string& s : shards) {
+    const ShardManifest m = CheckedManifest(s, &c);
+    digest = m.digest;
+    for (PartRange& p : ListParts(s)) {
+      if (p.begin < m.begin || p.end > m.end)
+        throw InputError(FileLoc{p.path, 0}, "outside its shard's range " + std::to_string(m.begin) + ":" + std::to_string(m.end));
+      parts.push_back(std::move(p));
+    }
+  }
+  const std::size_t n = CaseSampleSource(c).size();
+  const std::vector<std::pair<std::size_t, std::size_t>> missing = MissingRanges(parts, 0, n);  // also refuses overlaps
+  if (!missing.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < missing.size() && i < 8; ++i)
+      list += (i ? ", " : "") + std::to_string(missing[i].first) + ":" + std::to_string(missing[i].second);
+    if (missing.size() > 8) list += ", ... (" + std::to_string(missing.size()) + " ranges)";
+    throw std::runtime_error("merge: the shards do not cover the ensemble of " + std::to_string(n) +
+                             " samples: missing " + list + " (run those ranges, or finish their shards)");
+  }
+  std::sort(parts.begin(), parts.end(), [](const PartRange& a, const PartRange& b) { return a.begin < b.begin; });
+  return WriteFolder(std::move(c), out, opt, [&](const Case& model, const CaseSampleSource& source, SampleSink& folder) {
+    RunReport run;
+    run.end = source.size();
+    FeedParts(parts, digest, model.model.stations.count, folder, opt, source.size());
+    run.finished = source.size();
+    return run;
+  });
 }
 
 SampleRunReport RunSampleIntoFolder(const Case& c, std::size_t k, const std::string& dir, bool history) {

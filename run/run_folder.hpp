@@ -12,6 +12,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/statistics.hpp"
@@ -26,6 +27,8 @@ struct FolderRunOptions {
   std::uint64_t memory_bytes = 0;       // > 0: refuse a run that cannot fit (run/run_memory.hpp)
   std::atomic<bool>* cancel = nullptr;  // set to stop: what finished is written, histories are cut short
   std::function<void(const RunProgress&)> progress;  // on the calling thread, throttled; may be empty
+  std::size_t batch_samples = 8192;     // samples flown per batch: what a checkpoint part holds
+  bool checkpoint = true;               // RunIntoFolder keeps DIR/checkpoint/ while it flies
 };
 
 // What a folder run wrote and found. Paths are "" for files not written.
@@ -42,12 +45,50 @@ struct FolderRunReport {
   std::optional<EnsembleStatistics> statistics;
   std::string summary_csv, summary_h5, events_csv, events_h5;
   std::string trajectories_dir, statistics_dir, paraview_dir;
+  std::vector<std::string> warnings;    // a resume's damaged parts, flown again
 };
 
 // Flies every sample of `c` into `dir` (made if missing, locked against a
 // concurrent run while it is written; every file appears whole or not at
 // all). Throws before anything is written when the case cannot be run there.
+// With opt.checkpoint, each finished batch is also written to
+// DIR/checkpoint/ (a manifest and part files, run/shards.hpp) as it comes,
+// and the folder is removed once the result set is whole: a run that is
+// interrupted (Ctrl-C, a crash, SIGKILL) leaves what ResumeIntoFolder needs.
 FolderRunReport RunIntoFolder(Case c, const std::string& dir, const FolderRunOptions& opt);
+
+// The run of `c` into `dir` that an interrupted RunIntoFolder left there:
+// flies only the samples no part of DIR/checkpoint/ holds (a damaged part,
+// checked whole, is not trusted: it is removed, named in the report's
+// warnings, and its samples are flown again), then writes the result set
+// from the parts, equal to an uninterrupted run's. The ensemble
+// size is the checkpoint's; InputError when the case or an input it reads
+// has changed since (the manifest's digest) or another build wrote it.
+FolderRunReport ResumeIntoFolder(Case c, const std::string& dir, const FolderRunOptions& opt);
+
+// A shard: the samples [begin, end) of `c` flown as part files into `dir`
+// with a manifest (for a batch scheduler's job array; MergeIntoFolder makes
+// the result set). A folder that already holds parts of the same shard
+// keeps them and flies only what is missing. Throws std::out_of_range for a
+// range outside the ensemble, InputError for a folder of another shard.
+struct ShardReport {
+  std::size_t begin = 0, end = 0;
+  std::size_t flown = 0;  // samples flown now (not those found done)
+  bool cancelled = false;
+  double seconds = 0;
+  std::vector<std::pair<std::size_t, std::size_t>> missing;  // ranges still to fly (empty: done)
+  std::vector<std::string> warnings;  // damaged parts found, flown again
+};
+ShardReport RunShard(Case c, std::size_t begin, std::size_t end, const std::string& dir, const FolderRunOptions& opt);
+
+// The result set of `c` in `out` from the shards' parts: checks that every
+// shard is of this case, its inputs and this build (the manifests) and that
+// together they cover the ensemble once (std::runtime_error listing the
+// missing ranges; InputError naming overlapping parts), then writes what
+// one RunIntoFolder of the whole ensemble writes, statistics and histories
+// included. The ensemble size is the shards'.
+FolderRunReport MergeIntoFolder(Case c, const std::vector<std::string>& shards, const std::string& out,
+                                const FolderRunOptions& opt);
 
 // What the replay of one sample wrote.
 struct SampleRunReport {

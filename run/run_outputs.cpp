@@ -28,11 +28,16 @@ EventTable MakeEventTable(const Case& c, const CaseSampleSource& source, std::ve
 }
 
 void AddImpactPoints(const Case& c, const SampleBatch& batch, std::vector<ImpactPoint>* points) {
-  for (const SampleContact& x : batch.contacts)
-    points->push_back({x.event.p_W, x.sample, x.event.surface, static_cast<int>(x.event.kind),
-                       x.event.normal_speed_mps, x.event.kinetic_energy_J});
+  // sample by sample, its contacts then its ground end: the same points in
+  // the same order however the samples were batched (a merged run's file)
   const Vec3d up = c.model.env.up_W();
+  std::size_t next = 0;  // the first contact not yet taken (contacts are by sample)
   for (std::size_t k = batch.begin; k < batch.end; ++k) {
+    for (; next < batch.contacts.size() && batch.contacts[next].sample == static_cast<std::int64_t>(k); ++next) {
+      const SampleContact& x = batch.contacts[next];
+      points->push_back({x.event.p_W, x.sample, x.event.surface, static_cast<int>(x.event.kind),
+                         x.event.normal_speed_mps, x.event.kinetic_energy_J});
+    }
     const SampleOutcome& o = batch.outcome(k);
     if (o.status != LaneStatus::kGround) continue;
     // the body's mass is not in the outcome: the ground points carry the normal speed only

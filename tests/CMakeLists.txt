@@ -84,12 +84,14 @@ set(DTRAJ_TESTS_RUN
   run/in_memory_run_test.cpp
   run/run_folder_test.cpp
   run/run_scenario_test.cpp
+  run/shards_test.cpp
 )
 set(DTRAJ_TESTS_APP
   app/aero_estimate_cli_test.cpp
   app/aero_tools_cli_test.cpp
   app/checkcases_test.cpp
   app/cli_test.cpp
+  app/distributed_cli_test.cpp
   app/ensemble_cli_test.cpp
   app/field_cli_test.cpp
   app/limits_cli_test.cpp

@@ -6,9 +6,7 @@
 // finished.
 #include <doctest/doctest.h>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -156,17 +154,8 @@ TEST_CASE("app ensemble: SIGINT stops the run, writes the finished samples and e
   const std::string case_path = tmp.Write("big.toml", text);
   const std::string out = tmp / "out";
 
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, (tmp / "stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, (tmp / "stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> args = {kCli, "run", case_path, "--out", out};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  REQUIRE(posix_spawn(&pid, kCli.c_str(), &actions, nullptr, argv.data(), environ) == 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid = SpawnDtraj(tmp, {"run", case_path, "--out", out});
+  REQUIRE(pid > 0);
 
   // let it fly for a while: 1.5 s of its CPU time (reading the case takes milliseconds;
   // CPU time, not wall time, so that a busy machine does not matter), or 3 s of wall

@@ -2,7 +2,10 @@
 // small text helpers for the CSV files it writes.
 #pragma once
 
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <sstream>
@@ -25,6 +28,23 @@ struct Result {
   int status = -1;  // exit status
   std::string out, err;
 };
+
+// Starts `dtraj ARGS...` in the background, stdout and stderr going to
+// dir/stdout.txt and dir/stderr.txt; returns its pid (-1 if it could not start).
+inline pid_t SpawnDtraj(const TempDir& dir, std::vector<std::string> args) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, (dir / "stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, (dir / "stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  args.insert(args.begin(), kCli);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, kCli.c_str(), &actions, nullptr, argv.data(), environ) != 0) pid = -1;
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
 
 // Runs `dtraj ARGS` with stdout and stderr captured in files of `dir`.
 inline Result Dtraj(const TempDir& dir, const std::string& args) {
