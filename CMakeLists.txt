@@ -103,6 +103,7 @@ include(cmake/DtrajInstall.cmake)
 
 if(DTRAJ_BUILD_APP)
   add_subdirectory(app)
+  add_subdirectory(mpi)  # dtraj-mpi (DTRAJ_MPI, on when MPI is found)
 endif()
 if(DTRAJ_BUILD_BENCH)
   find_package(benchmark REQUIRED)

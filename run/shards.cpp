@@ -96,16 +96,16 @@ constexpr std::size_t kOutcomeDoubles = 1 + BodyState<double>::kSize + 8;
 constexpr std::size_t kOutcomeBytes = sizeof(std::int32_t) + kOutcomeDoubles * sizeof(double);
 constexpr std::size_t kContactBytes = sizeof(std::int64_t) + 2 * sizeof(std::int32_t) + (1 + 12 + 3) * sizeof(double);
 
-std::string PartName(std::size_t begin, std::size_t end) {
-  return "part_" + std::to_string(begin) + "_" + std::to_string(end) + ".bin";
-}
-
 bool ParseSize(std::string_view s, std::size_t* v) {
   const auto r = std::from_chars(s.data(), s.data() + s.size(), *v);
   return r.ec == std::errc() && r.ptr == s.data() + s.size() && !s.empty();
 }
 
 }  // namespace
+
+std::string PartName(std::size_t begin, std::size_t end) {
+  return "part_" + std::to_string(begin) + "_" + std::to_string(end) + ".bin";
+}
 
 std::uint64_t CaseDigest(const Case& c) {
   Fnv fnv;
@@ -137,7 +137,7 @@ std::string DigestHex(std::uint64_t digest) {
   return buf;
 }
 
-void WritePartFile(const std::string& path, const SampleBatch& b, std::uint64_t case_digest) {
+std::string EncodePart(const SampleBatch& b, std::uint64_t case_digest) {
   Writer w;
   w.bytes().append(kPartMagic, sizeof kPartMagic);
   w.Put(kPartVersion);
@@ -173,11 +173,20 @@ void WritePartFile(const std::string& path, const SampleBatch& b, std::uint64_t 
   Fnv fnv;
   fnv.Add(w.bytes().data(), w.bytes().size());
   w.Put(fnv.h);
-  WriteFileAtomically(path, [&](std::ostream& os) { os.write(w.bytes().data(), static_cast<std::streamsize>(w.bytes().size())); });
+  return std::move(w.bytes());
 }
 
-PartFile ReadPartFile(const std::string& path) {
-  const std::string bytes = ReadInputFile(path);
+void WritePartBytes(const std::string& path, const std::string& bytes) {
+  WriteFileAtomically(path, [&](std::ostream& os) { os.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
+}
+
+void WritePartFile(const std::string& path, const SampleBatch& b, std::uint64_t case_digest) {
+  WritePartBytes(path, EncodePart(b, case_digest));
+}
+
+PartFile ReadPartFile(const std::string& path) { return DecodePart(ReadInputFile(path), path); }
+
+PartFile DecodePart(const std::string& bytes, const std::string& path) {
   Reader r(bytes, path);
   if (bytes.size() < sizeof kPartMagic + sizeof(std::uint64_t) || std::memcmp(bytes.data(), kPartMagic, sizeof kPartMagic) != 0)
     r.Fail("not a dtraj part file: no 'dtrjpart' at its start");

@@ -35,6 +35,14 @@ struct PartFile {
   SampleBatch batch;
 };
 
+// The same in memory (what dtraj-mpi sends between ranks): the bytes of a
+// part file, their checks (`name` names them in messages), and their
+// atomic write. The file of samples [begin, end) is named PartName(begin, end).
+std::string EncodePart(const SampleBatch& batch, std::uint64_t case_digest);
+PartFile DecodePart(const std::string& bytes, const std::string& name);
+void WritePartBytes(const std::string& path, const std::string& bytes);
+std::string PartName(std::size_t begin, std::size_t end);
+
 // Reads and checks a part file (magic, version, sizes against the file's
 // length, checksum, every status finished, contacts inside the range and in
 // order). Throws InputError naming the file and what is wrong.

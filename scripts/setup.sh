@@ -22,6 +22,8 @@ packages=(
   pybind11-dev python3-pybind11       # the Python package's bindings (python/src, CMake's pybind11 config)
   python3-pandas                      # the Python package's Table.to_pandas()
   python3-pytest                      # the Python package's tests (ctest python_tests)
+  libopenmpi-dev openmpi-bin          # MPI: dtraj-mpi, an ensemble over several processes or nodes
+  python3-dask python3-distributed    # the Dask recipe of distributed runs from Python (and its test)
 )
 
 scripts/install_packages.sh "${packages[@]}"

@@ -128,3 +128,12 @@ if(TARGET dtraj_cli AND NOT DTRAJ_SANITIZE AND NOT CMAKE_CONFIGURATION_TYPES)
     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
   set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 300)
 endif()
+
+# dtraj-mpi with 2 and 3 ranks against the single-process run, a killed job
+# resumed, a rank's error (tests/mpi/mpi_test.sh; needs DTRAJ_MPI)
+if(TARGET dtraj_mpi AND TARGET dtraj_cli)
+  add_test(NAME mpi_equal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh
+    $<TARGET_FILE:dtraj_cli> $<TARGET_FILE:dtraj_mpi> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/mpi-run)
+  set_tests_properties(mpi_equal PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
