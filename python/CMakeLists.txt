@@ -36,7 +36,7 @@ target_include_directories(_dtraj PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_
 set_target_properties(_dtraj PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${DTRAJ_PYTHON_DIR})
 
 # the pure-Python files beside the module, copied at build time
-set(dtraj_python_sources __init__.py scenario.py)
+set(dtraj_python_sources __init__.py distributed.py scenario.py)
 set(dtraj_python_copies)
 foreach(f ${dtraj_python_sources})
   add_custom_command(OUTPUT ${DTRAJ_PYTHON_DIR}/${f}

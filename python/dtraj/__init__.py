@@ -32,7 +32,8 @@ from . import _dtraj
 from .scenario import AeroTable, Mesh, mesh, parse_aero, read_aero, scenario_text, sphere_aero, write_scenario
 
 __all__ = ["AeroTable", "Case", "InputError", "Mesh", "Progress", "Result", "Table", "load_case", "mesh",
-           "parse_aero", "parse_case", "read_aero", "run", "scenario", "scenario_text", "sphere_aero", "write_scenario"]
+           "merge", "parse_aero", "parse_case", "read_aero", "run", "run_shard", "scenario", "scenario_text", "shard_ranges",
+           "sphere_aero", "write_scenario"]
 
 # A bad input file: a ValueError with `file`, `line` (0: the file as a whole)
 # and `message` (str(e) is "FILE:LINE: message", as the CLI prints it).
@@ -149,6 +150,32 @@ def parse_case(text, path="case.toml"):
     """A case from TOML text: `path` names it in messages, and relative paths
     inside the text resolve against its folder."""
     return Case(_dtraj.parse_case(text, str(path)))
+
+
+def run_shard(case, begin, end, folder, threads=0, batch=0):
+    """Flies samples [begin, end) of `case` into `folder` as part files with a
+    manifest (`dtraj run --range A:B`): a shard for `merge`. A folder that
+    already holds parts of this shard keeps them and flies what is missing.
+    Returns a dict: begin, end, flown, seconds, missing (ranges still to fly),
+    warnings. Runs with the GIL released, so Dask (or threads) can fan out."""
+    return _dtraj.run_shard(case._native, int(begin), int(end), str(folder), int(threads), int(batch))
+
+
+def merge(case, shards, out, threads=0, history=True):
+    """Writes into `out` the result set of `case` from its shard folders
+    (`dtraj merge`): checks that they are of this case and its inputs and
+    cover the ensemble once, and writes what one run of the whole ensemble
+    writes (summary, events, statistics, histories, ParaView), byte for byte.
+    Returns a dict: samples, finished, contacts, histories, file paths."""
+    return _dtraj.merge(case._native, [str(s) for s in shards], str(out), int(threads), bool(history))
+
+
+def shard_ranges(samples, shards):
+    """[begin, end) of each of `shards` near-equal parts of `samples` (as
+    `dtraj run --shard i/N` cuts them)."""
+    q, r = divmod(int(samples), int(shards))
+    starts = [i * q + min(i, r) for i in range(int(shards) + 1)]
+    return list(zip(starts[:-1], starts[1:]))
 
 
 def scenario(tables, path="scenario.toml"):

@@ -23,6 +23,7 @@
 #include "io/statistics_writers.hpp"
 #include "kernel/aero_sphere.hpp"
 #include "run/in_memory_run.hpp"
+#include "run/run_folder.hpp"
 
 namespace py = pybind11;
 
@@ -162,6 +163,47 @@ PYBIND11_MODULE(_dtraj, m) {
       .def(py::init<>())
       .def("add_aero", [](ScenarioInputs& in, const std::string& name, const AeroDatabase& db) { in.aero[name] = db; })
       .def("add_mesh", [](ScenarioInputs& in, const std::string& name, const TriangleMesh& mesh) { in.meshes[name] = mesh; });
+
+  // shards and their merge (run/run_folder.hpp): what a Dask or job-array fan-out calls
+  m.def(
+      "run_shard",
+      [](const Case& c, std::size_t begin, std::size_t end, const std::string& dir, int threads, std::size_t batch) {
+        FolderRunOptions fo;
+        fo.threads = threads;
+        if (batch > 0) fo.batch_samples = batch;
+        const ShardReport r = RunShard(c, begin, end, dir, fo);
+        py::gil_scoped_acquire gil;
+        py::dict d;
+        d["begin"] = r.begin;
+        d["end"] = r.end;
+        d["flown"] = r.flown;
+        d["seconds"] = r.seconds;
+        d["missing"] = r.missing;
+        d["warnings"] = r.warnings;
+        return d;
+      },
+      py::arg("case"), py::arg("begin"), py::arg("end"), py::arg("dir"), py::arg("threads"), py::arg("batch"),
+      py::call_guard<py::gil_scoped_release>());
+  m.def(
+      "merge",
+      [](const Case& c, const std::vector<std::string>& shards, const std::string& out, int threads, bool history) {
+        FolderRunOptions fo;
+        fo.threads = threads;
+        fo.history = history;
+        const FolderRunReport r = MergeIntoFolder(c, shards, out, fo);
+        py::gil_scoped_acquire gil;
+        py::dict d;
+        d["samples"] = r.samples;
+        d["finished"] = r.finished;
+        d["contacts"] = r.contacts;
+        d["histories"] = r.histories;
+        d["summary_csv"] = r.summary_csv;
+        d["events_csv"] = r.events_csv;
+        d["statistics_dir"] = r.statistics_dir;
+        return d;
+      },
+      py::arg("case"), py::arg("shards"), py::arg("out"), py::arg("threads"), py::arg("history"),
+      py::call_guard<py::gil_scoped_release>());
 
   m.def("read_case", &ReadCase, py::arg("path"), py::call_guard<py::gil_scoped_release>());
   m.def(
