@@ -1,6 +1,7 @@
 #include "analysis/statistics.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -104,6 +105,40 @@ void AddGroupRows(const StatisticsInput& in, const Flags& f, const std::string& 
   std::uint64_t k = 0;
   for (std::size_t r : members) k += in.records[r].out_of_table;
   add("end", "out_of_table_excursion", k);
+}
+
+std::string ShortestText(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// The "release_time" groups: samples by release time in bins [T1, T2) of
+// in.release_time_bin_s (0: NiceCeil of a tenth of the span), empty bins
+// left out; none when every sample was released at the same time.
+void ReleaseTimeGroups(const StatisticsInput& in, const Flags& f, std::vector<ProbabilityRow>* out) {
+  if (in.records.empty()) return;
+  double lo = in.records[0].t_release_s, hi = lo;
+  for (const SampleRecord& r : in.records) {
+    lo = std::min(lo, r.t_release_s);
+    hi = std::max(hi, r.t_release_s);
+  }
+  if (!(hi > lo)) return;
+  constexpr int kMaxTimeBins = 1000;
+  double bin = in.release_time_bin_s > 0.0 ? in.release_time_bin_s : NiceCeil((hi - lo) / 10.0);
+  bin = std::max(bin, (hi - lo) / (kMaxTimeBins - 1));  // a bin too fine for the span is widened
+  const double start = std::floor(lo / bin) * bin;
+  const int nb = std::min(kMaxTimeBins, static_cast<int>(std::floor((hi - start) / bin)) + 1);
+  std::vector<std::vector<std::size_t>> members(static_cast<std::size_t>(nb));
+  for (std::size_t r = 0; r < in.records.size(); ++r) {
+    const int b = std::clamp(static_cast<int>(std::floor((in.records[r].t_release_s - start) / bin)), 0, nb - 1);
+    members[static_cast<std::size_t>(b)].push_back(r);
+  }
+  for (int b = 0; b < nb; ++b) {
+    if (members[static_cast<std::size_t>(b)].empty()) continue;
+    const std::string name = ShortestText(start + b * bin) + ":" + ShortestText(start + (b + 1) * bin);
+    AddGroupRows(in, f, "release_time", name, members[static_cast<std::size_t>(b)], out);
+  }
 }
 
 void Envelopes(const StatisticsInput& in, std::vector<EnvelopeRow>* out) {
@@ -256,6 +291,7 @@ EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
       if (static_cast<std::size_t>(in.records[r].release) == q) m.push_back(r);
     AddGroupRows(in, f, "release", in.release_names[q], m, &out.probabilities);
   }
+  ReleaseTimeGroups(in, f, &out.probabilities);
 
   for (std::size_t s = 0; s < ns; ++s) {
     if (s > 0 && by_surface[s].empty()) continue;

@@ -52,6 +52,7 @@ struct SampleRecord {
   std::int64_t sample = 0;
   int release = 0;  // index into StatisticsInput::release_names
   int debris = 0;   // index into StatisticsInput::debris_names
+  double t_release_s = 0.0;  // release time (absolute) [s]
   LaneStatus status = LaneStatus::kTimeLimit;
   Vec3d p_end_W{0, 0, 0};
   bool out_of_table = false;  // spent a step outside its aero table's range
@@ -81,6 +82,8 @@ struct StatisticsInput {
   int station_count = 0;
   std::vector<std::vector<double>> reference_stations;
   double bin_m = 0.0;                  // impact-density bin; 0: chosen from the spread of the points
+  // release-time bins of the "release_time" groups [s]; 0: a 1-2-5 width giving about 10 bins
+  double release_time_bin_s = 0.0;
 };
 
 // --- results ------------------------------------------------------------------------
@@ -88,8 +91,9 @@ struct StatisticsInput {
 // One probability: an event in a group of samples ("all", a debris class or
 // a release).
 struct ProbabilityRow {
-  std::string group;       // "all", "debris" or "release"
-  std::string group_name;  // "all", the class name or the release id
+  std::string group;       // "all", "debris", "release" or "release_time"
+  std::string group_name;  // "all", the class name, the release id, or the release-time bin "T1:T2" [s) (only
+                           // when release times differ)
   std::string event;       // "hit" (a surface or "ground"), "zone" or "end" (an end reason, or "out_of_table")
   std::string name;        // the surface, zone or end reason
   Proportion prob;

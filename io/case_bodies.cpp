@@ -123,7 +123,7 @@ void CaseParser::ReadInitial(const Section& top) {
   if (!t) top.FailTable("missing required section [initial]");
   const Section s(src_, *t, "initial",
                   {"id", "debris", "position", "latitude_deg", "longitude_deg", "altitude", "velocity",
-                   "velocity_ned", "euler_deg", "body_rates_deg", "body_rates_frame", "releases"});
+                   "velocity_ned", "euler_deg", "body_rates_deg", "body_rates_frame", "releases", "time"});
   InitialDefaults d;
   if (const std::optional<std::string> name = s.String("debris")) {
     d.debris_index = DebrisIndex(*name);
@@ -161,6 +161,8 @@ void CaseParser::ReadInitial(const Section& top) {
   d.euler_deg = s.Vector3("euler_deg", "[psi, theta, phi] (deg)").value_or(d.euler_deg);
   d.rates_deg = s.Vector3("body_rates_deg", "[p, q, r] (deg/s)").value_or(d.rates_deg);
   d.rates_relative_to_earth = s.Choice("body_rates_frame", {"inertial", "earth"}, 0) == 1;
+  d.time_s = s.Number("time").value_or(0.0);  // seconds in either unit system
+  Locate("releases[1].time", s.At("time"));
 
   if (s.Has("releases")) {
     s.Forbid("id", "not used with releases (give ids in the CSV file's id column)");
@@ -175,7 +177,7 @@ void CaseParser::ReadInitial(const Section& top) {
 
 void CaseParser::ReadReleaseCsv(const InitialDefaults& d, const std::string& path) {
   const CsvTable csv = CsvTable::Read(path);
-  const std::vector<std::string> state_cols = {"x", "y", "z", "vx", "vy", "vz", "psi", "theta", "phi", "p", "q", "r"};
+  const std::vector<std::string> state_cols = {"x", "y", "z", "vx", "vy", "vz", "psi", "theta", "phi", "p", "q", "r", "t"};
   const std::vector<std::string> override_cols = {"mass", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz", "ref_area",
                                                   "ref_length", "cm_x", "cm_y", "cm_z", "cd_3dof"};
   std::vector<std::string> allowed = {"id", "debris"};
@@ -229,6 +231,7 @@ void CaseParser::ReadReleaseCsv(const InitialDefaults& d, const std::string& pat
                        num("phi").value_or(d.euler_deg.z)};
     row_d.rates_deg = {num("p").value_or(d.rates_deg.x), num("q").value_or(d.rates_deg.y),
                        num("r").value_or(d.rates_deg.z)};
+    row_d.time_s = num("t").value_or(d.time_s);
 
     row_d.position = position;
     Release rel = MakeRelease(id, deb_index, FileLoc{path, row.line}, row_d);
@@ -258,6 +261,7 @@ void CaseParser::ReadReleaseCsv(const InitialDefaults& d, const std::string& pat
                                 num("cm_y") ? ul * *num("cm_y") : deb.cm_offset_B_m.y,
                                 num("cm_z") ? ul * *num("cm_z") : deb.cm_offset_B_m.z};
     }
+    Locate(f + "time", Origin{FileLoc{path, row.line}, "column 't'"});
     rel.cd_3dof = num("cd_3dof");
     if (rel.cd_3dof && !(*rel.cd_3dof >= 0.0)) fail("column 'cd_3dof': expected a number >= 0, got " + Num(*rel.cd_3dof));
     sc_.releases.push_back(std::move(rel));
@@ -278,6 +282,7 @@ Release CaseParser::MakeRelease(const std::string& id, int debris_index, const F
   r.euler_deg = d.euler_deg;
   r.rates_degps = d.rates_deg;
   r.rates_relative_to_earth = d.rates_relative_to_earth;
+  r.time_s = d.time_s;
   return r;
 }
 

@@ -38,7 +38,7 @@ void CaseParser::ReadDispersions(const Section& top) {
   if (!t) return;
   const Section s(src_, *t, "dispersions",
                   {"position", "velocity", "attitude", "rate_magnitude", "rate_direction", "mass_scale",
-                   "inertia_scale", "cm_offset_scale", "debris"});
+                   "inertia_scale", "cm_offset_scale", "debris", "release_time"});
   if (!sc_.monte_carlo.enabled) {
     s.FailTable("dispersions need a [monte_carlo] section (samples, seed) to draw them");
   }
@@ -82,6 +82,8 @@ void CaseParser::ReadDispersions(const Section& top) {
   if (s.Has("inertia_scale")) d.inertia_scale = ReadDistribution(s, "inertia_scale");
   if (s.Has("cm_offset_scale")) d.cm_offset_scale = ReadDistribution(s, "cm_offset_scale");
   if (s.Has("debris")) ReadDebrisChoice(s);
+  Locate("dispersions.release_time", s.At("release_time"));
+  if (s.Has("release_time")) d.release_time_s = ReadDistribution(s, "release_time");  // [s] in either unit system
 }
 
 // position = { x = DIST, y = DIST, z = DIST } (any of them)

@@ -36,6 +36,7 @@ struct InitialDefaults {
   Vec3d velocity{0, 0, 0};
   Vec3d euler_deg{0, 0, 0};  // psi, theta, phi
   Vec3d rates_deg{0, 0, 0};  // p, q, r
+  double time_s = 0;         // release time
   int debris_index = 0;
   bool velocity_ned = false;             // velocity is Earth-relative NED at the position (Earth model)
   bool rates_relative_to_earth = false;  // rates_deg are of B relative to the Earth (else to inertial space)

@@ -256,6 +256,11 @@ class Builder {
                     "needs the Earth model (Scenario::earth with shape kWgs84 or kRound)");
       const DebrisSpec& deb = c_.debris[static_cast<std::size_t>(in.debris)];
       const Vec3d position = in.geodetic ? WorldFromGeodetic(env.earth, *in.geodetic) : in.position_W;
+      // absolute time, as end.t_max: a body released at or after it would never fly
+      if (!std::isfinite(in.time_s) || !(in.time_s < end.t_max_s))
+        FailRelease(k, "time", "release '" + in.id + "' at t = " + ShortestNum(in.time_s) +
+                                   " s is not before end.t_max = " + ShortestNum(end.t_max_s) +
+                                   " s (both are absolute times): it would not fly");
 
       // a release that would end before it starts is a mistake in the input; one
       // on the ground within the event tolerance (the round-off of a geodetic
@@ -293,7 +298,7 @@ class Builder {
       Vec3d w_B = kDegToRad * in.rates_degps;
       if (in.rates_relative_to_earth) w_B = w_B + RotateInv(ToMatrix(x.q_WB()), EarthRateW(env.earth));
       x.set_w_B(w_B);
-      r.init.t0_s = 0.0;
+      r.init.t0_s = in.time_s;
       r.init.params = MakeBody(body);
       c_.releases.push_back(std::move(r));
     }
@@ -359,7 +364,7 @@ class Builder {
     const DispersionSpec& d = s_.dispersions;
     c_.dispersions = d;
     bool any = d.attitude != AttitudeDispersion::kNone || d.RateDispersed() || d.mass_scale || d.inertia_scale ||
-               d.cm_offset_scale || !d.debris_classes.empty();
+               d.cm_offset_scale || !d.debris_classes.empty() || d.release_time_s;
     for (int i = 0; i < 3; ++i) any = any || d.position_m[i] || d.velocity_mps[i];
     if (!any) return;
     if (!mc.enabled) Fail("dispersions", "dispersions need a [monte_carlo] section (samples, seed) to draw them");
@@ -372,6 +377,9 @@ class Builder {
         CheckDistribution(std::string("dispersions.attitude.") + angles[i], *d.euler_deg[i]);
     }
     if (d.rate_magnitude_degps) CheckDistribution("dispersions.rate_magnitude", *d.rate_magnitude_degps);
+    // a drawn release time at or past end.t_max ends that sample at once (status time_limit): allowed, as
+    // a wide distribution's tail may reach it
+    if (d.release_time_s) CheckDistribution("dispersions.release_time", *d.release_time_s);
     if (d.rate_direction_given && d.rate_direction == RateDirection::kNominal && !d.rate_magnitude_degps) {
       Fail("dispersions.rate_direction", "\"nominal\" has no effect without rate_magnitude (the nominal body rates are "
                                          "the release's)");

@@ -43,6 +43,7 @@ struct DispersionSpec {
   std::optional<Distribution> mass_scale;           // factor on the mass
   std::optional<Distribution> inertia_scale;        // factor on the whole inertia tensor
   std::optional<Distribution> cm_offset_scale;      // factor on the CM offset vector
+  std::optional<Distribution> release_time_s;       // offset added to the release's time [s]
   std::vector<int> debris_classes;                  // classes to choose from (empty: the release's)
   std::vector<double> debris_cumulative;            // running sums of their weights
 
@@ -63,5 +64,6 @@ inline constexpr std::uint32_t kStreamRateDirection = 12;
 inline constexpr std::uint32_t kStreamMassScale = 13;
 inline constexpr std::uint32_t kStreamInertiaScale = 14;
 inline constexpr std::uint32_t kStreamCmOffsetScale = 15;
+inline constexpr std::uint32_t kStreamReleaseTime = 16;
 
 }  // namespace dtraj

@@ -10,6 +10,8 @@ namespace dtraj {
 
 CaseSampleSource::CaseSampleSource(const Case& c) : c_(c) {
   for (const DebrisSpec& d : c.debris) class_params_.push_back(MakeBody(d));
+  release_times_ = c.monte_carlo.enabled && c.dispersions.release_time_s.has_value();
+  for (const ReleaseSpec& r : c.releases) release_times_ = release_times_ || r.init.t0_s != 0.0;
 }
 
 bool CaseSampleSource::monte_carlo() const { return c_.monte_carlo.enabled; }
@@ -25,6 +27,7 @@ std::string CaseSampleSource::SampleId(std::size_t k) const {
 
 std::vector<std::string> CaseSampleSource::ParameterNames() const {
   std::vector<std::string> names;
+  if (release_times_) names.push_back("t_release_s");  // with or without Monte Carlo
   if (!c_.monte_carlo.enabled) return names;
   const DispersionSpec& d = c_.dispersions;
   const Units u = UnitsOf(c_.units);
@@ -58,7 +61,6 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
   if (release_index) *release_index = static_cast<int>(r);
   if (debris_index) *debris_index = rel.debris_index;
   if (params) params->clear();
-  if (!c_.monte_carlo.enabled) return;
 
   const DispersionSpec& d = c_.dispersions;
   const std::uint64_t seed = c_.monte_carlo.seed;
@@ -67,6 +69,11 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
     SampleRng rng(seed, sample, stream);
     return dist.Sample(&rng);
   };
+  // the release time (absolute, as the fields, surfaces and end.t_max see it): the release's, plus a draw
+  if (c_.monte_carlo.enabled && d.release_time_s) init->t0_s += draw(*d.release_time_s, kStreamReleaseTime);
+  if (release_times_ && params) params->push_back(init->t0_s);
+  if (!c_.monte_carlo.enabled) return;
+
   auto put = [&](double v) {
     if (params) params->push_back(v);
   };

@@ -54,6 +54,7 @@ class CaseSampleSource : public SampleSource {
  private:
   const Case& c_;
   std::vector<BodyParams<double>> class_params_;  // per debris class, from [debris]
+  bool release_times_ = false;  // some release time is not 0 (or is dispersed): the t_release_s column
 };
 
 }  // namespace dtraj

@@ -53,6 +53,8 @@ struct Release {
   Vec3d euler_deg{0, 0, 0};             // psi, theta, phi relative to the level frame [deg]
   Vec3d rates_degps{0, 0, 0};           // body rates p, q, r [deg/s]
   bool rates_relative_to_earth = false; // else relative to inertial space (Earth model only)
+  double time_s = 0;                    // release time [s], absolute (fields, surfaces and end.t_max are at
+                                        // absolute times); before end.t_max
   // overrides of the class's body (a release CSV's columns)
   std::optional<double> mass_kg, ref_area_m2, ref_length_m, cd_3dof;
   std::optional<Mat3d> I_B;

@@ -50,6 +50,7 @@ StatisticsCollector::StatisticsCollector(const Case& c, const CaseSampleSource& 
   in_.cross_W = axes.c_W;
   in_.station_step_m = c.model.stations.step_m;
   in_.bin_m = c.statistics.bin_m;
+  in_.release_time_bin_s = c.statistics.release_time_bin_s;
 }
 
 void StatisticsCollector::Consume(const SampleBatch& batch) {
@@ -65,6 +66,7 @@ void StatisticsCollector::Consume(const SampleBatch& batch) {
     s.sample = static_cast<std::int64_t>(k - begin_);  // numbered within the run's range (0 .. samples - 1)
     BodyInit init;  // Draw always makes the body; only its indices are kept
     source_.Draw(k, &init, nullptr, &s.release, &s.debris);
+    s.t_release_s = init.t0_s;
     s.status = o.status;
     s.p_end_W = o.x.p_W();
     s.out_of_table = o.out_of_table_steps > 0;

@@ -48,6 +48,7 @@ set(DTRAJ_TESTS_ANALYSIS
 set(DTRAJ_TESTS_MODEL
   model/build_model_test.cpp
   model/embedding_snippet_test.cpp
+  model/release_time_test.cpp
 )
 set(DTRAJ_TESTS_IO
   io/aero_db_io_test.cpp
