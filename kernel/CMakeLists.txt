@@ -5,6 +5,7 @@ add_library(dtraj_kernel
   earth.cpp
   ensemble.cpp
   frames.cpp
+  motion.cpp
   random.cpp
   sampling.cpp
   trajectory.cpp)
@@ -42,6 +43,7 @@ dtraj_install_headers(kernel
   lane_math.hpp
   lane_status.hpp
   lanes.hpp
+  motion.hpp
   quat.hpp
   random.hpp
   rigid_body.hpp

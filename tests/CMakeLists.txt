@@ -28,6 +28,7 @@ set(DTRAJ_TESTS_KERNEL
   kernel/environment_test.cpp
   kernel/euler_test.cpp
   kernel/lane_math_test.cpp
+  kernel/motion_test.cpp
   kernel/random_test.cpp
   kernel/sampling_test.cpp
   kernel/stepper_test.cpp
