@@ -6,6 +6,7 @@ add_library(dtraj_io
   case_bodies.cpp
   case_ensemble.cpp
   case_field.cpp
+  case_motions.cpp
   case_physics.cpp
   case_reader.cpp
   column_table.cpp

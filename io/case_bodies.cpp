@@ -123,7 +123,7 @@ void CaseParser::ReadInitial(const Section& top) {
   if (!t) top.FailTable("missing required section [initial]");
   const Section s(src_, *t, "initial",
                   {"id", "debris", "position", "latitude_deg", "longitude_deg", "altitude", "velocity",
-                   "velocity_ned", "euler_deg", "body_rates_deg", "body_rates_frame", "releases", "time"});
+                   "velocity_ned", "euler_deg", "body_rates_deg", "body_rates_frame", "releases", "time", "frame"});
   InitialDefaults d;
   if (const std::optional<std::string> name = s.String("debris")) {
     d.debris_index = DebrisIndex(*name);
@@ -163,6 +163,14 @@ void CaseParser::ReadInitial(const Section& top) {
   d.rates_relative_to_earth = s.Choice("body_rates_frame", {"inertial", "earth"}, 0) == 1;
   d.time_s = s.Number("time").value_or(0.0);  // seconds in either unit system
   Locate("releases[1].time", s.At("time"));
+  if (const std::optional<std::string> frame = s.String("frame")) {
+    for (std::size_t i = 0; i < sc_.motions.size(); ++i)
+      if (sc_.motions[i].name() == *frame) d.frame = static_cast<int>(i);
+    if (d.frame < 0) s.Fail("frame", "no motion named " + Quoted(*frame) + " ([[motions]])");
+    if (geodetic || d.velocity_ned || d.rates_relative_to_earth)
+      s.Fail("frame", "a release in a moving frame gives its position, velocity and rates in that frame (not geodetic, "
+                      "NED or Earth-relative)");
+  }
 
   if (s.Has("releases")) {
     s.Forbid("id", "not used with releases (give ids in the CSV file's id column)");
@@ -283,6 +291,7 @@ Release CaseParser::MakeRelease(const std::string& id, int debris_index, const F
   r.rates_degps = d.rates_deg;
   r.rates_relative_to_earth = d.rates_relative_to_earth;
   r.time_s = d.time_s;
+  r.frame = d.frame;
   return r;
 }
 

@@ -37,6 +37,7 @@ struct InitialDefaults {
   Vec3d euler_deg{0, 0, 0};  // psi, theta, phi
   Vec3d rates_deg{0, 0, 0};  // p, q, r
   double time_s = 0;         // release time
+  int frame = -1;            // index into Scenario::motions: the state is given in that frame
   int debris_index = 0;
   bool velocity_ned = false;             // velocity is Earth-relative NED at the position (Earth model)
   bool rates_relative_to_earth = false;  // rates_deg are of B relative to the Earth (else to inertial space)
@@ -76,6 +77,8 @@ class CaseParser {
   void ReadAero(const Section& top);
   void ReadEnd(const Section& top);
 
+  void ReadMotions(const Section& top, const toml::table& root);
+  Motion ReadMotionTable(const std::string& name, const std::string& path);
   void ReadDebris(const Section& top, const toml::table& root);
   static std::vector<std::string> DebrisKeys();
   void ReadOneDebris(const Section& s, const std::string& default_name);

@@ -30,7 +30,7 @@ CaseParser::CaseParser(const std::string& path, std::string_view text, const Sce
 Scenario CaseParser::Run(const toml::table& root) {
   Section top(src_, root, "",
               {"units", "name", "description", "debris", "earth", "environment", "integrator", "aero", "initial",
-               "end", "monte_carlo", "dispersions", "output", "field", "surfaces", "statistics"});
+               "end", "monte_carlo", "dispersions", "output", "field", "surfaces", "statistics", "motions"});
   ReadUnits(top);
   sc_.name = top.String("name").value_or(fs::path(file_).stem().string());
   if (top.Has("name")) {
@@ -47,6 +47,7 @@ Scenario CaseParser::Run(const toml::table& root) {
   ReadAero(top);
   ReadEnd(top);
   ReadDebris(top, root);
+  ReadMotions(top, root);
   ReadInitial(top);
   ReadMonteCarlo(top);
   ReadDispersions(top);

@@ -26,8 +26,12 @@ BodySpec BodySpecOf(const BodyParams<double>& p) {
 }
 
 Quatd ReleaseAttitude(const Environment& env, const Vec3d& p_W, const Vec3d& euler_deg) {
+  return AttitudeFrom(LevelFrameAt(env, p_W), euler_deg);
+}
+
+Quatd AttitudeFrom(const Quatd& q_W_ref, const Vec3d& euler_deg) {
   const Euler321 e{euler_deg.x * kDegToRad, euler_deg.y * kDegToRad, euler_deg.z * kDegToRad};
-  return Normalized(LevelFrameAt(env, p_W) * QuatFromEuler321(e));
+  return Normalized(q_W_ref * QuatFromEuler321(e));
 }
 
 }  // namespace dtraj

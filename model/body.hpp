@@ -37,5 +37,7 @@ BodySpec BodySpecOf(const BodyParams<double>& p);
 // (psi, theta, phi) [deg] relative to the level frame there (local NED with
 // the Earth model, docs/conventions.md).
 Quatd ReleaseAttitude(const Environment& env, const Vec3d& p_W, const Vec3d& euler_deg);
+// The attitude of 3-2-1 angles `euler_deg` relative to the frame q_W_ref.
+Quatd AttitudeFrom(const Quatd& q_W_ref, const Vec3d& euler_deg);
 
 }  // namespace dtraj

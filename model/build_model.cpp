@@ -39,6 +39,7 @@ class Builder {
     BuildOutput();
     BuildStatistics();
     c_.warnings = s_.warnings;
+    c_.motions = s_.motions;
     c_.text = s_.text;
     c_.inputs = s_.inputs;
     return std::move(c_);
@@ -255,7 +256,18 @@ class Builder {
         FailRelease(k, in.geodetic ? "geodetic" : in.velocity_ned ? "velocity_ned" : "rates_relative_to_earth",
                     "needs the Earth model (Scenario::earth with shape kWgs84 or kRound)");
       const DebrisSpec& deb = c_.debris[static_cast<std::size_t>(in.debris)];
-      const Vec3d position = in.geodetic ? WorldFromGeodetic(env.earth, *in.geodetic) : in.position_W;
+      if (in.frame >= static_cast<int>(s_.motions.size()) || in.frame < -1)
+        FailRelease(k, "frame", "expected -1 or an index into the " + std::to_string(s_.motions.size()) + " motions, got " +
+                                    std::to_string(in.frame));
+      if (in.frame >= 0 && (in.geodetic || in.velocity_ned || in.rates_relative_to_earth))
+        FailRelease(k, "frame", "a release in a moving frame gives its state in that frame (not geodetic, NED or "
+                                "Earth-relative)");
+      // in a moving frame: the frame's pose at the release time carries the state into W
+      const bool in_frame = in.frame >= 0;
+      const FramePose pose = in_frame ? s_.motions[static_cast<std::size_t>(in.frame)].At(in.time_s) : FramePose{};
+      const Vec3d position = in_frame ? pose.PointW(in.position_W)
+                             : in.geodetic ? WorldFromGeodetic(env.earth, *in.geodetic)
+                                           : in.position_W;
       // absolute time, as end.t_max: a body released at or after it would never fly
       if (!std::isfinite(in.time_s) || !(in.time_s < end.t_max_s))
         FailRelease(k, "time", "release '" + in.id + "' at t = " + ShortestNum(in.time_s) +
@@ -291,12 +303,19 @@ class Builder {
       diagonal = diagonal && IsDiagonal(body.I_B);
       BodyState<double>& x = r.init.x0;
       x.set_p_W(position);
-      // Euler angles relative to the level frame at the release: local NED with the Earth model
-      x.set_v_W(in.velocity_ned ? Rotate(ToMatrix(LevelFrameAt(env, position)), in.velocity) : in.velocity);
-      x.set_q_WB(ReleaseAttitude(env, position, in.euler_deg));
+      // Euler angles relative to the level frame at the release (local NED with the Earth model), or to the moving frame
+      r.q_W_euler = in_frame ? pose.q_WF : LevelFrameAt(env, position);
+      if (in_frame) {
+        x.set_v_W(pose.PointVelocityW(position) + Rotate(ToMatrix(pose.q_WF), in.velocity));
+      } else {
+        x.set_v_W(in.velocity_ned ? Rotate(ToMatrix(LevelFrameAt(env, position)), in.velocity) : in.velocity);
+      }
+      x.set_q_WB(AttitudeFrom(r.q_W_euler, in.euler_deg));
       // body rates of B relative to inertial space: w_B = w_rel + R_WB^T w_E for Earth-relative ones
+      // (and w_rel + R_WB^T w_frame for rates relative to a moving frame)
       Vec3d w_B = kDegToRad * in.rates_degps;
       if (in.rates_relative_to_earth) w_B = w_B + RotateInv(ToMatrix(x.q_WB()), EarthRateW(env.earth));
+      if (in_frame) w_B = w_B + RotateInv(ToMatrix(x.q_WB()), pose.w_W);
       x.set_w_B(w_B);
       r.init.t0_s = in.time_s;
       r.init.params = MakeBody(body);

@@ -13,6 +13,7 @@
 #include "io/units.hpp"
 #include "kernel/aero_database.hpp"
 #include "kernel/flow_field.hpp"
+#include "kernel/motion.hpp"
 #include "kernel/trajectory.hpp"
 #include "model/body.hpp"
 #include "model/dispersion_spec.hpp"
@@ -34,6 +35,8 @@ struct ReleaseSpec {
   int debris_index = 0;  // into Case::debris (per-row overrides are already in init.params)
   FileLoc where;         // the case line or CSV row that defined it (for messages)
   Vec3d euler_deg{0, 0, 0};  // the attitude as given: psi, theta, phi [deg] (init.x0 holds q_WB)
+  Quatd q_W_euler{1, 0, 0, 0};  // the frame euler_deg is relative to: the level frame at the release,
+                                // or the release's moving frame at its time (dispersed Euler offsets too)
   BodyInit init;
 };
 
@@ -86,6 +89,7 @@ struct Case {
   std::vector<SurfaceSpec> surface_specs;      // [[surfaces]]
   std::shared_ptr<const Facility> facility;    // model.env.surfaces points here
   std::vector<std::string> warnings;           // load-time findings for the user (not errors)
+  std::vector<Motion> motions;  // prescribed rigid motions, by name (kernel/motion.hpp)
   // the case file's text and every file (or folder: a Loci output/) it names:
   // what a shard's manifest hashes (run/shards.hpp); empty when built in code
   std::string text;

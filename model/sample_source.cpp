@@ -125,7 +125,7 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
     for (std::uint32_t i = 0; i < 3; ++i) {
       if (const std::optional<Distribution>& dist = d.euler_deg[i]) deg[i] += draw(*dist, kStreamAttitude + i);
     }
-    x.set_q_WB(ReleaseAttitude(c_.model.env, rel.init.x0.p_W(), Vec3d{deg[0], deg[1], deg[2]}));
+    x.set_q_WB(AttitudeFrom(rel.q_W_euler, Vec3d{deg[0], deg[1], deg[2]}));
     for (double a : deg) put(a);
   }
 

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "kernel/earth.hpp"
+#include "kernel/motion.hpp"
 #include "model/model.hpp"
 
 namespace dtraj {
@@ -55,6 +56,10 @@ struct Release {
   bool rates_relative_to_earth = false; // else relative to inertial space (Earth model only)
   double time_s = 0;                    // release time [s], absolute (fields, surfaces and end.t_max are at
                                         // absolute times); before end.t_max
+  // >= 0: an index into Scenario::motions. The position, velocity, Euler
+  // angles and body rates are then in that frame at the release time
+  // (relative to it: the body moves with the frame plus `velocity`).
+  int frame = -1;
   // overrides of the class's body (a release CSV's columns)
   std::optional<double> mass_kg, ref_area_m2, ref_length_m, cd_3dof;
   std::optional<Mat3d> I_B;
@@ -109,6 +114,7 @@ struct Scenario {
   AeroSettings aero;                    // axis_lengths is derived from the debris classes
   IntegratorSpec integrator;
   EndConditions end;
+  std::vector<Motion> motions;          // prescribed rigid motions, by name (kernel/motion.hpp)
   std::vector<Release> releases;        // at least one
   MonteCarloSpec monte_carlo;
   DispersionSpec dispersions;           // only with monte_carlo.enabled
