@@ -2,6 +2,7 @@
 // motions (kernel/motion.hpp), a lift-off law or a time table (a CSV file),
 // that releases (and, later, surfaces and fields) move with.
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -38,7 +39,12 @@ void CaseParser::ReadMotions(const Section& top, const toml::table& root) {
     if (s.Has("table")) {
       s.Forbid("position", "a table gives the positions");
       s.Forbid("euler_deg", "a table gives the attitudes");
-      sc_.motions.push_back(ReadMotionTable(name, ExistingFile(s, "table", *s.String("table"))));
+      const std::string path = ExistingFile(s, "table", *s.String("table"));
+      try {
+        sc_.motions.push_back(ReadMotionTable(name, path));
+      } catch (const std::invalid_argument& e) {  // what the row checks cannot see (values out of range once in SI)
+        throw InputError(FileLoc{path, 0}, e.what());
+      }
       continue;
     }
     // the law: at rest at `position`, `euler_deg` (3-2-1 from W's axes) until its release time
@@ -63,7 +69,11 @@ void CaseParser::ReadMotions(const Section& top, const toml::table& root) {
     law.roll_axis_F = unit("roll_axis", {0, 0, 1});
     if (!std::isfinite(law.release_time_s) || !std::isfinite(law.acceleration_mps2) || !std::isfinite(law.roll_rate_radps))
       l.FailTable("expected finite numbers");
-    sc_.motions.push_back(Motion::Liftoff(name, p0, q0, law));
+    try {
+      sc_.motions.push_back(Motion::Liftoff(name, p0, q0, law));
+    } catch (const std::invalid_argument& e) {  // e.g. a position beyond the range of doubles once in SI
+      s.FailTable(e.what());
+    }
   }
 }
 
