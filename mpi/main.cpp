@@ -10,12 +10,15 @@
 // DIR/checkpoint/, which --resume DIR (here, or `dtraj run --resume`) finishes.
 // Exit status: 0 success, 1 an error on some rank (its message first), 2 usage.
 #include <mpi.h>
+#include <sched.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <iostream>
 #include <string>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 
@@ -71,6 +74,15 @@ int main(int argc, char** argv) {
     opt.resume = !resume_dir.empty();
     int ranks = 1;
     MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+    // OpenMPI binds a rank to one core by default: oneTBB then runs one thread whatever --threads says
+    cpu_set_t cpus;
+    CPU_ZERO(&cpus);
+    const unsigned cores = std::thread::hardware_concurrency();
+    if (rank == 0 && sched_getaffinity(0, sizeof cpus, &cpus) == 0 && cores > 1 &&
+        static_cast<unsigned>(CPU_COUNT(&cpus)) < std::min(cores, threads > 0 ? static_cast<unsigned>(threads) : cores))
+      std::cerr << "dtraj-mpi: warning: rank 0 may run on " << CPU_COUNT(&cpus) << " of " << cores
+                << " cores (the launcher bound it): its engine threads share them; run with "
+                   "`mpirun --bind-to none` (or a binding of one rank per node)\n";
     const dtraj::FolderRunReport r = dtraj::MpiRunIntoFolder(MPI_COMM_WORLD, c, out, opt);
     if (rank == 0) {
       progress.Clear();
