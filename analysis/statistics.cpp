@@ -76,8 +76,9 @@ bool InBox(const Zone& z, const Vec3d& p) {
 
 // Per-sample event flags, then counted per group.
 struct Flags {
-  std::vector<char> hit;   // [record * (surfaces + 1) + 1 + surface]: 0 is the ground
-  std::vector<char> zone;  // [record * zones + z]
+  std::vector<char> hit;     // [record * (surfaces + 1) + 1 + surface]: 0 is the ground
+  std::vector<char> zone;    // [record * zones + z]
+  std::vector<char> energy;  // as hit: a contact above the energy threshold
 };
 
 void AddGroupRows(const StatisticsInput& in, const Flags& f, const std::string& group, const std::string& name,
@@ -105,6 +106,45 @@ void AddGroupRows(const StatisticsInput& in, const Flags& f, const std::string& 
   std::uint64_t k = 0;
   for (std::size_t r : members) k += in.records[r].out_of_table;
   add("end", "out_of_table_excursion", k);
+  if (in.energy_threshold_J > 0.0) {
+    for (std::size_t s = 1; s < ns; ++s) {
+      std::uint64_t e = 0;
+      for (std::size_t r : members) e += f.energy[r * ns + s] != 0;
+      add("energy", in.surface_names[s - 1], e);
+    }
+  }
+}
+
+// The contacts' kinetic energies per facility surface, all classes and each.
+void Energies(const StatisticsInput& in, const std::vector<std::int64_t>& record_of, std::vector<EnergyRow>* out) {
+  const std::size_t nsurf = in.surface_names.size(), nd = in.debris_names.size();
+  std::vector<std::vector<double>> e(nsurf * (nd + 1));  // [surface * (nd + 1) + 0 (all) or 1 + class]
+  for (const ImpactRecord& c : in.contacts) {
+    if (!std::isfinite(c.kinetic_energy_J) || c.sample < 0 || static_cast<std::size_t>(c.sample) >= record_of.size())
+      continue;
+    const std::int64_t r = record_of[static_cast<std::size_t>(c.sample)];
+    if (r < 0) continue;
+    const std::size_t base = static_cast<std::size_t>(c.surface) * (nd + 1);
+    e[base].push_back(c.kinetic_energy_J);
+    e[base + 1 + static_cast<std::size_t>(in.records[static_cast<std::size_t>(r)].debris)].push_back(c.kinetic_energy_J);
+  }
+  for (std::size_t s = 0; s < nsurf; ++s) {
+    if (e[s * (nd + 1)].empty()) continue;
+    for (std::size_t d = 0; d <= nd; ++d) {
+      std::vector<double>& v = e[s * (nd + 1) + d];
+      if (d > 0 && v.empty()) continue;
+      std::sort(v.begin(), v.end());
+      EnergyRow row;
+      row.surface = in.surface_names[s];
+      row.debris = d == 0 ? "all" : in.debris_names[d - 1];
+      row.impacts = v.size();
+      if (in.energy_threshold_J > 0.0)
+        row.above = static_cast<std::uint64_t>(v.end() - std::upper_bound(v.begin(), v.end(), in.energy_threshold_J));
+      for (int i = 0; i < 5; ++i) row.q[i] = Quantile(v, kEnergyQuantiles[i]);
+      row.q[5] = v.back();
+      out->push_back(row);
+    }
+  }
 }
 
 std::string ShortestText(double v) {
@@ -258,6 +298,7 @@ EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
   Flags f;
   f.hit.assign(nrec * ns, 0);
   f.zone.assign(nrec * nz, 0);
+  f.energy.assign(nrec * ns, 0);
   std::vector<std::vector<const ImpactRecord*>> by_surface(ns);
   for (const ImpactRecord& p : points) {
     const std::int64_t r = p.sample >= 0 && static_cast<std::uint64_t>(p.sample) < in.samples
@@ -266,6 +307,7 @@ EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
     if (r < 0) continue;  // a sample that did not finish
     const std::size_t s = static_cast<std::size_t>(p.surface + 1);
     f.hit[static_cast<std::size_t>(r) * ns + s] = 1;
+    if (in.energy_threshold_J > 0.0 && p.kinetic_energy_J > in.energy_threshold_J) f.energy[static_cast<std::size_t>(r) * ns + s] = 1;
     by_surface[s].push_back(&p);
     for (std::size_t z = 0; z < nz; ++z)
       if (in.zones[z].surface == p.surface && InBox(in.zones[z], p.p_W)) f.zone[static_cast<std::size_t>(r) * nz + z] = 1;
@@ -298,6 +340,8 @@ EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
     out.densities.push_back(Bin(in, s == 0 ? "ground" : in.surface_names[s - 1], by_surface[s]));
   }
   Envelopes(in, &out.envelopes);
+  out.energy_threshold_J = in.energy_threshold_J;
+  Energies(in, record_of, &out.energies);
   return out;
 }
 

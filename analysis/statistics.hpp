@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,7 @@ struct ImpactRecord {
   ContactKind kind = ContactKind::kImpact;
   Vec3d p_W{0, 0, 0};
   Vec3d n_W{0, 0, 1};  // surface normal on the body's side
+  double kinetic_energy_J = std::numeric_limits<double>::quiet_NaN();  // before the contact (NaN: not known)
 };
 
 struct StatisticsInput {
@@ -84,6 +86,8 @@ struct StatisticsInput {
   double bin_m = 0.0;                  // impact-density bin; 0: chosen from the spread of the points
   // release-time bins of the "release_time" groups [s]; 0: a 1-2-5 width giving about 10 bins
   double release_time_bin_s = 0.0;
+  // > 0: a damage criterion: the "energy" events (a contact with a surface above it) [J]
+  double energy_threshold_J = 0.0;
 };
 
 // --- results ------------------------------------------------------------------------
@@ -94,7 +98,8 @@ struct ProbabilityRow {
   std::string group;       // "all", "debris", "release" or "release_time"
   std::string group_name;  // "all", the class name, the release id, or the release-time bin "T1:T2" [s) (only
                            // when release times differ)
-  std::string event;       // "hit" (a surface or "ground"), "zone" or "end" (an end reason, or "out_of_table")
+  std::string event;       // "hit" (a surface or "ground"), "zone", "end" (an end reason, or "out_of_table"), or
+                           // "energy" (a contact with the surface `name` above the energy threshold)
   std::string name;        // the surface, zone or end reason
   Proportion prob;
 };
@@ -125,6 +130,18 @@ struct EnvelopeRow {
 };
 inline constexpr double kEnvelopeQuantiles[7] = {0.005, 0.05, 0.25, 0.5, 0.75, 0.95, 0.995};
 
+// The kinetic energies of the contacts with one surface by one debris class
+// ("all": every class): their count, percentiles and largest, and how many
+// exceed the energy threshold.
+struct EnergyRow {
+  std::string surface, debris;
+  std::uint64_t impacts = 0;
+  std::uint64_t above = 0;  // contacts above the threshold (0 without one)
+  // percentiles 5, 25, 50, 75, 95 and the largest [J]
+  double q[6] = {0, 0, 0, 0, 0, 0};
+};
+inline constexpr double kEnergyQuantiles[5] = {0.05, 0.25, 0.5, 0.75, 0.95};
+
 struct EnsembleStatistics {
   std::uint64_t samples = 0, finished = 0;
   std::vector<std::string> surface_names;  // of the input, for the zones' surfaces
@@ -132,6 +149,8 @@ struct EnsembleStatistics {
   std::vector<ProbabilityRow> probabilities;
   std::vector<ImpactDensity> densities;  // the ground first, then each surface with impacts
   std::vector<EnvelopeRow> envelopes;
+  double energy_threshold_J = 0.0;    // as given (0: none)
+  std::vector<EnergyRow> energies;    // per facility surface with contacts: every class, then each class
 };
 
 // Computes every statistic. Throws std::invalid_argument for records that

@@ -134,12 +134,14 @@ void CaseParser::ReadStatistics(const Section& top) {
   const toml::table* t = top.Table("statistics");
   if (!t) return;
   const Section s(src_, *t, "statistics",
-                  {"enabled", "bin", "envelope", "envelope_step", "envelope_stations", "zones", "release_time_bin"});
+                  {"enabled", "bin", "envelope", "envelope_step", "envelope_stations", "zones", "release_time_bin",
+                   "energy_threshold"});
   StatisticsSpec& st = sc_.statistics;
   st.enabled = s.Bool("enabled", true);
   st.bin_m = s.Has("bin") ? u_.length * s.Positive("bin", 1.0) : 0.0;
   st.envelope = s.Bool("envelope", true);
   st.release_time_bin_s = s.Has("release_time_bin") ? s.Positive("release_time_bin", 1.0) : 0.0;  // [s]
+  st.energy_threshold_J = s.Has("energy_threshold") ? u_.moment * s.Positive("energy_threshold", 1.0) : 0.0;  // J, ft lbf
   st.envelope_step_m = s.Has("envelope_step") ? u_.length * s.Positive("envelope_step", 1.0) : 0.0;
   if (const std::optional<long long> n = s.Integer("envelope_stations")) {
     if (*n < 1 || *n > 100000) s.Fail("envelope_stations", "expected an integer from 1 to 100000, got " + std::to_string(*n));

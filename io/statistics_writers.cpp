@@ -1,5 +1,6 @@
 #include "io/statistics_writers.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -86,6 +87,28 @@ ColumnTable Zones(const EnsembleStatistics& s) {
   return t;
 }
 
+ColumnTable Energies(const EnsembleStatistics& s) {
+  ColumnTable t;
+  std::vector<std::string> surface, debris;
+  std::vector<double> impacts, threshold, above, q[6];
+  for (const EnergyRow& r : s.energies) {
+    surface.push_back(r.surface);
+    debris.push_back(r.debris);
+    impacts.push_back(static_cast<double>(r.impacts));
+    threshold.push_back(s.energy_threshold_J > 0.0 ? s.energy_threshold_J : std::nan(""));
+    above.push_back(s.energy_threshold_J > 0.0 ? static_cast<double>(r.above) : std::nan(""));
+    for (int i = 0; i < 6; ++i) q[i].push_back(r.q[i]);
+  }
+  static const char* kNames[6] = {"q5_J", "q25_J", "q50_J", "q75_J", "q95_J", "max_J"};
+  t.AddText("surface", surface);
+  t.AddText("debris", debris);
+  t.AddNumbers("impacts", impacts);
+  t.AddNumbers("threshold_J", threshold);
+  t.AddNumbers("above", above);
+  for (int i = 0; i < 6; ++i) t.AddNumbers(kNames[i], q[i]);
+  return t;
+}
+
 ColumnTable Bins(const ImpactDensity& d) {
   ColumnTable t;
   std::vector<double> iu, iv, u, v, count, density;
@@ -111,6 +134,7 @@ ColumnTable ProbabilityTable(const EnsembleStatistics& s) { return Probabilities
 ColumnTable EnvelopeTable(const EnsembleStatistics& s) { return Envelope(s); }
 ColumnTable ImpactPlaneTable(const EnsembleStatistics& s) { return Planes(s); }
 ColumnTable ZoneTable(const EnsembleStatistics& s) { return Zones(s); }
+ColumnTable EnergyTable(const EnsembleStatistics& s) { return Energies(s); }
 ColumnTable ImpactBinTable(const ImpactDensity& d) { return Bins(d); }
 
 std::string SafeName(const std::string& surface) {
@@ -134,6 +158,7 @@ std::vector<std::string> WriteStatistics(const std::string& dir, const std::stri
   csv("envelope.csv", Envelope(s));
   csv("impact_planes.csv", Planes(s));
   csv("zones.csv", Zones(s));
+  csv("energies.csv", Energies(s));
   for (const ImpactDensity& d : s.densities) csv(ImpactTableName(d.surface), Bins(d));
 
   const std::string h5_path = (fs::path(dir) / "statistics.h5").string();
@@ -146,6 +171,7 @@ std::vector<std::string> WriteStatistics(const std::string& dir, const std::stri
     h5.AddTable("/probabilities", Probabilities(s));
     h5.AddTable("/envelope", Envelope(s));
     h5.AddTable("/zones", Zones(s));
+    h5.AddTable("/energies", Energies(s));
     h5.AddGroup("/impacts");
     for (const ImpactDensity& d : s.densities) {
       const std::string g = "/impacts/" + SafeName(d.surface);

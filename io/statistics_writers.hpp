@@ -7,7 +7,9 @@
 //                       impacts, samples
 //   impacts_<surface>.csv  iu, iv, u_m, v_m (bin centre), count, density_per_m2 (per released body)
 //   zones.csv           name, surface, min_x_m min_y_m min_z_m max_x_m max_y_m max_z_m (as [statistics] gives them)
-//   statistics.h5       the same tables: /probabilities, /envelope, /zones, /impacts/<surface> (the bins,
+//   energies.csv        surface, debris ("all" or a class), impacts, threshold_J, above, q5_J q25_J q50_J
+//                       q75_J q95_J max_J: the contacts' kinetic energies per facility surface
+//   statistics.h5       the same tables: /probabilities, /envelope, /zones, /energies, /impacts/<surface> (the bins,
 //                       with the plane as attributes), and the case name and sample counts on the root
 // Columns and meanings are documented in docs/case_format.md, "Statistics".
 #pragma once
@@ -32,6 +34,7 @@ ColumnTable ProbabilityTable(const EnsembleStatistics& s);
 ColumnTable EnvelopeTable(const EnsembleStatistics& s);
 ColumnTable ImpactPlaneTable(const EnsembleStatistics& s);
 ColumnTable ZoneTable(const EnsembleStatistics& s);
+ColumnTable EnergyTable(const EnsembleStatistics& s);  // energies.csv
 ColumnTable ImpactBinTable(const ImpactDensity& d);  // impacts_<surface>.csv
 
 // Writes every table into `dir` (which must exist); returns the paths written.

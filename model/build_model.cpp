@@ -529,6 +529,8 @@ class Builder {
     const StatisticsSpec& st = s_.statistics;
     NonNegative("statistics.bin", st.bin_m);
     NonNegative("statistics.envelope_step", st.envelope_step_m);
+    NonNegative("statistics.release_time_bin", st.release_time_bin_s);
+    NonNegative("statistics.energy_threshold", st.energy_threshold_J);
     if (st.envelope_stations < 1 || st.envelope_stations > 100000) {
       Fail("statistics.envelope_stations",
            "expected an integer from 1 to 100000, got " + std::to_string(st.envelope_stations));

@@ -68,6 +68,7 @@ struct StatisticsSpec {
   double envelope_step_m = 0.0;   // station spacing [m]; 0: twice the longest reference's range over the stations
   int envelope_stations = 50;
   double release_time_bin_s = 0.0;  // release-time bins of the probabilities [s]; 0: about 10 of a 1-2-5 width
+  double energy_threshold_J = 0.0;  // > 0: a damage criterion, P(a contact above it) per surface [J]
   std::vector<ZoneSpec> zones;
 };
 

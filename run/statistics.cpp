@@ -51,6 +51,7 @@ StatisticsCollector::StatisticsCollector(const Case& c, const CaseSampleSource& 
   in_.station_step_m = c.model.stations.step_m;
   in_.bin_m = c.statistics.bin_m;
   in_.release_time_bin_s = c.statistics.release_time_bin_s;
+  in_.energy_threshold_J = c.statistics.energy_threshold_J;
 }
 
 void StatisticsCollector::Consume(const SampleBatch& batch) {
@@ -78,7 +79,7 @@ void StatisticsCollector::Consume(const SampleBatch& batch) {
   }
   for (const SampleContact& x : batch.contacts) {
     in_.contacts.push_back({x.sample - static_cast<std::int64_t>(begin_), x.event.surface, x.event.kind, x.event.p_W,
-                            x.event.n_W});
+                            x.event.n_W, x.event.kinetic_energy_J});
   }
 }
 

@@ -217,6 +217,7 @@ class Result:
     envelopes = property(lambda self: self._table("envelopes"), doc="statistics/envelope.csv")
     impact_planes = property(lambda self: self._table("impact_planes"), doc="statistics/impact_planes.csv")
     zones = property(lambda self: self._table("zones"), doc="statistics/zones.csv")
+    energies = property(lambda self: self._table("energies"), doc="statistics/energies.csv")
 
     @property
     def impacts(self):

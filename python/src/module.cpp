@@ -227,6 +227,7 @@ PYBIND11_MODULE(_dtraj, m) {
       .def("envelopes", [](const InMemoryRun& s) { return StatisticsColumns(s, EnvelopeTable); })
       .def("impact_planes", [](const InMemoryRun& s) { return StatisticsColumns(s, ImpactPlaneTable); })
       .def("zones", [](const InMemoryRun& s) { return StatisticsColumns(s, ZoneTable); })
+      .def("energies", [](const InMemoryRun& s) { return StatisticsColumns(s, EnergyTable); })
       .def("impacts",
            [](const InMemoryRun& s) -> py::object {
              if (!s.Statistics()) return py::none();

@@ -182,6 +182,39 @@ TEST_CASE("Cross-range envelopes: percentiles of the deviation from the held ref
   CHECK(HeldReference({std::nan(""), 3.0, std::nan(""), 5.0}) == std::vector<double>{0.0, 3.0, 3.0, 5.0});
 }
 
+TEST_CASE("Contact energies: percentiles per surface and class, and P(a contact above the damage threshold)") {
+  StatisticsInput in = TenSamples();
+  // the tower's contacts: samples 0 (twice), 1, 2, 3 (bolts) with 10, 40, 20, 30, 50 J
+  const double energy[5] = {10, 20, 30, 50, 40};
+  for (std::size_t i = 0; i < in.contacts.size(); ++i) in.contacts[i].kinetic_energy_J = energy[i];
+  in.energy_threshold_J = 25.0;
+  const EnsembleStatistics st = ComputeStatistics(in);
+  CHECK(st.energy_threshold_J == 25.0);
+  REQUIRE(st.energies.size() == 2);  // the tower: all classes, and the bolts (the foam never hits it)
+  const EnergyRow& all = st.energies[0];
+  CHECK((all.surface == "tower" && all.debris == "all" && all.impacts == 5 && all.above == 3));
+  CHECK(all.q[2] == 30.0);  // the median of 10 20 30 40 50
+  CHECK(all.q[0] == doctest::Approx(12.0));  // 5 %: 10 + 0.2 (20 - 10)
+  CHECK(all.q[5] == 50.0);
+  CHECK(st.energies[1].debris == "bolt");
+  // P(a sample's contact with the tower is above 25 J): samples 0 (40 J), 2 (30), 3 (50) of 10
+  int found = 0;
+  for (const ProbabilityRow& p : st.probabilities) {
+    if (p.event != "energy" || p.name != "tower") continue;
+    if (p.group == "all") {
+      CHECK((p.prob.k == 3 && p.prob.n == 10));
+      ++found;
+    }
+    if (p.group == "debris" && p.group_name == "foam") CHECK(p.prob.k == 0);
+  }
+  CHECK(found == 1);
+  // no threshold: no energy events, the percentiles still
+  in.energy_threshold_J = 0.0;
+  const EnsembleStatistics none = ComputeStatistics(in);
+  for (const ProbabilityRow& p : none.probabilities) CHECK(p.event != "energy");
+  CHECK(none.energies[0].above == 0);
+}
+
 TEST_CASE("Records naming what does not exist are refused") {
   StatisticsInput in = TenSamples();
   in.records[3].release = 5;

@@ -35,7 +35,7 @@ TEST_CASE("Statistics tables are written as CSV and HDF5 with the documented col
   TempDir dir;
   const EnsembleStatistics s = Small();
   const std::vector<std::string> files = WriteStatistics(dir.path().string(), "pad", s);
-  CHECK(files.size() == 7);  // probabilities, envelope, planes, zones, two density tables, statistics.h5
+  CHECK(files.size() == 8);  // probabilities, envelope, planes, zones, energies, two density tables, statistics.h5
   for (const std::string& f : files) CHECK(std::filesystem::exists(f));
   CHECK_FALSE(std::filesystem::exists(dir / "probabilities.csv.tmp"));
 
@@ -59,6 +59,9 @@ TEST_CASE("Statistics tables are written as CSV and HDF5 with the documented col
   REQUIRE(g.rows().size() == 1);  // ends at x = 0 and 1 m, one 2 m bin
   CHECK(*g.Number(g.rows()[0], 4) == 2.0);
   CHECK(*g.Number(g.rows()[0], 5) == doctest::Approx(2.0 / (4 * 2.0 * 2.0)));
+  const CsvTable e = CsvTable::Read(dir / "energies.csv");
+  CHECK(e.columns() == std::vector<std::string>{"surface", "debris", "impacts", "threshold_J", "above", "q5_J", "q25_J",
+                                                "q50_J", "q75_J", "q95_J", "max_J"});
 }
 
 TEST_CASE("The HDF5 file holds the same tables with the plane of each density") {
