@@ -112,6 +112,7 @@ int RunCase(const RunOptions& opt) {
   ProgressDisplay progress(isatty(fileno(stderr)) != 0);
   FolderRunOptions fo = ConsoleFolderOptions(opt.threads, opt.no_history, &progress);
   if (opt.batch > 0) fo.batch_samples = static_cast<std::size_t>(opt.batch);
+  fo.checkpoint = !opt.no_checkpoint;
   if (!opt.range.empty() || !opt.shard.empty()) return RunShardCase(c, opt, fo, &progress);
   const FolderRunReport r = opt.resume_dir.empty() ? RunIntoFolder(c, out, fo) : ResumeIntoFolder(c, out, fo);
   progress.Clear();

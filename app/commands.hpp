@@ -22,6 +22,7 @@ struct RunOptions {
   std::string range;        // "A:B": a shard of samples A .. B-1 into out_dir
   std::string shard;        // "i/N": part i of N, as a range
   long long batch = 0;      // > 0: samples per batch (per checkpoint or shard part)
+  bool no_checkpoint = false;  // keep no OUT/checkpoint/ while the run flies (it cannot be resumed)
 };
 int RunCase(const RunOptions& opt);
 

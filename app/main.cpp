@@ -60,6 +60,8 @@ int main(int argc, char** argv) {
                       "A shard: part i of N (i/N, i from 0) of the ensemble, as --range");
   run_cmd->add_option("--batch", run.batch, "Samples per batch (what a checkpoint or shard part holds; default 8192)")
       ->check(CLI::PositiveNumber);
+  run_cmd->add_flag("--no-checkpoint", run.no_checkpoint,
+                    "Keep no checkpoint while the run flies (saves its disk space; an interrupted run cannot be resumed)");
 
   dtraj::cli::MergeOptions merge;
   CLI::App* merge_cmd = app.add_subcommand(

@@ -167,6 +167,22 @@ TEST_CASE("app distributed: a run killed with SIGKILL resumes to the uninterrupt
   CHECK(none.err.find("no manifest here") != std::string::npos);
 }
 
+TEST_CASE("app distributed: --no-checkpoint keeps none, so a killed run has nothing to resume") {
+  TempDir tmp("dtraj-resume");
+  const std::string out = tmp / "nocp";
+  const pid_t pid = SpawnDtraj(tmp, {"run", kPad, "--samples", "40000", "--threads", "2", "--batch", "100",
+                                     "--no-checkpoint", "--out", out});
+  REQUIRE(pid > 0);
+  // a few batches' worth of flight (a part would be on disk after the first), then SIGKILL
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  REQUIRE(kill(pid, SIGKILL) == 0);
+  int raw = 0;
+  waitpid(pid, &raw, 0);
+  REQUIRE(WIFSIGNALED(raw));  // still flying: 40000 samples take far longer
+  CHECK_FALSE(fs::exists(out + "/checkpoint"));
+  CHECK(Dtraj(tmp, "run " + Quote(kPad) + " --resume " + Quote(out)).err.find("no manifest here") != std::string::npos);
+}
+
 TEST_CASE("app distributed: a resume of a case whose inputs changed is refused") {
   TempDir tmp("dtraj-resume");
   // a copy of the pad case beside copies of its files, so that one can change
