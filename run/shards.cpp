@@ -204,6 +204,7 @@ PartFile DecodePart(const std::string& bytes, const std::string& path) {
   const auto stations = r.Get<std::int32_t>("the station count");
   const auto contacts = r.Get<std::uint64_t>("the contact count");
   if (end < begin || stations < 0) r.Fail("range " + std::to_string(begin) + ".." + std::to_string(end));
+  if (stations > 100000) r.Fail(std::to_string(stations) + " envelope stations per sample (at most 100000)");
   const std::uint64_t n = end - begin;
   const std::uint64_t need = n * kOutcomeBytes + contacts * kContactBytes +
                              n * static_cast<std::uint64_t>(stations) * sizeof(float) + sizeof(std::uint64_t);
