@@ -12,9 +12,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string bytes(reinterpret_cast<const char*>(data), size);
   if (bytes.size() >= 8) {
-    std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64, as run/shards.cpp
-    for (std::size_t i = 0; i + 8 < bytes.size(); ++i)
-      h = (h ^ static_cast<unsigned char>(bytes[i])) * 1099511628211ull;
+    const std::uint64_t h = dtraj::PartChecksum(std::string_view(bytes).substr(0, bytes.size() - 8));
     std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
   }
   dtraj::fuzz::Accepts([&] { (void)dtraj::DecodePart(bytes, "part.bin"); });

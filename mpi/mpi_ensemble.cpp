@@ -169,11 +169,7 @@ FolderRunReport MpiRunIntoFolder(MPI_Comm comm, Case c, const std::string& dir, 
     lock.emplace(checkpoint.string(), "dtraj-mpi");
     RemoveStaleTemporaries(checkpoint.string());
     if (opt.resume) {
-      const ShardManifest m = ReadManifest(checkpoint.string());
-      if (m.dtraj_version != CurrentVersion())
-        throw std::runtime_error(checkpoint.string() + ": written by dtraj " + m.dtraj_version + ", this is dtraj " +
-                                 CurrentVersion());
-      if (c.monte_carlo.enabled) c.monte_carlo.samples = m.samples;
+      const ShardManifest m = CheckedManifest(checkpoint.string(), &c);  // version, digest; the size is its
       setup[0] = m.samples;
       setup[1] = m.digest;
     } else {
@@ -185,11 +181,11 @@ FolderRunReport MpiRunIntoFolder(MPI_Comm comm, Case c, const std::string& dir, 
   }
   Check(MPI_Bcast(setup, 2, MPI_UINT64_T, 0, comm), "broadcast the ensemble");
   if (c.monte_carlo.enabled) c.monte_carlo.samples = setup[0];
-  const std::uint64_t digest = CaseDigest(c);
+  const std::uint64_t digest = rank == 0 ? setup[1] : CaseDigest(c);  // rank 0's is checked (or made) above
   if (digest != setup[1])
-    throw std::runtime_error("rank " + std::to_string(rank) + ": the case or a file it reads differs from rank 0's (" +
-                             (rank == 0 ? "the checkpoint's" : "digest " + DigestHex(digest) + ", rank 0's") + " " +
-                             DigestHex(setup[1]) + "): every rank must read the same files, unchanged since");
+    throw std::runtime_error("rank " + std::to_string(rank) + ": the case or a file it reads differs from rank 0's (digest " +
+                             DigestHex(digest) + ", rank 0's " + DigestHex(setup[1]) +
+                             "): every rank must read the same files, unchanged since");
 
   const Case unprepared = c;  // what ResumeIntoFolder takes
   PrepareEnvelopes(&c);       // the stations every part carries, on every rank alike

@@ -248,27 +248,6 @@ FolderRunReport RunIntoFolder(Case c, const std::string& dir, const FolderRunOpt
   return report;
 }
 
-namespace {
-
-// The manifest of a folder of parts, checked against the case `c` (whose
-// ensemble size is set to the manifest's): same version, digest and seed.
-ShardManifest CheckedManifest(const std::string& dir, Case* c) {
-  const ShardManifest m = ReadManifest(dir);
-  const std::string where = (fs::path(dir) / "manifest.json").string();
-  if (m.dtraj_version != CurrentVersion())
-    throw InputError(FileLoc{where, 0}, "written by dtraj " + m.dtraj_version + ", this is dtraj " + CurrentVersion() +
-                                            " (parts are read by the build that wrote them)");
-  if (c->monte_carlo.enabled) c->monte_carlo.samples = m.samples;
-  const std::uint64_t digest = CaseDigest(*c);
-  if (digest != m.digest)
-    throw InputError(FileLoc{where, 0}, "of case " + Quoted(m.case_path) + " with digest " + DigestHex(m.digest) +
-                                            "; " + Quoted(c->path) + " and its inputs now give " + DigestHex(digest) +
-                                            " (the case or a file it reads has changed)");
-  return m;
-}
-
-}  // namespace
-
 FolderRunReport ResumeIntoFolder(Case c, const std::string& dir, const FolderRunOptions& opt) {
   const fs::path checkpoint = fs::path(dir) / kCheckpoint;
   const ShardManifest m = CheckedManifest(checkpoint.string(), &c);

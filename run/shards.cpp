@@ -103,6 +103,12 @@ bool ParseSize(std::string_view s, std::size_t* v) {
 
 }  // namespace
 
+std::uint64_t PartChecksum(std::string_view bytes_before) {
+  Fnv fnv;
+  fnv.Add(bytes_before.data(), bytes_before.size());
+  return fnv.h;
+}
+
 std::string PartName(std::size_t begin, std::size_t end) {
   return "part_" + std::to_string(begin) + "_" + std::to_string(end) + ".bin";
 }
@@ -170,9 +176,7 @@ std::string EncodePart(const SampleBatch& b, std::uint64_t case_digest) {
     w.Put(e.kinetic_energy_J);
   }
   for (float s : b.stations) w.Put(s);
-  Fnv fnv;
-  fnv.Add(w.bytes().data(), w.bytes().size());
-  w.Put(fnv.h);
+  w.Put(PartChecksum(w.bytes()));
   return std::move(w.bytes());
 }
 
@@ -190,11 +194,10 @@ PartFile DecodePart(const std::string& bytes, const std::string& path) {
   Reader r(bytes, path);
   if (bytes.size() < sizeof kPartMagic + sizeof(std::uint64_t) || std::memcmp(bytes.data(), kPartMagic, sizeof kPartMagic) != 0)
     r.Fail("not a dtraj part file: no 'dtrjpart' at its start");
-  Fnv fnv;
-  fnv.Add(bytes.data(), bytes.size() - sizeof(std::uint64_t));
   std::uint64_t stored = 0;
   std::memcpy(&stored, bytes.data() + bytes.size() - sizeof stored, sizeof stored);
-  if (stored != fnv.h) r.Fail("its checksum does not match its contents");
+  if (stored != PartChecksum(std::string_view(bytes).substr(0, bytes.size() - sizeof stored)))
+    r.Fail("its checksum does not match its contents");
   for (std::size_t i = 0; i < sizeof kPartMagic; ++i) r.Get<char>("the magic");
   const auto version = r.Get<std::uint32_t>("the version");
   if (version != kPartVersion) r.Fail("format version " + std::to_string(version) + ", expected " + std::to_string(kPartVersion));
@@ -350,6 +353,21 @@ ShardManifest ReadManifest(const std::string& dir) {
   }
   if (m.begin > m.end || m.end > m.samples)
     throw InputError(FileLoc{path, 0}, "range: expected 0 <= begin <= end <= samples (" + std::to_string(m.samples) + ")");
+  return m;
+}
+
+ShardManifest CheckedManifest(const std::string& dir, Case* c) {
+  const ShardManifest m = ReadManifest(dir);
+  const std::string where = (fs::path(dir) / "manifest.json").string();
+  if (m.dtraj_version != CurrentVersion())
+    throw InputError(FileLoc{where, 0}, "written by dtraj " + m.dtraj_version + ", this is dtraj " + CurrentVersion() +
+                                            " (parts are read by the build that wrote them)");
+  if (c->monte_carlo.enabled) c->monte_carlo.samples = m.samples;
+  const std::uint64_t digest = CaseDigest(*c);
+  if (digest != m.digest)
+    throw InputError(FileLoc{where, 0}, "of case " + Quoted(m.case_path) + " with digest " + DigestHex(m.digest) +
+                                            "; " + Quoted(c->path) + " and its inputs now give " + DigestHex(digest) +
+                                            " (the case or a file it reads has changed)");
   return m;
 }
 

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "io/case_reader.hpp"
@@ -42,6 +43,8 @@ std::string EncodePart(const SampleBatch& batch, std::uint64_t case_digest);
 PartFile DecodePart(const std::string& bytes, const std::string& name);
 void WritePartBytes(const std::string& path, const std::string& bytes);
 std::string PartName(std::size_t begin, std::size_t end);
+// The checksum a part file ends with: FNV-1a (64 bit) of every byte before it.
+std::uint64_t PartChecksum(std::string_view bytes_before);
 
 // Reads and checks a part file (magic, version, sizes against the file's
 // length, checksum, every status finished, contacts inside the range and in
@@ -71,6 +74,10 @@ ShardManifest MakeManifest(const Case& c, std::size_t samples, std::size_t begin
 std::string CurrentVersion();  // what ShardManifest::dtraj_version holds for this build
 void WriteManifest(const std::string& dir, const ShardManifest& m);
 ShardManifest ReadManifest(const std::string& dir);  // InputError naming the file
+// The manifest of DIR, checked against the case `c`, whose ensemble size is
+// set to the manifest's first: this build's version and the same digest
+// (InputError naming the manifest otherwise).
+ShardManifest CheckedManifest(const std::string& dir, Case* c);
 
 // The ranges of [begin, end) that no part covers, in order. Throws
 // InputError naming the two files when parts overlap.
