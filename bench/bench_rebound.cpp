@@ -246,7 +246,7 @@ BENCHMARK_CAPTURE(PadRebound, batch, true)->Name("pad_rebound/batch")->Unit(benc
 // 40 m, 0-80 m up), nearly all misses: the common case of a flight.
 void SegmentQuery(benchmark::State& state, bool near_surface) {
   const Facility& pad = Pad();
-  const std::vector<TriangleMesh>& meshes = pad.scene().surfaces();
+  const std::vector<TriangleMesh>& meshes = pad.surfaces();
   constexpr int kSegments = 1 << 16;
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -285,7 +285,7 @@ void SegmentQuery(benchmark::State& state, bool near_surface) {
   state.counters["queries_per_second"] = benchmark::Counter(queries, benchmark::Counter::kIsRate);
   state.counters["ns_per_query"] = 1e9 * seconds / queries;
   state.counters["hit_fraction"] = hits / queries;
-  state.counters["triangles"] = static_cast<double>(pad.scene().num_triangles());
+  state.counters["triangles"] = static_cast<double>(pad.num_triangles());
 }
 BENCHMARK_CAPTURE(SegmentQuery, near, true)->Name("segment_query/embree")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(SegmentQuery, free, false)

@@ -87,7 +87,16 @@ bool NearestCallback(RTCPointQueryFunctionArguments* args) {
 
 }  // namespace
 
-EmbreeScene::EmbreeScene(std::vector<TriangleMesh> surfaces) : surfaces_(std::move(surfaces)), h_(new Handles) {
+double EmbreeScene::ClearanceOf(const std::vector<TriangleMesh>& surfaces) {
+  Box3 bounds;
+  for (const TriangleMesh& m : surfaces)
+    for (const Vec3d& v : m.vertices) bounds.Grow(v);
+  const Vec3d half = (bounds.hi - bounds.lo) * 0.5;
+  const double extent = std::max({half.x, half.y, half.z, 1.0});
+  return kClearanceUlps * kFloatEps * extent;
+}
+
+EmbreeScene::EmbreeScene(std::vector<TriangleMesh> surfaces, double min_clearance_m) : surfaces_(std::move(surfaces)), h_(new Handles) {
   if (surfaces_.empty()) throw std::invalid_argument("a scene needs at least one surface");
   Box3 bounds;
   for (const TriangleMesh& m : surfaces_) {
@@ -104,9 +113,7 @@ EmbreeScene::EmbreeScene(std::vector<TriangleMesh> surfaces) : surfaces_(std::mo
                                       " (" + std::to_string(m.vertices.size()) + " vertices)");
   }
   origin_W_ = (bounds.lo + bounds.hi) * 0.5;
-  const Vec3d half = (bounds.hi - bounds.lo) * 0.5;
-  const double extent = std::max({half.x, half.y, half.z, 1.0});
-  clearance_m_ = kClearanceUlps * kFloatEps * extent;
+  clearance_m_ = std::max(ClearanceOf(surfaces_), min_clearance_m);
 
   // Default device settings: queries run on the caller's threads, and the
   // (small) scene build uses oneTBB as the engine does. "threads=1" would make

@@ -19,8 +19,9 @@ class EmbreeScene {
  public:
   // Surfaces in W; the index in `surfaces` is SurfaceHit::surface. Throws
   // std::invalid_argument for an empty or non-finite mesh or a bad index,
-  // std::runtime_error when Embree fails.
-  explicit EmbreeScene(std::vector<TriangleMesh> surfaces);
+  // std::runtime_error when Embree fails. The clearance is the scene's own
+  // (ClearanceOf), or min_clearance_m if larger (scenes that share one).
+  explicit EmbreeScene(std::vector<TriangleMesh> surfaces, double min_clearance_m = 0.0);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -31,6 +32,8 @@ class EmbreeScene {
   bool FirstHit(const Vec3d& a_W, const Vec3d& b_W, SurfaceHit* hit) const;
   bool Nearest(const Vec3d& p_W, double radius_m, SurfaceHit* out) const;
   double Clearance() const { return clearance_m_; }
+  // A few units of the float precision of the meshes' extent [m].
+  static double ClearanceOf(const std::vector<TriangleMesh>& surfaces);
 
   // Embree's triangle test multiplies three float coordinates of the local
   // frame: within 1e12 m of the origin every product (<= 1e36) stays inside

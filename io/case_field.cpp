@@ -25,7 +25,7 @@ void CaseParser::ReadSurfaces(const Section& top, const toml::table& root) {
   for (std::size_t i = 0; i < a->size(); ++i) {
     const Section s(src_, *a->get(i)->as_table(), "surfaces[" + std::to_string(i + 1) + "]",
                     {"name", "mesh", "grid_boundary", "grid_wall", "role", "target_ends", "scale", "rotate_deg",
-                     "translate", "rebound"});
+                     "translate", "rebound", "motion"});
     SurfaceSpec spec;
     spec.where = FileLoc{file_, s.TableLine()};
     spec.name = s.String("name").value_or("surface" + std::to_string(i + 1));
@@ -68,6 +68,13 @@ void CaseParser::ReadSurfaces(const Section& top, const toml::table& root) {
         spec.index = static_cast<int>(index);
       }
     }
+    if (const std::optional<std::string> motion = s.String("motion")) {
+      for (std::size_t k = 0; k < sc_.motions.size(); ++k)
+        if (sc_.motions[k].name() == *motion) spec.motion = static_cast<int>(k);
+      if (spec.motion < 0) s.Fail("motion", "no motion named " + Quoted(*motion) + " ([[motions]])");
+      if (spec.source != SurfaceSource::kMeshFile)
+        s.Fail("motion", "only a mesh surface takes a motion (a grid surface is placed as its [field] is)");
+    }
     const int role = s.Choice("role", {"rebound", "absorb", "target"}, 0);
     spec.behaviour.role = role == 0 ? SurfaceRole::kRebound : role == 1 ? SurfaceRole::kAbsorb : SurfaceRole::kTarget;
     if (spec.behaviour.role != SurfaceRole::kTarget) s.Forbid("target_ends", "only used with role = \"target\"");
@@ -76,7 +83,7 @@ void CaseParser::ReadSurfaces(const Section& top, const toml::table& root) {
     else spec.behaviour.rebound = ReadRebound(s);
     sc_.surface_specs.push_back(std::move(spec));
   }
-  LoadedFacility loaded = LoadFacility(sc_.surface_specs, sc_.field_spec.get());
+  LoadedFacility loaded = LoadFacility(sc_.surface_specs, sc_.field_spec.get(), sc_.motions);
   sc_.facility = std::move(loaded.facility);
   sc_.warnings.insert(sc_.warnings.end(), loaded.warnings.begin(), loaded.warnings.end());
 }

@@ -1,5 +1,6 @@
 #include "io/event_writers.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <ostream>
 #include <stdexcept>
@@ -16,6 +17,13 @@ struct Column {
   std::string (*text)(const EventTable&, const SampleContact&);  // set for text columns
   double (*number)(const SampleContact&);                         // set for number columns
 };
+
+// The bearing of a point about the z axis of its frame, in [0, 360) deg: a
+// vehicle's roll angle of a contact when the frame's z axis is its axis.
+double AzimuthDeg(const Vec3d& p) {
+  const double a = std::atan2(p.y, p.x) * kRadToDeg;
+  return a < 0 ? a + 360.0 : a;
+}
 
 const std::vector<Column>& Columns() {
   using T = const EventTable&;
@@ -41,6 +49,11 @@ const std::vector<Column>& Columns() {
       {"normal_speed_mps", nullptr, [](C c) { return c.event.normal_speed_mps; }},
       {"incidence_deg", nullptr, [](C c) { return c.event.incidence_deg; }},
       {"kinetic_energy_J", nullptr, [](C c) { return c.event.kinetic_energy_J; }},
+      {"tangential_speed_mps", nullptr, [](C c) { return c.event.tangential_speed_mps; }},
+      {"x_S_m", nullptr, [](C c) { return c.event.p_S.x; }},
+      {"y_S_m", nullptr, [](C c) { return c.event.p_S.y; }},
+      {"z_S_m", nullptr, [](C c) { return c.event.p_S.z; }},
+      {"azimuth_S_deg", nullptr, [](C c) { return AzimuthDeg(c.event.p_S); }},
   };
   return cols;
 }

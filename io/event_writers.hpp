@@ -27,7 +27,11 @@ struct EventTable {
 // (ContactKindName), contact point x_m y_m z_m, surface normal nx ny nz
 // (on the body's side), velocity before vx_in_mps vy_in_mps vz_in_mps and
 // after vx_out_mps vy_out_mps vz_out_mps (all in W), normal_speed_mps,
-// incidence_deg (0: head-on), kinetic_energy_J (translational, before).
+// incidence_deg (0: head-on), kinetic_energy_J (translational, before),
+// tangential_speed_mps, the contact point in the surface's own frame
+// x_S_m y_S_m z_S_m (= x_m y_m z_m on a fixed surface) and its azimuth_S_deg
+// about that frame's z axis, in [0, 360). Speeds, incidence and energy are
+// relative to the surface (a moving one's velocity at the point subtracted).
 // id, surface and kind are text, the others numbers.
 const std::vector<std::string>& EventColumns();
 

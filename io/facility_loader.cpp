@@ -61,18 +61,31 @@ TriangleMesh MeshSurface(const SurfaceSpec& s, std::vector<std::string>* warning
 
 }  // namespace
 
-LoadedFacility LoadFacility(const std::vector<SurfaceSpec>& specs, const FieldSpec* field) {
+LoadedFacility LoadFacility(const std::vector<SurfaceSpec>& specs, const FieldSpec* field,
+                            const std::vector<Motion>& motions) {
   LoadedFacility out;
   std::vector<TriangleMesh> meshes;
   std::vector<SurfaceBehaviour> behaviours;
+  // one shared motion object per motion named: its surfaces move as one scene
+  std::vector<std::shared_ptr<const Motion>> shared(motions.size()), moving;
   std::size_t triangles = 0;
   for (const SurfaceSpec& s : specs) {
     meshes.push_back(s.source == SurfaceSource::kMeshFile ? MeshSurface(s, &out.warnings) : GridSurface(s, field));
     behaviours.push_back(s.behaviour);
     triangles += meshes.back().triangles.size();
+    if (s.motion >= 0 && static_cast<std::size_t>(s.motion) >= motions.size())
+      throw InputError(s.where, "surface '" + s.name + "': motion " + std::to_string(s.motion) + " of " +
+                                    std::to_string(motions.size()));
+    if (s.motion < 0) {
+      moving.push_back(nullptr);
+      continue;
+    }
+    std::shared_ptr<const Motion>& m = shared[static_cast<std::size_t>(s.motion)];
+    if (!m) m = std::make_shared<const Motion>(motions[static_cast<std::size_t>(s.motion)]);
+    moving.push_back(m);
   }
   try {
-    out.facility = std::make_shared<Facility>(std::move(meshes), std::move(behaviours));
+    out.facility = std::make_shared<Facility>(std::move(meshes), std::move(behaviours), std::move(moving));
   } catch (const std::invalid_argument& e) {
     throw InputError(specs.front().where, std::string("[[surfaces]]: ") + e.what());
   }

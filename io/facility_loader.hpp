@@ -11,6 +11,7 @@
 #include "geometry/facility.hpp"
 #include "io/field_loader.hpp"
 #include "io/input_error.hpp"
+#include "kernel/motion.hpp"
 #include "model/surface_spec.hpp"
 
 namespace dtraj {
@@ -21,8 +22,10 @@ struct LoadedFacility {
   std::string summary;                    // one line: surfaces and triangles
 };
 
-// Grid surfaces need the case's field (its grid, placed as the field is).
-// Throws InputError naming the file or the [[surfaces]] entry.
-LoadedFacility LoadFacility(const std::vector<SurfaceSpec>& specs, const FieldSpec* field);
+// Grid surfaces need the case's field (its grid, placed as the field is); a
+// moving surface names one of `motions`. Throws InputError naming the file or
+// the [[surfaces]] entry.
+LoadedFacility LoadFacility(const std::vector<SurfaceSpec>& specs, const FieldSpec* field,
+                            const std::vector<Motion>& motions = {});
 
 }  // namespace dtraj

@@ -35,6 +35,10 @@ struct FramePose {
   // A point fixed in F, in W, and its velocity in W.
   Vec3d PointW(const Vec3d& r_F) const { return p_W + Rotate(ToMatrix(q_WF), r_F); }
   Vec3d PointVelocityW(const Vec3d& r_W) const { return v_W + Cross(w_W, r_W - p_W); }
+  // A point of W in F's coordinates, and F's axes: vectors between the two.
+  Vec3d PointF(const Vec3d& r_W) const { return RotateInv(ToMatrix(q_WF), r_W - p_W); }
+  Vec3d VectorW(const Vec3d& v_F) const { return Rotate(ToMatrix(q_WF), v_F); }
+  Vec3d VectorF(const Vec3d& u_W) const { return RotateInv(ToMatrix(q_WF), u_W); }
 };
 
 // The lift-off law's parameters.

@@ -139,46 +139,92 @@ MaskOf<V> InSceneRange(const SceneRange& r, const Vec3<V>& p) {
   return (Abs(p.x - V(r.origin_W.x)) <= w) && (Abs(p.y - V(r.origin_W.y)) <= w) && (Abs(p.z - V(r.origin_W.z)) <= w);
 }
 
-// The facility surfaces crossed by the segments a -> b of the lanes in
-// `active` (one batch query), as planes: unit normal on the body's side and
-// a point of the surface.
+// The facility surfaces crossed by the lanes in `active` moving from a at
+// t_a to b at t_b (one batch query), as planes in the crossed surface's own
+// frame S (W for a fixed surface): unit normal on the body's side and a point
+// of the surface.
 template <class V>
-void FindSurfaceCrossings(const SurfaceScene& scene, const Vec3<V>& a, const Vec3<V>& b, MaskOf<V> active,
-                          MaskOf<V>* hit, Vec3<V>* n_W, Vec3<V>* p_W, V* surface) {
+void FindSurfaceCrossings(const SurfaceScene& scene, const Vec3<V>& a, const V& t_a, const Vec3<V>& b, const V& t_b,
+                          MaskOf<V> active, MaskOf<V>* hit, Vec3<V>* n_S, Vec3<V>* p_S, V* surface) {
   constexpr int W = LaneTraits<V>::kWidth;
-  double ax[W], ay[W], az[W], bx[W], by[W], bz[W], on[W];
+  double ax[W], ay[W], az[W], bx[W], by[W], bz[W], ta[W], tb[W], on[W];
   StoreLanes(a.x, ax), StoreLanes(a.y, ay), StoreLanes(a.z, az);
   StoreLanes(b.x, bx), StoreLanes(b.y, by), StoreLanes(b.z, bz);
+  StoreLanes(t_a, ta), StoreLanes(t_b, tb);
   StoreLanes(Select(active, V(1.0), V(0.0)), on);
   Vec3d A[W], B[W];
+  double TA[W], TB[W];
   int lane[W], n = 0;
   for (int i = 0; i < W; ++i) {
     if (on[i] == 0.0) continue;
-    A[n] = {ax[i], ay[i], az[i]}, B[n] = {bx[i], by[i], bz[i]}, lane[n] = i;
+    A[n] = {ax[i], ay[i], az[i]}, B[n] = {bx[i], by[i], bz[i]}, TA[n] = ta[i], TB[n] = tb[i], lane[n] = i;
     ++n;
   }
   SurfaceHit hits[W];
   bool crossed[W];
-  if (n > 0) scene.FirstHits(n, A, B, crossed, hits);
+  if (n > 0) scene.FirstHits(n, A, TA, B, TB, crossed, hits);
   double h[W] = {}, nx[W] = {}, ny[W] = {}, nz[W] = {}, px[W] = {}, py[W] = {}, pz[W] = {}, sf[W] = {};
   for (int i = 0; i < W; ++i) nz[i] = 1.0, sf[i] = -1.0;
   for (int k = 0; k < n; ++k) {
     if (!crossed[k]) continue;
     const int i = lane[k];
     h[i] = 1.0;
-    nx[i] = hits[k].n_W.x, ny[i] = hits[k].n_W.y, nz[i] = hits[k].n_W.z;
-    px[i] = hits[k].p_W.x, py[i] = hits[k].p_W.y, pz[i] = hits[k].p_W.z;
+    nx[i] = hits[k].n_S.x, ny[i] = hits[k].n_S.y, nz[i] = hits[k].n_S.z;
+    px[i] = hits[k].p_S.x, py[i] = hits[k].p_S.y, pz[i] = hits[k].p_S.z;
     sf[i] = hits[k].surface;
   }
   *hit = LoadLanes<V>(h) > V(0.0);
-  *n_W = {LoadLanes<V>(nx), LoadLanes<V>(ny), LoadLanes<V>(nz)};
-  *p_W = {LoadLanes<V>(px), LoadLanes<V>(py), LoadLanes<V>(pz)};
+  *n_S = {LoadLanes<V>(nx), LoadLanes<V>(ny), LoadLanes<V>(nz)};
+  *p_S = {LoadLanes<V>(px), LoadLanes<V>(py), LoadLanes<V>(pz)};
   *surface = LoadLanes<V>(sf);
 }
+
+// The crossed surfaces' planes (from FindSurfaceCrossings) in W at the lanes'
+// times t, and the velocity in W of the surface point at the lanes' positions
+// x (its frame's velocity and rotation). A fixed surface's plane is returned
+// as it is, with no velocity; a moving one is placed lane by lane (contacts
+// are rare: only lanes in `lanes` on a moving surface pay for it).
+template <class V>
+struct SurfacePlanes {
+  const SurfaceScene* scene = nullptr;
+  MaskOf<V> hit;
+  Vec3<V> n_S, p_S;
+  V surface;
+
+  void At(const V& t, const Vec3<V>& x, MaskOf<V> lanes, Vec3<V>* n_W, Vec3<V>* p_W, Vec3<V>* v_W) const {
+    *n_W = n_S, *p_W = p_S;
+    *v_W = {V(0.0), V(0.0), V(0.0)};
+    if (!scene || !scene->Moving() || NoneOf(lanes && hit)) return;
+    constexpr int W = LaneTraits<V>::kWidth;
+    double tt[W], sf[W], on[W], q[9][W];
+    StoreLanes(t, tt), StoreLanes(surface, sf), StoreLanes(Select(lanes && hit, V(1.0), V(0.0)), on);
+    const V* in[9] = {&n_S.x, &n_S.y, &n_S.z, &p_S.x, &p_S.y, &p_S.z, &x.x, &x.y, &x.z};
+    for (int c = 0; c < 9; ++c) StoreLanes(*in[c], q[c]);
+    double out[9][W];
+    for (int i = 0; i < W; ++i) {
+      const Vec3d n{q[0][i], q[1][i], q[2][i]}, p{q[3][i], q[4][i], q[5][i]};
+      Vec3d n_w = n, p_w = p, v_w{0, 0, 0};
+      const int s = static_cast<int>(sf[i]);
+      if (on[i] != 0.0 && scene->SurfaceMoves(s)) {
+        const FramePose P = scene->SurfaceFrame(s, tt[i]);
+        n_w = P.VectorW(n), p_w = P.PointW(p), v_w = P.PointVelocityW({q[6][i], q[7][i], q[8][i]});
+      }
+      out[0][i] = n_w.x, out[1][i] = n_w.y, out[2][i] = n_w.z, out[3][i] = p_w.x, out[4][i] = p_w.y;
+      out[5][i] = p_w.z, out[6][i] = v_w.x, out[7][i] = v_w.y, out[8][i] = v_w.z;
+    }
+    *n_W = {LoadLanes<V>(out[0]), LoadLanes<V>(out[1]), LoadLanes<V>(out[2])};
+    *p_W = {LoadLanes<V>(out[3]), LoadLanes<V>(out[4]), LoadLanes<V>(out[5])};
+    *v_W = {LoadLanes<V>(out[6]), LoadLanes<V>(out[7]), LoadLanes<V>(out[8])};
+  }
+};
 
 // The surfaces' responses at located contacts, lane by lane (contacts are
 // rare, and the scalar response is the one physics source of both paths):
 // new velocity and rates, the end of a flight, and one event per contact.
+// n_W is the crossed plane's normal at the contact's time. On a moving
+// surface the response acts on the velocity and rates relative to the
+// surface at the contact point and returns them to W; the event records the
+// relative speeds and energy and the point in the surface's frame.
 template <class V>
 void RespondToContacts(const SurfaceScene& scene, const V& mass_kg, const V& t_s, const Vec3<V>& n_W, const V& surface,
                        MaskOf<V> contact, BodyState<V>* x, V* status, ContactSink* sink) {
@@ -194,18 +240,32 @@ void RespondToContacts(const SurfaceScene& scene, const V& mass_kg, const V& t_s
     hit.n_W = {nx[i], ny[i], nz[i]};
     hit.p_W = Vec3d{st[0][i], st[1][i], st[2][i]} - hit.n_W * clearance;  // the surface point below the body
     hit.surface = static_cast<std::int32_t>(sf[i]);
+    const bool moves = scene.SurfaceMoves(hit.surface);
     ContactEvent e;
     e.t_s = t[i];
     e.surface = hit.surface;
     e.p_W = hit.p_W;
     e.n_W = hit.n_W;
     e.v_in_W = {st[3][i], st[4][i], st[5][i]};
-    const double speed = Norm(e.v_in_W), vn = -Dot(e.v_in_W, hit.n_W);
+    Vec3d v = e.v_in_W, w{st[10][i], st[11][i], st[12][i]};
+    // the surface's motion at the contact: velocity of its point, rotation in body axes
+    Vec3d v_surf_W{0, 0, 0}, w_surf_B{0, 0, 0};
+    e.p_S = hit.p_W;
+    if (moves) {
+      const FramePose P = scene.SurfaceFrame(hit.surface, t[i]);
+      e.p_S = P.PointF(hit.p_W);
+      v_surf_W = P.PointVelocityW(hit.p_W);
+      const Quatd q_WB{st[6][i], st[7][i], st[8][i], st[9][i]};
+      w_surf_B = RotateInv(ToMatrix(Normalized(q_WB)), P.w_W);
+      v = v - v_surf_W, w = w - w_surf_B;
+    }
+    const double speed = Norm(v), vn = -Dot(v, hit.n_W);
     e.normal_speed_mps = vn;
+    e.tangential_speed_mps = Norm(v + vn * hit.n_W);
     e.incidence_deg = speed > 0 ? std::acos(std::clamp(vn / speed, -1.0, 1.0)) * kRadToDeg : 0.0;
     e.kinetic_energy_J = 0.5 * m[i] * speed * speed;
-    Vec3d v = e.v_in_W, w{st[10][i], st[11][i], st[12][i]};
     e.kind = scene.Respond(hit, m[i], &v, &w);
+    if (moves) v = v + v_surf_W, w = w + w_surf_B;
     e.v_out_W = v;
     st[3][i] = v.x, st[4][i] = v.y, st[5][i] = v.z;
     st[10][i] = w.x, st[11][i] = w.y, st[12][i] = w.z;
@@ -231,17 +291,18 @@ void RespondToContacts(const SurfaceScene& scene, const V& mass_kg, const V& t_s
 // the slow ones), and the limit never goes below the scene's clearance over
 // |v| (no Zeno steps at the wall: the crossing test takes over there).
 template <class V>
-V WallStepLimit(const SurfaceScene& scene, const BodyState<V>& x, const V& h, double wall_steps, MaskOf<V> active) {
+V WallStepLimit(const SurfaceScene& scene, const V& t, const BodyState<V>& x, const V& h, double wall_steps,
+                MaskOf<V> active) {
   constexpr int W = LaneTraits<V>::kWidth;
   const V speed = Norm(x.v_W());
-  double px[W], py[W], pz[W], v[W], hh[W], on[W], out[W];
-  StoreLanes(x.s[0], px), StoreLanes(x.s[1], py), StoreLanes(x.s[2], pz);
+  double px[W], py[W], pz[W], tt[W], v[W], hh[W], on[W], out[W];
+  StoreLanes(x.s[0], px), StoreLanes(x.s[1], py), StoreLanes(x.s[2], pz), StoreLanes(t, tt);
   StoreLanes(speed, v), StoreLanes(h, hh), StoreLanes(Select(active, V(1.0), V(0.0)), on);
   for (int i = 0; i < W; ++i) {
     out[i] = std::numeric_limits<double>::infinity();
     if (on[i] == 0.0 || !(v[i] > 0.0) || !std::isfinite(hh[i])) continue;
     SurfaceHit wall;
-    if (!scene.Nearest({px[i], py[i], pz[i]}, v[i] * hh[i] * wall_steps, &wall)) continue;
+    if (!scene.Nearest({px[i], py[i], pz[i]}, tt[i], v[i] * hh[i] * wall_steps, &wall)) continue;
     out[i] = std::max(wall.distance_m, scene.Clearance()) / (wall_steps * v[i]);
   }
   return LoadLanes<V>(out);
@@ -285,7 +346,7 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
   V h = L->h_s;
   if (s.steps_per_cell >= 1.0) h = Min(h, sys.StepLimit(L->x, L->cell_m, s.steps_per_cell));
   if (s.wall_steps >= 1.0 && sys.environment().surfaces)
-    h = Min(h, WallStepLimit(*sys.environment().surfaces, L->x, h, s.wall_steps, active));
+    h = Min(h, WallStepLimit(*sys.environment().surfaces, L->t_s, L->x, h, s.wall_steps, active));
   if (adaptive) h = Max(h, V(s.dt_min_s));
   // A step that reaches the stop time (to round-off: no sliver step after it)
   // ends on it: its length is t_left, or h itself where the two agree to
@@ -353,25 +414,41 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
   // Facility surfaces: the straight segment of every accepted step is tested
   // against the scene; a crossed surface becomes an event plane, held a
   // clearance in front of the surface so that the body stops just before it.
+  // A moving surface is crossed on the relative motion (SurfaceScene::FirstHit),
+  // and its plane moves with it: the distances below place it at each
+  // (partial) step's time.
   const V inf(std::numeric_limits<double>::infinity());
-  MaskOf<V> hit = NoLanes<V>();
-  Vec3<V> hit_n{V(0.0), V(0.0), V(1.0)}, hit_p{V(0.0), V(0.0), V(0.0)};
-  V hit_surface(-1.0);
-  if (scene) FindSurfaceCrossings(*scene, L->x.p_W(), att.x_new.p_W(), accept, &hit, &hit_n, &hit_p, &hit_surface);
+  SurfacePlanes<V> planes;
+  planes.scene = scene;
+  planes.hit = NoLanes<V>();
+  planes.n_S = {V(0.0), V(0.0), V(1.0)}, planes.p_S = {V(0.0), V(0.0), V(0.0)};
+  planes.surface = V(-1.0);
+  if (scene)
+    FindSurfaceCrossings(*scene, L->x.p_W(), L->t_s, att.x_new.p_W(), L->t_s + h, accept, &planes.hit, &planes.n_S,
+                         &planes.p_S, &planes.surface);
+  const MaskOf<V> hit = planes.hit;
   const V clearance(scene ? scene->Clearance() : 0.0);
-  // signed distance to the nearest end surface (ground, box, a crossed facility surface)
-  auto distance = [&](const BodyState<V>& x, MaskOf<V>* ground_is_nearest, MaskOf<V>* surface_is_nearest) {
+  // signed distance at time t to the nearest end surface (ground, box, a crossed facility surface)
+  auto distance = [&](const BodyState<V>& x, const V& t, MaskOf<V>* ground_is_nearest, MaskOf<V>* surface_is_nearest) {
     const V d_end = EndSurfaceDistance(sys.environment(), end, x, ground_is_nearest);
-    const V d_surf = Select(hit, Dot(hit_n, x.p_W() - hit_p) - clearance, inf);
+    Vec3<V> n_W, p_W, v_W;
+    planes.At(t, x.p_W(), hit, &n_W, &p_W, &v_W);
+    const V d_surf = Select(hit, Dot(n_W, x.p_W() - p_W) - clearance, inf);
     if (surface_is_nearest) *surface_is_nearest = hit && (d_surf <= d_end);
     return Min(d_end, d_surf);
+  };
+  // the body's normal velocity relative to the crossed surface at time t (> 0: moving away)
+  auto normal_velocity = [&](const BodyState<V>& x, const V& t) {
+    Vec3<V> n_W, p_W, v_W;
+    planes.At(t, x.p_W(), hit, &n_W, &p_W, &v_W);
+    return Dot(x.v_W() - v_W, n_W);
   };
 
   // end-surface crossings inside the step: regula falsi (Illinois) on the
   // distance along re-integrated partial steps of the same method.
   MaskOf<V> ground_nearest, surface_nearest;
-  const V g0 = distance(L->x, nullptr, nullptr);
-  const V g1 = distance(att.x_new, &ground_nearest, &surface_nearest);
+  const V g0 = distance(L->x, L->t_s, nullptr, nullptr);
+  const V g1 = distance(att.x_new, L->t_s + h, &ground_nearest, &surface_nearest);
   const MaskOf<V> crossed = accept && (g1 <= V(0.0));
   BodyState<V> x_end = att.x_new;
   V h_end = h;
@@ -385,8 +462,8 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
     // is leaving: a contact of a body moving away, nanoseconds later.) A lane
     // that is nowhere clear in the step stays where it is (below).
     MaskOf<V> on_surface;
-    distance(L->x, nullptr, &on_surface);
-    const MaskOf<V> leaving = crossed && on_surface && (g0 <= tol) && (Dot(L->x.v_W(), hit_n) > V(0.0));
+    distance(L->x, L->t_s, nullptr, &on_surface);
+    const MaskOf<V> leaving = crossed && on_surface && (g0 <= tol) && (normal_velocity(L->x, L->t_s) > V(0.0));
     MaskOf<V> cleared = NoLanes<V>();
     V s_probe = h;
     for (int it = 0; it < 40 && AnyOf(leaving && !cleared); ++it) {
@@ -394,7 +471,7 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
       s_probe = s_probe * V(0.5);
       const StepAttempt<V> part = AttemptStep(sys, s, L->t_s, L->x, s_probe, k1);
       L->evals = Select(probing, L->evals + V(part.evals), L->evals);
-      const V G = distance(part.x_new, nullptr, nullptr);
+      const V G = distance(part.x_new, L->t_s + s_probe, nullptr, nullptr);
       const MaskOf<V> clear = probing && (G > tol);
       s_lo = Select(clear, s_probe, s_lo);
       G_lo = Select(clear, G, G_lo);
@@ -409,7 +486,7 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
       const V s_try = Select(open, s_hi - G_hi * (s_hi - s_lo) / (G_hi - G_lo), h);
       const StepAttempt<V> part = AttemptStep(sys, s, L->t_s, L->x, s_try, k1);
       L->evals = Select(open, L->evals + V(part.evals), L->evals);
-      const V G = distance(part.x_new, nullptr, nullptr);
+      const V G = distance(part.x_new, L->t_s + s_try, nullptr, nullptr);
       const MaskOf<V> done = open && ((Abs(G) <= V(end.event_tolerance_m)) || (s_hi - s_lo <= V(1e-14) * h));
       x_end = Select(done, part.x_new, x_end);
       h_end = Select(done, s_try, h_end);
@@ -427,20 +504,22 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
       open = open && !done;
     }
     // which surface the located point reached
-    distance(x_end, &ground_nearest, &surface_nearest);
+    distance(x_end, L->t_s + h_end, &ground_nearest, &surface_nearest);
     L->status = Select(crossed && !surface_nearest,
                        Select(ground_nearest, V(double(LaneStatus::kGround)), V(double(LaneStatus::kExitedDomain))),
                        L->status);
   }
   // a contact only on approach: a located point where the body already moves
   // away (grazing) is passed, and the flight goes on from there
-  const MaskOf<V> contact = crossed && surface_nearest && (Dot(x_end.v_W(), hit_n) < V(0.0));
+  const MaskOf<V> contact = crossed && surface_nearest && (normal_velocity(x_end, L->t_s + h_end) < V(0.0));
   // a body on a surface that neither approaches it nor gets clear of it in
   // the step (bounces below the tolerance, no normal speed) stays there
   const MaskOf<V> stays = crossed && surface_nearest && !contact && (h_end == V(0.0));
   L->status = Select(stays, V(double(LaneStatus::kAtRest)), L->status);
   if (AnyOf(contact)) {
-    RespondToContacts(*scene, sys.body().mass_kg, L->t_s + h_end, hit_n, hit_surface, contact, &x_end, &L->status,
+    Vec3<V> n_W, p_W, v_W;
+    planes.At(L->t_s + h_end, x_end.p_W(), contact, &n_W, &p_W, &v_W);
+    RespondToContacts(*scene, sys.body().mass_kg, L->t_s + h_end, n_W, planes.surface, contact, &x_end, &L->status,
                       contacts);
     // the events of a sample are bounded
     L->contacts = Select(contact, L->contacts + V(1.0), L->contacts);

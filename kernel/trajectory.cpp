@@ -87,7 +87,7 @@ TrajectoryResult SimulateTrajectory(const SimulationModel& model, const BodyInit
     row.altitude_m = Altitude(model.env, L.x.p_W());
     row.wall_distance_m = std::numeric_limits<double>::quiet_NaN();
     SurfaceHit wall;
-    if (model.env.surfaces && model.env.surfaces->Nearest(L.x.p_W(), kWallQueryRadius_m, &wall))
+    if (model.env.surfaces && model.env.surfaces->Nearest(L.x.p_W(), L.t_s, kWallQueryRadius_m, &wall))
       row.wall_distance_m = wall.distance_m;
     r.history.push_back(row);
   };

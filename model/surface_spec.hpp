@@ -26,7 +26,9 @@ struct SurfaceSpec {
   int index = 0;                          //   0-based plane index (-1: the last)
   double scale = 1.0;                     // mesh units -> m (mesh files)
   Vec3d rotate_deg{0, 0, 0};              // yaw, pitch, roll (3-2-1), applied after scaling (mesh files)
-  Vec3d translate_W{0, 0, 0};             // then this shift [m] (mesh files)
+  Vec3d translate_W{0, 0, 0};             // then this shift [m] (mesh files); W, or the motion's frame
+  int motion = -1;                        // >= 0: an index into Scenario::motions; the mesh is placed in that
+                                          // motion's frame and moves with it
   SurfaceBehaviour behaviour;
 };
 

@@ -52,7 +52,7 @@ void WriteParaView(const Case& c, const std::vector<ImpactPoint>& points, const 
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir + ": cannot create the folder: " + ec.message());
   const std::filesystem::path d(dir);
-  if (c.facility) WriteVtpFile((d / "scene.vtp").string(), ScenePolyData(c.facility->scene().surfaces()));
+  if (c.facility) WriteVtpFile((d / "scene.vtp").string(), ScenePolyData(c.facility->surfaces()));
   WriteVtpFile((d / "impacts.vtp").string(), ImpactsPolyData(points));
   WriteVtpFile((d / "trajectories.vtp").string(), TrajectoriesPolyData(tracks));
   WriteBodiesSeries(dir, "bodies", tracks, c.output.animation_dt_s);

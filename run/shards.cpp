@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kPartMagic[8] = {'d', 't', 'r', 'j', 'p', 'a', 'r', 't'};
-constexpr std::uint32_t kPartVersion = 1;
+constexpr std::uint32_t kPartVersion = 2;  // 2: contacts carry the surface frame's point and tangential speed
 constexpr std::uint64_t kFnvOffset = 14695981039346656037ull, kFnvPrime = 1099511628211ull;
 
 struct Fnv {
@@ -94,7 +94,7 @@ class Reader {
 
 constexpr std::size_t kOutcomeDoubles = 1 + BodyState<double>::kSize + 8;
 constexpr std::size_t kOutcomeBytes = sizeof(std::int32_t) + kOutcomeDoubles * sizeof(double);
-constexpr std::size_t kContactBytes = sizeof(std::int64_t) + 2 * sizeof(std::int32_t) + (1 + 12 + 3) * sizeof(double);
+constexpr std::size_t kContactBytes = sizeof(std::int64_t) + 2 * sizeof(std::int32_t) + (1 + 12 + 3 + 1 + 3) * sizeof(double);
 
 bool ParseSize(std::string_view s, std::size_t* v) {
   const auto r = std::from_chars(s.data(), s.data() + s.size(), *v);
@@ -174,6 +174,8 @@ std::string EncodePart(const SampleBatch& b, std::uint64_t case_digest) {
     w.Put(e.normal_speed_mps);
     w.Put(e.incidence_deg);
     w.Put(e.kinetic_energy_J);
+    w.Put(e.tangential_speed_mps);
+    w.PutVec(e.p_S);
   }
   for (float s : b.stations) w.Put(s);
   w.Put(PartChecksum(w.bytes()));
@@ -248,6 +250,8 @@ PartFile DecodePart(const std::string& bytes, const std::string& path) {
     e.normal_speed_mps = r.Get<double>("a contact");
     e.incidence_deg = r.Get<double>("a contact");
     e.kinetic_energy_J = r.Get<double>("a contact");
+    e.tangential_speed_mps = r.Get<double>("a contact");
+    e.p_S = r.GetVec("a contact");
   }
   b.stations.resize(static_cast<std::size_t>(n * static_cast<std::uint64_t>(stations)));
   for (float& s : b.stations) s = r.Get<float>("the stations");

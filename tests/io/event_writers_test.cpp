@@ -57,6 +57,8 @@ EventTable HandMadeEvents() {
     e.normal_speed_mps = 9.80665 * s;
     e.incidence_deg = 12.5 + 1.0 / s;
     e.kinetic_energy_J = 0.5 * 2.5 * s * s;
+    e.tangential_speed_mps = 0.25 * s;
+    e.p_S = {-s, -s, 2.0 * s};
     return e;
   };
   t.contacts = {{0, event(0.75, 0, ContactKind::kRebound, 1.0)},
@@ -70,14 +72,15 @@ std::vector<double> Numbers(const SampleContact& c) {
   const ContactEvent& e = c.event;
   return {static_cast<double>(c.sample), e.t_s, e.p_W.x, e.p_W.y, e.p_W.z, e.n_W.x, e.n_W.y, e.n_W.z,
           e.v_in_W.x, e.v_in_W.y, e.v_in_W.z, e.v_out_W.x, e.v_out_W.y, e.v_out_W.z,
-          e.normal_speed_mps, e.incidence_deg, e.kinetic_energy_J};
+          e.normal_speed_mps, e.incidence_deg, e.kinetic_energy_J, e.tangential_speed_mps,
+          e.p_S.x, e.p_S.y, e.p_S.z, 225.0};  // (-s, -s) bears 225 deg
 }
 
 const std::vector<std::string> kColumns = {
     "sample",     "id",         "t_s",        "surface",          "kind",          "x_m",
     "y_m",        "z_m",        "nx",         "ny",               "nz",            "vx_in_mps",
     "vy_in_mps",  "vz_in_mps",  "vx_out_mps", "vy_out_mps",       "vz_out_mps",    "normal_speed_mps",
-    "incidence_deg", "kinetic_energy_J"};
+    "incidence_deg", "kinetic_energy_J", "tangential_speed_mps", "x_S_m", "y_S_m", "z_S_m", "azimuth_S_deg"};
 
 bool IsText(const std::string& col) { return col == "id" || col == "surface" || col == "kind"; }
 
@@ -106,12 +109,12 @@ TEST_CASE("io events: CSV header and rows exactly, numbers bit for bit") {
   REQUIRE(std::getline(lines, line));
   CHECK(line ==
         "sample,id,t_s,surface,kind,x_m,y_m,z_m,nx,ny,nz,vx_in_mps,vy_in_mps,vz_in_mps,vx_out_mps,vy_out_mps,"
-        "vz_out_mps,normal_speed_mps,incidence_deg,kinetic_energy_J");
+        "vz_out_mps,normal_speed_mps,incidence_deg,kinetic_energy_J,tangential_speed_mps,x_S_m,y_S_m,z_S_m,azimuth_S_deg");
   // the first row spelt out (shortest round-trip text)
   REQUIRE(std::getline(lines, line));
   CHECK(line ==
         "0,sample_0,0.75,deck,rebound,0.3333333333333333,-1e-17,1e+300,0,-0,0.14285714285714285,0.1,5e-324,"
-        "-9.80665,0.1,0.6666666666666666,4.903325,9.80665,13.5,1.25");
+        "-9.80665,0.1,0.6666666666666666,4.903325,9.80665,13.5,1.25,0.25,-1,-1,2,225");
 
   const CsvTable csv = CsvTable::Parse(text, "events.csv");
   REQUIRE(csv.columns() == kColumns);
@@ -187,7 +190,8 @@ TEST_CASE("io events: an empty table gives a header and empty datasets") {
   WriteEventsCsvFile(tmp / "events.csv", t);
   CHECK(ReadText(tmp / "events.csv") ==
         "sample,id,t_s,surface,kind,x_m,y_m,z_m,nx,ny,nz,vx_in_mps,vy_in_mps,vz_in_mps,vx_out_mps,vy_out_mps,"
-        "vz_out_mps,normal_speed_mps,incidence_deg,kinetic_energy_J\n");
+        "vz_out_mps,normal_speed_mps,incidence_deg,kinetic_energy_J,tangential_speed_mps,x_S_m,y_S_m,z_S_m,"
+        "azimuth_S_deg\n");
   WriteEventsHdf5(tmp / "events.h5", t);
   const h5::File f(tmp / "events.h5");
   for (const std::string& c : kColumns) CHECK(f.Length("/events/" + c) == 0);
