@@ -116,6 +116,16 @@ FramePose Facility::SurfaceFrame(int surface, double t_s) const {
   return motion(surface)->At(t_s);
 }
 
+std::vector<TriangleMesh> Facility::SurfacesAt(double t_s) const {
+  std::vector<TriangleMesh> out = surfaces_;
+  for (std::size_t s = 0; s < out.size(); ++s) {
+    if (!SurfaceMoves(static_cast<int>(s))) continue;
+    const FramePose P = SurfaceFrame(static_cast<int>(s), t_s);
+    for (Vec3d& v : out[s].vertices) v = P.PointW(v);
+  }
+  return out;
+}
+
 std::size_t Facility::num_triangles() const {
   std::size_t n = 0;
   for (const TriangleMesh& m : surfaces_) n += m.triangles.size();

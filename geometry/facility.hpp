@@ -51,6 +51,8 @@ class Facility final : public SurfaceScene {
 
   // The surfaces as given (a moving one in its motion's frame), by index.
   const std::vector<TriangleMesh>& surfaces() const { return surfaces_; }
+  // The surfaces in W at time t (a moving one placed by its motion).
+  std::vector<TriangleMesh> SurfacesAt(double t_s) const;
   // Surface s's motion; null for a fixed surface.
   const Motion* motion(int surface) const;
   std::size_t num_triangles() const;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <ostream>
 #include <stdexcept>
 
@@ -157,25 +158,47 @@ PolyData ScenePolyData(const std::vector<TriangleMesh>& surfaces) {
   return d;
 }
 
-std::string WriteBodiesSeries(const std::string& dir, const std::string& name, const std::vector<TrackHistory>& tracks,
-                              double dt_s) {
-  if (!(dt_s > 0)) throw std::invalid_argument("bodies series: the frame interval must be > 0");
+double TracksEnd(const std::vector<TrackHistory>& tracks) {
   double t_end = 0;
   for (const TrackHistory& tr : tracks)
     if (!tr.rows.empty()) t_end = std::max(t_end, tr.rows.back().t_s);
-  const double frame_count = std::floor(t_end / dt_s + 1e-9) + 1;
+  return t_end;
+}
+
+int AnimationFrames(double t_end_s, double dt_s) {
+  if (!(dt_s > 0)) throw std::invalid_argument("animation: the frame interval must be > 0");
+  const double frame_count = std::floor(t_end_s / dt_s + 1e-9) + 1;
   if (!(frame_count <= kMaxAnimationFrames)) {
-    throw std::invalid_argument("bodies series: " + FormatNumber(frame_count) + " frames (every " + FormatNumber(dt_s) +
-                                " s up to " + FormatNumber(t_end) + " s), more than the " +
+    throw std::invalid_argument("animation: " + FormatNumber(frame_count) + " frames (every " + FormatNumber(dt_s) +
+                                " s up to " + FormatNumber(t_end_s) + " s), more than the " +
                                 FormatNumber(kMaxAnimationFrames) + " allowed");
   }
-  const int frames = static_cast<int>(frame_count);
+  return static_cast<int>(frame_count);
+}
+
+std::string WriteSeries(const std::string& dir, const std::string& name, int frames, double dt_s,
+                        const std::function<PolyData(double)>& frame_at) {
   const fs::path sub = fs::path(dir) / name;
   fs::create_directories(sub);
   std::string pvd = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n  <Collection>\n";
-  std::vector<std::size_t> at(tracks.size(), 0);  // the row at or before the frame time
   for (int f = 0; f < frames; ++f) {
     const double t = f * dt_s;
+    char file[64];
+    std::snprintf(file, sizeof file, "%s_%04d.vtp", name.c_str(), f);
+    WriteVtpFile((sub / file).string(), frame_at(t));
+    pvd += "    <DataSet timestep=\"" + FormatNumber(t) + "\" file=\"" + name + "/" + file + "\"/>\n";
+  }
+  pvd += "  </Collection>\n</VTKFile>\n";
+  const std::string path = (fs::path(dir) / (name + ".pvd")).string();
+  WriteFileAtomically(path, [&](std::ostream& os) { os << pvd; });
+  return path;
+}
+
+std::string WriteBodiesSeries(const std::string& dir, const std::string& name, const std::vector<TrackHistory>& tracks,
+                              double dt_s) {
+  const int frames = AnimationFrames(TracksEnd(tracks), dt_s);
+  std::vector<std::size_t> at(tracks.size(), 0);  // the row at or before the frame time (frames come in order)
+  return WriteSeries(dir, name, frames, dt_s, [&](double t) {
     PolyData d;
     PolyData::Array sample{"sample", 1, {}}, speed{"speed_mps", 1, {}};
     for (std::size_t k = 0; k < tracks.size(); ++k) {
@@ -196,15 +219,8 @@ std::string WriteBodiesSeries(const std::string& dir, const std::string& name, c
       speed.values.push_back(Norm(v));
     }
     d.point_data = {sample, speed};
-    char file[64];
-    std::snprintf(file, sizeof file, "%s_%04d.vtp", name.c_str(), f);
-    WriteVtpFile((sub / file).string(), d);
-    pvd += "    <DataSet timestep=\"" + FormatNumber(t) + "\" file=\"" + name + "/" + file + "\"/>\n";
-  }
-  pvd += "  </Collection>\n</VTKFile>\n";
-  const std::string path = (fs::path(dir) / (name + ".pvd")).string();
-  WriteFileAtomically(path, [&](std::ostream& os) { os << pvd; });
-  return path;
+    return d;
+  });
 }
 
 }  // namespace dtraj

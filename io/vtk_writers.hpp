@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -61,9 +62,21 @@ PolyData ScenePolyData(const std::vector<TriangleMesh>& surfaces);
 
 // kMaxAnimationFrames (model/checks.hpp): the most frames a bodies series may have.
 
-// Writes dir/NAME.pvd and dir/NAME/NAME_NNNN.vtp: the positions of every
-// track at times 0, dt, 2 dt ... up to the last track's end (a track that has
-// ended stays at its end point). Returns the .pvd path. Throws
+// The last time of any track (0 without rows).
+double TracksEnd(const std::vector<TrackHistory>& tracks);
+
+// The frames of a series at 0, dt, 2 dt ... up to t_end. Throws
+// std::invalid_argument for dt <= 0 or more than kMaxAnimationFrames.
+int AnimationFrames(double t_end_s, double dt_s);
+
+// Writes dir/NAME.pvd and dir/NAME/NAME_NNNN.vtp, frame f being
+// frame_at(f dt) (called in order). Returns the .pvd path.
+std::string WriteSeries(const std::string& dir, const std::string& name, int frames, double dt_s,
+                        const std::function<PolyData(double)>& frame_at);
+
+// The bodies series: the positions of every track at times 0, dt, 2 dt ...
+// up to the last track's end (a track that has ended stays at its end point;
+// one not yet released is absent). Returns the .pvd path. Throws
 // std::invalid_argument, writing nothing, for more than kMaxAnimationFrames.
 std::string WriteBodiesSeries(const std::string& dir, const std::string& name, const std::vector<TrackHistory>& tracks,
                               double dt_s);

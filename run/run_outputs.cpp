@@ -56,6 +56,12 @@ void WriteParaView(const Case& c, const std::vector<ImpactPoint>& points, const 
   WriteVtpFile((d / "impacts.vtp").string(), ImpactsPolyData(points));
   WriteVtpFile((d / "trajectories.vtp").string(), TrajectoriesPolyData(tracks));
   WriteBodiesSeries(dir, "bodies", tracks, c.output.animation_dt_s);
+  // moving surfaces (a rising vehicle): the scene at the bodies' frame times
+  if (c.facility && c.facility->Moving()) {
+    const int frames = AnimationFrames(TracksEnd(tracks), c.output.animation_dt_s);
+    WriteSeries(dir, "surfaces", frames, c.output.animation_dt_s,
+                [&](double t) { return ScenePolyData(c.facility->SurfacesAt(t)); });
+  }
 }
 
 RunFolderWriter::RunFolderWriter(const Case& c, const CaseSampleSource& source, std::uint64_t samples,

@@ -110,5 +110,40 @@ TEST_CASE("motions: bad motions and frames are refused at their line") {
             "zero.csv:2: the attitude quaternion is zero"));
 }
 
+TEST_CASE("motions: a surface that names a motion moves with it, its mesh placed in the motion's frame") {
+  TempDir tmp("dtraj-motions");
+  // a 2 m plate, placed 5 m up the vehicle frame's axis and moving with it
+  tmp.Write("plate.obj", "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3\nf 1 3 4\n");
+  const std::string init = "[initial]\nposition = [0.0, 0.0, 30.0]\n";
+  const Case c = ParseCase(Base() + kVehicle + init +
+                               "[[surfaces]]\nname = \"deck\"\nmesh = \"plate.obj\"\nscale = 10.0\n"
+                               "[[surfaces]]\nname = \"skin\"\nmesh = \"plate.obj\"\ntranslate = [0.0, 0.0, 5.0]\n"
+                               "motion = \"vehicle\"\n",
+                           tmp / "case.toml");
+  REQUIRE(c.facility);
+  CHECK(c.facility->Moving());
+  CHECK_FALSE(c.facility->SurfaceMoves(0));
+  REQUIRE(c.facility->SurfaceMoves(1));
+  CHECK(c.surface_specs[1].motion == 0);
+  // 2 s after the release the frame is 23.6 m up from 14 m (plus drift); the plate 5 m above its origin
+  const FramePose P = c.facility->SurfaceFrame(1, 3.0);
+  CHECK(Dist(P.p_W, c.motions[0].At(3.0).p_W) < 1e-15);
+  const Vec3d plate_W = P.PointW({0, 0, 5});
+  SurfaceHit hit;
+  REQUIRE(c.facility->FirstHit(plate_W + Vec3d{0, 0, 0.5}, 3.0, plate_W - Vec3d{0, 0, 0.5}, 3.0, &hit));
+  CHECK(hit.surface == 1);
+  CHECK(Dist(hit.p_S, {0, 0, 5}) < 1e-9);
+  // at time 0 the plate is still at 14 + 5 m: a segment there at t = 3 s misses it
+  CHECK_FALSE(c.facility->FirstHit({0, 0, 19.5}, 3.0, {0, 0, 18.5}, 3.0, &hit));
+  REQUIRE(c.facility->FirstHit({0, 0, 19.5}, 0.0, {0, 0, 18.5}, 0.0, &hit));
+  CHECK(hit.surface == 1);
+
+  CHECK(Has(ErrorOf([&] {
+              ParseCase(Base() + kVehicle + init + "[[surfaces]]\nmesh = \"plate.obj\"\nmotion = \"rocket\"\n",
+                        tmp / "c.toml");
+            }),
+            "surfaces[1].motion: no motion named \"rocket\""));
+}
+
 }  // namespace
 }  // namespace dtraj::test
