@@ -7,6 +7,8 @@ add_library(dtraj_geometry
   rebound.cpp
   structured_field.cpp
   surface_from_grid.cpp
+  moving_field.cpp
+  rigid_fit.cpp
   unstructured_field.cpp)
 add_library(dtraj::geometry ALIAS dtraj_geometry)
 # Embree 3: the facility scene (geometry/embree_scene.cpp)
@@ -19,8 +21,10 @@ dtraj_install_headers(geometry
   facility.hpp
   gas_nodes.hpp
   gas_snapshots.hpp
+  moving_field.hpp
   poly_mesh.hpp
   rebound.hpp
+  rigid_fit.hpp
   structured_grid.hpp
   surface_from_grid.hpp
   triangle_mesh.hpp

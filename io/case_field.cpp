@@ -73,7 +73,7 @@ void CaseParser::ReadSurfaces(const Section& top, const toml::table& root) {
         if (sc_.motions[k].name() == *motion) spec.motion = static_cast<int>(k);
       if (spec.motion < 0) s.Fail("motion", "no motion named " + Quoted(*motion) + " ([[motions]])");
       if (spec.source != SurfaceSource::kMeshFile)
-        s.Fail("motion", "only a mesh surface takes a motion (a grid surface is placed as its [field] is)");
+        s.Fail("motion", "only a mesh surface takes a motion (a grid surface moves as its [field] does)");
     }
     const int role = s.Choice("role", {"rebound", "absorb", "target"}, 0);
     spec.behaviour.role = role == 0 ? SurfaceRole::kRebound : role == 1 ? SurfaceRole::kAbsorb : SurfaceRole::kTarget;
@@ -83,7 +83,7 @@ void CaseParser::ReadSurfaces(const Section& top, const toml::table& root) {
     else spec.behaviour.rebound = ReadRebound(s);
     sc_.surface_specs.push_back(std::move(spec));
   }
-  LoadedFacility loaded = LoadFacility(sc_.surface_specs, sc_.field_spec.get(), sc_.motions);
+  LoadedFacility loaded = LoadFacility(sc_.surface_specs, sc_.field_spec.get(), sc_.motions, field_motion_);
   sc_.facility = std::move(loaded.facility);
   sc_.warnings.insert(sc_.warnings.end(), loaded.warnings.begin(), loaded.warnings.end());
 }
@@ -139,7 +139,7 @@ void CaseParser::ReadField(const Section& top) {
   if (!t) return;
   const Section s(src_, *t, "field",
                   {"format", "grid", "solutions", "meta", "times", "length_unit", "origin", "layout", "reference",
-                   "output", "case_name", "iterations", "pambient"});
+                   "output", "case_name", "iterations", "pambient", "motion", "velocity_frame"});
   FieldSpec f;
   f.where = FileLoc{file_, s.TableLine()};
   s.Require("format");
@@ -190,7 +190,15 @@ void CaseParser::ReadField(const Section& top) {
     f.iterations = strings("iterations");
     if (s.Has("pambient")) f.pambient_Pa = u_.pressure * s.Positive("pambient", 0.0);
   }
-  LoadedField loaded = LoadField(f);
+  if (const std::optional<std::string> motion = s.String("motion")) {
+    for (std::size_t k = 0; k < sc_.motions.size(); ++k)
+      if (sc_.motions[k].name() == *motion) f.motion = static_cast<int>(k);
+    if (f.motion < 0) s.Fail("motion", "no motion named " + Quoted(*motion) + " ([[motions]])");
+  }
+  f.velocity_frame = s.Choice("velocity_frame", {"world", "grid"}, 0) == 1 ? GasVelocityFrame::kGrid
+                                                                           : GasVelocityFrame::kWorld;
+  LoadedField loaded = LoadField(f, sc_.motions);
+  field_motion_ = loaded.motion;
   sc_.field = std::move(loaded.field);
   sc_.warnings.insert(sc_.warnings.end(), loaded.warnings.begin(), loaded.warnings.end());
   sc_.field_spec = std::make_shared<const FieldSpec>(std::move(f));

@@ -112,6 +112,7 @@ class CaseParser {
   Scenario sc_;
   Units u_;  // the case's units (ReadUnits); SI factors of 1 by default
   const ScenarioInputs* inputs_;         // in-memory tables and meshes by name, or null
+  std::shared_ptr<const Motion> field_motion_;  // the [field] grid's motion (its grid surfaces move with it), or null
   std::map<std::string, int> aero_ids_;  // canonical aero path (or in-memory name) -> database index
 };
 

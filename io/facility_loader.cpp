@@ -62,7 +62,7 @@ TriangleMesh MeshSurface(const SurfaceSpec& s, std::vector<std::string>* warning
 }  // namespace
 
 LoadedFacility LoadFacility(const std::vector<SurfaceSpec>& specs, const FieldSpec* field,
-                            const std::vector<Motion>& motions) {
+                            const std::vector<Motion>& motions, std::shared_ptr<const Motion> field_motion) {
   LoadedFacility out;
   std::vector<TriangleMesh> meshes;
   std::vector<SurfaceBehaviour> behaviours;
@@ -77,7 +77,7 @@ LoadedFacility LoadFacility(const std::vector<SurfaceSpec>& specs, const FieldSp
       throw InputError(s.where, "surface '" + s.name + "': motion " + std::to_string(s.motion) + " of " +
                                     std::to_string(motions.size()));
     if (s.motion < 0) {
-      moving.push_back(nullptr);
+      moving.push_back(s.source == SurfaceSource::kMeshFile ? nullptr : field_motion);  // a grid surface moves with its field
       continue;
     }
     std::shared_ptr<const Motion>& m = shared[static_cast<std::size_t>(s.motion)];

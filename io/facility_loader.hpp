@@ -22,10 +22,11 @@ struct LoadedFacility {
   std::string summary;                    // one line: surfaces and triangles
 };
 
-// Grid surfaces need the case's field (its grid, placed as the field is); a
-// moving surface names one of `motions`. Throws InputError naming the file or
-// the [[surfaces]] entry.
+// Grid surfaces need the case's field (its grid, placed as the field is,
+// and moving with field_motion if it moves); a moving mesh surface names one
+// of `motions`. Throws InputError naming the file or the [[surfaces]] entry.
 LoadedFacility LoadFacility(const std::vector<SurfaceSpec>& specs, const FieldSpec* field,
-                            const std::vector<Motion>& motions = {});
+                            const std::vector<Motion>& motions = {},
+                            std::shared_ptr<const Motion> field_motion = nullptr);
 
 }  // namespace dtraj

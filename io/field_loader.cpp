@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "geometry/moving_field.hpp"
+#include "geometry/rigid_fit.hpp"
 #include "geometry/structured_field.hpp"
 #include "geometry/unstructured_field.hpp"
 #include "io/loci_reader.hpp"
@@ -45,11 +47,69 @@ std::vector<double> SnapshotTimes(const FieldSpec& spec, std::size_t count, cons
 
 void Place(const FieldSpec& spec, Vec3d* p) { *p = spec.origin_W + *p * spec.length_unit_m; }
 
-LoadedField LoadPlot3d(const FieldSpec& spec) {
+// A fitted rigid motion's tolerance: of the grid's extent.
+constexpr double kRigidTolerance = 1e-9;
+
+// The grid's nodes in W at each snapshot (placed), the first being the
+// field's own frame: the rigid motion through the snapshots' times, or null
+// when the grid does not move. A change that is not rigid is an error naming
+// `files[k]`, the file that placed snapshot k's nodes.
+std::shared_ptr<const Motion> FittedMotion(const std::vector<std::vector<Vec3d>>& nodes_W,
+                                           const std::vector<double>& times, const std::vector<std::string>& files) {
+  auto same = [](const Vec3d& a, const Vec3d& b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
+  bool moves = false;
+  for (std::size_t k = 1; k < nodes_W.size(); ++k)
+    moves = moves || !std::equal(nodes_W[k].begin(), nodes_W[k].end(), nodes_W[0].begin(), nodes_W[0].end(), same);
+  if (!moves) return nullptr;
+  std::vector<Vec3d> p;
+  std::vector<Quatd> q;
+  for (std::size_t k = 0; k < nodes_W.size(); ++k) {
+    RigidFit fit;
+    try {
+      fit = FitRigid(nodes_W[0], nodes_W[k]);
+    } catch (const std::invalid_argument& e) {
+      throw InputError({files[k], 0}, std::string("the grid moves between snapshots: ") + e.what());
+    }
+    if (!(fit.residual_m <= kRigidTolerance * std::max(fit.extent_m, 1.0))) {
+      std::ostringstream m;
+      m.precision(3);
+      m << "the grid moves between snapshots, and not rigidly: a rigid motion fits its nodes to " << fit.residual_m
+        << " m (at most " << kRigidTolerance << " of its extent " << fit.extent_m
+        << " m); dtraj moves a grid only as a rigid body";
+      throw InputError({files[k], 0}, m.str());
+    }
+    p.push_back(fit.c), q.push_back(fit.q);
+  }
+  try {
+    return std::make_shared<const Motion>(Motion::Table("field grid", times, p, q));
+  } catch (const std::invalid_argument& e) {
+    throw InputError({files.back(), 0}, e.what());
+  }
+}
+
+// The field as loaded (in its frame), moved by the case's motion or the fitted one.
+void Move(const FieldSpec& spec, const std::vector<Motion>& motions, std::shared_ptr<const Motion> fitted,
+          LoadedField* out) {
+  if (spec.motion >= 0 && fitted)
+    throw InputError(spec.where, "field.motion: the grid moves between snapshots by itself; give no motion");
+  if (spec.motion >= 0) {
+    if (static_cast<std::size_t>(spec.motion) >= motions.size())
+      throw InputError(spec.where, "field.motion: motion " + std::to_string(spec.motion) + " of " +
+                                       std::to_string(motions.size()));
+    fitted = std::make_shared<const Motion>(motions[static_cast<std::size_t>(spec.motion)]);
+  }
+  if (!fitted) return;
+  out->motion = fitted;
+  out->field = std::make_shared<MovingField>(out->field, fitted, spec.velocity_frame);
+  out->summary += "; moving with motion '" + fitted->name() + "'";
+}
+
+LoadedField LoadPlot3d(const FieldSpec& spec, const std::vector<Motion>& motions) {
   LoadedField out;
   std::string grid_path = spec.grid;
   std::vector<std::string> q_paths = spec.solutions;
   std::vector<double> meta_times;
+  std::vector<std::string> grid_paths;  // a series' grid per snapshot (a grid that moves)
   Plot3dHints hints = spec.hints;
   ReferenceState ref = spec.reference;
   if (!spec.meta.empty()) {
@@ -57,9 +117,7 @@ LoadedField LoadPlot3d(const FieldSpec& spec) {
     if (meta.files.empty()) throw InputError({spec.meta, 0}, "the meta file lists no files");
     grid_path = meta.files.front().xyz;
     for (const Plot3dSeriesEntry& e : meta.files) {
-      if (e.xyz != grid_path)
-        throw InputError({spec.meta, 0}, "the series changes its grid file (" + e.xyz +
-                                             "); dtraj needs one grid for all snapshots");
+      grid_paths.push_back(e.xyz);
       if (e.q.empty()) throw InputError({spec.meta, 0}, "a series entry has no q file");
       q_paths.push_back(e.q);
       meta_times.push_back(e.time);
@@ -113,6 +171,25 @@ LoadedField LoadPlot3d(const FieldSpec& spec) {
   }
   for (StructuredBlock& b : grid.blocks)
     for (Vec3d& p : b.p_W) Place(spec, &p);
+  // a series whose grid file changes: every snapshot's nodes, placed, for the rigid fit
+  std::shared_ptr<const Motion> fitted;
+  if (std::any_of(grid_paths.begin(), grid_paths.end(), [&](const std::string& g) { return g != grid_path; })) {
+    std::vector<std::vector<Vec3d>> nodes(grid_paths.size());
+    for (std::size_t k = 0; k < grid_paths.size(); ++k) {
+      if (grid_paths[k] == grid_path) {
+        for (const StructuredBlock& b : grid.blocks) nodes[k].insert(nodes[k].end(), b.p_W.begin(), b.p_W.end());
+        continue;
+      }
+      const Plot3dGrid g = ReadPlot3dGrid(grid_paths[k], hints);
+      bool same = g.blocks.size() == grid.blocks.size();
+      for (std::size_t b = 0; same && b < g.blocks.size(); ++b)
+        same = g.blocks[b].ni == grid.blocks[b].ni && g.blocks[b].nj == grid.blocks[b].nj && g.blocks[b].nk == grid.blocks[b].nk;
+      if (!same) throw InputError({grid_paths[k], 0}, "the series' grids differ in their blocks or dimensions from " + grid_path);
+      for (const StructuredBlock& b : g.blocks)
+        for (Vec3d p : b.p_W) Place(spec, &p), nodes[k].push_back(p);
+    }
+    fitted = FittedMotion(nodes, times, grid_paths);
+  }
   const std::size_t nblocks = grid.blocks.size();
   std::shared_ptr<StructuredField> f;
   try {
@@ -125,10 +202,11 @@ LoadedField LoadPlot3d(const FieldSpec& spec) {
     << solutions.size() << " snapshot(s); " << Bounds(f->bounds());
   out.summary = s.str();
   out.field = std::move(f);
+  Move(spec, motions, fitted, &out);
   return out;
 }
 
-LoadedField LoadLoci(const FieldSpec& spec) {
+LoadedField LoadLoci(const FieldSpec& spec, const std::vector<Motion>& motions) {
   LoadedField out;
   VogGrid grid = ReadVog(spec.grid);
   out.warnings.insert(out.warnings.end(), grid.warnings.begin(), grid.warnings.end());
@@ -154,15 +232,21 @@ LoadedField LoadLoci(const FieldSpec& spec) {
     }
   }
   // Node positions written with the solution (grid_pos) replace the .vog's;
-  // a grid that moves between snapshots is not supported.
+  // a grid that moves rigidly between snapshots moves the field (the first
+  // snapshot's nodes are its frame).
+  const std::vector<Vec3d> vog_nodes = grid.mesh.p_W;
   if (!sols.front().p_W.empty()) grid.mesh.p_W = sols.front().p_W;
+  std::vector<std::vector<Vec3d>> nodes;
+  std::vector<std::string> node_files;
   for (const LociSolution& sol : sols) {
-    auto same = [](const Vec3d& a, const Vec3d& b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
-    if (!sol.p_W.empty() &&
-        !std::equal(sol.p_W.begin(), sol.p_W.end(), grid.mesh.p_W.begin(), grid.mesh.p_W.end(), same))
-      throw InputError({sol.grid_pos_file, 0}, "the grid moves between iterations (its grid_pos differs from the "
-                                               "first iteration's); dtraj needs one grid for all snapshots");
+    nodes.push_back(sol.p_W.empty() ? vog_nodes : sol.p_W);
+    if (nodes.back().size() != grid.mesh.p_W.size())
+      throw InputError({sol.grid_pos_file, 0}, "grid_pos holds " + std::to_string(nodes.back().size()) +
+                                                   " nodes, the grid " + std::to_string(grid.mesh.p_W.size()));
+    for (Vec3d& p : nodes.back()) Place(spec, &p);
+    node_files.push_back(sol.p_W.empty() ? spec.grid : sol.grid_pos_file);
   }
+  const std::shared_ptr<const Motion> fitted = FittedMotion(nodes, times, node_files);
   // Overset blanking (grid_iblank) holds for every snapshot alike; a moving
   // overset assembly, whose blanking changes between snapshots, is not supported.
   const LociSolution& first = sols.front();
@@ -192,13 +276,14 @@ LoadedField LoadLoci(const FieldSpec& spec) {
   s << ", " << sols.size() << " snapshot(s); " << Bounds(f->bounds());
   out.summary = s.str();
   out.field = std::move(f);
+  Move(spec, motions, fitted, &out);
   return out;
 }
 
 }  // namespace
 
-LoadedField LoadField(const FieldSpec& spec) {
-  return spec.format == FieldFormat::kPlot3d ? LoadPlot3d(spec) : LoadLoci(spec);
+LoadedField LoadField(const FieldSpec& spec, const std::vector<Motion>& motions) {
+  return spec.format == FieldFormat::kPlot3d ? LoadPlot3d(spec, motions) : LoadLoci(spec, motions);
 }
 
 }  // namespace dtraj

@@ -10,8 +10,10 @@
 #include <vector>
 
 #include "io/input_error.hpp"
+#include "geometry/moving_field.hpp"
 #include "io/plot3d_reader.hpp"
 #include "kernel/flow_field.hpp"
+#include "kernel/motion.hpp"
 
 namespace dtraj {
 
@@ -32,15 +34,24 @@ struct FieldSpec {
   std::string case_name;                // Loci case name (default: the .vog's stem)
   std::vector<std::string> iterations;  // Loci iterations; empty: all
   std::optional<double> pambient_Pa;    // Loci: replaces a missing Pambient_par
+  int motion = -1;                      // >= 0: the grid moves with this motion (an index into the case's motions)
+  GasVelocityFrame velocity_frame = GasVelocityFrame::kWorld;  // what the solution's velocities are (a moving grid)
 };
 
 struct LoadedField {
   std::shared_ptr<const FlowField> field;
+  // The grid's motion (null: fixed): the case's, or the rigid motion fitted
+  // to a grid that moves between snapshots. The field's grid surfaces move with it.
+  std::shared_ptr<const Motion> motion;
   std::vector<std::string> warnings;    // for the user (free-stream checks, padding, unnamed surfaces)
   std::string summary;                  // one line: format, blocks/cells, snapshots, bounds
 };
 
-// Throws InputError naming the file and what was wrong.
-LoadedField LoadField(const FieldSpec& spec);
+// `motions`: the case's, for spec.motion. A grid that moves between
+// snapshots (a Loci grid_pos per iteration, a .p3d series of grid files) is
+// accepted when the change is rigid (FitRigid's residual <= 1e-9 of the
+// grid's extent): that motion, through the snapshots' times, moves the
+// field. Throws InputError naming the file and what was wrong.
+LoadedField LoadField(const FieldSpec& spec, const std::vector<Motion>& motions = {});
 
 }  // namespace dtraj

@@ -37,6 +37,7 @@ set(DTRAJ_TESTS_KERNEL
 set(DTRAJ_TESTS_GEOMETRY
   geometry/embree_scene_test.cpp
   geometry/facility_test.cpp
+  geometry/moving_field_test.cpp
   geometry/moving_surface_test.cpp
   geometry/field_ensemble_test.cpp
   geometry/rebound_test.cpp

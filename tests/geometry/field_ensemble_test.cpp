@@ -5,6 +5,7 @@
 #include <cstring>
 #include <random>
 
+#include "geometry/moving_field.hpp"
 #include "geometry/structured_field.hpp"
 #include "geometry/unstructured_field.hpp"
 #include "kernel/ensemble.hpp"
@@ -67,6 +68,24 @@ void CheckBatchEqualsScalar(const FlowField& field, Method method) {
     CHECK(Same(a.t_s, b.t_s));
     CHECK(Same(a.steps, b.steps));
     for (int i = 0; i < BodyState<double>::kSize; ++i) CHECK(Same(a.x.s[i], b.x.s[i]));
+  }
+}
+
+TEST_CASE("field ensemble: through a moving, rolling grid the batch engine equals the scalar path bit for bit") {
+  StructuredBlock b = test::DistortedBlock(21, 21, 21, 2.0, {0, 0, 0}, 20.0);
+  const NodalGas g = ShearFlow(b.p_W);
+  GasSnapshots s;
+  s.Add(0.0, g, 0, g.size());
+  LiftoffLaw law;
+  law.release_time_s = 0.1;
+  law.acceleration_mps2 = 9.0;
+  law.roll_rate_radps = 0.4;
+  const auto grid = std::make_shared<const StructuredField>(std::vector<StructuredBlock>{std::move(b)}, std::move(s));
+  const auto rise = std::make_shared<const Motion>(Motion::Liftoff("vehicle", {1, -1, 0}, test::kIdentity, law));
+  for (const GasVelocityFrame v : {GasVelocityFrame::kWorld, GasVelocityFrame::kGrid}) {
+    const MovingField f(grid, rise, v);
+    CheckBatchEqualsScalar(f, Method::kRk4);
+    CheckBatchEqualsScalar(f, Method::kDormandPrince54);
   }
 }
 

@@ -203,6 +203,56 @@ TEST_CASE("field loader: a linear field on the real mixed tet/prism/pyramid Loci
   CHECK(err < 1e-9);
 }
 
+TEST_CASE("field loader: a Loci grid that moves rigidly between iterations moves the field; a stretched one is refused") {
+  // three iterations 1 s apart: the grid shifts at U and turns about z at w;
+  // the gas is the same linear function of the grid's own coordinates
+  test::TempDir dir("dtraj-field");
+  const PolyMesh mesh = test::loci::HexBox(4, 4, 4);
+  test::loci::WriteVog(dir / "box.vog", mesh);
+  const test::LinearGas lin;
+  const Vec3d U{20, -5, 8};
+  const double w = 0.1;
+  auto place = [&](const Vec3d& x, double t) { return ToMatrix(AxisAngle({0, 0, 1}, w * t)) * x + t * U; };
+  for (int it = 0; it < 3; ++it) {
+    test::loci::LociOutputOptions o;
+    o.float64 = true;
+    for (const Vec3d& x : mesh.p_W) o.grid_pos.push_back(place(x, it));
+    test::loci::WriteLociOutput(dir / "output", "box", std::to_string(it), lin.At(mesh.p_W), 101325.0, it, o);
+  }
+  FieldSpec spec;
+  spec.format = FieldFormat::kLoci;
+  spec.grid = dir / "box.vog";
+  spec.output_dir = dir / "output";
+  const LoadedField field = LoadField(spec);
+  REQUIRE(field.motion);
+  CHECK(test::Has(field.summary, "moving with motion 'field grid'"));
+  // between the snapshots the fitted table interpolates the motion exactly
+  // (linear shift, constant turn rate); velocities are absolute, in grid axes
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(0.1, 0.9);
+  double err = 0;
+  for (int n = 0; n < 500; ++n) {
+    const double t = 2.0 * u(rng);
+    const Vec3d x{u(rng), u(rng), u(rng)};
+    FieldHint h;
+    GasSample g;
+    REQUIRE(field.field->Sample(place(x, t), t, &h, &g));
+    g.v_air_W = RotateInv(ToMatrix(AxisAngle({0, 0, 1}, w * t)), g.v_air_W);  // back to grid axes
+    err = std::max(err, lin.Error(g, x));
+  }
+  std::printf("Loci grid moving rigidly between iterations: largest error %.2e\n", err);
+  CHECK(err < 1e-9);
+
+  // a grid that stretches is not a rigid motion: refused, naming the file
+  test::loci::LociOutputOptions o;
+  o.float64 = true;
+  for (const Vec3d& x : mesh.p_W) o.grid_pos.push_back(place(x, 2) * 1.01);
+  test::loci::WriteLociOutput(dir / "output", "box", "2", lin.At(mesh.p_W), 101325.0, 2, o);
+  const std::string e = test::ErrorOf([&] { LoadField(spec); });
+  CHECK(test::Has(e, test::loci::LociOutputPath(dir / "output", "grid_pos", "2", "box")));
+  CHECK(test::Has(e, "not rigidly"));
+}
+
 TEST_CASE("field loader: a trajectory through a uniform Loci field equals the run in the uniform air") {
   test::TempDir dir("dtraj-field");
   const Reference ref;
