@@ -345,4 +345,15 @@ EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
   return out;
 }
 
+std::vector<ProbabilityRow> RiskiestReleaseTimes(const EnsembleStatistics& st) {
+  std::vector<ProbabilityRow> out;
+  for (const ProbabilityRow& r : st.probabilities) {
+    if (r.group != "release_time" || r.event != "hit" || r.name == "ground" || r.prob.k == 0) continue;
+    auto it = std::find_if(out.begin(), out.end(), [&](const ProbabilityRow& o) { return o.name == r.name; });
+    if (it == out.end()) out.push_back(r);
+    else if (r.prob.p > it->prob.p) *it = r;
+  }
+  return out;
+}
+
 }  // namespace dtraj

@@ -157,6 +157,11 @@ struct EnsembleStatistics {
 // name releases, debris classes or surfaces out of range.
 EnsembleStatistics ComputeStatistics(const StatisticsInput& in);
 
+// Per facility surface that was hit: the release-time bin (group
+// "release_time") with the highest hit probability, the earliest of equals,
+// in the order of the surfaces. Empty when the releases share one time.
+std::vector<ProbabilityRow> RiskiestReleaseTimes(const EnsembleStatistics& st);
+
 // The reference values at each station, with values past the reference's
 // end held at its last reached station (0, the release point, before any).
 std::vector<double> HeldReference(const std::vector<double>& reference);

@@ -83,14 +83,24 @@ std::string DescribeCase(const Case& c, std::size_t samples) {
 void PrintProbabilities(const EnsembleStatistics& st, std::ostream& os) {
   bool header = false;
   for (const ProbabilityRow& r : st.probabilities) {
-    if (r.group != "all" || (r.event != "hit" && r.event != "zone")) continue;
+    if (r.group != "all" || (r.event != "hit" && r.event != "zone" && r.event != "energy")) continue;
     if (!header) {
       os << "probabilities (95 % Wilson intervals, " << r.prob.n << " samples):\n";
       header = true;
     }
     char line[256];
-    std::snprintf(line, sizeof line, "  %-5s %-24s %9.5f  [%.5f, %.5f]  (%llu)\n", r.event.c_str(), r.name.c_str(),
+    const std::string name = r.event == "energy" ? r.name + " > " + FormatNumber(st.energy_threshold_J) + " J" : r.name;
+    std::snprintf(line, sizeof line, "  %-6s %-24s %9.5f  [%.5f, %.5f]  (%llu)\n", r.event.c_str(), name.c_str(),
                   r.prob.p, r.prob.lo, r.prob.hi, static_cast<unsigned long long>(r.prob.k));
+    os << line;
+  }
+  const std::vector<ProbabilityRow> riskiest = RiskiestReleaseTimes(st);
+  if (!riskiest.empty()) os << "riskiest release-time window per surface (highest P(hit)):\n";
+  for (const ProbabilityRow& r : riskiest) {
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-13s released in [%s) s: %.5f  [%.5f, %.5f]  (%llu of %llu)\n",
+                  r.name.c_str(), r.group_name.c_str(), r.prob.p, r.prob.lo, r.prob.hi,
+                  static_cast<unsigned long long>(r.prob.k), static_cast<unsigned long long>(r.prob.n));
     os << line;
   }
 }

@@ -188,7 +188,7 @@ void CaseParser::ReadReleaseCsv(const InitialDefaults& d, const std::string& pat
   const std::vector<std::string> state_cols = {"x", "y", "z", "vx", "vy", "vz", "psi", "theta", "phi", "p", "q", "r", "t"};
   const std::vector<std::string> override_cols = {"mass", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz", "ref_area",
                                                   "ref_length", "cm_x", "cm_y", "cm_z", "cd_3dof"};
-  std::vector<std::string> allowed = {"id", "debris"};
+  std::vector<std::string> allowed = {"id", "debris", "frame"};
   allowed.insert(allowed.end(), state_cols.begin(), state_cols.end());
   allowed.insert(allowed.end(), override_cols.begin(), override_cols.end());
   csv.CheckColumns(allowed);
@@ -202,7 +202,7 @@ void CaseParser::ReadReleaseCsv(const InitialDefaults& d, const std::string& pat
   }
   if (csv.rows().empty()) csv.Fail(0, "no releases: expected at least one row after the header");
   auto col = [&](const char* name) { return csv.Find(name); };
-  const int c_id = col("id"), c_debris = col("debris");
+  const int c_id = col("id"), c_debris = col("debris"), c_frame = col("frame");
   std::map<std::string, int> id_lines;
   for (std::size_t r = 0; r < csv.rows().size(); ++r) {
     const CsvTable::Row& row = csv.rows()[r];
@@ -240,6 +240,14 @@ void CaseParser::ReadReleaseCsv(const InitialDefaults& d, const std::string& pat
     row_d.rates_deg = {num("p").value_or(d.rates_deg.x), num("q").value_or(d.rates_deg.y),
                        num("r").value_or(d.rates_deg.z)};
     row_d.time_s = num("t").value_or(d.time_s);
+    // frame: a [[motions]] name (the row's state is given in that moving frame), "world", or [initial]'s
+    if (c_frame >= 0 && !row.fields[static_cast<std::size_t>(c_frame)].empty()) {
+      const std::string& name = row.fields[static_cast<std::size_t>(c_frame)];
+      row_d.frame = -1;
+      for (std::size_t i = 0; i < sc_.motions.size() && name != "world"; ++i)
+        if (sc_.motions[i].name() == name) row_d.frame = static_cast<int>(i);
+      if (row_d.frame < 0 && name != "world") fail("column 'frame': no motion named '" + name + "' ([[motions]]), nor \"world\"");
+    }
 
     row_d.position = position;
     Release rel = MakeRelease(id, deb_index, FileLoc{path, row.line}, row_d);

@@ -724,6 +724,98 @@ def plot_probabilities(run, rep):
              "The same probabilities for each debris class and each release, with k/n of the group.")
 
 
+def plot_release_times(run, rep):
+    """Hit probability against release time (the lift-off question: when is shedding riskiest)."""
+    sec = "Release times, energies, impacts on moving surfaces"
+    rows = prob_rows(run, "release_time", events=("hit",)) if run.prob is not None else []
+    rows = [r for r in rows if r["name"] != "ground"]
+    if not rows:
+        rep.note(sec, "No release-time probabilities (the releases share one time, or statistics are off).")
+        return
+    names = []
+    for r in rows:
+        if r["name"] not in names:
+            names.append(r["name"])
+    fig, ax = plt.subplots(figsize=(7.6, 4.2))
+    for j, name in enumerate(names):
+        rs = [r for r in rows if r["name"] == name]
+        lo_t = np.array([fnum(r["group_name"].split(":")[0]) for r in rs])
+        hi_t = np.array([fnum(r["group_name"].split(":")[1]) for r in rs])
+        mid = 0.5 * (lo_t + hi_t)
+        p = np.array([fnum(r["p"]) for r in rs])
+        lo = np.array([fnum(r["lo95"]) for r in rs])
+        hi = np.array([fnum(r["hi95"]) for r in rs])
+        ax.errorbar(mid, p, yerr=[p - lo, hi - p], xerr=0.5 * (hi_t - lo_t), fmt="o-", ms=3, capsize=2,
+                    color="C%d" % (j % 10), label=name)
+    ax.set_xlabel("release time [s]")
+    ax.set_ylabel("P(hit)")
+    ax.set_ylim(bottom=0)
+    ax.legend(title="surface", fontsize=8)
+    ax.set_title("Hit probability by release time, with 95 % Wilson intervals")
+    rep.save(fig, sec, "release_times.png",
+             "Probability that a sample released in each release-time bin hits each surface; the bars are the bins' "
+             "widths and the 95 % Wilson intervals.")
+
+
+def plot_energies(run, rep):
+    sec = "Release times, energies, impacts on moving surfaces"
+    ev = run.events
+    if ev is None or len(ev) == 0 or not ev.has("kinetic_energy_J"):
+        rep.note(sec, "No contact energies (no events).")
+        return
+    surf = ev.text("surface")
+    ke = ev.num("kinetic_energy_J")
+    names = [n for n in dict.fromkeys(surf)]
+    fig, ax = plt.subplots(figsize=(7.6, 4.0))
+    good = ke[np.isfinite(ke) & (ke > 0)]
+    if good.size == 0:
+        plt.close(fig)
+        rep.note(sec, "No positive contact energies.")
+        return
+    bins = np.logspace(np.log10(good.min()), np.log10(good.max()) + 1e-9, 40)
+    for j, name in enumerate(names):
+        v = np.array([k for k, s in zip(ke, surf) if s == name and np.isfinite(k) and k > 0])
+        if v.size:
+            ax.hist(v, bins=bins, histtype="step", color="C%d" % (j % 10), label="%s (%d)" % (name, v.size))
+    ax.set_xscale("log")
+    ax.set_xlabel("kinetic energy at contact, relative to the surface [J]")
+    ax.set_ylabel("contacts")
+    ax.legend(fontsize=8)
+    ax.set_title("Contact energies per surface")
+    rep.save(fig, sec, "energies.png",
+             "Distribution of the contacts' kinetic energy in the surface's frame (statistics/energies.csv holds its "
+             "percentiles per class and the count above the damage threshold).")
+
+
+def plot_moving_impacts(run, rep):
+    """Impacts on a moving surface in its own frame, unrolled: station (z_S) against azimuth."""
+    sec = "Release times, energies, impacts on moving surfaces"
+    ev = run.events
+    if ev is None or len(ev) == 0 or not ev.has("x_S_m", "z_S_m", "azimuth_S_deg"):
+        return
+    surf = ev.text("surface")
+    moved = np.abs(ev.num("z_S_m") - ev.num("z_m")) + np.abs(ev.num("x_S_m") - ev.num("x_m")) > 1e-6
+    names = [n for n in dict.fromkeys(s for s, m in zip(surf, moved) if m)]
+    if not names:
+        rep.note(sec, "No moving surface was hit: no unrolled impact map.")
+        return
+    ke = ev.num("kinetic_energy_J")
+    fig, axes = plt.subplots(1, len(names), figsize=(6.4 * len(names), 5.0), squeeze=False)
+    for ax, name in zip(axes[0], names):
+        sel = np.array([s == name for s in surf])
+        sc = ax.scatter(ev.num("azimuth_S_deg")[sel], ev.num("z_S_m")[sel], c=np.log10(np.maximum(ke[sel], 1e-3)),
+                        s=6, cmap="viridis")
+        fig.colorbar(sc, ax=ax, label="log10 kinetic energy [J]")
+        ax.set_xlim(0, 360)
+        ax.set_xticks(range(0, 361, 45))
+        ax.set_xlabel("azimuth about the surface frame's z axis [deg]")
+        ax.set_ylabel("station z_S [m]")
+        ax.set_title("%s: %d contacts in its own frame" % (name, int(sel.sum())))
+    rep.save(fig, sec, "moving_impacts.png",
+             "Contacts on each moving surface (a rising vehicle) in the surface's own frame, unrolled: station against "
+             "azimuth, coloured by the energy relative to the surface.")
+
+
 def finish_prob_axis(ax, floor, hi):
     if floor is not None:
         ax.set_xscale("log")
@@ -1010,7 +1102,9 @@ def main(argv):
         return error(rep.dir, "cannot create the report folder: %s" % (e.strerror or e))
     plt.rcParams.update(STYLE)
     for sec, fn in (("End reasons", plot_end_reasons), ("Probabilities", plot_probabilities),
-                    ("Impact maps", plot_impacts), ("Cross-range envelopes", plot_envelopes),
+                    ("Impact maps", plot_impacts), ("Release times", plot_release_times),
+                    ("Energies", plot_energies), ("Moving surfaces", plot_moving_impacts),
+                    ("Cross-range envelopes", plot_envelopes),
                     ("Sample trajectories", plot_trajectories)):
         try:
             fn(run, rep)

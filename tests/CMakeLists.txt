@@ -101,6 +101,7 @@ set(DTRAJ_TESTS_APP
   app/field_cli_test.cpp
   app/limits_cli_test.cpp
   app/output_lock_cli_test.cpp
+  app/liftoff_demo_test.cpp
   app/pad_demo_test.cpp
   app/report_cli_test.cpp
   app/surfaces_cli_test.cpp

@@ -28,7 +28,7 @@ TEST_CASE("app pad demo: 300 samples give statistics, events and ParaView files 
   CHECK_FALSE(Has(r.err, "warning"));  // the generated field passes the free-stream check
   CHECK(Has(r.out, "300 samples of 3 releases"));
   CHECK(Has(r.out, "probabilities (95 % Wilson intervals, 300 samples)"));
-  CHECK(Has(r.out, "zone  launch_mount"));
+  CHECK(Has(r.out, "zone   launch_mount"));
 
   // every sample is accounted for once in the end reasons, and the vehicle
   // strikes of the probabilities are the target ends of the summary
