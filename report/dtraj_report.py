@@ -726,7 +726,7 @@ def plot_probabilities(run, rep):
 
 def plot_release_times(run, rep):
     """Hit probability against release time (the lift-off question: when is shedding riskiest)."""
-    sec = "Release times, energies, impacts on moving surfaces"
+    sec = LIFTOFF
     rows = prob_rows(run, "release_time", events=("hit",)) if run.prob is not None else []
     rows = [r for r in rows if r["name"] != "ground"]
     if not rows:
@@ -758,7 +758,7 @@ def plot_release_times(run, rep):
 
 
 def plot_energies(run, rep):
-    sec = "Release times, energies, impacts on moving surfaces"
+    sec = LIFTOFF
     ev = run.events
     if ev is None or len(ev) == 0 or not ev.has("kinetic_energy_J"):
         rep.note(sec, "No contact energies (no events).")
@@ -789,7 +789,7 @@ def plot_energies(run, rep):
 
 def plot_moving_impacts(run, rep):
     """Impacts on a moving surface in its own frame, unrolled: station (z_S) against azimuth."""
-    sec = "Release times, energies, impacts on moving surfaces"
+    sec = LIFTOFF
     ev = run.events
     if ev is None or len(ev) == 0 or not ev.has("x_S_m", "z_S_m", "azimuth_S_deg"):
         return
@@ -1012,7 +1012,8 @@ def human(n):
         n /= 1024.0
 
 
-SECTIONS = ["End reasons", "Probabilities", "Impact maps", "Cross-range envelopes", "Sample trajectories"]
+LIFTOFF = "Release times, energies, impacts on moving surfaces"
+SECTIONS = ["End reasons", "Probabilities", "Impact maps", LIFTOFF, "Cross-range envelopes", "Sample trajectories"]
 
 
 def write_html(run, rep):
