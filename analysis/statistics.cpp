@@ -38,15 +38,40 @@ void ChoosePlane(const StatisticsInput& in, const std::vector<const ImpactRecord
   d->normal_W = n;
 }
 
-ImpactDensity Bin(const StatisticsInput& in, const std::string& name, const std::vector<const ImpactRecord*>& pts) {
+// The unrolled map of a moving surface: the radius of its impacts about its
+// frame's z axis (their median; 1 m if they all lie on the axis).
+double UnrolledRadius(const std::vector<const ImpactRecord*>& pts) {
+  std::vector<double> r;
+  for (const ImpactRecord* p : pts) r.push_back(std::hypot(p->p_S.x, p->p_S.y));
+  if (r.empty()) return 1.0;
+  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+  const double med = r[r.size() / 2];
+  return med > 0 ? med : 1.0;
+}
+
+ImpactDensity Bin(const StatisticsInput& in, const std::string& name, const std::vector<const ImpactRecord*>& pts,
+                  bool unrolled) {
   ImpactDensity d;
   d.surface = name;
   d.samples = in.samples;
-  ChoosePlane(in, pts, &d);
+  d.unrolled = unrolled;
+  if (unrolled) d.radius_m = UnrolledRadius(pts);
+  else ChoosePlane(in, pts, &d);
   if (pts.empty()) return d;
+  // the map's coordinates of an impact
+  auto uv = [&](const ImpactRecord* p, double* u, double* v) {
+    if (d.unrolled) {
+      double a = std::atan2(p->p_S.y, p->p_S.x);
+      if (a < 0) a += 2 * kPi;
+      *u = d.radius_m * a, *v = p->p_S.z;
+    } else {
+      *u = Dot(p->p_W, d.u_W), *v = Dot(p->p_W, d.v_W);
+    }
+  };
   double u_lo = std::numeric_limits<double>::infinity(), u_hi = -u_lo, v_lo = u_lo, v_hi = -u_lo;
   for (const ImpactRecord* p : pts) {
-    const double u = Dot(p->p_W, d.u_W), v = Dot(p->p_W, d.v_W);
+    double u, v;
+    uv(p, &u, &v);
     u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u);
     v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
   }
@@ -61,8 +86,10 @@ ImpactDensity Bin(const StatisticsInput& in, const std::string& name, const std:
   d.nv = std::min(kMaxBins, static_cast<int>(std::floor((v_hi - d.v0_m) / bin)) + 1);
   d.counts.assign(static_cast<std::size_t>(d.nu) * static_cast<std::size_t>(d.nv), 0);
   for (const ImpactRecord* p : pts) {
-    const int iu = std::clamp(static_cast<int>(std::floor((Dot(p->p_W, d.u_W) - d.u0_m) / bin)), 0, d.nu - 1);
-    const int iv = std::clamp(static_cast<int>(std::floor((Dot(p->p_W, d.v_W) - d.v0_m) / bin)), 0, d.nv - 1);
+    double u, v;
+    uv(p, &u, &v);
+    const int iu = std::clamp(static_cast<int>(std::floor((u - d.u0_m) / bin)), 0, d.nu - 1);
+    const int iv = std::clamp(static_cast<int>(std::floor((v - d.v0_m) / bin)), 0, d.nv - 1);
     ++d.counts[static_cast<std::size_t>(iv) * static_cast<std::size_t>(d.nu) + static_cast<std::size_t>(iu)];
     ++d.impacts;
   }
@@ -337,7 +364,8 @@ EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
 
   for (std::size_t s = 0; s < ns; ++s) {
     if (s > 0 && by_surface[s].empty()) continue;
-    out.densities.push_back(Bin(in, s == 0 ? "ground" : in.surface_names[s - 1], by_surface[s]));
+    const bool moves = s > 0 && s - 1 < in.surface_moves.size() && in.surface_moves[s - 1];
+    out.densities.push_back(Bin(in, s == 0 ? "ground" : in.surface_names[s - 1], by_surface[s], moves));
   }
   Envelopes(in, &out.envelopes);
   out.energy_threshold_J = in.energy_threshold_J;

@@ -68,6 +68,7 @@ struct ImpactRecord {
   Vec3d p_W{0, 0, 0};
   Vec3d n_W{0, 0, 1};  // surface normal on the body's side
   double kinetic_energy_J = std::numeric_limits<double>::quiet_NaN();  // before the contact (NaN: not known)
+  Vec3d p_S{0, 0, 0};  // the point in the surface's own frame (a moving surface's; unused for a fixed one)
 };
 
 struct StatisticsInput {
@@ -75,6 +76,7 @@ struct StatisticsInput {
   std::uint64_t samples = 0;           // the ensemble's size (records may be fewer: an interrupted run)
   std::vector<SampleRecord> records;   // finished samples
   std::vector<ImpactRecord> contacts;  // facility-surface contacts of those samples (ground ends are added)
+  std::vector<bool> surface_moves;     // per surface: it moves (its density is unrolled in its own frame); empty: none
   std::vector<Zone> zones;
   Vec3d up_W{0, 0, 1};                 // against gravity
   Vec3d downrange_W{1, 0, 0}, cross_W{0, 1, 0};  // horizontal axes (SimulationModel::Axes)
@@ -105,9 +107,14 @@ struct ProbabilityRow {
 };
 
 // Impacts on one surface binned on a plane: axes u, v in W (coordinates are
-// u . p and v . p), nu x nv bins of bin_m from (u0, v0).
+// u . p and v . p), nu x nv bins of bin_m from (u0, v0). A moving surface
+// (a rising vehicle) is binned in its own frame S, unrolled about S's z
+// axis: u = radius_m x azimuth (rad, atan2(y_S, x_S) in [0, 2 pi)), v = z_S
+// (the station), radius_m the median distance of its impacts from the axis.
 struct ImpactDensity {
   std::string surface;     // surface name or "ground"
+  bool unrolled = false;   // a moving surface, binned unrolled in its own frame (u_W, v_W, normal_W unused)
+  double radius_m = 0;     // unrolled: the radius that turns azimuth into arc length [m]
   Vec3d u_W{1, 0, 0}, v_W{0, 1, 0}, normal_W{0, 0, 1};
   double u0_m = 0, v0_m = 0, bin_m = 1;
   int nu = 0, nv = 0;

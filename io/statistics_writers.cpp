@@ -67,6 +67,15 @@ ColumnTable Planes(const EnsembleStatistics& s) {
                                    "nu", "nv", "impacts", "samples"};
   t.AddText("surface", surface);
   for (int i = 0; i < 16; ++i) t.AddNumbers(kNames[i], v[i]);
+  // a moving surface's map is unrolled in its own frame (u = radius x azimuth, v = station)
+  std::vector<std::string> frame;
+  std::vector<double> radius;
+  for (const ImpactDensity& d : s.densities) {
+    frame.push_back(d.unrolled ? "unrolled" : "W");
+    radius.push_back(d.unrolled ? d.radius_m : std::nan(""));
+  }
+  t.AddText("frame", frame);
+  t.AddNumbers("radius_m", radius);
   return t;
 }
 
@@ -183,6 +192,8 @@ std::vector<std::string> WriteStatistics(const std::string& dir, const std::stri
       h5.SetCount(g, "nu", static_cast<std::uint64_t>(d.nu));
       h5.SetCount(g, "nv", static_cast<std::uint64_t>(d.nv));
       h5.SetCount(g, "impacts", d.impacts);
+      h5.SetText(g, "frame", d.unrolled ? "unrolled" : "W");
+      if (d.unrolled) h5.SetNumbers(g, "radius_m", {d.radius_m});
     }
     h5.Write(h5_path);
   } catch (const std::runtime_error& e) {

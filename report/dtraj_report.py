@@ -387,6 +387,16 @@ def impact_points(run, surface):
     return np.stack([e.num("x_m"), e.num("y_m"), e.num("z_m")], axis=1)[m]
 
 
+def unrolled_points(run, surface, radius):
+    """The contacts of moving SURFACE in its own frame, unrolled: (radius * azimuth, station), (N, 2)."""
+    e = run.events
+    if e is None or not e.has("x_S_m", "y_S_m", "z_S_m"):
+        return np.zeros((0, 2))
+    m = np.array([r == surface for r in e.text("surface")], dtype=bool)
+    az = np.mod(np.arctan2(e.num("y_S_m"), e.num("x_S_m")), 2 * np.pi)
+    return np.stack([radius * az, e.num("z_S_m")], axis=1)[m]
+
+
 def draw_zones(ax, run, surface, u, v):
     """The zones of `surface` as dashed rectangles: their boxes' extent on the map's plane."""
     zones = read_table(in_out(run.out, "statistics", "zones.csv"),
@@ -441,9 +451,16 @@ def plot_impacts(run, rep):
         dens[iv[ok].astype(int), iu[ok].astype(int)] = dd[ok]
         dens = np.ma.masked_where(~(dens > 0), dens)
 
-        pts = impact_points(run, name)
-        pts = pts[np.all(np.isfinite(pts), axis=1)]
-        pu, pv = pts @ u, pts @ v
+        unrolled = r.get("frame", "W") == "unrolled"
+        if unrolled:  # a moving surface in its own frame: arc length r * azimuth against station
+            radius = fnum(r.get("radius_m", "nan"), 1.0)
+            pts = unrolled_points(run, name, radius)
+            pts = pts[np.all(np.isfinite(pts), axis=1)]
+            pu, pv = pts[:, 0], pts[:, 1]
+        else:
+            pts = impact_points(run, name)
+            pts = pts[np.all(np.isfinite(pts), axis=1)]
+            pu, pv = pts @ u, pts @ v
 
         fig, ax = plt.subplots(figsize=(7.6, 6.0))
         ue, ve = u0 + b * np.arange(nu + 1), v0 + b * np.arange(nv + 1)
@@ -453,8 +470,9 @@ def plot_impacts(run, rep):
             mesh = ax.pcolormesh(ue, ve, dens, norm=norm, shading="flat", alpha=0.9, zorder=1)
             cb = fig.colorbar(mesh, ax=ax, shrink=0.85, pad=0.02)
             cb.set_label("impacts per m² per body")
-        draw_outline(ax, run.scene, u, v, own=None if name == "ground" else run.surface_index(name))
-        draw_zones(ax, run, name, u, v)
+        if not unrolled:
+            draw_outline(ax, run.scene, u, v, own=None if name == "ground" else run.surface_index(name))
+            draw_zones(ax, run, name, u, v)
         if len(pts):
             k = thin(len(pts), MAX_IMPACT_DOTS)
             many = len(pts) > 300
@@ -474,7 +492,10 @@ def plot_impacts(run, rep):
         ax.ticklabel_format(useOffset=False)
         ax.set_aspect("equal", adjustable="datalim")
         plan = ground_axes is not None and np.allclose(u, ground_axes[0]) and np.allclose(v, ground_axes[1])
-        if plan:
+        if unrolled:
+            ax.set_xlabel("arc length r × azimuth about its frame's z axis, r = %.3g m (m)" % radius)
+            ax.set_ylabel("station z_S in its own frame (m)")
+        elif plan:
             ax.set_xlabel(axis_label(u, "downrange"))
             ax.set_ylabel(axis_label(v, "cross-range"))
         else:
@@ -489,8 +510,9 @@ def plot_impacts(run, rep):
             rep.note(sec, "The impacts on %s cover under %.3g m: the grid of %.3g m bins is a speck on its map." %
                      (where, b * max(nu, nv), b))
         rep.save(fig, sec, "impact_%s.png" % safe,
-                 "Impact density on %s (%s plane), %s over %s samples; scene outline in grey." %
-                 (where, "plan" if plan else "wall", plural(impacts, "contact"), samples))
+                 "Impact density on %s (%s), %s over %s samples%s." %
+                 (where, "unrolled in its own frame" if unrolled else "plan" if plan else "wall plane",
+                  plural(impacts, "contact"), samples, "" if unrolled else "; scene outline in grey"))
 
 
 # --------------------------------------------------------------------------- 2. envelopes

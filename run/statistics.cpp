@@ -42,6 +42,9 @@ StatisticsCollector::StatisticsCollector(const Case& c, const CaseSampleSource& 
   for (const ReleaseSpec& x : c.releases) in_.release_names.push_back(x.id);
   for (const DebrisSpec& x : c.debris) in_.debris_names.push_back(x.name);
   for (const SurfaceSpec& x : c.surface_specs) in_.surface_names.push_back(x.name);
+  if (c.facility)
+    for (std::size_t i = 0; i < c.surface_specs.size(); ++i)
+      in_.surface_moves.push_back(c.facility->SurfaceMoves(static_cast<int>(i)));
   in_.samples = samples;
   for (const ZoneSpec& z : c.statistics.zones) in_.zones.push_back({z.name, z.surface, z.min_W, z.max_W});
   in_.up_W = c.model.env.up_W();
@@ -79,7 +82,7 @@ void StatisticsCollector::Consume(const SampleBatch& batch) {
   }
   for (const SampleContact& x : batch.contacts) {
     in_.contacts.push_back({x.sample - static_cast<std::int64_t>(begin_), x.event.surface, x.event.kind, x.event.p_W,
-                            x.event.n_W, x.event.kinetic_energy_J});
+                            x.event.n_W, x.event.kinetic_energy_J, x.event.p_S});
   }
 }
 

@@ -144,6 +144,35 @@ TEST_CASE("Impact densities: the ground in plan view, a wall in its own plane, c
   CHECK(a.bin_m == doctest::Approx(0.5));  // extent 10 m / 40 = 0.25, rounded up to 0.5
 }
 
+TEST_CASE("Impact densities: a moving surface is binned in its own frame, unrolled about its axis") {
+  // the tower "moves": its contacts, wherever they were in W, are mapped by
+  // their points in its own frame, on a 2 m cylinder at azimuths 90 and 180 deg
+  StatisticsInput in = TenSamples();
+  in.surface_moves = {false, true};
+  in.bin_m = 0.5;
+  const double r = 2.0;
+  in.contacts[0].p_S = {0, r, 10.2}, in.contacts[1].p_S = {0, r, 10.3};  // 90 deg: u = pi r
+  in.contacts[2].p_S = {-r, 0, 11.7}, in.contacts[3].p_S = {-r, 1e-12, 11.6};  // 180 deg: u = 2 pi r
+  in.contacts[4].p_S = {0, r, 12.1};
+  const EnsembleStatistics s = ComputeStatistics(in);
+  const ImpactDensity* tower = nullptr;
+  for (const ImpactDensity& d : s.densities) tower = d.surface == "tower" ? &d : tower;
+  REQUIRE(tower);
+  CHECK(tower->unrolled);
+  CHECK(tower->radius_m == doctest::Approx(r));
+  CHECK(tower->impacts == 5);
+  auto count_at = [&](double u, double v) {
+    const int iu = static_cast<int>(std::floor((u - tower->u0_m) / tower->bin_m));
+    const int iv = static_cast<int>(std::floor((v - tower->v0_m) / tower->bin_m));
+    return tower->counts[static_cast<std::size_t>(iv * tower->nu + iu)];
+  };
+  CHECK(count_at(kPi * r / 2, 10.25) == 2);  // 90 deg is a quarter of the circumference
+  CHECK(count_at(kPi * r, 11.65) == 2);
+  CHECK(count_at(kPi * r / 2, 12.1) == 1);
+  // the fixed deck stays in W's plan view
+  for (const ImpactDensity& d : s.densities) CHECK(d.unrolled == (d.surface == "tower"));
+}
+
 TEST_CASE("Cross-range envelopes: percentiles of the deviation from the held reference") {
   StatisticsInput in;
   in.release_names = {"r0"};
