@@ -799,6 +799,10 @@ def plot_energies(run, rep):
         v = np.array([k for k, s in zip(ke, surf) if s == name and np.isfinite(k) and k > 0])
         if v.size:
             ax.hist(v, bins=bins, histtype="step", color="C%d" % (j % 10), label="%s (%d)" % (name, v.size))
+    en = read_table(in_out(run.out, "statistics", "energies.csv"), need=("threshold_J",))
+    threshold = fnum(en.text("threshold_J")[0]) if en is not None and len(en) else math.nan
+    if np.isfinite(threshold) and threshold > 0:
+        ax.axvline(threshold, color="tab:red", ls="--", lw=1.2, label="damage threshold %.3g J" % threshold)
     ax.set_xscale("log")
     ax.set_xlabel("kinetic energy at contact, relative to the surface [J]")
     ax.set_ylabel("contacts")

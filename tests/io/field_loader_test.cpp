@@ -172,6 +172,51 @@ TEST_CASE("field loader: Plot3D is placed by length unit and origin, converted, 
   }
 }
 
+TEST_CASE("field loader: a .p3d series whose grid files move rigidly moves the field; a warped one is refused") {
+  // two snapshots 2 s apart: the second grid file is the first shifted by
+  // 2 U and turned 0.2 rad about z; the same gas on both (carried by the grid)
+  test::TempDir dir("dtraj-field");
+  const Reference ref;
+  const test::LinearGas lin;
+  const StructuredBlock b = test::DistortedBlock(9, 9, 9, 0.25);
+  const Vec3d U{15, 4, -2};
+  auto place = [&](const Vec3d& x, double t) { return ToMatrix(AxisAngle({0, 0, 1}, 0.1 * t)) * x + t * U; };
+  StructuredBlock moved = b, warped = b;
+  for (Vec3d& p : moved.p_W) p = place(p, 2.0);
+  for (Vec3d& p : warped.p_W) p = place(p, 2.0) + Vec3d{0, 0, 1e-3 * p.x * p.x};
+  const NodalGas g = lin.At(b.p_W);
+  dir.Write("g0.xyz", test::WriteP3dGrid({b}, Fortran64(), false));
+  dir.Write("g1.xyz", test::WriteP3dGrid({moved}, Fortran64(), false));
+  dir.Write("g2.xyz", test::WriteP3dGrid({warped}, Fortran64(), false));
+  dir.Write("f.q", test::WriteP3dQ({ToQ(b, g, ref, 0.0)}, Fortran64()));
+  auto meta = [&](const char* second) {
+    return dir.Write("series.p3d", std::string("{\"filenames\": [ {\"time\": 0.0, \"xyz\": \"g0.xyz\", \"q\": \"f.q\"},"
+                                               " {\"time\": 2.0, \"xyz\": \"") + second + "\", \"q\": \"f.q\"} ] }");
+  };
+  FieldSpec spec;
+  spec.meta = meta("g1.xyz");
+  spec.reference = ref.State();
+  const LoadedField field = LoadField(spec);
+  REQUIRE(field.motion);
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(0.2, 1.8);
+  double err = 0;
+  for (int n = 0; n < 300; ++n) {
+    const double t = 2.0 * u(rng) / 1.8;
+    const Vec3d x = test::Distort(u(rng), u(rng), u(rng));
+    FieldHint h;
+    GasSample s;
+    REQUIRE(field.field->Sample(place(x, t), t, &h, &s));
+    err = std::max({err, std::abs(s.rho_kgpm3 - lin.Rho(x)), std::abs(s.p_Pa - lin.P(x)) / lin.p0});
+  }
+  std::printf("Plot3D grid series moving rigidly: max error %.2e\n", err);
+  CHECK(err < 1e-9);
+  spec.meta = meta("g2.xyz");
+  const std::string e = test::ErrorOf([&] { LoadField(spec); });
+  CHECK(test::Has(e, "g2.xyz"));
+  CHECK(test::Has(e, "not rigidly"));
+}
+
 TEST_CASE("field loader: a linear field on the real mixed tet/prism/pyramid Loci grid is interpolated exactly") {
   test::TempDir dir("dtraj-field");
   const std::string vog = std::string(DTRAJ_TEST_DATA_DIR) + "/loci/quickTest_FVM_tests_fixedMass.vog";
