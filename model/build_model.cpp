@@ -16,6 +16,19 @@
 
 namespace dtraj {
 
+BodyState<double> StateInFrame(const FramePose& P, const Vec3d& p_F, const Vec3d& v_F, const Vec3d& euler_deg,
+                               const Vec3d& w_rel_B) {
+  BodyState<double> x;
+  const Vec3d p_W = P.PointW(p_F);
+  x.set_p_W(p_W);
+  x.set_v_W(P.PointVelocityW(p_W) + P.VectorW(v_F));
+  x.set_q_WB(AttitudeFrom(P.q_WF, euler_deg));
+  // rates relative to inertial space: the relative ones plus the frame's rotation, in body axes
+  x.set_w_B(w_rel_B + RotateInv(ToMatrix(x.q_WB()), P.w_W));
+  return x;
+}
+
+
 namespace {
 
 std::string Indexed(const char* list, std::size_t i) { return std::string(list) + "[" + std::to_string(i + 1) + "]"; }
@@ -302,21 +315,21 @@ class Builder {
       const BodySpec body = ReleaseBody(k, deb);
       diagonal = diagonal && IsDiagonal(body.I_B);
       BodyState<double>& x = r.init.x0;
-      x.set_p_W(position);
       // Euler angles relative to the level frame at the release (local NED with the Earth model), or to the moving frame
       r.q_W_euler = in_frame ? pose.q_WF : LevelFrameAt(env, position);
       if (in_frame) {
-        x.set_v_W(pose.PointVelocityW(position) + Rotate(ToMatrix(pose.q_WF), in.velocity));
+        r.frame = in.frame;
+        r.p_F = in.position_W, r.v_F = in.velocity, r.w_rel_B = kDegToRad * in.rates_degps;
+        x = StateInFrame(pose, r.p_F, r.v_F, in.euler_deg, r.w_rel_B);
       } else {
+        x.set_p_W(position);
         x.set_v_W(in.velocity_ned ? Rotate(ToMatrix(LevelFrameAt(env, position)), in.velocity) : in.velocity);
+        x.set_q_WB(AttitudeFrom(r.q_W_euler, in.euler_deg));
+        // body rates of B relative to inertial space: w_B = w_rel + R_WB^T w_E for Earth-relative ones
+        Vec3d w_B = kDegToRad * in.rates_degps;
+        if (in.rates_relative_to_earth) w_B = w_B + RotateInv(ToMatrix(x.q_WB()), EarthRateW(env.earth));
+        x.set_w_B(w_B);
       }
-      x.set_q_WB(AttitudeFrom(r.q_W_euler, in.euler_deg));
-      // body rates of B relative to inertial space: w_B = w_rel + R_WB^T w_E for Earth-relative ones
-      // (and w_rel + R_WB^T w_frame for rates relative to a moving frame)
-      Vec3d w_B = kDegToRad * in.rates_degps;
-      if (in.rates_relative_to_earth) w_B = w_B + RotateInv(ToMatrix(x.q_WB()), EarthRateW(env.earth));
-      if (in_frame) w_B = w_B + RotateInv(ToMatrix(x.q_WB()), pose.w_W);
-      x.set_w_B(w_B);
       r.init.t0_s = in.time_s;
       r.init.params = MakeBody(body);
       c_.releases.push_back(std::move(r));

@@ -38,7 +38,20 @@ struct ReleaseSpec {
   Quatd q_W_euler{1, 0, 0, 0};  // the frame euler_deg is relative to: the level frame at the release,
                                 // or the release's moving frame at its time (dispersed Euler offsets too)
   BodyInit init;
+  // A release in a moving frame (ice on the vehicle's skin): the state as
+  // given in it, so that each sample places it at its own (dispersed)
+  // release time, its position and velocity dispersed in the frame's axes.
+  int frame = -1;              // >= 0: an index into Case::motions
+  Vec3d p_F{0, 0, 0};          // position in the frame [m]
+  Vec3d v_F{0, 0, 0};          // velocity relative to the frame, its axes [m/s]
+  Vec3d w_rel_B{0, 0, 0};      // body rates relative to the frame [rad/s]
 };
+
+// The state in W of a body given in a moving frame at pose P: position
+// P.PointW(p_F), velocity the frame point's plus R v_F, attitude the Euler
+// angles relative to the frame, rates w_rel_B plus the frame's rotation.
+BodyState<double> StateInFrame(const FramePose& P, const Vec3d& p_F, const Vec3d& v_F, const Vec3d& euler_deg,
+                               const Vec3d& w_rel_B);
 
 struct OutputSpec {
   std::string dir;        // output folder (resolved; the CLI's --out replaces it)

@@ -89,7 +89,14 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
   }
 
   BodyState<double>& x = init->x0;
-  Vec3d p = x.p_W(), v = x.v_W();
+  // A release in a moving frame flies from where the frame is at this
+  // sample's release time; its position and velocity disperse in the frame's
+  // axes (about the point of the vehicle it leaves).
+  const bool in_frame = rel.frame >= 0;
+  const FramePose pose =
+      in_frame ? c_.motions[static_cast<std::size_t>(rel.frame)].At(init->t0_s) : FramePose{};
+  const Quatd q_W_euler = in_frame ? pose.q_WF : rel.q_W_euler;
+  Vec3d p = in_frame ? rel.p_F : x.p_W(), v = in_frame ? rel.v_F : x.v_W();
   double* pc[3] = {&p.x, &p.y, &p.z};
   double* vc[3] = {&v.x, &v.y, &v.z};
   for (std::uint32_t i = 0; i < 3; ++i) {
@@ -106,8 +113,12 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
       put(dv / u.velocity);
     }
   }
-  x.set_p_W(p);
-  x.set_v_W(v);
+  if (in_frame) {
+    x = StateInFrame(pose, p, v, rel.euler_deg, rel.w_rel_B);
+  } else {
+    x.set_p_W(p);
+    x.set_v_W(v);
+  }
 
   if (d.attitude == AttitudeDispersion::kUniform) {
     // reported relative to the level frame at the release (local NED with the Earth model)
@@ -125,7 +136,7 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
     for (std::uint32_t i = 0; i < 3; ++i) {
       if (const std::optional<Distribution>& dist = d.euler_deg[i]) deg[i] += draw(*dist, kStreamAttitude + i);
     }
-    x.set_q_WB(AttitudeFrom(rel.q_W_euler, Vec3d{deg[0], deg[1], deg[2]}));
+    x.set_q_WB(AttitudeFrom(q_W_euler, Vec3d{deg[0], deg[1], deg[2]}));
     for (double a : deg) put(a);
   }
 

@@ -82,6 +82,33 @@ TEST_CASE("motions: a body released from the moving vehicle starts with its pose
   CHECK((q.w == q_rel.w && q.x == q_rel.x && q.y == q_rel.y && q.z == q_rel.z));
 }
 
+TEST_CASE("motions: a release from the vehicle with a dispersed release time leaves the vehicle where it is then") {
+  // ice on the skin released between 1 and 4 s: each sample starts on the
+  // vehicle as it is at its own release time, its position dispersed along
+  // the frame's axis (the station), its push-off in the frame's axes
+  TempDir tmp("dtraj-motions");
+  const Case c = ParseCase(Base() + kVehicle +
+                               "[initial]\nframe = \"vehicle\"\nposition = [3.7, 0.0, 20.0]\nvelocity = [1.0, 0.0, 0.0]\n"
+                               "[monte_carlo]\nsamples = 40\nseed = 3\n"
+                               "[dispersions]\nrelease_time = { dist = \"uniform\", min = 1.0, max = 4.0 }\n"
+                               "position = { z = { dist = \"uniform\", min = -2.0, max = 2.0 } }\n",
+                           tmp / "case.toml");
+  const CaseSampleSource src(c);
+  double worst = 0, spread = 0;
+  for (std::size_t k = 0; k < 40; ++k) {
+    const BodyInit init = src.Make(k);
+    const FramePose f = c.motions[0].At(init.t0_s);
+    const Vec3d r_F = f.PointF(init.x0.p_W());
+    worst = std::max({worst, std::abs(r_F.x - 3.7), std::abs(r_F.y)});
+    CHECK(std::abs(r_F.z - 20.0) <= 2.0 + 1e-9);
+    spread = std::max(spread, std::abs(r_F.z - 20.0));
+    // it leaves at the push-off relative to the vehicle's point
+    CHECK(Dist(init.x0.v_W() - f.PointVelocityW(init.x0.p_W()), f.VectorW({1, 0, 0})) < 1e-9);
+  }
+  CHECK(worst < 1e-9);
+  CHECK(spread > 1.0);
+}
+
 TEST_CASE("motions: bad motions and frames are refused at their line") {
   TempDir tmp("dtraj-motions");
   const std::string init = "[initial]\nposition = [0.0, 0.0, 30.0]\n";
