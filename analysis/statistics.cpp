@@ -203,7 +203,14 @@ void ReleaseTimeGroups(const StatisticsInput& in, const Flags& f, std::vector<Pr
   }
   for (int b = 0; b < nb; ++b) {
     if (members[static_cast<std::size_t>(b)].empty()) continue;
-    const std::string name = ShortestText(start + b * bin) + ":" + ShortestText(start + (b + 1) * bin);
+    // edges rounded to 12 significant digits: 6 x 0.4 reads 2.4, not 2.4000000000000004
+    auto edge = [&](int i) {
+      const double e = start + i * bin;
+      if (e == 0.0) return ShortestText(0.0);
+      const double scale = std::pow(10.0, 11 - std::floor(std::log10(std::fabs(e))));
+      return ShortestText(std::round(e * scale) / scale);
+    };
+    const std::string name = edge(b) + ":" + edge(b + 1);
     AddGroupRows(in, f, "release_time", name, members[static_cast<std::size_t>(b)], out);
   }
 }
