@@ -149,3 +149,30 @@ def test_scenario_text_writes_toml_values_exactly():
                                       "v": np.array([1.5, -2.0])}, "b": [{"k": 1}, {"k": 2}], "skip": None})
     assert text.splitlines() == ["[a]", "x = 0.1", "n = 3", "on = true", r's = "q\"\n"', "big = inf",
                                  "v = [1.5, -2.0]", "", "[[b]]", "k = 1", "", "[[b]]", "k = 2"]
+
+
+def test_a_rising_vehicle_built_in_python_is_hit_in_its_own_frame(tmp_path):
+    """A lift-off scenario from Python: a motion, a mesh that moves with it,
+    and debris released at times spread over the rise; the events carry the
+    contact in the vehicle's frame, and the CLI flies the written case alike."""
+    tables = embed_tables()
+    box = dtraj.mesh("vehicle", [[-2, -2, 2], [2, -2, 2], [2, 2, 2], [-2, 2, 2],
+                                 [-2, -2, 30], [2, -2, 30], [2, 2, 30], [-2, 2, 30]],
+                     np.array([[0, 1, 5], [0, 5, 4], [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6],
+                               [3, 0, 4], [3, 4, 7], [4, 5, 6], [4, 6, 7], [0, 2, 1], [0, 3, 2]]))
+    tables["motions"] = [{"name": "vehicle", "liftoff": {"release_time": 0.0, "acceleration": 12.0}}]
+    tables["surfaces"].append({"name": "vehicle", "mesh": box, "motion": "vehicle", "role": "target"})
+    tables["initial"] = {"id": "tower", "position": [-6.0, 0.0, 20.0], "velocity": [4.0, 0.0, 0.0]}
+    tables["dispersions"] = {"release_time": {"dist": "uniform", "min": 0.0, "max": 1.5}}
+    tables["end"] = {"t_max": 8.0}
+    tables["monte_carlo"]["samples"] = 300
+    r = dtraj.run(dtraj.scenario(tables), threads=2)
+    ev = r.events.to_pandas()
+    hits = ev[ev.surface == "vehicle"]
+    assert len(hits) > 20
+    # in W the vehicle had risen by a t^2 / 2 at each contact
+    np.testing.assert_allclose(hits.z_m - hits.z_S_m, 0.5 * 12.0 * hits.t_s ** 2, rtol=1e-9, atol=1e-9)
+    assert (hits.x_S_m.abs() <= 2 + 1e-6).all() and (hits.z_S_m.between(2 - 1e-6, 30 + 1e-6)).all()
+    case = dtraj.write_scenario(tables, tmp_path)  # the meshes written beside it
+    run_cli("run", case, "--out", tmp_path / "out")
+    assert_table_equals_csv(r.events, tmp_path / "out/events.csv")
