@@ -61,6 +61,68 @@ TEST_CASE("moments about the CM: reference-point transfer (docs/conventions.md ย
   CHECK(f.M_B.y / qSL == doctest::Approx(C[4] + 0.2 * (-C[2]) / L).epsilon(1e-14));
 }
 
+// The history's coefficient columns ([output] history_coefficients): the body-axis
+// coefficients divided back out of the loads, and the wind-axis drag, side force and lift
+// against a hand rotation of body axes into wind axes (docs/conventions.md ยง6: rotate B by
+// -alpha about y_B, then by beta about the new z; x_w along v_rel; CD = -C.x_w, CYw = C.y_w,
+// CL = -C.z_w) at non-zero alpha and beta in every quadrant.
+TEST_CASE("coefficient columns: CX..Cn as applied and CD, CYw, CL in wind axes by a hand rotation") {
+  const double C[6] = {-0.3, 0.1, -0.8, 0.01, 0.02, -0.03};
+  AeroTableSet set;
+  set.Add(ConstantAero(C));
+  const double S = 0.3, L = 0.5, V = 80.0;
+  const BodyParams<double> b = MakeBodyParams(1.0, Diag(1, 1, 1), S, L, {0.2, -0.1, 0.05}, 0, NAN);
+  const double angles_deg[][2] = {{25, -15}, {-40, 30}, {150, 60}, {-120, -70}, {90, 10}, {5, 80}};
+  for (const auto& ab : angles_deg) {
+    const double a = ab[0] * kDegToRad, be = ab[1] * kDegToRad;
+    CAPTURE(ab[0]);
+    CAPTURE(ab[1]);
+    const Vec3d v_rel_B{V * std::cos(a) * std::cos(be), V * std::sin(be), V * std::sin(a) * std::cos(be)};
+    const AeroEval<double> e = AeroLoads(set, AeroSettings{}, b, v_rel_B, Vec3d{0, 0, 0}, Air());
+    REQUIRE(e.alpha_rad == doctest::Approx(a).epsilon(1e-13));
+    REQUIRE(e.beta_rad == doctest::Approx(be).epsilon(1e-13));
+    const AeroCoefficients c = CoefficientsOf(e, b, false);
+    // body axes: the table's statics (no rates), the moments about the reference point
+    const double got[6] = {c.CX, c.CY, c.CZ, c.Cl, c.Cm, c.Cn};
+    for (int k = 0; k < 6; ++k) CHECK(got[k] == doctest::Approx(C[k]).epsilon(1e-13));
+    // wind axes by hand: q_BW = q(y_B, -alpha) (x) q(z, beta); the axes of W in B
+    const Quatd q_BW = AxisAngle({0, 1, 0}, -a) * AxisAngle({0, 0, 1}, be);
+    const Mat3d R = ToMatrix(q_BW);
+    const Vec3d x_w = Rotate(R, Vec3d{1, 0, 0}), y_w = Rotate(R, Vec3d{0, 1, 0}), z_w = Rotate(R, Vec3d{0, 0, 1});
+    CHECK(Norm(x_w - (1.0 / V) * v_rel_B) < 1e-15);  // x_w is the direction of the relative velocity
+    CHECK(std::fabs(y_w.y) == doctest::Approx(std::cos(be)).epsilon(1e-14));
+    CHECK(std::fabs(z_w.y) < 1e-15);  // z_w (the lift's axis) lies in the body x-z plane
+    const Vec3d Cf{C[0], C[1], C[2]};
+    CHECK(c.CD == doctest::Approx(-Dot(Cf, x_w)).epsilon(1e-13));
+    CHECK(c.CYw == doctest::Approx(Dot(Cf, y_w)).epsilon(1e-13));
+    CHECK(c.CL == doctest::Approx(-Dot(Cf, z_w)).epsilon(1e-13));
+    // the three wind-axis components rebuild the force
+    const double qS = e.qbar_Pa * S;
+    CHECK(Norm(qS * (-c.CD * x_w + c.CYw * y_w - c.CL * z_w) - e.F_B) < 1e-12 * qS);
+  }
+  // signs on simple bodies: a flat plate at +10 deg (normal force up, CZ < 0) has lift up and
+  // drag along -v; a body pushed left in a flow from the right (beta > 0, CY < 0) has CYw < 0
+  const double plate[6] = {0.0, 0.0, -1.0, 0.0, 0.0, 0.0};
+  const double side[6] = {0.0, -1.0, 0.0, 0.0, 0.0, 0.0};
+  AeroTableSet simple;
+  simple.Add(ConstantAero(plate));
+  simple.Add(ConstantAero(side));
+  const double ten = 10 * kDegToRad, twenty = 20 * kDegToRad;
+  const BodyParams<double> p = MakeBodyParams(1.0, Diag(1, 1, 1), S, L, {0, 0, 0}, 0, NAN);
+  const AeroCoefficients cp = CoefficientsOf(
+      AeroLoads(simple, AeroSettings{}, p, Vec3d{V * std::cos(ten), 0, V * std::sin(ten)}, Vec3d{0, 0, 0}, Air()), p, false);
+  CHECK(cp.CL == doctest::Approx(std::cos(ten)).epsilon(1e-14));
+  CHECK(cp.CD == doctest::Approx(std::sin(ten)).epsilon(1e-14));
+  CHECK(std::fabs(cp.CYw) < 1e-15);
+  const BodyParams<double> q = MakeBodyParams(1.0, Diag(1, 1, 1), S, L, {0, 0, 0}, 1, NAN);
+  const AeroCoefficients cq = CoefficientsOf(
+      AeroLoads(simple, AeroSettings{}, q, Vec3d{V * std::cos(twenty), V * std::sin(twenty), 0}, Vec3d{0, 0, 0}, Air()), q,
+      false);
+  CHECK(cq.CYw == doctest::Approx(-std::cos(twenty)).epsilon(1e-14));
+  CHECK(cq.CD == doctest::Approx(std::sin(twenty)).epsilon(1e-14));
+  CHECK(std::fabs(cq.CL) < 1e-15);
+}
+
 TEST_CASE("damping: the exact form 1/4 rho V S L^2 C p at every airspeed, the legacy guard, the rate clamp") {
   AeroDatabase db = ZeroAero();
   db.damping[kClp] = {true, true, -0.4, {}};
