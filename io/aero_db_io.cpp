@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/input_error.hpp"
 #include "io/input_file.hpp"
 
 namespace dtraj {
@@ -152,7 +153,8 @@ bool IsKeyword(std::string_view word) {
   return StaticIndex(word) >= 0 || DampingIndex(word) >= 0;
 }
 
-std::string Quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+// Pieces of the file are quoted by Quoted (io/input_error.hpp): control bytes
+// as \xNN, so that a NUL or an escape sequence cannot cut or drive the message.
 
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string s;

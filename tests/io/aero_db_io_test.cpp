@@ -402,6 +402,20 @@ TEST_CASE("aero db: validation errors name file, line and what was expected") {
     ExpectError(Inserted(5, "cx constant 0"), 5, "unknown keyword 'cx'");
     ExpectError(Inserted(5, "42"), 5, "unexpected value '42'");
   }
+  SUBCASE("control bytes in a quoted piece are shown as \\xNN, never cutting the message") {
+    // a NUL in a keyword (the message ended at it: "unknown keyword 'sha"), ESC, BEL, DEL
+    const std::string nul = std::string("dtraj-aero 1\nsha") + '\0' + "pe x\n";
+    ExpectError(nul, 2, "unknown keyword 'sha\\x00pe'");
+    ExpectError(Inserted(5, "\x1b[2Jkey 1"), 5, "unknown keyword '\\x1b[2Jkey'");
+    ExpectError(WithLine(5, "ref_area 1\x07\x7f"), 5, "expected a number, got '1\\x07\\x7f'");
+    try {
+      ParseAeroDatabase(nul, "t.aero");
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      CHECK(std::string(what.c_str()) == what);  // no NUL inside: a C string shows all of it
+      CHECK(what == "t.aero:2: unknown keyword 'sha\\x00pe'");
+    }
+  }
   SUBCASE("header keys") {
     ExpectError(WithLine(5, ""), 0, "missing required key 'ref_area'");
     ExpectError(WithLine(6, ""), 0, "missing required key 'ref_length'");
