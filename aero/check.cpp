@@ -59,6 +59,16 @@ class Collector {
   double worst_ = 0.0;
 };
 
+// Whether any present coefficient is a table (not a constant): a constant is
+// the same at every angle, so it needs no range, pole node or seam node.
+bool AnyTable(const AeroDatabase& db) {
+  const Coefs c{db};
+  for (int k = 0; k < c.Count(); ++k) {
+    if (c.Present(k) && !c.Data(k).constant) return true;
+  }
+  return false;
+}
+
 CheckResult Coverage(const AeroDatabase& db) {
   CheckResult r{"range coverage", CheckStatus::kPass, "", {}, 0};
   const double a0 = db.alpha_rad.front(), a1 = db.alpha_rad.back();
@@ -75,9 +85,7 @@ CheckResult Coverage(const AeroDatabase& db) {
   // Only a table that varies along an axis needs that axis covered: a
   // coefficient given as a constant, or a table over a single ordinate of
   // the axis, is the same at every angle (the lookup clamps to it).
-  const Coefs c{db};
-  bool any_table = false;
-  for (int k = 0; k < c.Count(); ++k) any_table = any_table || (c.Present(k) && !c.Data(k).constant);
+  const bool any_table = AnyTable(db);
   const bool alpha_varies = any_table && db.alpha_rad.size() > 1;
   const bool beta_varies = any_table && db.beta_rad.size() > 1;
   if (!any_table) r.detail += "; every coefficient is a constant, so no angle range is needed";
@@ -117,7 +125,9 @@ CheckResult PoleIndependence(const AeroDatabase& db, const CheckOptions& o) {
       }
     }
   }
-  if (poles == 0) {
+  if (poles == 0 && !AnyTable(db)) {
+    r.detail = "every coefficient is a constant, the same at every alpha";
+  } else if (poles == 0) {
     r.status = CheckStatus::kWarn;
     r.detail = "no beta = +-90 deg node";
   } else if (r.count > 0) {
@@ -196,7 +206,9 @@ CheckResult Seams(const AeroDatabase& db, const CheckOptions& o) {
       }
     }
   }
-  if (seams == 0) {
+  if (seams == 0 && !AnyTable(db)) {
+    r.detail = "every coefficient is a constant: nothing can jump across a seam";
+  } else if (seams == 0) {
     r.status = CheckStatus::kWarn;
     r.detail = "no seam node (alpha = +-180 deg missing)";
   } else if (r.count > 0) {

@@ -19,6 +19,17 @@ AeroDatabase BoxDb() {
   return aero::MakeNewtonianDatabase(box, o);
 }
 
+// One node, every static coefficient a constant, and Clp = -1 (as examples/tumbling_brick/brick.aero).
+AeroDatabase ConstantDb() {
+  AeroDatabase db;
+  db.alpha_rad = {0.0};
+  db.beta_rad = {0.0};
+  db.mach = {0.0};
+  for (auto& c : db.statics) c.constant = true;
+  db.damping[static_cast<std::size_t>(kClp)] = {true, true, -1.0, {}};
+  return db;
+}
+
 aero::CheckResult Find(const std::vector<aero::CheckResult>& r, const std::string& prefix) {
   for (const aero::CheckResult& x : r) {
     if (x.name.rfind(prefix, 0) == 0) return x;
@@ -99,14 +110,7 @@ TEST_CASE("aero check: planted inconsistencies are found where they are") {
 // constants needs no angle range (examples/tumbling_brick/brick.aero), while
 // one table coefficient over a short range still fails (issue 14 item 5).
 TEST_CASE("aero check: constant coefficients need no range coverage; a short table does") {
-  AeroDatabase db;
-  db.alpha_rad = {0.0};
-  db.beta_rad = {0.0};
-  db.mach = {0.0};
-  for (auto& c : db.statics) c.constant = true;
-  db.damping[static_cast<std::size_t>(kClp)].present = true;
-  db.damping[static_cast<std::size_t>(kClp)].constant = true;
-  db.damping[static_cast<std::size_t>(kClp)].value = -1.0;
+  AeroDatabase db = ConstantDb();
   aero::CheckOptions o;
   const aero::CheckResult one = Find(aero::CheckDatabase(db, o), "range coverage");
   CHECK(one.status == aero::CheckStatus::kPass);
@@ -130,6 +134,34 @@ TEST_CASE("aero check: constant coefficients need no range coverage; a short tab
   const aero::CheckResult flat = Find(aero::CheckDatabase(db, o), "range coverage");
   REQUIRE(flat.where.size() == 1);
   CHECK(Has(flat.where[0], "alpha must span"));
+}
+
+// Nor does a database of constants need a beta = +-90 deg node or an alpha = +-180 deg
+// seam (examples/tumbling_brick/brick.aero printed two warnings that meant nothing); a
+// table over the same ordinates still gets both warnings.
+TEST_CASE("aero check: constant coefficients need no pole or seam node; a table without them is warned of") {
+  const AeroDatabase db = ConstantDb();
+  const aero::CheckOptions o;
+  const std::vector<aero::CheckResult> r = aero::CheckDatabase(db, o);
+  const aero::CheckResult pole = Find(r, "alpha-independence"), seam = Find(r, "continuity");
+  CHECK(pole.status == aero::CheckStatus::kPass);
+  CHECK(Has(pole.detail, "every coefficient is a constant"));
+  CHECK(seam.status == aero::CheckStatus::kPass);
+  CHECK(Has(seam.detail, "every coefficient is a constant"));
+  CHECK(Has(aero::FormatCheckReport("brick.aero", r), "OK: 0 checks failed, 0 warnings"));
+  // one coefficient a table (the damping counts too): both nodes are missing
+  for (const bool damping : {false, true}) {
+    CAPTURE(damping);
+    AeroDatabase t = db;
+    CoefficientData& x = damping ? t.damping[static_cast<std::size_t>(kClp)] : t.statics[kCZ];
+    x.constant = false;
+    x.table.assign(t.NumNodes(), x.value);
+    const std::vector<aero::CheckResult> rt = aero::CheckDatabase(t, o);
+    CHECK(Find(rt, "alpha-independence").status == aero::CheckStatus::kWarn);
+    CHECK(Find(rt, "alpha-independence").detail == "no beta = +-90 deg node");
+    CHECK(Find(rt, "continuity").status == aero::CheckStatus::kWarn);
+    CHECK(Has(aero::FormatCheckReport("t.aero", rt), "2 warnings"));
+  }
 }
 
 TEST_CASE("aero check: revolution tables are checked against their beta = 0 sweep") {

@@ -225,8 +225,9 @@ TEST_CASE("app aero tools: the bundled databases regenerate from the commands in
   }
 }
 
-// Every database the project ships passes its own check (issue 14 item 5: the
-// constant tumbling brick failed "range coverage").
+// Every database the project ships passes its own check, without a warning
+// (issue 14 item 5: the constant tumbling brick failed "range coverage", then
+// was warned of a missing beta = +-90 deg node and alpha = +-180 deg seam).
 TEST_CASE("app aero check: every bundled .aero under examples/ passes") {
   const TempDir tmp("dtraj-check-bundled");
   int checked = 0;
@@ -235,7 +236,7 @@ TEST_CASE("app aero check: every bundled .aero under examples/ passes") {
     const Result r = Dtraj(tmp, "aero check " + Quote(e.path().string()));
     INFO(e.path().string() << "\n" << r.out << r.err);
     CHECK(r.status == 0);
-    CHECK(Has(r.out, "OK: 0 checks failed"));
+    CHECK(Has(r.out, "OK: 0 checks failed, 0 warnings"));
     ++checked;
   }
   CHECK(checked >= 10);
