@@ -99,7 +99,7 @@ FolderRunOptions ConsoleFolderOptions(int threads, bool no_history, ProgressDisp
   FolderRunOptions fo;
   fo.threads = threads;
   fo.history = !no_history;
-  fo.memory_bytes = PhysicalMemoryBytes();
+  fo.memory_bytes = MemoryLimitBytes();
   fo.cancel = &g_cancel;
   fo.progress = [progress](const RunProgress& p) { progress->Update(p); };
   return fo;

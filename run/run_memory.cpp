@@ -1,10 +1,14 @@
 #include "run/run_memory.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <stdexcept>
+#include <system_error>
 
 #include "analysis/statistics.hpp"
 #include "io/case_reader.hpp"
@@ -60,6 +64,33 @@ std::uint64_t PhysicalMemoryBytes() {
   return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page);
 }
 
+std::uint64_t CgroupMemoryBytes() {
+  std::ifstream in("/sys/fs/cgroup/memory.max");
+  std::string word;
+  if (!(in >> word)) return 0;
+  std::uint64_t bytes = 0;  // "max" (no limit) is not a number: 0
+  const auto [end, ec] = std::from_chars(word.data(), word.data() + word.size(), bytes);
+  return ec == std::errc() && end == word.data() + word.size() ? bytes : 0;
+}
+
+std::uint64_t AddressSpaceLimitBytes() {
+  rlimit r{};
+  if (getrlimit(RLIMIT_AS, &r) != 0 || r.rlim_cur == RLIM_INFINITY) return 0;
+  return static_cast<std::uint64_t>(r.rlim_cur);
+}
+
+std::uint64_t MemoryLimitBytes(std::uint64_t physical, std::uint64_t cgroup, std::uint64_t address_space) {
+  std::uint64_t limit = 0;
+  for (const std::uint64_t m : {physical, cgroup, address_space}) {
+    if (m > 0 && (limit == 0 || m < limit)) limit = m;
+  }
+  return limit;
+}
+
+std::uint64_t MemoryLimitBytes() {
+  return MemoryLimitBytes(PhysicalMemoryBytes(), CgroupMemoryBytes(), AddressSpaceLimitBytes());
+}
+
 void CheckEnsembleFits(const Case& c, std::uint64_t samples, std::uint64_t memory_bytes) {
   if (memory_bytes == 0) return;
   const std::size_t per = BytesPerSample(c).total();
@@ -69,7 +100,8 @@ void CheckEnsembleFits(const Case& c, std::uint64_t samples, std::uint64_t memor
   const auto fit = static_cast<std::uint64_t>(std::floor(budget / static_cast<double>(per)));
   throw std::runtime_error(c.path + ": " + std::to_string(samples) + " samples need about " + Gigabytes(need) + " (" +
                            std::to_string(per) + " bytes per sample, held until the run ends), more than half of " +
-                           "this machine's " + Gigabytes(static_cast<double>(memory_bytes)) + " of memory: at most " +
+                           "the " + Gigabytes(static_cast<double>(memory_bytes)) + " this run may use (the " +
+                           "smallest of the physical memory, the cgroup's memory.max and RLIMIT_AS): at most " +
                            std::to_string(fit) + " samples fit in one run");
 }
 

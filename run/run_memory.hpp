@@ -28,13 +28,24 @@ struct SampleBytes {
 // of 2000 samples).
 inline constexpr std::size_t kContactsPerSample = 4;
 
-// Share of the physical memory a run may plan to hold.
+// Share of the memory limit (MemoryLimitBytes) a run may plan to hold.
 inline constexpr double kMemoryFraction = 0.5;
 
 SampleBytes BytesPerSample(const Case& c);
 
 // Physical memory of this machine [bytes] (sysconf), 0 if unknown.
 std::uint64_t PhysicalMemoryBytes();
+// The cgroup v2 limit of this process [bytes]: /sys/fs/cgroup/memory.max
+// when it holds a number, 0 if it says "max", is absent or unreadable.
+std::uint64_t CgroupMemoryBytes();
+// The address-space limit of this process [bytes] (getrlimit RLIMIT_AS), 0 if unlimited.
+std::uint64_t AddressSpaceLimitBytes();
+
+// The memory a run may count on: the smallest of the physical memory, the
+// cgroup's limit and RLIMIT_AS, each 0 when unknown or unlimited (all 0: 0, no check).
+std::uint64_t MemoryLimitBytes(std::uint64_t physical, std::uint64_t cgroup, std::uint64_t address_space);
+// MemoryLimitBytes of this process.
+std::uint64_t MemoryLimitBytes();
 
 // Throws std::runtime_error with a one-line message when `samples` samples
 // of `c` need more than kMemoryFraction of `memory_bytes` (0: no check),

@@ -88,6 +88,48 @@ TEST_CASE("app limits: bytes per sample and the refusal's arithmetic") {
   CHECK_NOTHROW(CheckEnsembleFits(c, 1u << 30, 0));  // unknown memory: no check
 }
 
+// The limit is the smallest of the physical memory, a cgroup v2 memory.max and
+// RLIMIT_AS (issue 14 item 15: only the physical memory was seen), 0 meaning
+// unknown or unlimited; the run may plan to hold half of it.
+TEST_CASE("app limits: the memory limit is the smallest of the physical memory, the cgroup's and RLIMIT_AS") {
+  const std::uint64_t GB = 1000000000;
+  CHECK(MemoryLimitBytes(64 * GB, 0, 0) == 64 * GB);       // no cgroup limit ("max"), RLIMIT_AS unlimited
+  CHECK(MemoryLimitBytes(64 * GB, 8 * GB, 0) == 8 * GB);   // a container's cgroup
+  CHECK(MemoryLimitBytes(64 * GB, 0, 4 * GB) == 4 * GB);   // ulimit -v
+  CHECK(MemoryLimitBytes(64 * GB, 8 * GB, 4 * GB) == 4 * GB);
+  CHECK(MemoryLimitBytes(64 * GB, 2 * GB, 4 * GB) == 2 * GB);
+  CHECK(MemoryLimitBytes(3 * GB, 8 * GB, 4 * GB) == 3 * GB);  // limits above the RAM change nothing
+  CHECK(MemoryLimitBytes(0, 0, 4 * GB) == 4 * GB);             // the RAM unknown
+  CHECK(MemoryLimitBytes(0, 0, 0) == 0);                       // nothing known: no check
+  // this process: never above the physical memory
+  const std::uint64_t here = MemoryLimitBytes();
+  CHECK(here > 0);
+  CHECK(here <= PhysicalMemoryBytes());
+  if (AddressSpaceLimitBytes() > 0) CHECK(here <= AddressSpaceLimitBytes());
+  if (CgroupMemoryBytes() > 0) CHECK(here <= CgroupMemoryBytes());
+}
+
+// Under `ulimit -v` (RLIMIT_AS of 3 GB) a run that half of the physical memory
+// would hold is refused, quoting the smaller limit.
+TEST_CASE("app limits: dtraj run honours RLIMIT_AS") {
+#if defined(__SANITIZE_ADDRESS__)
+  MESSAGE("skipped under AddressSanitizer, whose shadow memory needs an unlimited address space");
+  return;
+#endif
+  const TempDir tmp("dtraj-limits");
+  const Case c = ReadCase(tmp.Write("case.toml", DropCase("10")));
+  const std::uint64_t kib = 3000000, limit = kib * 1024;  // ulimit -v counts KiB: 3.07 GB
+  // more samples than half of 3.07 GB holds, fewer than half of the RAM does (unless the RAM is smaller)
+  const std::uint64_t n = static_cast<std::uint64_t>(0.6 * static_cast<double>(limit) /
+                                                     static_cast<double>(BytesPerSample(c).total()));
+  const std::string out = tmp / "out";
+  const Result r = Dtraj(tmp, "run " + Quote(tmp / "case.toml") + " --samples " + std::to_string(n) + " --out " + Quote(out),
+                         "ulimit -v " + std::to_string(kib) + " && ");
+  CheckRefused(r, "samples fit in one run");
+  if (CgroupMemoryBytes() == 0 || CgroupMemoryBytes() > limit) CHECK(Has(r.err, "of the 3.07 GB this run may use"));
+  CHECK_FALSE(fs::exists(out));
+}
+
 TEST_CASE("app limits: an aero table declaring more values than its file holds ends in a located error") {
   const TempDir tmp("dtraj-limits");
   // 2000 x 1000 x 2000 ordinates: a CX table of 4e9 values (32 GB), cut short after one block

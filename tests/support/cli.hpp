@@ -46,10 +46,11 @@ inline pid_t SpawnDtraj(const TempDir& dir, std::vector<std::string> args) {
   return pid;
 }
 
-// Runs `dtraj ARGS` with stdout and stderr captured in files of `dir`.
-inline Result Dtraj(const TempDir& dir, const std::string& args) {
+// Runs `dtraj ARGS` with stdout and stderr captured in files of `dir`; a
+// `shell_prefix` runs first in the same shell (e.g. "ulimit -v N && ").
+inline Result Dtraj(const TempDir& dir, const std::string& args, const std::string& shell_prefix = "") {
   const std::string out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = Quote(kCli) + " " + args + " >" + Quote(out) + " 2>" + Quote(err);
+  const std::string cmd = shell_prefix + Quote(kCli) + " " + args + " >" + Quote(out) + " 2>" + Quote(err);
   const int raw = std::system(cmd.c_str());
   Result r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
