@@ -95,6 +95,7 @@ set(DTRAJ_TESTS_APP
   app/checkcases_test.cpp
   app/cli_test.cpp
   app/distributed_cli_test.cpp
+  app/docs_references_test.cpp
   app/ensemble_cli_test.cpp
   app/field_cli_test.cpp
   app/limits_cli_test.cpp
