@@ -1,13 +1,17 @@
 // The files the case-reading targets (fuzz_case, fuzz_releases_csv,
-// fuzz_wind_csv) put next to the case, so that a case can name them by
-// relative path: a small aero database, a release list, a wind table, an
-// OBJ surface and a .p3d meta file naming fortran.xyz and fortran.q
-// (fuzz/plot3d_files.hpp). fuzz/make_seeds.cpp writes seed cases that refer to them.
+// fuzz_wind_csv, fuzz_motions_csv) put next to the case, so that a case can
+// name them by relative path: a small aero database, a release list, a wind
+// table, a [[motions]] time table, an OBJ surface and a .p3d meta file naming
+// fortran.xyz and fortran.q (fuzz/plot3d_files.hpp). fuzz/make_seeds.cpp writes seed cases that refer to them.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "fuzz/fuzz_support.hpp"
+#include "io/case_reader.hpp"
 
 namespace dtraj::fuzz {
 
@@ -41,6 +45,12 @@ inline constexpr const char* kCaseWind =
     "10,5,1,0\n"
     "100,12,2,0\n";
 
+inline constexpr const char* kCaseMotions =
+    "t,x,y,z,psi,theta,phi\n"
+    "0,0,0,10,0,0,0\n"
+    "2,0,0,12,0,0,90\n"
+    "4,0,0,18,0,0,180\n";
+
 inline constexpr const char* kCaseObj =
     "o deck\n"
     "v -50 -50 0\nv 50 -50 0\nv 50 50 0\nv -50 50 0\n"
@@ -49,17 +59,37 @@ inline constexpr const char* kCaseObj =
 inline constexpr const char* kCaseMeta =
     "{\"auto-detect-format\": true, \"filenames\": [{\"time\": 0, \"xyz\": \"fortran.xyz\", \"q\": \"fortran.q\"}]}\n";
 
-// Writes the five files into WorkDir() (once) and returns the case path there.
+// Writes the six files into WorkDir() (once) and returns the case path there.
 inline std::string CaseWorkFiles() {
   static const std::string path = [] {
     WriteWorkFile("block.aero", kCaseAero);
     WriteWorkFile("releases.csv", kCaseReleases);
     WriteWorkFile("wind.csv", kCaseWind);
+    WriteWorkFile("motions.csv", kCaseMotions);
     WriteWorkFile("deck.obj", kCaseObj);
     WriteWorkFile("series.p3d", kCaseMeta);
     return (WorkDir() / "case.toml").string();
   }();
   return path;
+}
+
+// The debris of the fixed cases of the single-file targets: a block of block.aero.
+inline constexpr const char* kCaseDebris =
+    "[debris]\n"
+    "aero = \"block.aero\"\n"
+    "mass = 2.0\n"
+    "inertia = [0.01, 0.02, 0.025]\n";
+
+// The input written as `file` beside these files, then a case of kCaseDebris
+// and `sections` (which name the file) read there; `accepted` sees the case
+// when the reader takes it.
+template <class Accepted>
+void ReadCaseNaming(std::string_view sections, const std::string& file, const std::uint8_t* data, std::size_t size,
+                    Accepted&& accepted) {
+  const std::string case_path = CaseWorkFiles();
+  WriteWorkFile(file, AsText(data, size));
+  const std::string text = std::string(kCaseDebris) + std::string(sections);
+  Accepts([&] { accepted(ParseCase(text, case_path)); });
 }
 
 }  // namespace dtraj::fuzz

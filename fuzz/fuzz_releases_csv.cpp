@@ -2,22 +2,16 @@
 // reader: the input is releases.csv of a fixed case, so the CSV splitter
 // (io/csv_table.hpp) and the release columns' checks both see it.
 #include "fuzz/case_files.hpp"
-#include "io/case_reader.hpp"
 #include "io/csv_table.hpp"
 
 namespace {
-constexpr const char* kCase =
-    "[debris]\n"
-    "aero = \"block.aero\"\n"
-    "mass = 2.0\n"
-    "inertia = [0.01, 0.02, 0.025]\n"
+constexpr const char* kCase =  // after kCaseDebris (fuzz/case_files.hpp)
     "[initial]\n"
     "releases = \"fuzz_releases.csv\"\n";
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace dtraj;
-  const std::string case_path = fuzz::CaseWorkFiles();
   const std::string_view text = fuzz::AsText(data, size);
   // the splitter alone, and every field as a number
   fuzz::Accepts([&] {
@@ -26,7 +20,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (std::size_t c = 0; c < t.columns().size(); ++c) fuzz::Accepts([&] { (void)t.Number(row, static_cast<int>(c)); });
     }
   });
-  fuzz::WriteWorkFile("fuzz_releases.csv", text);
-  fuzz::Accepts([&] { (void)ParseCase(kCase, case_path); });
+  fuzz::ReadCaseNaming(kCase, "fuzz_releases.csv", data, size, [](const Case&) {});
   return 0;
 }

@@ -1,14 +1,9 @@
 // The wind table CSV ([environment.wind] model = "table", file = ...,
 // docs/case_format.md) through the case reader.
 #include "fuzz/case_files.hpp"
-#include "io/case_reader.hpp"
 
 namespace {
-constexpr const char* kCase =
-    "[debris]\n"
-    "aero = \"block.aero\"\n"
-    "mass = 2.0\n"
-    "inertia = [0.01, 0.02, 0.025]\n"
+constexpr const char* kCase =  // after kCaseDebris (fuzz/case_files.hpp)
     "[environment.wind]\n"
     "model = \"table\"\n"
     "file = \"fuzz_wind.csv\"\n"
@@ -17,9 +12,6 @@ constexpr const char* kCase =
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace dtraj;
-  const std::string case_path = fuzz::CaseWorkFiles();
-  fuzz::WriteWorkFile("fuzz_wind.csv", fuzz::AsText(data, size));
-  fuzz::Accepts([&] { (void)ParseCase(kCase, case_path); });
+  dtraj::fuzz::ReadCaseNaming(kCase, "fuzz_wind.csv", data, size, [](const dtraj::Case&) {});
   return 0;
 }
