@@ -30,6 +30,10 @@ Quatd Advance(const Quatd& q, const Vec3d& r_F) {
   return Normalized(q * AxisAngle((1.0 / theta) * r_F, theta));
 }
 
+// v / h component by component (not (1 / h) v, whose 1 / h overflows for a
+// subnormal h and turns a zero difference into 0 * inf = NaN).
+Vec3d Over(const Vec3d& v, double h) { return {v.x / h, v.y / h, v.z / h}; }
+
 Vec3d Unit(const Vec3d& v, const char* what) {
   const double n = Norm(v);
   if (!(n > 0.0) || !std::isfinite(n)) throw std::invalid_argument(std::string(what) + ": expected a nonzero, finite vector");
@@ -75,7 +79,7 @@ Motion Motion::Table(std::string name, std::vector<double> t_s, std::vector<Vec3
       std::vector<double> h(n - 1);
       for (std::size_t i = 0; i + 1 < n; ++i) {
         h[i] = t_s[i + 1] - t_s[i];
-        d[i] = (1.0 / h[i]) * (p_W[i + 1] - p_W[i]);
+        d[i] = Over(p_W[i + 1] - p_W[i], h[i]);
       }
       if (n == 2) {
         v_W[0] = v_W[1] = d[0];
@@ -85,10 +89,21 @@ Motion Motion::Table(std::string name, std::vector<double> t_s, std::vector<Vec3
         v_W[n - 1] = d[n - 2] + (h[n - 2] / (h[n - 3] + h[n - 2])) * (d[n - 2] - d[n - 3]);
       }
     }
+    // times so close (or positions so far apart) that the speed is beyond the range of doubles
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!Finite(v_W[i]))
+        throw std::invalid_argument(Entry(m.name_, i) +
+                                    "the velocity estimated from the positions is not finite (times too close "
+                                    "for the distance moved)");
+    }
   }
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const Quatd dq = Normalized(Conj(q_WF[i]) * q_WF[i + 1]);  // w >= 0: same hemisphere
-    m.w_F_.push_back((1.0 / (t_s[i + 1] - t_s[i])) * RotationVector(dq));
+    m.w_F_.push_back(Over(RotationVector(dq), t_s[i + 1] - t_s[i]));
+    if (!Finite(m.w_F_.back()))
+      throw std::invalid_argument(Entry(m.name_, i + 1) +
+                                  "the angular velocity from the attitude before is not finite (times too close "
+                                  "for the angle turned)");
   }
   m.t_ = std::move(t_s);
   m.p_ = std::move(p_W);

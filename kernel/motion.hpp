@@ -58,7 +58,9 @@ class Motion {
   // A time table: times strictly increasing (one entry: a fixed pose); one
   // position and one attitude per time; velocities one per time or none.
   // Throws std::invalid_argument naming the entry for anything else (times
-  // not increasing or not finite, a zero quaternion, sizes that differ).
+  // not increasing or not finite, a zero quaternion, sizes that differ, an
+  // estimated velocity or an angular velocity beyond the range of doubles:
+  // times too close for the distance or angle between them).
   static Motion Table(std::string name, std::vector<double> t_s, std::vector<Vec3d> p_W, std::vector<Quatd> q_WF,
                       std::vector<Vec3d> v_W = {});
   // The lift-off law from the pose p0, q0 (throws for a zero direction or axis).

@@ -5,9 +5,11 @@
 
 #include <hdf5.h>
 
+#include <cmath>
 #include <string>
 
 #include "io/aero_db_io.hpp"
+#include "io/case_reader.hpp"
 #include "io/hdf5_util.hpp"
 #include "io/loci_reader.hpp"
 #include "support/errors.hpp"
@@ -36,6 +38,35 @@ TEST_CASE("fuzz regressions: aero free text with a control byte is refused at it
   // a tab is text
   const std::string tab = std::string(kAeroHead) + "provenance a\tb\n" + kAeroBody;
   CHECK(ParseAeroDatabase(tab, "t.aero").provenance == "a\tb");
+}
+
+// fuzz_motions_csv: two times of a [[motions]] table 1e-320 s apart. The
+// estimated velocity (p1 - p0) / h overflowed to inf (and 0 * (1 / h) made a
+// NaN where the positions agree); the case was accepted and its release rode
+// the frame off as non_finite. Such a table is refused at its entry now; equal
+// poses that close give a frame at rest.
+TEST_CASE("fuzz regressions: a motion table whose times are too close for its motion is refused") {
+  const TempDir tmp("fuzzreg");
+  const std::string head = "[debris]\naero = \"" + std::string(DTRAJ_SOURCE_DIR) +
+                           "/examples/default/sphere.aero\"\nmass = 0.5\ninertia = [5e-4, 5e-4, 5e-4]\n"
+                           "[[motions]]\nname = \"crane\"\ntable = \"";
+  const std::string tail = "\"\n[initial]\nframe = \"crane\"\ntime = 0.5\nposition = [0.0, 0.0, 2.0]\n";
+  auto read = [&](const std::string& table) { return ParseCase(head + table + tail, tmp / "case.toml"); };
+  const std::string e = ErrorOf([&] { read(kRegressions + "motions_subnormal_step.csv"); });
+  CAPTURE(e);
+  CHECK(Has(e, "motions_subnormal_step.csv: motion 'crane', entry 1: the velocity estimated from the positions is not finite"));
+  // the attitude the same way: 90 deg of yaw in 1e-320 s
+  tmp.Write("turn.csv", "t,x,y,z,psi,theta,phi\n0,0,0,0,0,0,0\n1e-320,0,0,0,90,0,0\n");
+  CHECK(Has(ErrorOf([&] { read("turn.csv"); }), "turn.csv: motion 'crane', entry 2: the angular velocity"));
+  // no motion in those 1e-320 s: at rest, finite
+  tmp.Write("still.csv", "t,x,y,z\n0,0,0,0\n1e-320,0,0,0\n");
+  const Case c = read("still.csv");
+  REQUIRE(c.motions.size() == 1);
+  for (const Vec3d& v : c.motions[0].velocities()) CHECK(Norm(v) == 0.0);
+  const FramePose f = c.motions[0].At(0.5);
+  CHECK(Norm(f.v_W) == 0.0);
+  CHECK(Norm(f.w_W) == 0.0);
+  CHECK(std::isfinite(c.releases.at(0).init.x0.p_W().z));
 }
 
 // fuzz_vog: a mutated positions type (a float member about 4 GB wide) made
