@@ -2,6 +2,8 @@
 // boundary as a surface, the events table, and located errors.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -174,6 +176,10 @@ TEST_CASE("app run: extreme states over a deck end with a status, never an abort
     REQUIRE(summary.size() == 2);
     CHECK(Field(summary[1], 2) == c.end_reason);
     CHECK(Has(r.out, c.end_reason + ": 1"));
+    const std::size_t contacts = Lines(ReadText(tmp / "out/events.csv")).size() - 1;  // less the header
+    const std::string extra = c.debris_extra.empty() ? "" : ", " + c.debris_extra.substr(0, c.debris_extra.size() - 1);
+    MESSAGE("dt " << c.dt << " s, velocity " << c.velocity << extra << ": " << c.end_reason << " after " << contacts
+                  << " contacts");
   }
 }
 
@@ -203,8 +209,13 @@ TEST_CASE("app run: a 60 m drop on a deck at dt 0.01, 0.1, 0.2: approach contact
     }
     if (fine.empty()) fine = events;
     REQUIRE(events.size() == fine.size());
-    for (std::size_t k = 0; k < events.size(); ++k)
+    double worst = 0;
+    for (std::size_t k = 0; k < events.size(); ++k) {
       CHECK(Column(events[k], 2) == doctest::Approx(Column(fine[k], 2)).epsilon(1e-5));  // t_s, to the drag's step error
+      worst = std::max(worst, std::abs(Column(events[k], 2) - Column(fine[k], 2)));
+    }
+    MESSAGE("60 m drop, dt " << dt << " s: " << events.size() << " contacts, all on approach; contact times within "
+                             << worst << " s of dt 0.01");
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -230,9 +231,11 @@ TEST_CASE("facility: a 60 m drop at coarse fixed steps has only approach contact
     CHECK(r.status == LaneStatus::kAtRest);
     CHECK(r.lane.steps < 2 * 60 / dt);
     REQUIRE(r.contacts.size() == fine.contacts.size());
+    double worst = 0;
     for (std::size_t k = 0; k < r.contacts.size(); ++k) {
       const ContactEvent& c = r.contacts[k];
       CAPTURE(k);
+      worst = std::max(worst, std::abs(c.t_s - fine.contacts[k].t_s));
       CHECK(c.normal_speed_mps > 0);  // inbound
       CHECK(Dot(c.v_in_W, c.n_W) < 0);
       CHECK(c.v_out_W.z > 0);
@@ -240,6 +243,8 @@ TEST_CASE("facility: a 60 m drop at coarse fixed steps has only approach contact
       CHECK(std::abs(c.t_s - fine.contacts[k].t_s) < 1e-7);
       CHECK(c.v_in_W.z == doctest::Approx(fine.contacts[k].v_in_W.z).epsilon(1e-7));
     }
+    MESSAGE("60 m drop, dt " << dt << " s: " << r.contacts.size() << " contacts (dt 0.01: " << fine.contacts.size()
+                             << "), " << r.lane.steps << " steps, contact times within " << worst << " s");
   }
 }
 
