@@ -3,12 +3,13 @@ add_library(dtraj_geometry
   embree_scene.cpp
   facility.cpp
   gas_snapshots.cpp
+  layered_field.cpp
+  moving_field.cpp
   poly_mesh.cpp
   rebound.cpp
+  rigid_fit.cpp
   structured_field.cpp
   surface_from_grid.cpp
-  moving_field.cpp
-  rigid_fit.cpp
   unstructured_field.cpp)
 add_library(dtraj::geometry ALIAS dtraj_geometry)
 # Embree 3: the facility scene (geometry/embree_scene.cpp)
@@ -21,6 +22,7 @@ dtraj_install_headers(geometry
   facility.hpp
   gas_nodes.hpp
   gas_snapshots.hpp
+  layered_field.hpp
   moving_field.hpp
   poly_mesh.hpp
   rebound.hpp

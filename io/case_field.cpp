@@ -139,7 +139,7 @@ void CaseParser::ReadField(const Section& top) {
   if (!t) return;
   const Section s(src_, *t, "field",
                   {"format", "grid", "solutions", "meta", "times", "length_unit", "origin", "layout", "reference",
-                   "output", "case_name", "iterations", "pambient", "motion", "velocity_frame"});
+                   "output", "case_name", "iterations", "pambient", "motion", "velocity_frame", "motion_blocks"});
   FieldSpec f;
   f.where = FileLoc{file_, s.TableLine()};
   s.Require("format");
@@ -197,6 +197,14 @@ void CaseParser::ReadField(const Section& top) {
   }
   f.velocity_frame = s.Choice("velocity_frame", {"world", "grid"}, 0) == 1 ? GasVelocityFrame::kGrid
                                                                            : GasVelocityFrame::kWorld;
+  if (const auto blocks = s.NumberArray("motion_blocks")) {
+    if (f.format != FieldFormat::kPlot3d) s.Fail("motion_blocks", "only used with format = \"plot3d\"");
+    if (f.motion < 0) s.Fail("motion_blocks", "give field.motion too (the motion the blocks move with)");
+    for (double b : *blocks) {
+      if (!(b >= 1 && b == std::floor(b) && b <= 1e6)) s.Fail("motion_blocks", "expected block numbers >= 1, got " + Num(b));
+      f.motion_blocks.push_back(static_cast<int>(b) - 1);
+    }
+  }
   LoadedField loaded = LoadField(f, sc_.motions);
   field_motion_ = loaded.motion;
   sc_.field = std::move(loaded.field);

@@ -1,5 +1,6 @@
 #include "io/facility_loader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -77,7 +78,13 @@ LoadedFacility LoadFacility(const std::vector<SurfaceSpec>& specs, const FieldSp
       throw InputError(s.where, "surface '" + s.name + "': motion " + std::to_string(s.motion) + " of " +
                                     std::to_string(motions.size()));
     if (s.motion < 0) {
-      moving.push_back(s.source == SurfaceSource::kMeshFile ? nullptr : field_motion);  // a grid surface moves with its field
+      // a grid surface moves with its field (with field.motion_blocks, a wall of a moving block)
+      const bool grid_moves =
+          s.source == SurfaceSource::kLociBoundary ||
+          (s.source == SurfaceSource::kPlot3dWall &&
+           (field->motion_blocks.empty() ||
+            std::find(field->motion_blocks.begin(), field->motion_blocks.end(), s.block) != field->motion_blocks.end()));
+      moving.push_back(grid_moves ? field_motion : nullptr);
       continue;
     }
     std::shared_ptr<const Motion>& m = shared[static_cast<std::size_t>(s.motion)];

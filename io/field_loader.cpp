@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "geometry/layered_field.hpp"
 #include "geometry/moving_field.hpp"
 #include "geometry/rigid_fit.hpp"
 #include "geometry/structured_field.hpp"
@@ -138,8 +139,23 @@ LoadedField LoadPlot3d(const FieldSpec& spec, const std::vector<Motion>& motions
   Plot3dGrid grid = ReadPlot3dGrid(grid_path, hints);
   out.warnings.insert(out.warnings.end(), grid.warnings.begin(), grid.warnings.end());
 
-  std::size_t total_nodes = 0;
-  for (const StructuredBlock& b : grid.blocks) total_nodes += b.num_nodes();
+  // [field] motion_blocks: those blocks move as a layer of their own over the others
+  const std::size_t nblocks = grid.blocks.size();
+  std::vector<bool> moves(nblocks, false);
+  for (int b : spec.motion_blocks) {
+    if (b < 0 || static_cast<std::size_t>(b) >= nblocks)
+      throw InputError(spec.where, "field.motion_blocks: block " + std::to_string(b + 1) + " of " +
+                                       std::to_string(nblocks) + " in " + grid_path);
+    moves[static_cast<std::size_t>(b)] = true;
+  }
+  if (!spec.motion_blocks.empty() && spec.motion < 0)
+    throw InputError(spec.where, "field.motion_blocks: give field.motion too");
+  // (every block listed: the whole grid moves)
+  const bool split = std::find(moves.begin(), moves.end(), false) != moves.end() && !spec.motion_blocks.empty();
+  // layer k of a split grid: 0 the fixed blocks, 1 the moving ones (no split: all in 0)
+  auto layer_of = [&](std::size_t b) { return split && moves[b] ? 1 : 0; };
+  std::size_t total_nodes[2] = {0, 0};
+  for (std::size_t b = 0; b < nblocks; ++b) total_nodes[layer_of(b)] += grid.blocks[b].num_nodes();
   std::vector<Plot3dSolution> solutions;
   std::vector<double> header_times;
   for (const std::string& q : q_paths) {
@@ -150,18 +166,19 @@ LoadedField LoadPlot3d(const FieldSpec& spec, const std::vector<Motion>& motions
   }
   const std::vector<double> times =
       SnapshotTimes(spec, solutions.size(), meta_times.empty() ? header_times : meta_times, "Q files");
-  GasSnapshots snaps;
+  GasSnapshots snaps[2];
   for (std::size_t s = 0; s < solutions.size(); ++s) {
-    std::size_t offset = 0;
+    std::size_t offset[2] = {0, 0};
     for (std::size_t b = 0; b < grid.blocks.size(); ++b) {
       // (ConvertQ adds the outer faces' free-stream findings to the warnings, unless the user gave a box)
       const NodalGas g = ConvertQ(solutions[s], static_cast<int>(b), ref, &out.warnings);
+      const int k = layer_of(b);
       try {
-        snaps.Add(times[s], g, offset, total_nodes);
+        snaps[k].Add(times[s], g, offset[k], total_nodes[k]);
       } catch (const std::invalid_argument& e) {
         throw InputError(spec.where, e.what());
       }
-      offset += grid.blocks[b].num_nodes();
+      offset[k] += grid.blocks[b].num_nodes();
     }
     // the user's box is in grid units: checked before Place moves the grid into W
     if (ref.freestream_box) {
@@ -190,19 +207,26 @@ LoadedField LoadPlot3d(const FieldSpec& spec, const std::vector<Motion>& motions
     }
     fitted = FittedMotion(nodes, times, grid_paths);
   }
-  const std::size_t nblocks = grid.blocks.size();
-  std::shared_ptr<StructuredField> f;
+  std::vector<StructuredBlock> layer_blocks[2];
+  for (std::size_t b = 0; b < nblocks; ++b) layer_blocks[layer_of(b)].push_back(std::move(grid.blocks[b]));
+  std::shared_ptr<StructuredField> f[2];
   try {
-    f = std::make_shared<StructuredField>(std::move(grid.blocks), std::move(snaps));
+    for (int k = 0; k < (split ? 2 : 1); ++k)
+      f[k] = std::make_shared<StructuredField>(std::move(layer_blocks[k]), std::move(snaps[k]));
   } catch (const std::invalid_argument& e) {
     throw InputError({grid_path, 0}, e.what());
   }
   std::ostringstream s;
-  s << "Plot3D " << grid_path << ": " << nblocks << " block(s), " << f->num_cells() << " cells, "
-    << solutions.size() << " snapshot(s); " << Bounds(f->bounds());
+  s << "Plot3D " << grid_path << ": " << nblocks << " block(s), " << f[0]->num_cells() + (split ? f[1]->num_cells() : 0)
+    << " cells, " << solutions.size() << " snapshot(s); " << Bounds(f[0]->bounds());
   out.summary = s.str();
-  out.field = std::move(f);
+  out.field = f[split ? 1 : 0];
   Move(spec, motions, fitted, &out);
+  if (split) {
+    // the moving blocks first: where they cover a point, they serve it
+    out.field = std::make_shared<LayeredField>(std::vector<std::shared_ptr<const FlowField>>{out.field, f[0]});
+    out.summary += " (blocks moving: " + std::to_string(spec.motion_blocks.size()) + ", over the fixed ones)";
+  }
   return out;
 }
 

@@ -35,6 +35,7 @@ struct FieldSpec {
   std::vector<std::string> iterations;  // Loci iterations; empty: all
   std::optional<double> pambient_Pa;    // Loci: replaces a missing Pambient_par
   int motion = -1;                      // >= 0: the grid moves with this motion (an index into the case's motions)
+  std::vector<int> motion_blocks;       // Plot3D: only these blocks (0-based) move; empty: all
   GasVelocityFrame velocity_frame = GasVelocityFrame::kWorld;  // what the solution's velocities are (a moving grid)
 };
 

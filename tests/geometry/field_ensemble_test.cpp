@@ -5,6 +5,7 @@
 #include <cstring>
 #include <random>
 
+#include "geometry/layered_field.hpp"
 #include "geometry/moving_field.hpp"
 #include "geometry/structured_field.hpp"
 #include "geometry/unstructured_field.hpp"
@@ -87,6 +88,15 @@ TEST_CASE("field ensemble: through a moving, rolling grid the batch engine equal
     CheckBatchEqualsScalar(f, Method::kRk4);
     CheckBatchEqualsScalar(f, Method::kDormandPrince54);
   }
+  // a small rising block layered over the fixed grid: lanes change layers as they fly
+  StructuredBlock small = test::DistortedBlock(9, 9, 9, 1.5, {14, 14, 18}, 12.0);
+  const NodalGas hot = ShearFlow(small.p_W);
+  GasSnapshots hs;
+  hs.Add(0.0, hot, 0, hot.size());
+  const auto block = std::make_shared<const StructuredField>(std::vector<StructuredBlock>{std::move(small)}, std::move(hs));
+  const LayeredField layered({std::make_shared<MovingField>(block, rise, GasVelocityFrame::kGrid), grid});
+  CheckBatchEqualsScalar(layered, Method::kRk4);
+  CheckBatchEqualsScalar(layered, Method::kDormandPrince54);
 }
 
 TEST_CASE("field ensemble: through a structured field the batch engine equals the scalar path bit for bit") {

@@ -9,6 +9,7 @@
 #include <memory>
 #include <random>
 
+#include "geometry/layered_field.hpp"
 #include "geometry/moving_field.hpp"
 #include "geometry/rigid_fit.hpp"
 #include "geometry/structured_field.hpp"
@@ -91,6 +92,50 @@ TEST_CASE("moving field: a linear field carried by a grid at constant velocity i
   }
   std::printf("moving field, linear field at constant velocity: largest error %.2e\n", err);
   CHECK(err < 1e-10);
+}
+
+TEST_CASE("layered field: a rising plume block over a fixed pad block serves where it is, the pad elsewhere") {
+  // the pad: a 40 m box of still air; the plume: a 10 m box of a hot jet
+  // rising with the vehicle from 5 m up; where the plume is, it serves
+  StructuredBlock pad = test::DistortedBlock(9, 9, 9, 5.0, {-20, -20, 0}, 40.0);
+  StructuredBlock jet = test::DistortedBlock(6, 6, 6, 2.0, {-5, -5, 5}, 10.0);
+  const NodalGas still = test::UniformGas(pad.num_nodes(), 1.2, 101325, 288, 340, {0, 0, 0});
+  const NodalGas hot = test::UniformGas(jet.num_nodes(), 0.4, 101325, 900, 600, {0, 0, -200});
+  const std::shared_ptr<const Motion> motion = Rising();
+  const auto plume = std::make_shared<MovingField>(Grid(hot, std::move(jet)), motion, GasVelocityFrame::kWorld);
+  const LayeredField f({plume, Grid(still, std::move(pad))});
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int in_plume = 0, in_pad = 0, outside = 0;
+  FieldHint h;  // one hint for every query: the layers keep theirs apart
+  for (int n = 0; n < 3000; ++n) {
+    const double t = 2.0 * (u(rng) + 1);
+    // half the points about the plume, half over the whole scene
+    const Vec3d p = n % 2 ? motion->At(t).PointW({6 * u(rng), 6 * u(rng), 10 + 6 * u(rng)})
+                          : Vec3d{35 * u(rng), 35 * u(rng), 20 + 35 * u(rng)};
+    const Vec3d p_F = motion->At(t).PointF(p);
+    // well inside each (distorted) block
+    const bool plume_covers = std::abs(p_F.x) < 2.5 && std::abs(p_F.y) < 2.5 && p_F.z > 7.5 && p_F.z < 12.5;
+    const bool pad_covers = std::abs(p.x) < 13 && std::abs(p.y) < 12 && p.z > 7 && p.z < 32;
+    const bool pad_misses = std::abs(p.x) > 27 || std::abs(p.y) > 27 || p.z < -7 || p.z > 47;
+    const bool plume_misses = std::abs(p_F.x) > 7.5 || std::abs(p_F.y) > 7.5 || p_F.z < 3 || p_F.z > 17;
+    GasSample g;
+    const bool served = f.Sample(p, t, &h, &g);
+    if (plume_covers) {
+      REQUIRE(served);
+      CHECK(g.T_K == doctest::Approx(900));
+      ++in_plume;
+    } else if (pad_covers && plume_misses) {
+      REQUIRE(served);
+      CHECK(g.T_K == doctest::Approx(288));
+      ++in_pad;
+    } else if (pad_misses && plume_misses) {
+      outside += !served;
+    }
+  }
+  CHECK(in_plume > 80);
+  CHECK(in_pad > 30);
+  CHECK(outside > 200);
 }
 
 TEST_CASE("rigid fit: a rotated and shifted grid is fitted to round-off; a stretched one is not rigid") {

@@ -217,6 +217,41 @@ TEST_CASE("field loader: a .p3d series whose grid files move rigidly moves the f
   CHECK(test::Has(e, "not rigidly"));
 }
 
+TEST_CASE("field loader: motion_blocks moves one Plot3D block over the fixed others") {
+  // block 1: a 20 m box of still air; block 2: a 4 m box of moving air inside
+  // it at first, rising at 10 m/s from t = 0
+  test::TempDir dir("dtraj-field");
+  const Reference ref;
+  const StructuredBlock pad = test::DistortedBlock(9, 9, 9, 2.5, {0, 0, 0}, 0.2);
+  const StructuredBlock jet = test::DistortedBlock(5, 5, 5, 1.0, {8, 8, 2}, 0.2);
+  const NodalGas still = UniformAirGas(pad.num_nodes(), ref, {0, 0, 0});
+  const NodalGas wind = UniformAirGas(jet.num_nodes(), ref, {30, 0, 0});
+  dir.Write("two.xyz", test::WriteP3dGrid({pad, jet}, Fortran64(), false));
+  dir.Write("two.q", test::WriteP3dQ({ToQ(pad, still, ref), ToQ(jet, wind, ref)}, Fortran64()));
+  FieldSpec spec;
+  spec.grid = dir / "two.xyz";
+  spec.solutions = {dir / "two.q"};
+  spec.reference = ref.State();
+  spec.motion = 0;
+  spec.motion_blocks = {1};
+  const std::vector<Motion> motions = {Motion::Table("rise", {0.0, 1.0}, {{0, 0, 0}, {0, 0, 10}},
+                                                     {test::kIdentity, test::kIdentity}, {{0, 0, 10}, {0, 0, 10}})};
+  const LoadedField field = LoadField(spec, motions);
+  REQUIRE(field.motion);
+  auto wind_x = [&](const Vec3d& p, double t) {
+    FieldHint h;
+    GasSample g;
+    REQUIRE(field.field->Sample(p, t, &h, &g));
+    return g.v_air_W.x;
+  };
+  CHECK(wind_x({10, 10, 4}, 0.0) == doctest::Approx(30.0));  // in the jet block at its start
+  CHECK(wind_x({10, 10, 4}, 1.0) == doctest::Approx(0.0));   // it has risen 10 m: the fixed pad serves
+  CHECK(wind_x({10, 10, 14}, 1.0) == doctest::Approx(30.0));  // the jet block, 10 m up
+  CHECK(wind_x({3, 3, 3}, 1.0) == doctest::Approx(0.0));
+  spec.motion_blocks = {2};
+  CHECK(test::Has(test::ErrorOf([&] { LoadField(spec, motions); }), "field.motion_blocks: block 3 of 2"));
+}
+
 TEST_CASE("field loader: a linear field on the real mixed tet/prism/pyramid Loci grid is interpolated exactly") {
   test::TempDir dir("dtraj-field");
   const std::string vog = std::string(DTRAJ_TEST_DATA_DIR) + "/loci/quickTest_FVM_tests_fixedMass.vog";
