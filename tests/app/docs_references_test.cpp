@@ -4,8 +4,8 @@
 // (issue 14 item 8: a fuzz seed still cited "PHYSICS.md 8").
 #include <doctest/doctest.h>
 
+#include <cctype>
 #include <filesystem>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -34,21 +34,36 @@ std::vector<fs::path> Documents() {
 
 }  // namespace
 
+// The places `needle` occurs in text where `ok_before` accepts the character before it (or the start).
+template <class Before>
+std::vector<std::size_t> Occurrences(const std::string& text, const std::string& needle, Before ok_before) {
+  std::vector<std::size_t> at;
+  for (std::size_t i = text.find(needle); i != std::string::npos; i = text.find(needle, i + 1))
+    if (i == 0 || ok_before(text[i - 1])) at.push_back(i);
+  return at;
+}
+
 TEST_CASE("docs: the documents the project names exist, and none lies outside it") {
-  const std::regex doc_ref(R"(docs/([A-Za-z0-9_]+\.md))");
-  const std::regex outside(R"(PHYSICS\.md|DESIGN\.md|\.\./shared|\bshared/)");
+  // (plain string search: GCC 12's <regex> warns under the sanitizer build's -Werror)
+  auto any = [](char) { return true; };
+  auto word_start = [](char c) { return !(std::isalnum(static_cast<unsigned char>(c)) || c == '_'); };
   std::size_t files = 0, refs = 0;
   for (const fs::path& p : Documents()) {
     const std::string text = ReadText(p.string());
     if (text.find('\0') != std::string::npos) continue;
     ++files;
     CAPTURE(p.string());
-    std::smatch m;
-    const bool found = std::regex_search(text, m, outside);
-    CHECK_MESSAGE(!found, m.str());
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), doc_ref); it != std::sregex_iterator(); ++it) {
+    for (const char* bad : {"PHYSICS.md", "DESIGN.md", "../shared"})
+      CHECK_MESSAGE(Occurrences(text, bad, any).empty(), bad);
+    CHECK_MESSAGE(Occurrences(text, "shared/", word_start).empty(), "shared/");
+    // docs/NAME.md with NAME of letters, digits and underscores
+    for (std::size_t i : Occurrences(text, "docs/", any)) {
+      std::size_t j = i + 5;
+      while (j < text.size() && (std::isalnum(static_cast<unsigned char>(text[j])) || text[j] == '_')) ++j;
+      if (j == i + 5 || text.compare(j, 3, ".md") != 0) continue;
       ++refs;
-      CHECK_MESSAGE(fs::exists(kSource / "docs" / (*it)[1].str()), (*it)[0].str());
+      const std::string name = text.substr(i + 5, j + 3 - (i + 5)), cited = "docs/" + name;
+      CHECK_MESSAGE(fs::exists(kSource / "docs" / name), cited);
     }
   }
   CHECK(files > 50);
