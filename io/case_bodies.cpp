@@ -163,10 +163,8 @@ void CaseParser::ReadInitial(const Section& top) {
   d.rates_relative_to_earth = s.Choice("body_rates_frame", {"inertial", "earth"}, 0) == 1;
   d.time_s = s.Number("time").value_or(0.0);  // seconds in either unit system
   Locate("releases[1].time", s.At("time"));
-  if (const std::optional<std::string> frame = s.String("frame")) {
-    for (std::size_t i = 0; i < sc_.motions.size(); ++i)
-      if (sc_.motions[i].name() == *frame) d.frame = static_cast<int>(i);
-    if (d.frame < 0) s.Fail("frame", "no motion named " + Quoted(*frame) + " ([[motions]])");
+  d.frame = MotionKey(s, "frame");
+  if (d.frame >= 0) {
     if (geodetic || d.velocity_ned || d.rates_relative_to_earth)
       s.Fail("frame", "a release in a moving frame gives its position, velocity and rates in that frame (not geodetic, "
                       "NED or Earth-relative)");
@@ -243,9 +241,7 @@ void CaseParser::ReadReleaseCsv(const InitialDefaults& d, const std::string& pat
     // frame: a [[motions]] name (the row's state is given in that moving frame), "world", or [initial]'s
     if (c_frame >= 0 && !row.fields[static_cast<std::size_t>(c_frame)].empty()) {
       const std::string& name = row.fields[static_cast<std::size_t>(c_frame)];
-      row_d.frame = -1;
-      for (std::size_t i = 0; i < sc_.motions.size() && name != "world"; ++i)
-        if (sc_.motions[i].name() == name) row_d.frame = static_cast<int>(i);
+      row_d.frame = name == "world" ? -1 : MotionIndex(name);
       if (row_d.frame < 0 && name != "world") fail("column 'frame': no motion named '" + name + "' ([[motions]]), nor \"world\"");
     }
 

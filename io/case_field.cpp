@@ -68,13 +68,9 @@ void CaseParser::ReadSurfaces(const Section& top, const toml::table& root) {
         spec.index = static_cast<int>(index);
       }
     }
-    if (const std::optional<std::string> motion = s.String("motion")) {
-      for (std::size_t k = 0; k < sc_.motions.size(); ++k)
-        if (sc_.motions[k].name() == *motion) spec.motion = static_cast<int>(k);
-      if (spec.motion < 0) s.Fail("motion", "no motion named " + Quoted(*motion) + " ([[motions]])");
-      if (spec.source != SurfaceSource::kMeshFile)
-        s.Fail("motion", "only a mesh surface takes a motion (a grid surface moves as its [field] does)");
-    }
+    spec.motion = MotionKey(s, "motion");
+    if (spec.motion >= 0 && spec.source != SurfaceSource::kMeshFile)
+      s.Fail("motion", "only a mesh surface takes a motion (a grid surface moves as its [field] does)");
     const int role = s.Choice("role", {"rebound", "absorb", "target"}, 0);
     spec.behaviour.role = role == 0 ? SurfaceRole::kRebound : role == 1 ? SurfaceRole::kAbsorb : SurfaceRole::kTarget;
     if (spec.behaviour.role != SurfaceRole::kTarget) s.Forbid("target_ends", "only used with role = \"target\"");
@@ -190,11 +186,7 @@ void CaseParser::ReadField(const Section& top) {
     f.iterations = strings("iterations");
     if (s.Has("pambient")) f.pambient_Pa = u_.pressure * s.Positive("pambient", 0.0);
   }
-  if (const std::optional<std::string> motion = s.String("motion")) {
-    for (std::size_t k = 0; k < sc_.motions.size(); ++k)
-      if (sc_.motions[k].name() == *motion) f.motion = static_cast<int>(k);
-    if (f.motion < 0) s.Fail("motion", "no motion named " + Quoted(*motion) + " ([[motions]])");
-  }
+  f.motion = MotionKey(s, "motion");
   f.velocity_frame = s.Choice("velocity_frame", {"world", "grid"}, 0) == 1 ? GasVelocityFrame::kGrid
                                                                            : GasVelocityFrame::kWorld;
   if (const auto blocks = s.NumberArray("motion_blocks")) {

@@ -21,6 +21,20 @@ Quatd FromEulerDeg(const Vec3d& deg) {
 
 }  // namespace
 
+int CaseParser::MotionIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < sc_.motions.size(); ++i)
+    if (sc_.motions[i].name() == name) return static_cast<int>(i);
+  return -1;
+}
+
+int CaseParser::MotionKey(const Section& s, std::string_view key) const {
+  const std::optional<std::string> name = s.String(key);
+  if (!name) return -1;
+  const int i = MotionIndex(*name);
+  if (i < 0) s.Fail(key, "no motion named " + Quoted(*name) + " ([[motions]])");
+  return i;
+}
+
 void CaseParser::ReadMotions(const Section& top, const toml::table& root) {
   const toml::node* n = root.get("motions");
   if (!n) return;

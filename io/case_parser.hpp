@@ -87,6 +87,10 @@ class CaseParser {
   void ReadReleaseCsv(const InitialDefaults& d, const std::string& path);
   Release MakeRelease(const std::string& id, int debris_index, const FileLoc& where, const InitialDefaults& d) const;
   int DebrisIndex(const std::string& name) const;
+  // The [[motions]] entry named `name`, or -1; MotionKey reads a key that
+  // names one (-1 without the key; an unknown name fails at the key).
+  int MotionIndex(const std::string& name) const;
+  int MotionKey(const Section& s, std::string_view key) const;
   std::string DebrisNames() const;
 
   void ReadMonteCarlo(const Section& top);

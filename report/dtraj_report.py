@@ -820,8 +820,9 @@ def plot_moving_impacts(run, rep):
     if ev is None or len(ev) == 0 or not ev.has("x_S_m", "z_S_m", "azimuth_S_deg"):
         return
     surf = ev.text("surface")
-    moved = np.abs(ev.num("z_S_m") - ev.num("z_m")) + np.abs(ev.num("x_S_m") - ev.num("x_m")) > 1e-6
-    names = [n for n in dict.fromkeys(s for s, m in zip(surf, moved) if m)]
+    # the moving surfaces: those statistics/impact_planes.csv maps in their own frame
+    planes = run.planes.records() if run.planes is not None else []
+    names = [r["surface"] for r in planes if r.get("frame") == "unrolled"]
     if not names:
         rep.note(sec, "No moving surface was hit: no unrolled impact map.")
         return

@@ -214,6 +214,22 @@ TEST_CASE("moving surfaces: a crossing is found at the plate's place at the part
   CHECK(miss.status == LaneStatus::kTimeLimit);
 }
 
+TEST_CASE("moving surfaces: a surface carried past the float range, or to NaN, is not met and nothing aborts") {
+  // the plate leaves at 1e300 m/s (its positions overflow to inf after 1.8 s):
+  // the body's positions in its frame are beyond the range Embree can take,
+  // so the plate is never found again, and the flight ends on time
+  const Facility runaway({test::Square(0, 0, 0, 5, "plate")}, {Role(SurfaceRole::kAbsorb)},
+                         {Translating({0, 0, -10}, {0, 0, 1e300})});
+  SimulationModel m = Free(runaway, 0.5, 3.0, {0, 0, -kStandardGravity});
+  m.integrator.wall_steps = 2;  // the wall-distance query too
+  const TrajectoryResult r = SimulateTrajectory(m, Ball({0, 0, 0}, {0, 0, 0}));
+  CHECK(r.status == LaneStatus::kTimeLimit);
+  CHECK(r.contacts.empty());
+  SurfaceHit hit;
+  CHECK_FALSE(runaway.FirstHit({0, 0, 1}, 2.5, {0, 0, -1}, 2.6, &hit));  // inf and NaN poses: no hit
+  CHECK_FALSE(runaway.Nearest({0, 0, 0}, 2.5, 1e300, &hit));
+}
+
 TEST_CASE("moving surfaces: the batch engine gives the scalar path's outcomes and events, bit for bit") {
   // a rising, rolling vehicle (a box) over a fixed deck; tumbling bodies with
   // aero and adaptive steps shed around it

@@ -82,6 +82,36 @@ TEST_CASE("motions: a body released from the moving vehicle starts with its pose
   CHECK((q.w == q_rel.w && q.x == q_rel.x && q.y == q_rel.y && q.z == q_rel.z));
 }
 
+TEST_CASE("motions: a field's motion keys are refused at their line when they make no sense") {
+  TempDir tmp("dtraj-motions");
+  const std::string pad = std::string(DTRAJ_SOURCE_DIR) + "/examples/pad/";
+  const std::string field = "[field]\nformat = \"plot3d\"\ngrid = \"" + pad + "flow.xyz\"\nsolutions = [\"" + pad +
+                            "flow.q\"]\n[field.reference]\npressure = 101325.0\ntemperature = 288.15\n";
+  const std::string init = "[initial]\nposition = [0.0, 0.0, 30.0]\n";
+  auto error = [&](const std::string& keys) {
+    const std::string f = field;
+    const std::size_t at = f.find("[field.reference]");
+    return ErrorOf([&] { ParseCase(Base() + kVehicle + init + f.substr(0, at) + keys + f.substr(at), tmp / "c.toml"); });
+  };
+  CHECK(Has(error("motion = \"rocket\"\n"), "field.motion: no motion named \"rocket\""));
+  CHECK(Has(error("motion_blocks = [2]\n"), "field.motion_blocks: give field.motion too"));
+  CHECK(Has(error("motion = \"vehicle\"\nmotion_blocks = [0]\n"), "field.motion_blocks: expected block numbers >= 1, got 0"));
+  CHECK(Has(error("motion = \"vehicle\"\nmotion_blocks = [1.5]\n"), "expected block numbers >= 1, got 1.5"));
+  CHECK(Has(error("motion = \"vehicle\"\nmotion_blocks = [3]\n"), "field.motion_blocks: block 3 of 2"));
+  CHECK(Has(error("motion = \"vehicle\"\nvelocity_frame = \"body\"\n"), "field.velocity_frame"));
+  // a grid surface moves with its field, never by a motion of its own
+  CHECK(Has(ErrorOf([&] {
+              ParseCase(Base() + kVehicle + init + field +
+                            "[[surfaces]]\ngrid_wall = { block = 1, axis = \"k\", index = 0 }\nmotion = \"vehicle\"\n",
+                        tmp / "c.toml");
+            }),
+            "surfaces[1].motion: only a mesh surface takes a motion"));
+  // a release CSV's frame column names a motion or "world"
+  tmp.Write("rel.csv", "id,frame,x,y,z\na,vehicle,3.7,0,20\nb,world,0,0,30\nc,rocket,0,0,30\n");
+  CHECK(Has(ErrorOf([&] { ParseCase(Base() + kVehicle + "[initial]\nreleases = \"rel.csv\"\n", tmp / "c.toml"); }),
+            "rel.csv:4: column 'frame': no motion named 'rocket'"));
+}
+
 TEST_CASE("motions: a release from the vehicle with a dispersed release time leaves the vehicle where it is then") {
   // ice on the skin released between 1 and 4 s: each sample starts on the
   // vehicle as it is at its own release time, its position dispersed along
