@@ -101,44 +101,13 @@ bool InBox(const Zone& z, const Vec3d& p) {
          p.z <= z.max_W.z;
 }
 
-// Per-sample event flags, then counted per group.
-struct Flags {
-  std::vector<char> hit;     // [record * (surfaces + 1) + 1 + surface]: 0 is the ground
-  std::vector<char> zone;    // [record * zones + z]
-  std::vector<char> energy;  // as hit: a contact above the energy threshold
-};
-
-void AddGroupRows(const StatisticsInput& in, const Flags& f, const std::string& group, const std::string& name,
+void AddGroupRows(const EventMatrix& m, const std::string& group, const std::string& name,
                   const std::vector<std::size_t>& members, std::vector<ProbabilityRow>* out) {
-  const std::size_t ns = in.surface_names.size() + 1, nz = in.zones.size();
   const std::uint64_t n = members.size();
-  auto add = [&](const std::string& event, const std::string& what, std::uint64_t k) {
-    out->push_back({group, name, event, what, WilsonInterval(k, n)});
-  };
-  for (std::size_t s = 0; s < ns; ++s) {
+  for (std::size_t c = 0; c < m.columns(); ++c) {
     std::uint64_t k = 0;
-    for (std::size_t r : members) k += f.hit[r * ns + s] != 0;
-    add("hit", s == 0 ? "ground" : in.surface_names[s - 1], k);
-  }
-  for (std::size_t z = 0; z < nz; ++z) {
-    std::uint64_t k = 0;
-    for (std::size_t r : members) k += f.zone[r * nz + z] != 0;
-    add("zone", in.zones[z].name, k);
-  }
-  for (int st = 1; st < kNumLaneStatus; ++st) {
-    std::uint64_t k = 0;
-    for (std::size_t r : members) k += static_cast<int>(in.records[r].status) == st;
-    add("end", LaneStatusName(static_cast<LaneStatus>(st)), k);
-  }
-  std::uint64_t k = 0;
-  for (std::size_t r : members) k += in.records[r].out_of_table;
-  add("end", "out_of_table_excursion", k);
-  if (in.energy_threshold_J > 0.0) {
-    for (std::size_t s = 1; s < ns; ++s) {
-      std::uint64_t e = 0;
-      for (std::size_t r : members) e += f.energy[r * ns + s] != 0;
-      add("energy", in.surface_names[s - 1], e);
-    }
+    for (std::size_t r : members) k += m.Has(r, c);
+    out->push_back({group, name, m.event[c], m.name[c], WilsonInterval(k, n)});
   }
 }
 
@@ -183,7 +152,7 @@ std::string ShortestText(double v) {
 // The "release_time" groups: samples by release time in bins [T1, T2) of
 // in.release_time_bin_s (0: NiceCeil of a tenth of the span), empty bins
 // left out; none when every sample was released at the same time.
-void ReleaseTimeGroups(const StatisticsInput& in, const Flags& f, std::vector<ProbabilityRow>* out) {
+void ReleaseTimeGroups(const StatisticsInput& in, const EventMatrix& m, std::vector<ProbabilityRow>* out) {
   if (in.records.empty()) return;
   double lo = in.records[0].t_release_s, hi = lo;
   for (const SampleRecord& r : in.records) {
@@ -211,7 +180,7 @@ void ReleaseTimeGroups(const StatisticsInput& in, const Flags& f, std::vector<Pr
       return ShortestText(std::round(e * scale) / scale);
     };
     const std::string name = edge(b) + ":" + edge(b + 1);
-    AddGroupRows(in, f, "release_time", name, members[static_cast<std::size_t>(b)], out);
+    AddGroupRows(m, "release_time", name, members[static_cast<std::size_t>(b)], out);
   }
 }
 
@@ -298,10 +267,21 @@ std::vector<double> HeldReference(const std::vector<double>& reference) {
   return held;
 }
 
-EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
+namespace {
+
+// What every statistic starts from: the record of each sample number, every
+// impact point (the contacts, and the ends on the ground), and the events.
+struct Prepared {
+  std::vector<std::int64_t> record_of;  // sample number -> record (-1: not finished)
+  std::vector<ImpactRecord> points;
+  EventMatrix events;
+};
+
+Prepared Prepare(const StatisticsInput& in) {
   const std::size_t ns = in.surface_names.size() + 1, nz = in.zones.size(), nrec = in.records.size();
-  // sample number -> record
-  std::vector<std::int64_t> record_of(static_cast<std::size_t>(in.samples), -1);
+  Prepared out;
+  std::vector<std::int64_t>& record_of = out.record_of;
+  record_of.assign(static_cast<std::size_t>(in.samples), -1);
   for (std::size_t r = 0; r < nrec; ++r) {
     const SampleRecord& s = in.records[r];
     if (s.sample < 0 || static_cast<std::uint64_t>(s.sample) >= in.samples)
@@ -317,8 +297,7 @@ EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
     if (z.surface < kGroundSurface || z.surface >= static_cast<int>(in.surface_names.size()))
       throw std::invalid_argument("statistics: zone '" + z.name + "' names a surface that does not exist");
 
-  // every impact point: the contacts, and the ends on the ground
-  std::vector<ImpactRecord> points;
+  std::vector<ImpactRecord>& points = out.points;
   points.reserve(in.contacts.size() + nrec);
   for (const ImpactRecord& c : in.contacts) {
     if (c.surface < 0 || c.surface >= static_cast<int>(in.surface_names.size()))
@@ -329,22 +308,65 @@ EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
   for (const SampleRecord& s : in.records)
     if (s.status == LaneStatus::kGround) points.push_back({s.sample, kGroundSurface, ContactKind::kImpact, s.p_end_W, in.up_W});
 
-  Flags f;
-  f.hit.assign(nrec * ns, 0);
-  f.zone.assign(nrec * nz, 0);
-  f.energy.assign(nrec * ns, 0);
-  std::vector<std::vector<const ImpactRecord*>> by_surface(ns);
+  // the columns, in the order of a group's probability rows
+  EventMatrix& m = out.events;
+  const bool energy = in.energy_threshold_J > 0.0;
+  auto column = [&](const std::string& event, const std::string& name) {
+    m.event.push_back(event);
+    m.name.push_back(name);
+  };
+  for (std::size_t s = 0; s < ns; ++s) column("hit", s == 0 ? "ground" : in.surface_names[s - 1]);
+  for (std::size_t z = 0; z < nz; ++z) column("zone", in.zones[z].name);
+  const std::size_t end0 = m.columns();
+  for (int st = 1; st < kNumLaneStatus; ++st) column("end", LaneStatusName(static_cast<LaneStatus>(st)));
+  const std::size_t out_of_table = m.columns();
+  column("end", "out_of_table_excursion");
+  const std::size_t energy0 = m.columns() - 1;  // + surface index + 1 (the ground has none)
+  if (energy)
+    for (std::size_t s = 1; s < ns; ++s) column("energy", in.surface_names[s - 1]);
+  const std::size_t nc = m.columns();
+  m.records = nrec;
+  m.flags.assign(nrec * nc, 0);
+  for (std::size_t r = 0; r < nrec; ++r) {
+    const SampleRecord& s = in.records[r];
+    if (s.status != LaneStatus::kRunning) m.flags[r * nc + end0 + static_cast<std::size_t>(s.status) - 1] = 1;
+    m.flags[r * nc + out_of_table] = s.out_of_table;
+  }
   for (const ImpactRecord& p : points) {
     const std::int64_t r = p.sample >= 0 && static_cast<std::uint64_t>(p.sample) < in.samples
                                ? record_of[static_cast<std::size_t>(p.sample)]
                                : -1;
     if (r < 0) continue;  // a sample that did not finish
+    char* row = m.flags.data() + static_cast<std::size_t>(r) * nc;
     const std::size_t s = static_cast<std::size_t>(p.surface + 1);
-    f.hit[static_cast<std::size_t>(r) * ns + s] = 1;
-    if (in.energy_threshold_J > 0.0 && p.kinetic_energy_J > in.energy_threshold_J) f.energy[static_cast<std::size_t>(r) * ns + s] = 1;
-    by_surface[s].push_back(&p);
+    row[s] = 1;
+    if (energy && s > 0 && p.kinetic_energy_J > in.energy_threshold_J) row[energy0 + s] = 1;
     for (std::size_t z = 0; z < nz; ++z)
-      if (in.zones[z].surface == p.surface && InBox(in.zones[z], p.p_W)) f.zone[static_cast<std::size_t>(r) * nz + z] = 1;
+      if (in.zones[z].surface == p.surface && InBox(in.zones[z], p.p_W)) row[ns + z] = 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+int EventMatrix::Find(const std::string& ev, const std::string& nm) const {
+  for (std::size_t c = 0; c < columns(); ++c)
+    if (event[c] == ev && name[c] == nm) return static_cast<int>(c);
+  return -1;
+}
+
+EventMatrix SampleEvents(const StatisticsInput& in) { return Prepare(in).events; }
+
+EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
+  const std::size_t ns = in.surface_names.size() + 1, nrec = in.records.size();
+  const Prepared prep = Prepare(in);
+  const EventMatrix& f = prep.events;
+  std::vector<std::vector<const ImpactRecord*>> by_surface(ns);
+  for (const ImpactRecord& p : prep.points) {
+    const std::int64_t r = p.sample >= 0 && static_cast<std::uint64_t>(p.sample) < in.samples
+                               ? prep.record_of[static_cast<std::size_t>(p.sample)]
+                               : -1;
+    if (r >= 0) by_surface[static_cast<std::size_t>(p.surface + 1)].push_back(&p);
   }
 
   EnsembleStatistics out;
@@ -354,18 +376,18 @@ EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
   out.zones = in.zones;
   std::vector<std::size_t> all(nrec);
   for (std::size_t r = 0; r < nrec; ++r) all[r] = r;
-  AddGroupRows(in, f, "all", "all", all, &out.probabilities);
+  AddGroupRows(f, "all", "all", all, &out.probabilities);
   for (std::size_t d = 0; d < in.debris_names.size(); ++d) {
     std::vector<std::size_t> m;
     for (std::size_t r = 0; r < nrec; ++r)
       if (static_cast<std::size_t>(in.records[r].debris) == d) m.push_back(r);
-    AddGroupRows(in, f, "debris", in.debris_names[d], m, &out.probabilities);
+    AddGroupRows(f, "debris", in.debris_names[d], m, &out.probabilities);
   }
   for (std::size_t q = 0; q < in.release_names.size(); ++q) {
     std::vector<std::size_t> m;
     for (std::size_t r = 0; r < nrec; ++r)
       if (static_cast<std::size_t>(in.records[r].release) == q) m.push_back(r);
-    AddGroupRows(in, f, "release", in.release_names[q], m, &out.probabilities);
+    AddGroupRows(f, "release", in.release_names[q], m, &out.probabilities);
   }
   ReleaseTimeGroups(in, f, &out.probabilities);
 
@@ -376,7 +398,7 @@ EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
   }
   Envelopes(in, &out.envelopes);
   out.energy_threshold_J = in.energy_threshold_J;
-  Energies(in, record_of, &out.energies);
+  Energies(in, prep.record_of, &out.energies);
   return out;
 }
 

@@ -160,6 +160,23 @@ struct EnsembleStatistics {
   std::vector<EnergyRow> energies;    // per facility surface with contacts: every class, then each class
 };
 
+// Which events each finished sample had: one column per event a group's
+// probability rows count, in their order (a hit on the ground, then on each
+// surface; each zone; each end reason, then "out_of_table_excursion"; with
+// an energy threshold, an energetic contact with each surface). What the
+// probabilities, a stopping rule and the drivers of an event count.
+struct EventMatrix {
+  std::vector<std::string> event, name;  // per column: ProbabilityRow::event and ::name
+  std::size_t records = 0;               // rows: StatisticsInput::records, in order
+  std::vector<char> flags;               // [record * columns() + column]: 1 if the sample had the event
+
+  std::size_t columns() const { return event.size(); }
+  bool Has(std::size_t record, std::size_t column) const { return flags[record * columns() + column] != 0; }
+  int Find(const std::string& event, const std::string& name) const;  // the column, or -1
+};
+// Throws std::invalid_argument as ComputeStatistics does.
+EventMatrix SampleEvents(const StatisticsInput& in);
+
 // Computes every statistic. Throws std::invalid_argument for records that
 // name releases, debris classes or surfaces out of range.
 EnsembleStatistics ComputeStatistics(const StatisticsInput& in);
