@@ -158,6 +158,9 @@ struct EnsembleStatistics {
   std::vector<EnvelopeRow> envelopes;
   double energy_threshold_J = 0.0;    // as given (0: none)
   std::vector<EnergyRow> energies;    // per facility surface with contacts: every class, then each class
+  // the run's id (run/provenance.hpp: its manifest.json holds it too); "" for none. The statistics
+  // tables end with a run_id column of it, so that every file names the run it came from.
+  std::string run_id;
 };
 
 // Which events each finished sample had: one column per event a group's

@@ -51,13 +51,34 @@ SigintGuard::~SigintGuard() {
   if (installed_) sigaction(SIGINT, &old_, nullptr);
 }
 
+namespace {
+
+std::string G4(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+// "0.0123 [0.0101, 0.0148]"
+std::string FormatInterval(const Proportion& p) { return G4(p.p) + " [" + G4(p.lo) + ", " + G4(p.hi) + "]"; }
+
+}  // namespace
+
 void ProgressDisplay::Update(const RunProgress& p) {
   if (!enabled_ || p.elapsed_s <= 0) return;
   const double rate = static_cast<double>(p.done) / p.elapsed_s;
   const double pct = p.total > 0 ? 100.0 * static_cast<double>(p.done) / static_cast<double>(p.total) : 100.0;
   const std::string left = p.done > 0 ? Duration(static_cast<double>(p.total - std::min(p.done, p.total)) / rate) : "?";
-  std::fprintf(stderr, "\rdtraj: %zu/%zu samples (%.0f%%), %.0f/s, %s left\033[K", p.done, p.total, pct, rate,
-               left.c_str());
+  if (p.targets) {  // a precision-driven run: to the next look, and each target as of the last one
+    std::string targets;
+    for (const TargetStatus& t : *p.targets)
+      targets += "; " + t.target.name + " " + (t.n > 0 ? FormatInterval(t.interval) : std::string("?")) +
+                 (t.met ? " met" : "");
+    std::fprintf(stderr, "\rdtraj: %zu samples, next look %zu, %.0f/s%s\033[K", p.done, p.total, rate, targets.c_str());
+  } else {
+    std::fprintf(stderr, "\rdtraj: %zu/%zu samples (%.0f%%), %.0f/s, %s left\033[K", p.done, p.total, pct, rate,
+                 left.c_str());
+  }
   printed_ = true;
 }
 
@@ -115,6 +136,24 @@ FolderRunOptions ConsoleFolderOptions(int threads, bool no_history, ProgressDisp
   return fo;
 }
 
+void PrintPrecision(const PrecisionReport& r, std::ostream& os) {
+  const std::string why = r.stopped_by == "targets"       ? "every target met"
+                          : r.stopped_by == "max_samples" ? "max_samples reached, not every target met"
+                                                          : "interrupted";
+  os << "precision: " << r.samples << " of at most " << r.plan.looks.back() << " samples (look " << r.looks << " of "
+     << r.plan.looks.size() << "): " << why << "\n";
+  os << "  each interval is exact at " << G4(100.0 * (1.0 - r.plan.look_alpha()))
+     << " % per look, so >= " << FormatNumber(100.0 * (1.0 - r.plan.alpha)) << " % wherever the run stopped\n";
+  for (const TargetStatus& t : r.targets) {
+    const PrecisionGoal& g = t.target.goal;
+    const std::string goal = g.half_width > 0 ? "+-" + FormatNumber(g.half_width)
+                                              : "+-" + FormatNumber(100.0 * g.rel_half_width) + " %";
+    os << "  " << t.target.event << " " << t.target.name << ": " << t.k << " of " << t.n << ", P = "
+       << (t.n > 0 ? FormatInterval(t.interval) : std::string("(no look reached)")) << ", goal " << goal
+       << (t.met ? ": met" : ": not met") << "\n";
+  }
+}
+
 void PrintReport(const Case& c, const FolderRunReport& r, const std::string& out) {
   std::cout << DescribeCase(c, r.samples) << "\n";
   std::cout << "finished: " << r.finished << " of " << r.samples << " in "
@@ -129,6 +168,7 @@ void PrintReport(const Case& c, const FolderRunReport& r, const std::string& out
   if (r.out_of_table > 0)
     std::cout << "out of table: " << r.out_of_table << (r.out_of_table == 1 ? " sample" : " samples")
               << " left the aero table's range (clamped; summary column out_of_table_steps)\n";
+  if (r.precision) PrintPrecision(*r.precision, std::cout);
   if (r.statistics) PrintProbabilities(*r.statistics, std::cout);
   std::cout << "summary: " << r.summary_csv << ", " << r.summary_h5 << "\n";
   if (!r.events_csv.empty())
@@ -138,6 +178,7 @@ void PrintReport(const Case& c, const FolderRunReport& r, const std::string& out
               << (r.histories == 1 ? " trajectory" : " trajectories") << ")\n";
   }
   if (r.statistics) std::cout << "statistics: " << r.statistics_dir << "/ (probabilities, envelopes, impact densities)\n";
+  if (!r.manifest.empty()) std::cout << "manifest: " << r.manifest << " (run " << r.run_id << ": build, inputs' SHA-256, stopping, machine)\n";
   if (!r.paraview_dir.empty())
     std::cout << "ParaView: " << r.paraview_dir << "/ (scene.vtp, impacts.vtp, trajectories.vtp, bodies.pvd)\n";
   std::cout << "plots: dtraj report " << out << "\n";

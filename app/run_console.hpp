@@ -53,6 +53,9 @@ std::string DescribeCase(const Case& c, std::size_t samples);
 // over all samples, with the 95 % Wilson interval.
 void PrintProbabilities(const EnsembleStatistics& st, std::ostream& os);
 
+// Where a precision-driven run stopped and why, with each target's interval.
+void PrintPrecision(const PrecisionReport& r, std::ostream& os);
+
 // The folder-run options of a command run from a terminal: its threads and
 // histories, this machine's memory for the fit check, Ctrl-C as the cancel
 // flag, progress on `progress`.

@@ -13,16 +13,23 @@ namespace dtraj::case_io {
 void CaseParser::ReadMonteCarlo(const Section& top) {
   const toml::table* t = top.Table("monte_carlo");
   if (!t) return;
-  const Section s(src_, *t, "monte_carlo", {"samples", "seed", "downrange"});
+  const Section s(src_, *t, "monte_carlo", {"samples", "max_samples", "seed", "downrange", "target"});
   MonteCarloSpec& mc = sc_.monte_carlo;
   mc.enabled = true;
+  // a precision-driven run decides its size: max_samples is its largest
+  const bool precision = s.Has("target");
+  const char* size_key = precision ? "max_samples" : "samples";
+  if (precision) s.Forbid("samples", "with a target the run decides its size; give max_samples, the most it may fly");
+  else s.Forbid("max_samples", "max_samples is the cap of a precision-driven run (with a target); give samples");
   // a whole number, also as a float (people write 1e6)
-  s.Require("samples");
-  const double n = *s.Number("samples");
+  s.Require(size_key);
+  const double n = *s.Number(size_key);
   if (!(n >= 1.0) || std::floor(n) != n || n > kMaxSamples) {
-    s.Fail("samples", "expected a whole number from 1 to 2^53, got " + Num(n));
+    s.Fail(size_key, "expected a whole number from 1 to 2^53, got " + Num(n));
   }
   mc.samples = static_cast<std::uint64_t>(n);
+  Locate("monte_carlo.samples", s.At(size_key));
+  if (precision) ReadTargets(s);
   s.Require("seed");
   const long long seed = *s.Integer("seed");
   if (seed < 0) s.Fail("seed", "expected an integer >= 0, got " + std::to_string(seed));
@@ -30,6 +37,38 @@ void CaseParser::ReadMonteCarlo(const Section& top) {
   if (const std::optional<Vec3d> d = s.Vector3("downrange", "[x, y, z] (a direction in world axes)")) {
     sc_.downrange_W = *d;  // horizontal in part: BuildModel
     Locate("monte_carlo.downrange", s.At("downrange"));
+  }
+}
+
+// target = { event = "vehicle", rel_half_width = 0.1 }, or an array of them
+void CaseParser::ReadTargets(const Section& mc_s) {
+  const toml::node* node = mc_s.Get("target");
+  std::vector<const toml::table*> tables;
+  if (const toml::table* one = node->as_table()) tables.push_back(one);
+  else if (const toml::array* a = node->as_array(); a && !a->empty() && a->is_array_of_tables())
+    for (const toml::node& e : *a) tables.push_back(e.as_table());
+  else
+    mc_s.Fail("target", std::string("expected { event = ..., rel_half_width = ... } or an array of them, got ") +
+                            Shown(*node));
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const std::string name = tables.size() == 1 ? "monte_carlo.target" : "monte_carlo.target[" + std::to_string(i + 1) + "]";
+    const Section ts(src_, *tables[i], name, {"event", "name", "half_width", "rel_half_width"});
+    PrecisionTargetSpec t;
+    ts.Require("event");
+    t.event = *ts.String("event");
+    t.name = ts.String("name").value_or("");
+    if (ts.Has("half_width") == ts.Has("rel_half_width"))
+      ts.FailTable("expected one of half_width (of the probability) or rel_half_width (of the estimate)");
+    if (ts.Has("half_width")) {
+      t.half_width = *ts.Number("half_width");
+      if (!(t.half_width > 0.0 && t.half_width < 0.5)) ts.Fail("half_width", "expected a number in (0, 0.5), got " + Num(t.half_width));
+    } else {
+      t.rel_half_width = *ts.Number("rel_half_width");
+      if (!(t.rel_half_width > 0.0 && t.rel_half_width < 1.0))
+        ts.Fail("rel_half_width", "expected a number in (0, 1), got " + Num(t.rel_half_width));
+    }
+    Locate("monte_carlo.target[" + std::to_string(i + 1) + "]", ts.At(t.name.empty() ? "event" : "name"));
+    sc_.targets.push_back(std::move(t));
   }
 }
 

@@ -66,6 +66,7 @@ class CaseParser {
   void ReadUnits(const Section& top);
   void ReadOutput(const Section& top);
   void ReadStatistics(const Section& top);
+  void ReadTargets(const Section& monte_carlo);
 
   void ReadEarth(const Section& top);
   void ReadEnvironment(const Section& top);

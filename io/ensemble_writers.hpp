@@ -91,6 +91,7 @@ class EnsembleSummaryStream {
   EnsembleSummaryStream(const std::string& csv_path, const std::string& h5_path, const EnsembleSummary& header);
   ~EnsembleSummaryStream();
   void Append(std::vector<EnsembleRow> rows);
+  void SetSamples(std::uint64_t samples) { s_.samples = samples; }  // the ensemble's size, if it changed (a stopped run)
   void Finish();
   std::uint64_t rows() const;
 

@@ -139,12 +139,17 @@ ColumnTable Bins(const ImpactDensity& d) {
 
 }  // namespace
 
-ColumnTable ProbabilityTable(const EnsembleStatistics& s) { return Probabilities(s); }
-ColumnTable EnvelopeTable(const EnsembleStatistics& s) { return Envelope(s); }
-ColumnTable ImpactPlaneTable(const EnsembleStatistics& s) { return Planes(s); }
-ColumnTable ZoneTable(const EnsembleStatistics& s) { return Zones(s); }
-ColumnTable EnergyTable(const EnsembleStatistics& s) { return Energies(s); }
-ColumnTable ImpactBinTable(const ImpactDensity& d) { return Bins(d); }
+ColumnTable WithRunId(ColumnTable t, const std::string& run_id) {
+  if (!run_id.empty()) t.AddText("run_id", std::vector<std::string>(t.rows(), run_id));
+  return t;
+}
+
+ColumnTable ProbabilityTable(const EnsembleStatistics& s) { return WithRunId(Probabilities(s), s.run_id); }
+ColumnTable EnvelopeTable(const EnsembleStatistics& s) { return WithRunId(Envelope(s), s.run_id); }
+ColumnTable ImpactPlaneTable(const EnsembleStatistics& s) { return WithRunId(Planes(s), s.run_id); }
+ColumnTable ZoneTable(const EnsembleStatistics& s) { return WithRunId(Zones(s), s.run_id); }
+ColumnTable EnergyTable(const EnsembleStatistics& s) { return WithRunId(Energies(s), s.run_id); }
+ColumnTable ImpactBinTable(const ImpactDensity& d, const std::string& run_id) { return WithRunId(Bins(d), run_id); }
 
 std::string SafeName(const std::string& surface) {
   std::string s = surface;
@@ -163,12 +168,12 @@ std::vector<std::string> WriteStatistics(const std::string& dir, const std::stri
     WriteCsvFile(path, t);
     written.push_back(path);
   };
-  csv("probabilities.csv", Probabilities(s));
-  csv("envelope.csv", Envelope(s));
-  csv("impact_planes.csv", Planes(s));
-  csv("zones.csv", Zones(s));
-  csv("energies.csv", Energies(s));
-  for (const ImpactDensity& d : s.densities) csv(ImpactTableName(d.surface), Bins(d));
+  csv("probabilities.csv", ProbabilityTable(s));
+  csv("envelope.csv", EnvelopeTable(s));
+  csv("impact_planes.csv", ImpactPlaneTable(s));
+  csv("zones.csv", ZoneTable(s));
+  csv("energies.csv", EnergyTable(s));
+  for (const ImpactDensity& d : s.densities) csv(ImpactTableName(d.surface), ImpactBinTable(d, s.run_id));
 
   const std::string h5_path = (fs::path(dir) / "statistics.h5").string();
   try {
@@ -177,6 +182,10 @@ std::vector<std::string> WriteStatistics(const std::string& dir, const std::stri
     h5.SetText("/", "dtraj_version", DTRAJ_VERSION);
     h5.SetCount("/", "samples", s.samples);
     h5.SetCount("/", "samples_finished", s.finished);
+    if (!s.run_id.empty()) {  // the run's manifest, beside the statistics folder
+      h5.SetText("/", "run_id", s.run_id);
+      h5.SetText("/", "manifest", "../manifest.json");
+    }
     h5.AddTable("/probabilities", Probabilities(s));
     h5.AddTable("/envelope", Envelope(s));
     h5.AddTable("/zones", Zones(s));

@@ -10,7 +10,9 @@
 //   energies.csv        surface, debris ("all" or a class), impacts, threshold_J, above, q5_J q25_J q50_J
 //                       q75_J q95_J max_J: the contacts' kinetic energies per facility surface
 //   statistics.h5       the same tables: /probabilities, /envelope, /zones, /energies, /impacts/<surface> (the bins,
-//                       with the plane as attributes), and the case name and sample counts on the root
+//                       with the plane as attributes), and the case name, sample counts, run_id and the
+//                       manifest's path (../manifest.json) on the root
+// With a run id (EnsembleStatistics::run_id), every CSV ends with a run_id column.
 // Columns and meanings are documented in docs/case_format.md, "Statistics".
 #pragma once
 
@@ -28,14 +30,17 @@ std::string SafeName(const std::string& surface);
 // The file name of a surface's density table: impacts_<SafeName>.csv.
 std::string ImpactTableName(const std::string& surface);
 
-// The tables the files hold (the CSV columns above), for an embedding that
+// The tables the files hold (the CSV columns above, then, when the
+// statistics carry a run id, a run_id column of it), for an embedding that
 // reads them without files.
 ColumnTable ProbabilityTable(const EnsembleStatistics& s);
 ColumnTable EnvelopeTable(const EnsembleStatistics& s);
 ColumnTable ImpactPlaneTable(const EnsembleStatistics& s);
 ColumnTable ZoneTable(const EnsembleStatistics& s);
 ColumnTable EnergyTable(const EnsembleStatistics& s);  // energies.csv
-ColumnTable ImpactBinTable(const ImpactDensity& d);  // impacts_<surface>.csv
+ColumnTable ImpactBinTable(const ImpactDensity& d, const std::string& run_id = "");  // impacts_<surface>.csv
+// `t` with a last column run_id (every row the id), or unchanged for "".
+ColumnTable WithRunId(ColumnTable t, const std::string& run_id);
 
 // Writes every table into `dir` (which must exist); returns the paths written.
 // Throws std::runtime_error naming the file on failure.

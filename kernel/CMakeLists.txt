@@ -1,6 +1,7 @@
 add_library(dtraj_kernel
   aero_sphere.cpp
   aero_table.cpp
+  build_info.cpp
   batch_engine.cpp
   earth.cpp
   ensemble.cpp
@@ -28,6 +29,7 @@ dtraj_install_headers(kernel
   aero_database.hpp
   aero_loads.hpp
   aero_sphere.hpp
+  build_info.hpp
   aero_table.hpp
   atmosphere_us76.hpp
   body_state.hpp

@@ -7,7 +7,7 @@ add_library(dtraj_model
   inertia.cpp
   sample_source.cpp)
 add_library(dtraj::model ALIAS dtraj_model)
-target_link_libraries(dtraj_model PUBLIC dtraj::kernel dtraj::geometry PRIVATE dtraj_warnings)
+target_link_libraries(dtraj_model PUBLIC dtraj::kernel dtraj::geometry dtraj::analysis PRIVATE dtraj_warnings)
 
 dtraj_install_headers(model
   aero_check.hpp

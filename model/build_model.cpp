@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "analysis/statistics.hpp"
 #include "model/aero_check.hpp"
 #include "model/checks.hpp"
 #include "model/inertia.hpp"
@@ -51,6 +52,7 @@ class Builder {
     BuildEnsemble();
     BuildOutput();
     BuildStatistics();
+    BuildTargets();
     c_.warnings = s_.warnings;
     c_.motions = s_.motions;
     c_.text = s_.text;
@@ -562,6 +564,52 @@ class Builder {
         Fail(f + "max", "expected max >= min on every axis, but " + why);
     }
     c_.statistics = st;
+  }
+
+  // [monte_carlo] target: each names an event of the probabilities (the
+  // columns of analysis' EventMatrix), a surface or zone name alone for its hit
+  void BuildTargets() {
+    c_.targets = s_.targets;
+    std::vector<PrecisionTargetSpec>& targets = c_.targets;
+    if (targets.empty()) return;
+    if (!c_.monte_carlo.enabled) Fail("monte_carlo.target[1]", "a target needs a [monte_carlo] ensemble to draw from");
+    StatisticsInput columns_of;  // no records: only the event columns
+    for (const SurfaceSpec& x : c_.surface_specs) columns_of.surface_names.push_back(x.name);
+    for (const ZoneSpec& z : c_.statistics.zones) columns_of.zones.push_back({z.name, z.surface, z.min_W, z.max_W});
+    columns_of.energy_threshold_J = c_.statistics.energy_threshold_J;
+    const EventMatrix m = SampleEvents(columns_of);
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      PrecisionTargetSpec& t = targets[i];
+      const std::string f = Indexed("monte_carlo.target", i);
+      if ((t.half_width > 0.0) == (t.rel_half_width > 0.0))
+        Fail(f, "expected one of half_width (of the probability) or rel_half_width (of the estimate) > 0");
+      if (!(t.half_width < 0.5 && t.rel_half_width < 1.0))
+        Fail(f, "expected half_width < 0.5 or rel_half_width < 1");
+      if (t.name.empty()) {  // event = "vehicle": a surface (or the ground), or a zone
+        const bool hit = m.Find("hit", t.event) >= 0, zone = m.Find("zone", t.event) >= 0;
+        if (hit && zone)
+          Fail(f, "\"" + t.event + "\" is both a surface and a zone: write event = \"hit\" or \"zone\" and name = \"" +
+                      t.event + "\"");
+        if (!hit && !zone) {
+          std::string names = "\"ground\"";
+          for (std::size_t c = 0; c < m.columns(); ++c)
+            if ((m.event[c] == "hit" || m.event[c] == "zone") && m.name[c] != "ground") names += ", \"" + m.name[c] + "\"";
+          Fail(f, "unknown event \"" + t.event + "\"; expected a surface or zone name (" + names +
+                      "), or event = \"hit\", \"zone\", \"energy\" or \"end\" with a name");
+        }
+        t.name = t.event;
+        t.event = hit ? "hit" : "zone";
+      } else if (m.Find(t.event, t.name) < 0) {
+        if (t.event != "hit" && t.event != "zone" && t.event != "energy" && t.event != "end")
+          Fail(f, "unknown event kind \"" + t.event + "\"; expected \"hit\", \"zone\", \"energy\" or \"end\"");
+        if (t.event == "energy" && !(c_.statistics.energy_threshold_J > 0.0))
+          Fail(f, "an energy target needs [statistics] energy_threshold");
+        std::string names;
+        for (std::size_t c = 0; c < m.columns(); ++c)
+          if (m.event[c] == t.event) names += (names.empty() ? "\"" : ", \"") + m.name[c] + "\"";
+        Fail(f, "no " + t.event + " event named \"" + t.name + "\"; expected one of " + names);
+      }
+    }
   }
 
   const Scenario& s_;

@@ -8,16 +8,28 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "kernel/sampling.hpp"
 
 namespace dtraj {
 
+// [monte_carlo] target: run until this event's 95 % interval is narrow
+// enough (analysis/sequential.hpp). A case with targets is a
+// precision-driven run: it flies samples 0, 1, ... of the ensemble of
+// MonteCarloSpec::samples in looks until every target is met. `event` and `name` are those of the
+// probabilities ("hit" and a surface or "ground", "zone", "energy", "end").
+struct PrecisionTargetSpec {
+  std::string event, name;
+  double half_width = 0.0;      // > 0: an absolute half width
+  double rel_half_width = 0.0;  // > 0: a half width relative to the estimate
+};
+
 // [monte_carlo]
 struct MonteCarloSpec {
   bool enabled = false;       // the section is present
-  std::uint64_t samples = 0;  // ensemble size (> 0)
+  std::uint64_t samples = 0;  // ensemble size (> 0); with targets (Case::targets), the most a run flies (max_samples)
   std::uint64_t seed = 0;     // Philox key
 };
 

@@ -95,6 +95,7 @@ struct Case {
   std::vector<DebrisSpec> debris;
   std::vector<ReleaseSpec> releases;
   MonteCarloSpec monte_carlo;  // [monte_carlo]; enabled = false without the section
+  std::vector<PrecisionTargetSpec> targets;  // [monte_carlo] target: a precision-driven run (empty: a fixed size)
   DispersionSpec dispersions;  // [dispersions] (only with [monte_carlo])
   OutputSpec output;
   StatisticsSpec statistics;  // [statistics]

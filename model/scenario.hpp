@@ -117,6 +117,7 @@ struct Scenario {
   std::vector<Motion> motions;          // prescribed rigid motions, by name (kernel/motion.hpp)
   std::vector<Release> releases;        // at least one
   MonteCarloSpec monte_carlo;
+  std::vector<PrecisionTargetSpec> targets;  // [monte_carlo] target: a precision-driven run (empty: a fixed size)
   DispersionSpec dispersions;           // only with monte_carlo.enabled
   std::optional<Vec3d> downrange_W;     // default: x_W (made horizontal)
   OutputSettings output;

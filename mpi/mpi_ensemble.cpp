@@ -158,6 +158,11 @@ FolderRunReport MpiRunIntoFolder(MPI_Comm comm, Case c, const std::string& dir, 
   Check(MPI_Comm_rank(comm, &rank), "rank");
   Check(MPI_Comm_size(comm, &ranks), "size");
   const fs::path checkpoint = fs::path(dir) / "checkpoint";
+  // every rank sees the same case, so every rank refuses it alike (no rank is left waiting)
+  if (!c.targets.empty())
+    throw std::invalid_argument(c.path + " is a precision-driven run ([monte_carlo] target): where it stops depends on "
+                                "every sample before, so the ranks cannot split it; run it with `dtraj run`, or give "
+                                "it a fixed size (samples)");
 
   // rank 0 decides the ensemble (a resume's is its checkpoint's) and every rank checks it flies the same
   std::uint64_t setup[2] = {CaseSampleSource(c).size(), 0};  // samples, digest

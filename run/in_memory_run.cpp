@@ -7,6 +7,7 @@
 #include "io/ensemble_writers.hpp"
 #include "io/event_writers.hpp"
 #include "io/output_writers.hpp"
+#include "run/provenance.hpp"
 #include "run/replay.hpp"
 #include "run/run_outputs.hpp"
 #include "run/statistics.hpp"
@@ -17,9 +18,26 @@ InMemoryRun::InMemoryRun(Case c, RunScenarioOptions opt) : case_(std::make_uniqu
   const std::vector<std::vector<double>> references = PrepareEnvelopes(case_.get());
   source_ = std::make_unique<CaseSampleSource>(*case_);
   opt.sink = &collected_;
-  report_ = RunScenario(*case_, *source_, opt);
+  const std::size_t n = source_->size();
+  const bool whole = opt.begin == 0 && opt.end >= n;
+  if (!case_->targets.empty() && whole) {
+    precision_ = RunToPrecision(
+        *case_, *source_, collected_,
+        [&](std::size_t a, std::size_t b, SampleSink& sink, const ProgressFn& progress) {
+          RunScenarioOptions o = opt;
+          o.begin = a, o.end = b, o.sink = &sink, o.progress = progress;
+          return RunScenario(*case_, *source_, o);
+        },
+        opt.cancel, opt.progress, &report_);
+    // stopped at a look: the ensemble is the samples flown (a fixed-size run of them)
+    if (!report_.cancelled) case_->monte_carlo.samples = report_.end;
+  } else {
+    report_ = RunScenario(*case_, *source_, opt);
+  }
   if (case_->statistics.enabled) {
     statistics_ = RunStatistics(*case_, *source_, collected_.result(), references, report_.begin);
+    // the id `dtraj run` gives the same flights (run/provenance.hpp); a part of an ensemble has none
+    if (whole) statistics_->run_id = RunId(*case_, source_->size());
   }
 }
 

@@ -16,6 +16,7 @@
 #include "io/case_reader.hpp"
 #include "io/column_table.hpp"
 #include "io/dispersions.hpp"
+#include "run/precision.hpp"
 #include "run/run_scenario.hpp"
 
 namespace dtraj {
@@ -26,7 +27,9 @@ class InMemoryRun {
   // Takes its own copy of the model (the envelope set-up changes it) and
   // flies opt.begin .. opt.end with opt's threads, batch size, progress and
   // cancel flag (opt.sink is not used: the run keeps every batch). A cancel
-  // keeps the samples that finished.
+  // keeps the samples that finished. A precision-driven case ([monte_carlo]
+  // target) flown whole (the default range) stops as `dtraj run` does, at
+  // the first look where its targets are met (run/precision.hpp).
   InMemoryRun(Case c, RunScenarioOptions opt);
   InMemoryRun(const InMemoryRun&) = delete;
   InMemoryRun& operator=(const InMemoryRun&) = delete;
@@ -47,6 +50,8 @@ class InMemoryRun {
   // without [statistics]. Tables: ProbabilityTable, EnvelopeTable, ...
   // (io/statistics_writers.hpp).
   const std::optional<EnsembleStatistics>& Statistics() const { return statistics_; }
+  // A precision-driven run: where it stopped and why (TargetTable gives targets.csv); else nullopt.
+  const std::optional<PrecisionReport>& Precision() const { return precision_; }
 
   // Sample k (a global id of the ensemble) flown again alone with its time
   // history (trajectories/<id>.csv's columns). std::out_of_range past the ensemble.
@@ -58,6 +63,7 @@ class InMemoryRun {
   ResultCollector collected_;
   RunReport report_;
   std::optional<EnsembleStatistics> statistics_;
+  std::optional<PrecisionReport> precision_;
 };
 
 }  // namespace dtraj

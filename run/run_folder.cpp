@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <system_error>
+#include <thread>
 #include <utility>
 
 #include "io/atomic_file.hpp"
@@ -19,6 +20,7 @@
 #include "io/statistics_writers.hpp"
 #include "io/vtk_writers.hpp"
 #include "kernel/euler.hpp"
+#include "run/provenance.hpp"
 #include "run/replay.hpp"
 #include "run/run_memory.hpp"
 #include "run/run_outputs.hpp"
@@ -69,13 +71,18 @@ const char* const kCheckpoint = "checkpoint";  // DIR/checkpoint/: the parts of 
 
 // How a folder's batches are made: flown (and checkpointed), or read from
 // part files. Called with the folder locked and its writer ready; hands the
-// batches to `folder` in sample order.
-using Producer = std::function<RunReport(const Case& c, const CaseSampleSource& source, SampleSink& folder)>;
+// batches to `folder` in sample order. A precision-driven run sets
+// `precision`, and its report's end is the ensemble's size when it stopped.
+using Producer = std::function<RunReport(const Case& c, const CaseSampleSource& source, SampleSink& folder,
+                                         std::optional<PrecisionReport>* precision)>;
 
 // The result set of `c` in `dir` from the batches `produce` gives: the
 // summary and events streamed, then the replayed histories, the statistics
 // and the ParaView files.
-FolderRunReport WriteFolder(Case c, const std::string& dir, const FolderRunOptions& opt, const Producer& produce) {
+FolderRunReport WriteFolder(Case c, const std::string& dir, const FolderRunOptions& opt, const char* how,
+                            const Producer& produce) {
+  const auto started = std::chrono::system_clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
   const std::vector<std::vector<double>> references = PrepareEnvelopes(&c);
   const CaseSampleSource source(c);
   const std::size_t n = source.size();
@@ -93,13 +100,19 @@ FolderRunReport WriteFolder(Case c, const std::string& dir, const FolderRunOptio
     if (fs::is_directory(out / sub, ec)) RemoveStaleTemporaries((out / sub).string());
   }
 
+  // the inputs as they are when the run starts, for its manifest and id
+  const std::vector<InputHash> inputs = HashInputs(c);
   RunFolderWriter folder(c, source, n, out.string());  // summary and events streamed as samples finish
   folder.ListFinishedBelow(n_history);
-  const RunReport run = produce(c, source, folder);
+  std::optional<PrecisionReport> precision;
+  const RunReport run = produce(c, source, folder, &precision);
+  // a precision-driven run that stopped: the ensemble is the samples flown (a fixed run of that size)
+  if (precision && !run.cancelled) folder.SetEnsembleSize(run.end);
   folder.Finish();
 
   FolderRunReport report;
-  report.samples = n;
+  report.samples = precision && !run.cancelled ? run.end : n;
+  report.precision = std::move(precision);
   report.seconds = run.seconds;
   report.finished = folder.finished();
   report.contacts = folder.contacts();
@@ -120,12 +133,19 @@ FolderRunReport WriteFolder(Case c, const std::string& dir, const FolderRunOptio
                                       c.output.paraview ? &tracks : nullptr);
     report.trajectories_dir = traj_dir.string();
   }
+  const std::string run_id = RunId(c, report.samples, inputs);
   if (folder.statistics()) {
     report.statistics = folder.statistics()->Compute(references);
+    report.statistics->run_id = run_id;
     const fs::path stats_dir = out / "statistics";
     MakeDirs(stats_dir);
     WriteStatistics(stats_dir.string(), c.name, *report.statistics);
     report.statistics_dir = stats_dir.string();
+  }
+  if (report.precision) {
+    const fs::path stats_dir = out / "statistics";
+    MakeDirs(stats_dir);
+    WriteCsvFile((stats_dir / "targets.csv").string(), TargetTable(*report.precision, run_id));
   }
   if (c.output.paraview) {
     const fs::path vtk_dir = out / "paraview";
@@ -133,6 +153,35 @@ FolderRunReport WriteFolder(Case c, const std::string& dir, const FolderRunOptio
     report.paraview_dir = vtk_dir.string();
   }
   report.cancelled = run.cancelled || cancelled();
+
+  // last, what the result set rests on (the manifest names the files above)
+  RunManifest m;
+  m.run_id = run_id;
+  m.build = ThisBuild();
+  m.case_path = c.path;
+  m.case_name = c.name;
+  m.case_sha256 = Sha256Hex(c.text);
+  m.inputs = inputs;
+  m.monte_carlo = c.monte_carlo.enabled;
+  m.seed = c.monte_carlo.seed;
+  m.samples = report.samples;
+  m.finished = report.finished;
+  m.interrupted = report.cancelled;
+  m.how = how;
+  if (report.precision) {
+    m.stopping = "precision";
+    m.precision = report.precision;
+  }
+  m.started_utc = UtcTimestamp(std::chrono::duration_cast<std::chrono::seconds>(started.time_since_epoch()).count());
+  m.finished_utc = UtcTimestamp(
+      std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+  m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.flight_s = run.seconds;
+  m.threads = opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency());
+  m.machine = ThisMachine();
+  WriteRunManifest(out.string(), m);
+  report.manifest = (out / "manifest.json").string();
+  report.run_id = run_id;
   return report;
 }
 
@@ -225,8 +274,9 @@ void FeedParts(const std::vector<PartRange>& parts, std::uint64_t digest, int st
 
 FolderRunReport RunIntoFolder(Case c, const std::string& dir, const FolderRunOptions& opt) {
   const fs::path checkpoint = fs::path(dir) / kCheckpoint;
-  FolderRunReport report = WriteFolder(std::move(c), dir, opt, [&](const Case& m, const CaseSampleSource& source,
-                                                                   SampleSink& folder) {
+  FolderRunReport report = WriteFolder(std::move(c), dir, opt, "run", [&](const Case& m, const CaseSampleSource& source,
+                                                                   SampleSink& folder,
+                                                                   std::optional<PrecisionReport>* precision) {
     std::optional<PartWriter> parts;
     std::vector<SampleSink*> sinks{&folder};
     if (opt.checkpoint) {  // a fresh start: an earlier run's parts are not this one's
@@ -239,7 +289,18 @@ FolderRunReport RunIntoFolder(Case c, const std::string& dir, const FolderRunOpt
       sinks.push_back(&*parts);
     }
     TeeSink tee(sinks);
-    return RunScenario(m, source, FlightOptions(opt, 0, source.size(), &tee));
+    if (m.targets.empty()) return RunScenario(m, source, FlightOptions(opt, 0, source.size(), &tee));
+    // look by look: the checkpoint's parts (and a flight's batches) never straddle a look
+    RunReport run;
+    *precision = RunToPrecision(
+        m, source, tee,
+        [&](std::size_t a, std::size_t b, SampleSink& sink, const ProgressFn& progress) {
+          RunScenarioOptions ro = FlightOptions(opt, a, b, &sink);
+          ro.progress = progress;
+          return RunScenario(m, source, ro);
+        },
+        opt.cancel, opt.progress, &run);
+    return run;
   });
   if (opt.checkpoint && !report.cancelled) {
     std::error_code ec;
@@ -252,12 +313,34 @@ FolderRunReport ResumeIntoFolder(Case c, const std::string& dir, const FolderRun
   const fs::path checkpoint = fs::path(dir) / kCheckpoint;
   const ShardManifest m = CheckedManifest(checkpoint.string(), &c);
   std::vector<std::string> warnings;
-  FolderRunReport report = WriteFolder(std::move(c), dir, opt, [&](const Case& model, const CaseSampleSource& source,
-                                                                   SampleSink& folder) {
-    DropDamagedParts(checkpoint.string(), m.digest, model.model.stations.count, &warnings);
-    RunReport run = FillParts(model, source, checkpoint.string(), 0, source.size(), m.digest, opt);
-    // what is there, in order: the whole ensemble unless the resume was cancelled too
-    FeedParts(ListParts(checkpoint.string()), m.digest, model.model.stations.count, folder, opt, source.size());
+  FolderRunReport report = WriteFolder(std::move(c), dir, opt, "resume", [&](const Case& model, const CaseSampleSource& source,
+                                                                   SampleSink& folder,
+                                                                   std::optional<PrecisionReport>* precision) {
+    const int stations = model.model.stations.count;
+    DropDamagedParts(checkpoint.string(), m.digest, stations, &warnings);
+    // the parts of [a, b), flown where missing, then read back in order
+    const auto fill_and_feed = [&](std::size_t a, std::size_t b, SampleSink& sink, const FolderRunOptions& o) {
+      RunReport run = FillParts(model, source, checkpoint.string(), a, b, m.digest, o);
+      std::vector<PartRange> parts;
+      for (PartRange& p : ListParts(checkpoint.string()))
+        if (p.begin >= a && p.end <= b) parts.push_back(std::move(p));
+      // what is there, in order: the whole range unless the resume was cancelled too
+      FeedParts(parts, m.digest, stations, sink, o, b);
+      return run;
+    };
+    if (model.targets.empty()) return fill_and_feed(0, source.size(), folder, opt);
+    // a precision-driven run goes on look by look, deciding each stop again from the samples
+    RunReport run;
+    *precision = RunToPrecision(
+        model, source, folder,
+        [&](std::size_t a, std::size_t b, SampleSink& sink, const ProgressFn& progress) {
+          FolderRunOptions o = opt;
+          o.progress = progress;
+          RunReport r = fill_and_feed(a, b, sink, o);
+          r.cancelled = r.cancelled || MissingRanges(ListParts(checkpoint.string()), a, b).size() > 0;
+          return r;
+        },
+        opt.cancel, opt.progress, &run);
     return run;
   });
   if (!report.cancelled) {
@@ -268,7 +351,22 @@ FolderRunReport ResumeIntoFolder(Case c, const std::string& dir, const FolderRun
   return report;
 }
 
+namespace {
+
+// Shards and merges need a fixed ensemble: where a precision-driven run stops
+// depends on every sample before it.
+void RequireFixedSize(const Case& c, const char* what) {
+  if (!c.targets.empty())
+    throw std::invalid_argument(std::string(what) + ": " + c.path +
+                                " is a precision-driven run ([monte_carlo] target): where it stops depends on every "
+                                "sample before, so it flies in one process (interrupted, --resume goes on); give it a "
+                                "fixed size (samples) to shard it");
+}
+
+}  // namespace
+
 ShardReport RunShard(Case c, std::size_t begin, std::size_t end, const std::string& dir, const FolderRunOptions& opt) {
+  RequireFixedSize(c, "shard");
   PrepareEnvelopes(&c);  // the stations the parts carry, as the merged run's
   const CaseSampleSource source(c);
   const std::size_t n = source.size();
@@ -304,6 +402,7 @@ ShardReport RunShard(Case c, std::size_t begin, std::size_t end, const std::stri
 FolderRunReport MergeIntoFolder(Case c, const std::vector<std::string>& shards, const std::string& out,
                                 const FolderRunOptions& opt) {
   if (shards.empty()) throw std::invalid_argument("merge: no shard folders given");
+  RequireFixedSize(c, "merge");
   std::vector<PartRange> parts;
   std::uint64_t digest = 0;
   for (const std::string& s : shards) {
@@ -326,7 +425,8 @@ FolderRunReport MergeIntoFolder(Case c, const std::vector<std::string>& shards, 
                              " samples: missing " + list + " (run those ranges, or finish their shards)");
   }
   std::sort(parts.begin(), parts.end(), [](const PartRange& a, const PartRange& b) { return a.begin < b.begin; });
-  return WriteFolder(std::move(c), out, opt, [&](const Case& model, const CaseSampleSource& source, SampleSink& folder) {
+  return WriteFolder(std::move(c), out, opt, "merge", [&](const Case& model, const CaseSampleSource& source, SampleSink& folder,
+                                                 std::optional<PrecisionReport>*) {
     RunReport run;
     run.end = source.size();
     FeedParts(parts, digest, model.model.stations.count, folder, opt, source.size());

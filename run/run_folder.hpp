@@ -17,6 +17,7 @@
 
 #include "analysis/statistics.hpp"
 #include "io/case_reader.hpp"
+#include "run/precision.hpp"
 #include "run/run_scenario.hpp"
 
 namespace dtraj {
@@ -43,14 +44,22 @@ struct FolderRunReport {
   std::size_t histories = 0;            // trajectories/<id>.csv written
   std::size_t histories_wanted = 0;     // ... of these
   std::optional<EnsembleStatistics> statistics;
+  std::optional<PrecisionReport> precision;  // a precision-driven run ([monte_carlo] target): where it stopped, and why
   std::string summary_csv, summary_h5, events_csv, events_h5;
   std::string trajectories_dir, statistics_dir, paraview_dir;
+  std::string manifest;                 // DIR/manifest.json: what the result set rests on (run/provenance.hpp)
+  std::string run_id;                   // the id the manifest and the statistics files carry
   std::vector<std::string> warnings;    // a resume's damaged parts, flown again
 };
 
 // Flies every sample of `c` into `dir` (made if missing, locked against a
 // concurrent run while it is written; every file appears whole or not at
-// all). Throws before anything is written when the case cannot be run there.
+// all); a precision-driven case ([monte_carlo] target) flies look by look
+// until its targets are met (run/precision.hpp) and its result set is that
+// of a fixed run of the samples flown. Throws before anything is written
+// when the case cannot be run there.
+// (Shards and merges need a fixed size: RunShard and MergeIntoFolder refuse
+// a precision-driven case with std::invalid_argument.)
 // With opt.checkpoint, each finished batch is also written to
 // DIR/checkpoint/ (a manifest and part files, run/shards.hpp) as it comes,
 // and the folder is removed once the result set is whole: a run that is

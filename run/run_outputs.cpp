@@ -116,6 +116,11 @@ void RunFolderWriter::Consume(const SampleBatch& batch) {
   if (c_.output.paraview) AddImpactPoints(c_, batch, &points_);
 }
 
+void RunFolderWriter::SetEnsembleSize(std::uint64_t samples) {
+  summary_->SetSamples(samples);
+  if (statistics_) statistics_->SetSamples(samples);
+}
+
 void RunFolderWriter::Finish() {
   summary_->Finish();
   if (events_) events_->Finish();

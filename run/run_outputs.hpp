@@ -44,6 +44,8 @@ class RunFolderWriter final : public SampleSink {
   RunFolderWriter(const Case& c, const CaseSampleSource& source, std::uint64_t samples, const std::string& dir);
   ~RunFolderWriter() override;
   void Consume(const SampleBatch& batch) override;
+  // a precision-driven run that stopped at a look: its ensemble is the samples flown (before Finish)
+  void SetEnsembleSize(std::uint64_t samples);
   void Finish();
 
   std::uint64_t finished() const { return finished_; }

@@ -15,6 +15,7 @@
 #include <limits>
 #include <vector>
 
+#include "analysis/sequential.hpp"
 #include "io/case_reader.hpp"
 #include "io/dispersions.hpp"
 #include "kernel/ensemble.hpp"
@@ -46,8 +47,10 @@ class SampleSink {
 
 struct RunProgress {
   std::size_t done = 0;   // samples of the range finished
-  std::size_t total = 0;  // samples in the range
+  std::size_t total = 0;  // samples in the range (a precision-driven run: to its next look)
   double elapsed_s = 0;
+  // a precision-driven run (run/precision.hpp): its targets at the last look; else null
+  const std::vector<TargetStatus>* targets = nullptr;
 };
 
 struct RunScenarioOptions {

@@ -34,6 +34,10 @@ class StatisticsCollector final : public SampleSink {
   StatisticsCollector(const Case& c, const CaseSampleSource& source, std::uint64_t samples);
   void Consume(const SampleBatch& batch) override;
   EnsembleStatistics Compute(const std::vector<std::vector<double>>& references);
+  // which events each sample seen had (analysis' SampleEvents of the records)
+  EventMatrix Events() const { return SampleEvents(in_); }
+  // a precision-driven run stopped at a look: its ensemble is the `samples` flown
+  void SetSamples(std::uint64_t samples) { in_.samples = samples; }
 
  private:
   const CaseSampleSource& source_;

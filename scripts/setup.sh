@@ -19,6 +19,7 @@ packages=(
   libhdf5-dev                         # HDF5 C library: Loci grids/solutions, the ensemble summary
   nlohmann-json3-dev                  # JSON: ParaView .p3d meta files of Plot3D time series
   libboost-dev                        # Boost.Math: exact binomial (Clopper-Pearson) intervals of precision-driven runs
+  libssl-dev                          # OpenSSL's SHA-256: the hashes of a run's inputs in its manifest
   python3-matplotlib python3-numpy    # `dtraj report` plots; the launch-pad demo's generator; the Python package's arrays
   pybind11-dev python3-pybind11       # the Python package's bindings (python/src, CMake's pybind11 config)
   python3-pandas                      # the Python package's Table.to_pandas()

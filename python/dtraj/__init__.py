@@ -218,6 +218,10 @@ class Result:
     impact_planes = property(lambda self: self._table("impact_planes"), doc="statistics/impact_planes.csv")
     zones = property(lambda self: self._table("zones"), doc="statistics/zones.csv")
     energies = property(lambda self: self._table("energies"), doc="statistics/energies.csv")
+    targets = property(lambda self: self._table("targets"),
+                       doc="statistics/targets.csv of a precision-driven run ([monte_carlo] target; else None)")
+    stopped_by = property(lambda self: self._s.stopped_by,
+                          doc='a precision-driven run: "targets", "max_samples" or "interrupted"; else None')
 
     @property
     def impacts(self):

@@ -228,12 +228,22 @@ PYBIND11_MODULE(_dtraj, m) {
       .def("impact_planes", [](const InMemoryRun& s) { return StatisticsColumns(s, ImpactPlaneTable); })
       .def("zones", [](const InMemoryRun& s) { return StatisticsColumns(s, ZoneTable); })
       .def("energies", [](const InMemoryRun& s) { return StatisticsColumns(s, EnergyTable); })
+      .def("targets",
+           [](const InMemoryRun& s) -> py::object {
+             if (!s.Precision()) return py::none();
+             return Columns(TargetTable(*s.Precision(), s.Statistics() ? s.Statistics()->run_id : std::string()));
+           })
+      .def_property_readonly("stopped_by",
+                             [](const InMemoryRun& s) -> py::object {
+                               if (!s.Precision()) return py::none();
+                               return py::str(s.Precision()->stopped_by);
+                             })
       .def("impacts",
            [](const InMemoryRun& s) -> py::object {
              if (!s.Statistics()) return py::none();
              py::list out;
              for (const ImpactDensity& d : s.Statistics()->densities) {
-               out.append(py::make_tuple(d.surface, Columns(ImpactBinTable(d))));
+               out.append(py::make_tuple(d.surface, Columns(ImpactBinTable(d, s.Statistics()->run_id))));
              }
              return out;
            })

@@ -34,12 +34,15 @@ def read_csv(path):
     return {name: [r[j] for r in body] for j, name in enumerate(header)}
 
 
-def assert_table_equals_csv(table, path):
+def assert_table_equals_csv(table, path, skip=()):
     """Same columns in the same order; numbers equal bit for bit (the CSV holds
-    the shortest text that reads back to the same double), text equal."""
+    the shortest text that reads back to the same double), text equal; the
+    columns in `skip` only present in both."""
     expected = read_csv(path)
     assert list(table) == list(expected)
     for name, text in expected.items():
+        if name in skip:
+            continue
         got = table[name]
         if got.dtype == object:
             assert list(got) == text, name

@@ -3,6 +3,7 @@ over a local Dask cluster of two worker processes and merged, the pad demo's
 ensemble gives the CLI's single-run folder byte for byte."""
 
 import filecmp
+import json
 import os
 
 import pytest
@@ -24,12 +25,21 @@ def files(folder):
     return out
 
 
+def same_file(a, b, name):
+    """Byte for byte, but for the manifest: when, where and how long differ, the run id may not."""
+    if name == "manifest.json":
+        with open(a) as fa, open(b) as fb:
+            ma, mb = json.load(fa), json.load(fb)
+        return ma["run_id"] == mb["run_id"] and ma["samples"] == mb["samples"] and ma["inputs"] == mb["inputs"]
+    return filecmp.cmp(a, b, shallow=False)
+
+
 def assert_same_folder(a, b):
     fa, fb = files(a), files(b)
     assert sorted(fa) == sorted(fb)
-    assert "summary.h5" in fa and "statistics/probabilities.csv" in fa
+    assert "summary.h5" in fa and "statistics/probabilities.csv" in fa and "manifest.json" in fa
     for name in fa:
-        assert filecmp.cmp(fa[name], fb[name], shallow=False), name
+        assert same_file(fa[name], fb[name], name), name
 
 
 def test_shards_merged_from_python_equal_the_cli_run(tmp_path):
@@ -64,4 +74,4 @@ def test_dask_recipe_equals_the_cli_run(tmp_path):
     cli = files(tmp_path / "cli")
     assert sorted(merged) == sorted(cli)
     for name in cli:
-        assert filecmp.cmp(cli[name], merged[name], shallow=False), name
+        assert same_file(cli[name], merged[name], name), name

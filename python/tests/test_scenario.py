@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import dtraj
-from conftest import ROOT, assert_table_equals_csv, run_cli
+from conftest import ROOT, assert_table_equals_csv, read_csv, run_cli
 
 
 def embed_tables():
@@ -71,7 +71,10 @@ def test_the_python_pad_example_equals_the_cli_run_of_its_written_case(tmp_path)
     assert r.finished == 300
     assert_table_equals_csv(r.summary, tmp_path / "out/summary.csv")
     assert_table_equals_csv(r.events, tmp_path / "out/events.csv")
-    assert_table_equals_csv(r.probabilities, tmp_path / "out/statistics/probabilities.csv")
+    # the same numbers; not the same run id: the in-memory case has no files, its written twin has six
+    assert_table_equals_csv(r.probabilities, tmp_path / "out/statistics/probabilities.csv", skip=("run_id",))
+    assert len(set(r.probabilities["run_id"])) == 1
+    assert r.probabilities["run_id"][0] != read_csv(tmp_path / "out/statistics/probabilities.csv")["run_id"][0]
     hits = {n for n, e in zip(r.probabilities["name"], r.probabilities["event"]) if e == "hit"}
     assert {"deck", "tower", "vehicle", "ground"} <= hits
 

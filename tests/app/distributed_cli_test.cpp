@@ -52,6 +52,11 @@ void CheckSameFolder(const fs::path& a, const fs::path& b) {
   CHECK(fa.count("trajectories/sample_29.csv") == 1);
   for (const auto& [name, bytes] : fa) {
     CAPTURE(name);
+    if (name == "manifest.json") {  // when, where and how long differ; the flights' id may not
+      CHECK(ManifestRunId(bytes).size() == 16);
+      CHECK(ManifestRunId(bytes) == ManifestRunId(fb.at(name)));
+      continue;
+    }
     CHECK(bytes == fb.at(name));  // HDF5 files too: no time stamps, rows written a chunk at a time
   }
 }

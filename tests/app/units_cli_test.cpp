@@ -177,7 +177,7 @@ TEST_CASE("app units: a US Monte Carlo case with dispersions, surfaces and stati
   CHECK(events == ReadText(si + "/events.csv"));
   for (const char* f : {"probabilities.csv", "envelope.csv", "zones.csv", "impact_planes.csv"}) {
     CAPTURE(f);
-    CHECK(ReadText(us + "/statistics/" + f) == ReadText(si + "/statistics/" + f));
+    CHECK(WithoutRunId(ReadText(us + "/statistics/" + f)) == WithoutRunId(ReadText(si + "/statistics/" + f)));
   }
   CHECK(ReadText(us + "/statistics/probabilities.csv").find("zone,centre") != std::string::npos);
   // the histories are in the case's units, as before

@@ -286,7 +286,7 @@ TEST_CASE("io dispersions: validation errors name the file, the line and the key
     CheckError(f, kBase + "[monte_carlo]\nsamples = 10\nseed = 1\ndownrange = [1, 0]\n", "downrange",
                {"monte_carlo.downrange: expected an array of 3 numbers"});
     CheckError(f, kBase + "[monte_carlo]\nsamples = 10\nseed = 1\nsample = 3\n", "sample = 3",
-               {"unknown key \"sample\" in [monte_carlo]; expected one of: samples, seed, downrange"});
+               {"unknown key \"sample\" in [monte_carlo]; expected one of: samples, max_samples, seed, downrange, target"});
   }
   SUBCASE("[dispersions] needs [monte_carlo]; unknown keys") {
     CheckError(f, kBase + "[dispersions]\nattitude = \"uniform\"\n", "[dispersions]",

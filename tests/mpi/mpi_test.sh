@@ -12,7 +12,13 @@ export OMPI_MCA_rmaps_base_oversubscribe=1                           # more rank
 case="$src/examples/pad/case.toml"
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "mpi_test: $*" >&2; exit 1; }
-same() { diff -r --exclude=.dtraj.lock "$1" "$2" >/dev/null || { diff -rq --exclude=.dtraj.lock "$1" "$2" >&2; fail "$2 differs from $1"; }; }
+# byte for byte, but for the manifest: when, where and how long differ, the run's id may not
+run_id() { grep -o '"run_id": "[0-9a-f]*"' "$1/manifest.json"; }
+same() {
+  diff -r --exclude=.dtraj.lock --exclude=manifest.json "$1" "$2" >/dev/null ||
+    { diff -rq --exclude=.dtraj.lock --exclude=manifest.json "$1" "$2" >&2; fail "$2 differs from $1"; }
+  [ -n "$(run_id "$1")" ] && [ "$(run_id "$1")" = "$(run_id "$2")" ] || fail "$2's run id differs from $1's"
+}
 
 "$dtraj" run "$case" --samples 1200 --threads 2 --out "$work/single" >/dev/null
 for n in 2 3; do

@@ -80,4 +80,22 @@ inline std::string Join(const std::vector<std::string>& cols) {
   return s;
 }
 
+// A statistics CSV without its last column when that is run_id (the run's
+// id, which differs between cases that fly the same samples from other files).
+inline std::string WithoutRunId(const std::string& csv) {
+  const std::vector<std::string> lines = Lines(csv);
+  if (lines.empty() || lines[0].size() < 7 || lines[0].compare(lines[0].size() - 7, 7, ",run_id") != 0) return csv;
+  std::string out;
+  for (const std::string& line : lines) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+// The "run_id" of a result folder's manifest.json text ("" if none).
+inline std::string ManifestRunId(const std::string& json) {
+  const std::string key = "\"run_id\": \"";
+  const std::size_t at = json.find(key);
+  if (at == std::string::npos) return "";
+  return json.substr(at + key.size(), json.find('"', at + key.size()) - at - key.size());
+}
+
 }  // namespace dtraj::test
