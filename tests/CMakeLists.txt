@@ -89,6 +89,8 @@ set(DTRAJ_TESTS_ORACLE
 set(DTRAJ_TESTS_RUN
   run/in_memory_run_test.cpp
   run/run_folder_test.cpp
+  run/precision_test.cpp
+  run/provenance_test.cpp
   run/run_scenario_test.cpp
   run/shards_test.cpp
 )
@@ -117,9 +119,9 @@ endforeach()
 if(TARGET app_tests AND TARGET dtraj_cli)
   add_dependencies(app_tests dtraj_cli)
 endif()
-# io and app tests read HDF5 back and write Loci fixtures through the C API
+# io, app and run tests read HDF5 back (and write Loci fixtures) through the C API
 find_package(HDF5 REQUIRED COMPONENTS C)
-foreach(suite io_tests app_tests)
+foreach(suite io_tests app_tests run_tests)
   if(TARGET ${suite})
     target_link_libraries(${suite} PRIVATE HDF5::HDF5)
   endif()

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import dtraj
-from conftest import ROOT
+from conftest import ROOT, assert_table_equals_csv, run_cli
 
 
 def _assert_runs_identical(one, two, tables):
@@ -144,3 +144,49 @@ def test_bad_arguments_are_refused(mc_case):
     r = dtraj.run(mc_case, end=3)
     with pytest.raises(IndexError):
         r.replay(mc_case.size)
+
+
+def test_a_precision_driven_run_stops_where_the_cli_does(tmp_path):
+    """[monte_carlo] target: the run stops at the same look in Python and in
+    `dtraj run`, with the same targets table; a fixed case has none."""
+    sphere = ROOT / "examples/default/sphere.aero"
+    (tmp_path / "case.toml").write_text(f"""name = "drop"
+[debris]
+aero = "{sphere}"
+mass = 0.5
+inertia = [5e-4, 5e-4, 5e-4]
+[integrator]
+method = "rk4"
+dt = 0.02
+[end]
+t_max = 10.0
+[initial]
+position = [0.0, 0.0, 5.0]
+[monte_carlo]
+seed = 11
+max_samples = 100000
+target = {{ event = "east", rel_half_width = 0.15 }}
+[dispersions]
+position = {{ x = {{ dist = "uniform", min = -1.0, max = 1.0 }} }}
+[statistics]
+envelope = false
+[[statistics.zones]]
+name = "east"
+surface = "ground"
+min = [0.5, -1, -1]
+max = [2, 1, 1]
+[output]
+history = false
+paraview = false
+""")
+    r = dtraj.run(dtraj.load_case(tmp_path / "case.toml"), threads=2)
+    assert r.stopped_by == "targets"
+    assert r.samples == r.finished == len(r.summary["sample"])
+    t = r.targets
+    assert list(t["name"]) == ["east"] and t["met"][0] == 1
+    assert t["lo"][0] <= 0.25 <= t["hi"][0]  # the known probability
+    run_cli("run", tmp_path / "case.toml", "--out", tmp_path / "out")
+    assert_table_equals_csv(t, tmp_path / "out/statistics/targets.csv")
+    assert_table_equals_csv(r.probabilities, tmp_path / "out/statistics/probabilities.csv")
+    fixed = dtraj.run(dtraj.load_case(ROOT / "examples/pad/case.toml"), end=20)
+    assert fixed.targets is None and fixed.stopped_by is None
