@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/paired.hpp"
 #include "kernel/lane_status.hpp"
 #include "kernel/surface_scene.hpp"
 
@@ -158,6 +159,7 @@ struct EnsembleStatistics {
   std::vector<EnvelopeRow> envelopes;
   double energy_threshold_J = 0.0;    // as given (0: none)
   std::vector<EnergyRow> energies;    // per facility surface with contacts: every class, then each class
+  ShadowComparison shadow;            // [statistics] shadow_3dof: each event in 6-DOF and 3-DOF (analysis/paired.hpp)
 };
 
 // Which events each finished sample had: one column per event a group's
@@ -176,6 +178,13 @@ struct EventMatrix {
 };
 // Throws std::invalid_argument as ComputeStatistics does.
 EventMatrix SampleEvents(const StatisticsInput& in);
+
+// The paired comparison of two modes' events of the same records (six: the
+// 6-DOF flights, three: their 3-DOF shadows, row r the same sample in both;
+// sample[r] its number, paired[r] whether both modes finished it). Throws
+// std::invalid_argument when the matrices differ in columns or rows.
+ShadowComparison CompareShadow(const EventMatrix& six, const EventMatrix& three, const std::vector<std::int64_t>& sample,
+                               const std::vector<char>& paired);
 
 // Computes every statistic. Throws std::invalid_argument for records that
 // name releases, debris classes or surfaces out of range.

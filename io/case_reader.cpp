@@ -135,7 +135,7 @@ void CaseParser::ReadStatistics(const Section& top) {
   if (!t) return;
   const Section s(src_, *t, "statistics",
                   {"enabled", "bin", "envelope", "envelope_step", "envelope_stations", "zones", "release_time_bin",
-                   "energy_threshold"});
+                   "energy_threshold", "shadow_3dof"});
   StatisticsSpec& st = sc_.statistics;
   st.enabled = s.Bool("enabled", true);
   st.bin_m = s.Has("bin") ? u_.length * s.Positive("bin", 1.0) : 0.0;
@@ -147,6 +147,9 @@ void CaseParser::ReadStatistics(const Section& top) {
     if (*n < 1 || *n > 100000) s.Fail("envelope_stations", "expected an integer from 1 to 100000, got " + std::to_string(*n));
     st.envelope_stations = static_cast<int>(*n);
   }
+  st.shadow_3dof = s.Bool("shadow_3dof", false);
+  if (st.shadow_3dof && !sc_.monte_carlo.enabled)
+    s.Fail("shadow_3dof", "expected a [monte_carlo] section: the paired 3-DOF shadow run compares the samples of an ensemble");
   const toml::node* z = t->get("zones");
   if (!z) return;
   const toml::array* a = z->as_array();

@@ -72,6 +72,16 @@ std::vector<Column> MakeColumns(const EnsembleSummary& s) {
   for (std::size_t j = 0; j < s.parameter_names.size(); ++j) {
     number(s.parameter_names[j], [j](const EnsembleRow& r) { return r.params[j]; });
   }
+  if (s.shadow) {  // the 3-DOF shadow's end (appended: the columns before keep their places)
+    text("shadow_end_reason", [](const EnsembleRow& r) { return std::string(LaneStatusName(r.shadow.status)); });
+    auto finished = [](const EnsembleRow& r) { return r.shadow.status != LaneStatus::kRunning; };
+    number("shadow_t_end_s", [finished](const EnsembleRow& r) { return finished(r) ? r.shadow.t_s : std::nan(""); });
+    const char* xyz[3] = {"shadow_x_", "shadow_y_", "shadow_z_"};
+    for (int i = 0; i < 3; ++i)
+      number(xyz[i] + L, [i, unit, finished](const EnsembleRow& r) {
+        return finished(r) ? r.shadow.x.s[i] / unit : std::nan("");
+      });
+  }
   return cols;
 }
 
@@ -95,7 +105,8 @@ ColumnTable ToColumns(const EnsembleSummary& s) {
 
 }  // namespace
 
-EnsembleRow MakeEnsembleRow(const Case& c, const CaseSampleSource& source, std::size_t k, const SampleOutcome& o) {
+EnsembleRow MakeEnsembleRow(const Case& c, const CaseSampleSource& source, std::size_t k, const SampleOutcome& o,
+                            const SampleOutcome* shadow) {
   EnsembleRow row;
   BodyInit init;
   int release = 0, debris = 0;
@@ -105,11 +116,12 @@ EnsembleRow MakeEnsembleRow(const Case& c, const CaseSampleSource& source, std::
   row.release = c.releases[static_cast<std::size_t>(release)].id;
   row.debris = c.debris[static_cast<std::size_t>(debris)].name;
   row.outcome = o;
+  if (shadow) row.shadow = *shadow;
   return row;
 }
 
 EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,
-                                    std::size_t begin) {
+                                    std::size_t begin, const EnsembleResult* shadow) {
   EnsembleSummary s;
   s.case_name = c.name;
   s.monte_carlo = c.monte_carlo.enabled;
@@ -119,17 +131,20 @@ EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& sourc
   s.earth = c.model.env.earth;
   s.units = c.units;
   s.parameter_names = source.ParameterNames();
+  s.shadow = c.statistics.shadow_3dof;
+  if (shadow && shadow->outcomes.size() != r.outcomes.size()) shadow = nullptr;
   s.rows.reserve(r.finished);
   for (std::size_t i = 0; i < r.outcomes.size(); ++i) {
     if (r.outcomes[i].status == LaneStatus::kRunning) continue;  // not flown
-    s.rows.push_back(MakeEnsembleRow(c, source, begin + i, r.outcomes[i]));
+    s.rows.push_back(MakeEnsembleRow(c, source, begin + i, r.outcomes[i], shadow ? &shadow->outcomes[i] : nullptr));
   }
   return s;
 }
 
-std::vector<std::string> EnsembleSummaryColumns(const std::vector<std::string>& parameter_names) {
+std::vector<std::string> EnsembleSummaryColumns(const std::vector<std::string>& parameter_names, bool shadow) {
   EnsembleSummary s;
   s.parameter_names = parameter_names;
+  s.shadow = shadow;
   std::vector<std::string> names;
   for (const Column& c : MakeColumns(s)) names.push_back(c.name);
   return names;

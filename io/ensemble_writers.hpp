@@ -29,6 +29,7 @@ struct EnsembleRow {
   std::string debris;          // debris class name
   std::vector<double> params;  // values of EnsembleSummary::parameter_names
   SampleOutcome outcome;       // status != kRunning
+  SampleOutcome shadow;        // with EnsembleSummary::shadow: its 3-DOF shadow's (kRunning: not finished)
 };
 
 struct EnsembleSummary {
@@ -40,19 +41,22 @@ struct EnsembleSummary {
   EarthModel earth;                // with the Earth model on, L is local NED at the end point instead
   UnitSystem units = UnitSystem::kSI;  // of the position, velocity and cross-range columns
   std::vector<std::string> parameter_names;
+  bool shadow = false;            // [statistics] shadow_3dof: the shadow_* columns
   std::vector<EnsembleRow> rows;  // the finished samples, in sample order
 
   bool interrupted() const { return rows.size() < samples; }
 };
 
-// Row of sample k with the outcome the engine gave it.
-EnsembleRow MakeEnsembleRow(const Case& c, const CaseSampleSource& source, std::size_t k, const SampleOutcome& o);
+// Row of sample k with the outcome the engine gave it (and its shadow's, if any).
+EnsembleRow MakeEnsembleRow(const Case& c, const CaseSampleSource& source, std::size_t k, const SampleOutcome& o,
+                            const SampleOutcome* shadow = nullptr);
 
 // Summary of an ensemble run: a row per finished sample (samples still
 // kRunning, left unflown by a cancel, are omitted).
-// `r` holds samples begin, begin + 1, ... (r.outcomes[k - begin]).
+// `r` holds samples begin, begin + 1, ... (r.outcomes[k - begin]);
+// `shadow`, with [statistics] shadow_3dof, the 3-DOF shadow's of the same samples.
 EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,
-                                    std::size_t begin = 0);
+                                    std::size_t begin = 0, const EnsembleResult* shadow = nullptr);
 
 // Summary columns, in order: id, debris, end_reason (LaneStatusName), t_end_s
 // (the end time = the time of flight, releases start at t = 0), end position
@@ -60,9 +64,11 @@ EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& sourc
 // out_of_table_steps, rate_clamp_steps, atmosphere_clamp_steps,
 // min_step_steps, sample, release, end attitude psi_deg theta_deg phi_deg
 // (3-2-1, B relative to L), end body rates p_degps q_degps r_degps,
-// max_cross_range_m, then the drawn parameters (CaseSampleSource::ParameterNames).
-// id, debris, end_reason and release are text, the others numbers.
-std::vector<std::string> EnsembleSummaryColumns(const std::vector<std::string>& parameter_names);
+// max_cross_range_m, then the drawn parameters (CaseSampleSource::ParameterNames),
+// then with the shadow shadow_end_reason, shadow_t_end_s, shadow_x_m
+// shadow_y_m shadow_z_m (the 3-DOF shadow's end; NaN where it did not finish).
+// id, debris, end_reason, release and shadow_end_reason are text, the others numbers.
+std::vector<std::string> EnsembleSummaryColumns(const std::vector<std::string>& parameter_names, bool shadow = false);
 
 // The summary as the table both writers write (those columns, a row per
 // finished sample): what an embedding reads without files.

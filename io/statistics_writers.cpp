@@ -137,8 +137,47 @@ ColumnTable Bins(const ImpactDensity& d) {
   return t;
 }
 
+// shadow.csv: each event of the "all" group in 6-DOF and in the 3-DOF shadow
+ColumnTable Shadow(const EnsembleStatistics& s) {
+  ColumnTable t;
+  std::vector<std::string> event, name;
+  std::vector<double> v[11];
+  for (const ShadowRow& r : s.shadow.rows) {
+    event.push_back(r.event), name.push_back(r.name);
+    const PairedProportions& x = r.test;
+    const double row[11] = {static_cast<double>(x.n), static_cast<double>(x.k_a), x.p_a, static_cast<double>(x.k_b),
+                            x.p_b, static_cast<double>(x.only_a), static_cast<double>(x.only_b), x.difference, x.lo,
+                            x.hi, x.p_value};
+    for (int i = 0; i < 11; ++i) v[i].push_back(row[i]);
+  }
+  static const char* kNames[11] = {"samples", "k_6dof", "p_6dof", "k_3dof", "p_3dof", "only_6dof", "only_3dof",
+                                   "difference", "lo95", "hi95", "mcnemar_p"};
+  t.AddText("event", event);
+  t.AddText("name", name);
+  for (int i = 0; i < 11; ++i) t.AddNumbers(kNames[i], v[i]);
+  return t;
+}
+
+// shadow_samples.csv: every sample whose outcome of an event differs
+ColumnTable ShadowSamples(const EnsembleStatistics& s) {
+  ColumnTable t;
+  std::vector<double> sample;
+  std::vector<std::string> event, name, mode;
+  for (const ShadowSample& x : s.shadow.samples) {
+    sample.push_back(static_cast<double>(x.sample));
+    event.push_back(x.event), name.push_back(x.name), mode.push_back(x.in_6dof ? "6dof" : "3dof");
+  }
+  t.AddNumbers("sample", sample);
+  t.AddText("event", event);
+  t.AddText("name", name);
+  t.AddText("only_in", mode);
+  return t;
+}
+
 }  // namespace
 
+ColumnTable ShadowTable(const EnsembleStatistics& s) { return Shadow(s); }
+ColumnTable ShadowSampleTable(const EnsembleStatistics& s) { return ShadowSamples(s); }
 ColumnTable ProbabilityTable(const EnsembleStatistics& s) { return Probabilities(s); }
 ColumnTable EnvelopeTable(const EnsembleStatistics& s) { return Envelope(s); }
 ColumnTable ImpactPlaneTable(const EnsembleStatistics& s) { return Planes(s); }
@@ -169,6 +208,10 @@ std::vector<std::string> WriteStatistics(const std::string& dir, const std::stri
   csv("zones.csv", Zones(s));
   csv("energies.csv", Energies(s));
   for (const ImpactDensity& d : s.densities) csv(ImpactTableName(d.surface), Bins(d));
+  if (s.shadow.enabled) {
+    csv("shadow.csv", Shadow(s));
+    csv("shadow_samples.csv", ShadowSamples(s));
+  }
 
   const std::string h5_path = (fs::path(dir) / "statistics.h5").string();
   try {
@@ -181,6 +224,12 @@ std::vector<std::string> WriteStatistics(const std::string& dir, const std::stri
     h5.AddTable("/envelope", Envelope(s));
     h5.AddTable("/zones", Zones(s));
     h5.AddTable("/energies", Energies(s));
+    if (s.shadow.enabled) {
+      h5.AddGroup("/shadow");
+      h5.SetCount("/shadow", "pairs", s.shadow.pairs);
+      h5.AddTable("/shadow/events", Shadow(s));
+      h5.AddTable("/shadow/samples", ShadowSamples(s));
+    }
     h5.AddGroup("/impacts");
     for (const ImpactDensity& d : s.densities) {
       const std::string g = "/impacts/" + SafeName(d.surface);

@@ -9,7 +9,11 @@
 //   zones.csv           name, surface, min_x_m min_y_m min_z_m max_x_m max_y_m max_z_m (as [statistics] gives them)
 //   energies.csv        surface, debris ("all" or a class), impacts, threshold_J, above, q5_J q25_J q50_J
 //                       q75_J q95_J max_J: the contacts' kinetic energies per facility surface
-//   statistics.h5       the same tables: /probabilities, /envelope, /zones, /energies, /impacts/<surface> (the bins,
+//   shadow.csv          with [statistics] shadow_3dof: event, name, samples, k_6dof, p_6dof, k_3dof, p_3dof,
+//                       only_6dof, only_3dof, difference (p_6dof - p_3dof), lo95, hi95 (Newcombe),
+//                       mcnemar_p (exact): each event of the "all" group in 6-DOF and its 3-DOF shadow
+//   shadow_samples.csv  sample, event, name, only_in (6dof or 3dof): every sample whose outcome differs
+//   statistics.h5       the same tables (/shadow/events, /shadow/samples with the shadow): /probabilities, /envelope, /zones, /energies, /impacts/<surface> (the bins,
 //                       with the plane as attributes), and the case name and sample counts on the root
 // Columns and meanings are documented in docs/case_format.md, "Statistics".
 #pragma once
@@ -36,6 +40,8 @@ ColumnTable ImpactPlaneTable(const EnsembleStatistics& s);
 ColumnTable ZoneTable(const EnsembleStatistics& s);
 ColumnTable EnergyTable(const EnsembleStatistics& s);  // energies.csv
 ColumnTable ImpactBinTable(const ImpactDensity& d);  // impacts_<surface>.csv
+ColumnTable ShadowTable(const EnsembleStatistics& s);        // shadow.csv (no rows without the shadow)
+ColumnTable ShadowSampleTable(const EnsembleStatistics& s);  // shadow_samples.csv
 
 // Writes every table into `dir` (which must exist); returns the paths written.
 // Throws std::runtime_error naming the file on failure.

@@ -83,6 +83,9 @@ struct StatisticsSpec {
   double release_time_bin_s = 0.0;  // release-time bins of the probabilities [s]; 0: about 10 of a 1-2-5 width
   double energy_threshold_J = 0.0;  // > 0: a damage criterion, P(a contact above it) per surface [J]
   std::vector<ZoneSpec> zones;
+  // each sample also flown as a 3-DOF point mass from the same release (a
+  // paired shadow run): statistics/shadow.csv compares the events (only with [monte_carlo])
+  bool shadow_3dof = false;
 };
 
 // (named Case as it always was: app/ and the tests forward-declare it)

@@ -19,12 +19,13 @@ InMemoryRun::InMemoryRun(Case c, RunScenarioOptions opt) : case_(std::make_uniqu
   opt.sink = &collected_;
   report_ = RunScenario(*case_, *source_, opt);
   if (case_->statistics.enabled) {
-    statistics_ = RunStatistics(*case_, *source_, collected_.result(), references, report_.begin);
+    statistics_ = RunStatistics(*case_, *source_, collected_.result(), references, report_.begin,
+                                case_->statistics.shadow_3dof ? &collected_.shadow() : nullptr);
   }
 }
 
 ColumnTable InMemoryRun::Summary() const {
-  return EnsembleSummaryTable(MakeEnsembleSummary(*case_, *source_, collected_.result(), report_.begin));
+  return EnsembleSummaryTable(MakeEnsembleSummary(*case_, *source_, collected_.result(), report_.begin, &collected_.shadow()));
 }
 
 ColumnTable InMemoryRun::Events() const {

@@ -364,7 +364,9 @@ SampleRunReport RunSampleIntoFolder(const Case& c, std::size_t k, const std::str
   s.earth = c.model.env.earth;
   s.units = c.units;
   s.parameter_names = source.ParameterNames();
-  s.rows.push_back(MakeEnsembleRow(c, source, k, r.outcomes[0]));
+  s.shadow = c.statistics.shadow_3dof;
+  s.rows.push_back(MakeEnsembleRow(c, source, k, r.outcomes[0],
+                                   collected.shadow().outcomes.empty() ? nullptr : &collected.shadow().outcomes[0]));
 
   SampleRunReport report;
   report.sample = k;

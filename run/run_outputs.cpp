@@ -79,6 +79,7 @@ RunFolderWriter::RunFolderWriter(const Case& c, const CaseSampleSource& source, 
   header.earth = c.model.env.earth;
   header.units = c.units;
   header.parameter_names = source.ParameterNames();
+  header.shadow = c.statistics.shadow_3dof;
   summary_ = std::make_unique<EnsembleSummaryStream>(summary_csv, summary_h5, header);
   if (c.facility) {
     events_csv = (d / "events.csv").string();
@@ -97,7 +98,7 @@ void RunFolderWriter::Consume(const SampleBatch& batch) {
   for (std::size_t k = batch.begin; k < batch.end; ++k) {
     const SampleOutcome& o = batch.outcome(k);
     if (o.status == LaneStatus::kRunning) continue;  // not flown
-    rows.push_back(MakeEnsembleRow(c_, source_, k, o));
+    rows.push_back(MakeEnsembleRow(c_, source_, k, o, batch.shadow_outcome(k)));
     if (k < list_below_) finished_below_.push_back(k);
     ++by_status_[static_cast<std::size_t>(o.status)];
     out_of_table_ += o.out_of_table_steps > 0;

@@ -27,6 +27,13 @@ double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 }  // namespace
 
+SimulationModel ShadowModel(const SimulationModel& model) {
+  SimulationModel m3 = model;
+  m3.dynamics.dof = Dof::k3;
+  m3.stations = {};
+  return m3;
+}
+
 RunReport RunScenario(const Case& c, const CaseSampleSource& source, const RunScenarioOptions& opt) {
   if (opt.batch_samples == 0) throw std::invalid_argument("RunScenario: batch_samples must be >= 1");
   const std::size_t n = source.size();
@@ -40,6 +47,8 @@ RunReport RunScenario(const Case& c, const CaseSampleSource& source, const RunSc
   const std::size_t total = report.end - report.begin;
   const Clock::time_point t0 = Clock::now();
 
+  const bool shadow = c.statistics.shadow_3dof;
+  const SimulationModel m3 = shadow ? ShadowModel(c.model) : SimulationModel{};
   const std::thread::id caller = std::this_thread::get_id();
   Clock::time_point last_report = t0;
   auto progress = [&](std::size_t done) {
@@ -76,6 +85,17 @@ RunReport RunScenario(const Case& c, const CaseSampleSource& source, const RunSc
     for (SampleContact& x : batch.contacts) x.sample += static_cast<std::int64_t>(b);
     batch.station_count = r.station_count;
     batch.stations = std::move(r.stations);
+    if (shadow) {  // the same samples as point masses (no progress of its own: it follows the batch's)
+      EnsembleOptions so;
+      so.threads = opt.threads;
+      so.cancel = opt.cancel;
+      EnsembleResult s3 = RunEnsemble(m3, range, so);
+      batch.shadow = true;
+      batch.shadow_outcomes = std::move(s3.outcomes);
+      batch.shadow_contacts = std::move(s3.contacts);
+      for (SampleContact& x : batch.shadow_contacts) x.sample += static_cast<std::int64_t>(b);
+      r.cancelled = r.cancelled || s3.cancelled;
+    }
     if (opt.sink) opt.sink->Consume(batch);
     // between batches too (a run of short batches reports, and can be cancelled, as it goes)
     if (opt.progress && Since(last_report) >= opt.progress_interval_s) {
@@ -104,6 +124,12 @@ void ResultCollector::Consume(const SampleBatch& batch) {
   result_.outcomes.insert(result_.outcomes.end(), batch.outcomes.begin(), batch.outcomes.end());
   result_.stations.insert(result_.stations.end(), batch.stations.begin(), batch.stations.end());
   result_.contacts.insert(result_.contacts.end(), batch.contacts.begin(), batch.contacts.end());
+  if (batch.shadow) {
+    shadow_.outcomes.insert(shadow_.outcomes.end(), batch.shadow_outcomes.begin(), batch.shadow_outcomes.end());
+    shadow_.contacts.insert(shadow_.contacts.end(), batch.shadow_contacts.begin(), batch.shadow_contacts.end());
+    for (const SampleOutcome& o : batch.shadow_outcomes) shadow_.finished += o.status != LaneStatus::kRunning;
+    shadow_.cancelled = shadow_.finished < shadow_.outcomes.size();
+  }
   for (const SampleOutcome& o : batch.outcomes) result_.finished += o.status != LaneStatus::kRunning;
   result_.cancelled = result_.finished < result_.outcomes.size();
 }

@@ -29,9 +29,15 @@ struct SampleBatch {
   std::vector<SampleContact> contacts;  // global sample ids; by sample, then time
   int station_count = 0;                // envelope stations per sample (SimulationModel::stations)
   std::vector<float> stations;          // stations[(k - begin) * station_count + j] [m]; NaN where not reached
+  // [statistics] shadow_3dof: each sample flown again as a 3-DOF point mass
+  // from the same release (ShadowModel); empty otherwise
+  bool shadow = false;
+  std::vector<SampleOutcome> shadow_outcomes;  // shadow_outcomes[k - begin]
+  std::vector<SampleContact> shadow_contacts;  // global sample ids; by sample, then time
 
   std::size_t size() const { return end - begin; }
   const SampleOutcome& outcome(std::size_t k) const { return outcomes[k - begin]; }
+  const SampleOutcome* shadow_outcome(std::size_t k) const { return shadow ? &shadow_outcomes[k - begin] : nullptr; }
   const float* StationsOf(std::size_t k) const {
     return stations.data() + (k - begin) * static_cast<std::size_t>(station_count);
   }
@@ -76,7 +82,16 @@ struct RunReport {
 // Outcomes are those of the full ensemble run, bit for bit, whatever the
 // range, batch size or thread count. Throws std::invalid_argument for an
 // empty batch size or a begin past the ensemble.
+// With [statistics] shadow_3dof, every batch also carries the samples'
+// shadow: each flown again from the same BodyInit with the model at
+// Dof::k3 (ShadowModel), so a point mass with the translational state,
+// mass and 3-DOF drag of the 6-DOF sample (attitude and rates are frozen
+// there and do not act).
 RunReport RunScenario(const Case& c, const CaseSampleSource& source, const RunScenarioOptions& opt);
+
+// The model a sample's shadow is flown with: the case's at Dof::k3, no
+// envelope stations.
+SimulationModel ShadowModel(const SimulationModel& model);
 
 // A sink that keeps every batch as one EnsembleResult over the run's range
 // (outcomes index k - begin): what the CLI's writers and the statistics read.
@@ -84,10 +99,12 @@ class ResultCollector final : public SampleSink {
  public:
   void Consume(const SampleBatch& batch) override;
   const EnsembleResult& result() const { return result_; }
+  // the shadow run's outcomes and contacts (none without the shadow)
+  const EnsembleResult& shadow() const { return shadow_; }
   std::size_t begin() const { return begin_; }
 
  private:
-  EnsembleResult result_;
+  EnsembleResult result_, shadow_;
   std::size_t begin_ = 0;
   bool started_ = false;
 };

@@ -22,7 +22,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kPartMagic[8] = {'d', 't', 'r', 'j', 'p', 'a', 'r', 't'};
-constexpr std::uint32_t kPartVersion = 2;  // 2: contacts carry the surface frame's point and tangential speed
+// 2: contacts carry the surface frame's point and tangential speed; 3: the
+// shadow flag, and the shadow run's outcomes and contacts after the stations
+constexpr std::uint32_t kPartVersion = 3;
 constexpr std::uint64_t kFnvOffset = 14695981039346656037ull, kFnvPrime = 1099511628211ull;
 
 struct Fnv {
@@ -143,6 +145,79 @@ std::string DigestHex(std::uint64_t digest) {
   return buf;
 }
 
+namespace {
+
+void PutOutcomes(const std::vector<SampleOutcome>& outcomes, Writer* w) {
+  for (const SampleOutcome& o : outcomes) {
+    if (o.status == LaneStatus::kRunning) throw std::invalid_argument("WritePartFile: a sample of the batch did not finish");
+    w->Put(static_cast<std::int32_t>(o.status));
+    w->Put(o.t_s);
+    for (double s : o.x.s) w->Put(s);
+    for (double v : {o.steps, o.rejected, o.evals, o.out_of_table_steps, o.rate_clamp_steps, o.atmosphere_clamp_steps,
+                     o.min_step_steps, o.max_cross_range_m})
+      w->Put(v);
+  }
+}
+
+void PutContacts(const std::vector<SampleContact>& contacts, Writer* w) {
+  for (const SampleContact& sc : contacts) {
+    const ContactEvent& e = sc.event;
+    w->Put(sc.sample);
+    w->Put(e.surface);
+    w->Put(static_cast<std::int32_t>(e.kind));
+    w->Put(e.t_s);
+    w->PutVec(e.p_W);
+    w->PutVec(e.n_W);
+    w->PutVec(e.v_in_W);
+    w->PutVec(e.v_out_W);
+    w->Put(e.normal_speed_mps);
+    w->Put(e.incidence_deg);
+    w->Put(e.kinetic_energy_J);
+    w->Put(e.tangential_speed_mps);
+    w->PutVec(e.p_S);
+  }
+}
+
+void GetOutcomes(Reader* r, std::vector<SampleOutcome>* outcomes) {
+  for (SampleOutcome& o : *outcomes) {
+    const auto status = r->Get<std::int32_t>("an outcome");
+    if (status <= static_cast<std::int32_t>(LaneStatus::kRunning) || status >= kNumLaneStatus)
+      r->Fail("end status " + std::to_string(status) + " of a sample");
+    o.status = static_cast<LaneStatus>(status);
+    o.t_s = r->Get<double>("an outcome");
+    for (double& s : o.x.s) s = r->Get<double>("an outcome");
+    for (double* v : {&o.steps, &o.rejected, &o.evals, &o.out_of_table_steps, &o.rate_clamp_steps,
+                      &o.atmosphere_clamp_steps, &o.min_step_steps, &o.max_cross_range_m})
+      *v = r->Get<double>("an outcome");
+  }
+}
+
+void GetContacts(Reader* r, std::uint64_t begin, std::uint64_t end, std::vector<SampleContact>* contacts) {
+  std::int64_t last = static_cast<std::int64_t>(begin);
+  for (SampleContact& sc : *contacts) {
+    ContactEvent& e = sc.event;
+    sc.sample = r->Get<std::int64_t>("a contact");
+    if (sc.sample < last || sc.sample >= static_cast<std::int64_t>(end)) r->Fail("a contact of sample " + std::to_string(sc.sample));
+    last = sc.sample;
+    e.surface = r->Get<std::int32_t>("a contact");
+    const auto kind = r->Get<std::int32_t>("a contact");
+    if (kind < 0 || kind > static_cast<std::int32_t>(ContactKind::kAtRest)) r->Fail("contact kind " + std::to_string(kind));
+    e.kind = static_cast<ContactKind>(kind);
+    e.t_s = r->Get<double>("a contact");
+    e.p_W = r->GetVec("a contact");
+    e.n_W = r->GetVec("a contact");
+    e.v_in_W = r->GetVec("a contact");
+    e.v_out_W = r->GetVec("a contact");
+    e.normal_speed_mps = r->Get<double>("a contact");
+    e.incidence_deg = r->Get<double>("a contact");
+    e.kinetic_energy_J = r->Get<double>("a contact");
+    e.tangential_speed_mps = r->Get<double>("a contact");
+    e.p_S = r->GetVec("a contact");
+  }
+}
+
+}  // namespace
+
 std::string EncodePart(const SampleBatch& b, std::uint64_t case_digest) {
   Writer w;
   w.bytes().append(kPartMagic, sizeof kPartMagic);
@@ -152,32 +227,15 @@ std::string EncodePart(const SampleBatch& b, std::uint64_t case_digest) {
   w.Put(static_cast<std::uint64_t>(b.end));
   w.Put(static_cast<std::int32_t>(b.station_count));
   w.Put(static_cast<std::uint64_t>(b.contacts.size()));
-  for (const SampleOutcome& o : b.outcomes) {
-    if (o.status == LaneStatus::kRunning) throw std::invalid_argument("WritePartFile: a sample of the batch did not finish");
-    w.Put(static_cast<std::int32_t>(o.status));
-    w.Put(o.t_s);
-    for (double s : o.x.s) w.Put(s);
-    for (double v : {o.steps, o.rejected, o.evals, o.out_of_table_steps, o.rate_clamp_steps, o.atmosphere_clamp_steps,
-                     o.min_step_steps, o.max_cross_range_m})
-      w.Put(v);
-  }
-  for (const SampleContact& sc : b.contacts) {
-    const ContactEvent& e = sc.event;
-    w.Put(sc.sample);
-    w.Put(e.surface);
-    w.Put(static_cast<std::int32_t>(e.kind));
-    w.Put(e.t_s);
-    w.PutVec(e.p_W);
-    w.PutVec(e.n_W);
-    w.PutVec(e.v_in_W);
-    w.PutVec(e.v_out_W);
-    w.Put(e.normal_speed_mps);
-    w.Put(e.incidence_deg);
-    w.Put(e.kinetic_energy_J);
-    w.Put(e.tangential_speed_mps);
-    w.PutVec(e.p_S);
-  }
+  w.Put(static_cast<std::int32_t>(b.shadow ? 1 : 0));
+  w.Put(static_cast<std::uint64_t>(b.shadow ? b.shadow_contacts.size() : 0));
+  PutOutcomes(b.outcomes, &w);
+  PutContacts(b.contacts, &w);
   for (float s : b.stations) w.Put(s);
+  if (b.shadow) {
+    PutOutcomes(b.shadow_outcomes, &w);
+    PutContacts(b.shadow_contacts, &w);
+  }
   w.Put(PartChecksum(w.bytes()));
   return std::move(w.bytes());
 }
@@ -202,59 +260,43 @@ PartFile DecodePart(const std::string& bytes, const std::string& path) {
     r.Fail("its checksum does not match its contents");
   for (std::size_t i = 0; i < sizeof kPartMagic; ++i) r.Get<char>("the magic");
   const auto version = r.Get<std::uint32_t>("the version");
-  if (version != kPartVersion) r.Fail("format version " + std::to_string(version) + ", expected " + std::to_string(kPartVersion));
+  if (version != kPartVersion)
+    r.Fail("format version " + std::to_string(version) + ", this build reads " + std::to_string(kPartVersion) +
+           (version < kPartVersion ? ": written by an older dtraj; fly its samples again with this build" : ""));
   PartFile p;
   p.case_digest = r.Get<std::uint64_t>("the digest");
   const auto begin = r.Get<std::uint64_t>("the range"), end = r.Get<std::uint64_t>("the range");
   const auto stations = r.Get<std::int32_t>("the station count");
   const auto contacts = r.Get<std::uint64_t>("the contact count");
+  const auto shadow = r.Get<std::int32_t>("the shadow flag");
+  const auto shadow_contacts = r.Get<std::uint64_t>("the shadow's contact count");
   if (end < begin || stations < 0) r.Fail("range " + std::to_string(begin) + ".." + std::to_string(end));
   if (stations > 100000) r.Fail(std::to_string(stations) + " envelope stations per sample (at most 100000)");
+  if (shadow != 0 && shadow != 1) r.Fail("shadow flag " + std::to_string(shadow));
+  if (shadow == 0 && shadow_contacts != 0) r.Fail("shadow contacts without a shadow");
   const std::uint64_t n = end - begin;
   const std::uint64_t need = n * kOutcomeBytes + contacts * kContactBytes +
-                             n * static_cast<std::uint64_t>(stations) * sizeof(float) + sizeof(std::uint64_t);
-  if (n > bytes.size() || contacts > bytes.size() || need != r.left())
+                             n * static_cast<std::uint64_t>(stations) * sizeof(float) +
+                             (shadow ? n * kOutcomeBytes + shadow_contacts * kContactBytes : 0) + sizeof(std::uint64_t);
+  if (n > bytes.size() || contacts > bytes.size() || shadow_contacts > bytes.size() || need != r.left())
     r.Fail("its length does not match its " + std::to_string(n) + " samples and " + std::to_string(contacts) + " contacts");
   SampleBatch& b = p.batch;
   b.begin = static_cast<std::size_t>(begin);
   b.end = static_cast<std::size_t>(end);
   b.station_count = stations;
   b.outcomes.resize(static_cast<std::size_t>(n));
-  for (SampleOutcome& o : b.outcomes) {
-    const auto status = r.Get<std::int32_t>("an outcome");
-    if (status <= static_cast<std::int32_t>(LaneStatus::kRunning) || status >= kNumLaneStatus)
-      r.Fail("end status " + std::to_string(status) + " of a sample");
-    o.status = static_cast<LaneStatus>(status);
-    o.t_s = r.Get<double>("an outcome");
-    for (double& s : o.x.s) s = r.Get<double>("an outcome");
-    for (double* v : {&o.steps, &o.rejected, &o.evals, &o.out_of_table_steps, &o.rate_clamp_steps,
-                      &o.atmosphere_clamp_steps, &o.min_step_steps, &o.max_cross_range_m})
-      *v = r.Get<double>("an outcome");
-  }
+  GetOutcomes(&r, &b.outcomes);
   b.contacts.resize(static_cast<std::size_t>(contacts));
-  std::int64_t last = static_cast<std::int64_t>(begin);
-  for (SampleContact& sc : b.contacts) {
-    ContactEvent& e = sc.event;
-    sc.sample = r.Get<std::int64_t>("a contact");
-    if (sc.sample < last || sc.sample >= static_cast<std::int64_t>(end)) r.Fail("a contact of sample " + std::to_string(sc.sample));
-    last = sc.sample;
-    e.surface = r.Get<std::int32_t>("a contact");
-    const auto kind = r.Get<std::int32_t>("a contact");
-    if (kind < 0 || kind > static_cast<std::int32_t>(ContactKind::kAtRest)) r.Fail("contact kind " + std::to_string(kind));
-    e.kind = static_cast<ContactKind>(kind);
-    e.t_s = r.Get<double>("a contact");
-    e.p_W = r.GetVec("a contact");
-    e.n_W = r.GetVec("a contact");
-    e.v_in_W = r.GetVec("a contact");
-    e.v_out_W = r.GetVec("a contact");
-    e.normal_speed_mps = r.Get<double>("a contact");
-    e.incidence_deg = r.Get<double>("a contact");
-    e.kinetic_energy_J = r.Get<double>("a contact");
-    e.tangential_speed_mps = r.Get<double>("a contact");
-    e.p_S = r.GetVec("a contact");
-  }
+  GetContacts(&r, begin, end, &b.contacts);
   b.stations.resize(static_cast<std::size_t>(n * static_cast<std::uint64_t>(stations)));
   for (float& s : b.stations) s = r.Get<float>("the stations");
+  if (shadow) {
+    b.shadow = true;
+    b.shadow_outcomes.resize(static_cast<std::size_t>(n));
+    GetOutcomes(&r, &b.shadow_outcomes);
+    b.shadow_contacts.resize(static_cast<std::size_t>(shadow_contacts));
+    GetContacts(&r, begin, end, &b.shadow_contacts);
+  }
   return p;
 }
 

@@ -25,8 +25,11 @@ namespace dtraj {
 std::uint64_t CaseDigest(const Case& c);
 std::string DigestHex(std::uint64_t digest);  // 16 lower-case hex digits
 
-// A part file: "dtraj-part 1", the digest of its case, the range, its
-// outcomes, contacts and stations, and an FNV-1a checksum of all of it.
+// A part file: "dtrjpart" and its format version (3), the digest of its
+// case, the range, its outcomes, contacts and stations, the shadow run's
+// outcomes and contacts when the batch has them, and an FNV-1a checksum of
+// all of it. Another version is refused (parts are read by the build that
+// wrote them).
 // Written atomically (a reader never sees half a file). Throws
 // std::invalid_argument for a batch with an unfinished sample.
 void WritePartFile(const std::string& path, const SampleBatch& batch, std::uint64_t case_digest);

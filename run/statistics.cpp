@@ -12,6 +12,12 @@ std::vector<double> FlyReference(const SimulationModel& m3, const BodyInit& init
   return t.stations;
 }
 
+// A contact as the statistics take it, its sample numbered within the run's range.
+ImpactRecord Impact(const SampleContact& x, std::size_t begin) {
+  return {x.sample - static_cast<std::int64_t>(begin), x.event.surface, x.event.kind, x.event.p_W,
+          x.event.n_W, x.event.kinetic_energy_J, x.event.p_S};
+}
+
 }  // namespace
 
 std::vector<std::vector<double>> PrepareEnvelopes(Case* c) {
@@ -80,10 +86,29 @@ void StatisticsCollector::Consume(const SampleBatch& batch) {
       stations_.insert(stations_.end(), row, row + station_count_);
     }
   }
-  for (const SampleContact& x : batch.contacts) {
-    in_.contacts.push_back({x.sample - static_cast<std::int64_t>(begin_), x.event.surface, x.event.kind, x.event.p_W,
-                            x.event.n_W, x.event.kinetic_energy_J, x.event.p_S});
+  for (const SampleContact& x : batch.contacts) in_.contacts.push_back(Impact(x, begin_));
+  if (batch.shadow) ConsumeShadow(batch);
+}
+
+void StatisticsCollector::ConsumeShadow(const SampleBatch& batch) {
+  if (!shadow_) {
+    shadow_ = true;
+    shadow_in_ = in_;  // names, zones, axes and thresholds; the records follow
+    shadow_in_.records.clear();
+    shadow_in_.contacts.clear();
   }
+  // a record for each 6-DOF record of the batch, in the same order
+  for (std::size_t k = batch.begin; k < batch.end; ++k) {
+    if (batch.outcome(k).status == LaneStatus::kRunning) continue;
+    const SampleOutcome& o = *batch.shadow_outcome(k);
+    SampleRecord s = in_.records[shadow_in_.records.size()];
+    s.status = o.status;
+    s.p_end_W = o.x.p_W();
+    s.out_of_table = o.out_of_table_steps > 0;
+    s.stations = nullptr;
+    shadow_in_.records.push_back(s);
+  }
+  for (const SampleContact& x : batch.shadow_contacts) shadow_in_.contacts.push_back(Impact(x, begin_));
 }
 
 EnsembleStatistics StatisticsCollector::Compute(const std::vector<std::vector<double>>& references) {
@@ -93,11 +118,22 @@ EnsembleStatistics StatisticsCollector::Compute(const std::vector<std::vector<do
     in_.records[i].stations =
         station_count_ > 0 ? stations_.data() + i * static_cast<std::size_t>(station_count_) : nullptr;
   }
-  return ComputeStatistics(in_);
+  EnsembleStatistics st = ComputeStatistics(in_);
+  if (shadow_) {
+    std::vector<std::int64_t> sample;
+    std::vector<char> paired;
+    for (std::size_t i = 0; i < in_.records.size(); ++i) {
+      sample.push_back(in_.records[i].sample);
+      paired.push_back(shadow_in_.records[i].status != LaneStatus::kRunning);
+    }
+    st.shadow = CompareShadow(SampleEvents(in_), SampleEvents(shadow_in_), sample, paired);
+  }
+  return st;
 }
 
 EnsembleStatistics RunStatistics(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,
-                                 const std::vector<std::vector<double>>& references, std::size_t begin) {
+                                 const std::vector<std::vector<double>>& references, std::size_t begin,
+                                 const EnsembleResult* shadow) {
   SampleBatch batch;
   batch.begin = begin;
   batch.end = begin + r.outcomes.size();
@@ -105,6 +141,11 @@ EnsembleStatistics RunStatistics(const Case& c, const CaseSampleSource& source, 
   batch.contacts = r.contacts;
   batch.station_count = r.station_count;
   batch.stations = r.stations;
+  if (shadow && shadow->outcomes.size() == r.outcomes.size()) {
+    batch.shadow = true;
+    batch.shadow_outcomes = shadow->outcomes;
+    batch.shadow_contacts = shadow->contacts;
+  }
   StatisticsCollector collector(c, source, r.outcomes.size());
   collector.Consume(batch);
   return collector.Compute(references);

@@ -36,8 +36,14 @@ class StatisticsCollector final : public SampleSink {
   EnsembleStatistics Compute(const std::vector<std::vector<double>>& references);
 
  private:
+  void ConsumeShadow(const SampleBatch& batch);
+
   const CaseSampleSource& source_;
   StatisticsInput in_;
+  // the 3-DOF shadow (batches with one): a record for each of in_'s, in the
+  // same order (status kRunning where the shadow did not finish), no stations
+  bool shadow_ = false;
+  StatisticsInput shadow_in_;
   std::vector<float> stations_;  // station_count per record, in record order
   int station_count_ = 0;
   std::size_t begin_ = 0;  // the run's first sample: records are numbered from it
@@ -46,8 +52,10 @@ class StatisticsCollector final : public SampleSink {
 
 // The statistics of a finished (or interrupted) run whose results `r` hold
 // samples begin, begin + 1, ... (r.outcomes[k - begin]; unflown samples,
-// status kRunning, are left out).
+// status kRunning, are left out); `shadow`, when not null, the 3-DOF
+// shadow's results of the same samples (ResultCollector::shadow).
 EnsembleStatistics RunStatistics(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,
-                                 const std::vector<std::vector<double>>& references, std::size_t begin = 0);
+                                 const std::vector<std::vector<double>>& references, std::size_t begin = 0,
+                                 const EnsembleResult* shadow = nullptr);
 
 }  // namespace dtraj
