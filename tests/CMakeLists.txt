@@ -46,6 +46,7 @@ set(DTRAJ_TESTS_GEOMETRY
   geometry/unstructured_field_test.cpp
 )
 set(DTRAJ_TESTS_ANALYSIS
+  analysis/paired_test.cpp
   analysis/statistics_test.cpp
 )
 set(DTRAJ_TESTS_MODEL
@@ -89,6 +90,7 @@ set(DTRAJ_TESTS_RUN
   run/in_memory_run_test.cpp
   run/run_folder_test.cpp
   run/run_scenario_test.cpp
+  run/shadow_test.cpp
   run/shards_test.cpp
 )
 set(DTRAJ_TESTS_APP

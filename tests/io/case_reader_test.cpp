@@ -679,6 +679,15 @@ TEST_CASE("io case: [statistics] zones, bins and envelope stations") {
   CheckError(f, base + "[output]\nanimation_dt = -1\n", "animation_dt", {"> 0"});
 }
 
+TEST_CASE("io case: [statistics] shadow_3dof asks for the paired 3-DOF run, only with [monte_carlo]") {
+  const Fixture f;
+  const std::string base = kDebris + kInitial;
+  CHECK_FALSE(f.Read(base).statistics.shadow_3dof);
+  CHECK(f.Read(base + "[monte_carlo]\nsamples = 4\nseed = 1\n[statistics]\nshadow_3dof = true\n").statistics.shadow_3dof);
+  CheckError(f, base + "[statistics]\nshadow_3dof = true\n", "shadow_3dof", {"expected a [monte_carlo] section"});
+  CheckError(f, base + "[monte_carlo]\nsamples = 4\nseed = 1\n[statistics]\nshadow_3dof = 3\n", "shadow_3dof", {"shadow_3dof"});
+}
+
 TEST_CASE("io case: [field.reference] freestream_box: the free-stream check's medians where the flow is undisturbed") {
   const Fixture f;
   const FreeStreamPad pad = MakeFreeStreamPad();
