@@ -105,6 +105,25 @@ void PrintProbabilities(const EnsembleStatistics& st, std::ostream& os) {
   }
 }
 
+void PrintShadow(const EnsembleStatistics& st, std::ostream& os) {
+  if (!st.shadow.enabled) return;
+  bool header = false;
+  for (const ShadowRow& r : st.shadow.rows) {
+    if (r.event != "hit" || r.name == "ground") continue;  // the facility surfaces
+    if (!header) {
+      os << "6-DOF against its 3-DOF shadow (" << st.shadow.pairs
+         << " paired samples; statistics/shadow.csv, shadow_samples.csv):\n";
+      header = true;
+    }
+    const PairedProportions& x = r.test;
+    char line[256];
+    std::snprintf(line, sizeof line, "  hit    %-24s 6-DOF %.5f  3-DOF %.5f  only 6-DOF %llu, only 3-DOF %llu  McNemar p %.3g\n",
+                  r.name.c_str(), x.p_a, x.p_b, static_cast<unsigned long long>(x.only_a),
+                  static_cast<unsigned long long>(x.only_b), x.p_value);
+    os << line;
+  }
+}
+
 FolderRunOptions ConsoleFolderOptions(int threads, bool no_history, ProgressDisplay* progress) {
   FolderRunOptions fo;
   fo.threads = threads;
@@ -130,6 +149,7 @@ void PrintReport(const Case& c, const FolderRunReport& r, const std::string& out
     std::cout << "out of table: " << r.out_of_table << (r.out_of_table == 1 ? " sample" : " samples")
               << " left the aero table's range (clamped; summary column out_of_table_steps)\n";
   if (r.statistics) PrintProbabilities(*r.statistics, std::cout);
+  if (r.statistics) PrintShadow(*r.statistics, std::cout);
   std::cout << "summary: " << r.summary_csv << ", " << r.summary_h5 << "\n";
   if (!r.events_csv.empty())
     std::cout << "events: " << r.events_csv << ", " << r.events_h5 << " (" << r.contacts << " surface contacts)\n";

@@ -52,6 +52,9 @@ std::string DescribeCase(const Case& c, std::size_t samples);
 // The probabilities an analyst looks for first: every surface and zone hit,
 // over all samples, with the 95 % Wilson interval.
 void PrintProbabilities(const EnsembleStatistics& st, std::ostream& os);
+// With the 3-DOF shadow: per facility surface, P(hit) in both modes, the
+// samples that hit it in one mode only and McNemar's exact p-value.
+void PrintShadow(const EnsembleStatistics& st, std::ostream& os);
 
 // The folder-run options of a command run from a terminal: its threads and
 // histories, this machine's memory for the fit check, Ctrl-C as the cancel

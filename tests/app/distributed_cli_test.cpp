@@ -82,6 +82,43 @@ TEST_CASE("app distributed: three shards merged give the single run's folder byt
   CHECK(again.out.find("0 flown now") != std::string::npos);
 }
 
+// The pad demo with [statistics] shadow_3dof in `tmp` (its inputs named by
+// absolute path, so the copy reads the demo's files).
+std::string ShadowPad(const TempDir& tmp) {
+  const std::string dir = std::string(DTRAJ_SOURCE_DIR) + "/examples/pad/";
+  std::string text = ReadText(kPad);
+  for (const std::string name : {"../default/sphere.aero", "foam_plate.aero", "flow.xyz", "flow.q", "deck.obj",
+                                 "tower.obj", "vehicle.obj", "releases.csv"}) {
+    const std::string quoted = "\"" + name + "\"";
+    for (std::size_t at = text.find(quoted); at != std::string::npos; at = text.find(quoted, at + 1))
+      text.replace(at, quoted.size(), "\"" + dir + name + "\"");
+  }
+  const std::size_t at = text.find("[statistics]\n");
+  REQUIRE(at != std::string::npos);
+  text.insert(at + 13, "shadow_3dof = true\n");
+  return tmp.Write("pad_shadow.toml", text);
+}
+
+TEST_CASE("app distributed: with the 3-DOF shadow, shards merged give the single run's folder byte for byte") {
+  TempDir tmp("dtraj-shadow-shards");
+  const std::string run = "run " + Quote(ShadowPad(tmp)) + " --samples 600";
+  const Result single = Dtraj(tmp, run + " --threads 2 --out " + Quote(tmp / "single"));
+  INFO(single.err);
+  REQUIRE(single.status == 0);
+  CHECK(single.out.find("6-DOF against its 3-DOF shadow (600 paired samples") != std::string::npos);
+  CHECK(single.out.find("  hit    vehicle ") != std::string::npos);
+  CHECK(fs::exists(tmp.path() / "single/statistics/shadow.csv"));
+  CHECK(fs::exists(tmp.path() / "single/statistics/shadow_samples.csv"));
+  CHECK(ReadText(tmp / "single/summary.csv").find(",shadow_end_reason,shadow_t_end_s,shadow_x_m,shadow_y_m,shadow_z_m\n") !=
+        std::string::npos);
+  REQUIRE(Dtraj(tmp, run + " --range 0:250 --batch 37 --threads 1 --out " + Quote(tmp / "s0")).status == 0);
+  REQUIRE(Dtraj(tmp, run + " --range 250:600 --batch 100 --threads 2 --out " + Quote(tmp / "s1")).status == 0);
+  const Result m = Dtraj(tmp, "merge " + Quote(tmp / "merged") + " " + Quote(tmp / "s1") + " " + Quote(tmp / "s0"));
+  INFO(m.err);
+  REQUIRE(m.status == 0);
+  CheckSameFolder(tmp.path() / "single", tmp.path() / "merged");
+}
+
 TEST_CASE("app distributed: merge names missing samples, overlapping parts and shards of another case") {
   TempDir tmp("dtraj-shards");
   REQUIRE(Dtraj(tmp, kRun + " --range 0:400 --out " + Quote(tmp / "a")).status == 0);
