@@ -218,6 +218,11 @@ class Result:
     impact_planes = property(lambda self: self._table("impact_planes"), doc="statistics/impact_planes.csv")
     zones = property(lambda self: self._table("zones"), doc="statistics/zones.csv")
     energies = property(lambda self: self._table("energies"), doc="statistics/energies.csv")
+    shadow = property(lambda self: self._table("shadow"),
+                      doc="statistics/shadow.csv: each event in 6-DOF and its 3-DOF shadow, paired "
+                          "(None without [statistics] shadow_3dof)")
+    shadow_samples = property(lambda self: self._table("shadow_samples"),
+                              doc="statistics/shadow_samples.csv: the samples whose outcome differs between the modes")
 
     @property
     def impacts(self):

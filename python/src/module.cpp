@@ -228,6 +228,16 @@ PYBIND11_MODULE(_dtraj, m) {
       .def("impact_planes", [](const InMemoryRun& s) { return StatisticsColumns(s, ImpactPlaneTable); })
       .def("zones", [](const InMemoryRun& s) { return StatisticsColumns(s, ZoneTable); })
       .def("energies", [](const InMemoryRun& s) { return StatisticsColumns(s, EnergyTable); })
+      .def("shadow",
+           [](const InMemoryRun& s) -> py::object {
+             if (!s.Statistics() || !s.Statistics()->shadow.enabled) return py::none();
+             return Columns(ShadowTable(*s.Statistics()));
+           })
+      .def("shadow_samples",
+           [](const InMemoryRun& s) -> py::object {
+             if (!s.Statistics() || !s.Statistics()->shadow.enabled) return py::none();
+             return Columns(ShadowSampleTable(*s.Statistics()));
+           })
       .def("impacts",
            [](const InMemoryRun& s) -> py::object {
              if (!s.Statistics()) return py::none();

@@ -144,3 +144,31 @@ def test_bad_arguments_are_refused(mc_case):
     r = dtraj.run(mc_case, end=3)
     with pytest.raises(IndexError):
         r.replay(mc_case.size)
+
+
+def test_shadow_pairs_each_sample_with_its_3dof_flight(pad_case):
+    path = ROOT / "examples/pad/case.toml"
+    text = path.read_text().replace("[statistics]\n", "[statistics]\nshadow_3dof = true\n", 1)
+    case = dtraj.parse_case(text, path)
+    case.samples = 300
+    r = dtraj.run(case, threads=2)
+    s, d = r.shadow, r.shadow_samples
+    assert list(s)[:4] == ["event", "name", "samples", "k_6dof"]
+    assert list(d) == ["sample", "event", "name", "only_in"]
+    # the 6-DOF side is the run's own probabilities (group "all"), every sample paired
+    p = r.probabilities
+    all_rows = p["group"] == "all"
+    assert list(s["name"]) == list(p["name"][all_rows])
+    assert s["k_6dof"].tobytes() == p["count"][all_rows].tobytes()
+    assert (s["samples"] == 300).all()
+    # the differing samples, counted
+    assert d.rows == int((s["only_6dof"] + s["only_3dof"]).sum())
+    assert set(d["only_in"]) <= {"6dof", "3dof"}
+    # the summary has the shadow's end
+    assert list(r.summary)[-5:] == ["shadow_end_reason", "shadow_t_end_s", "shadow_x_m", "shadow_y_m", "shadow_z_m"]
+    # without the key: none
+    plain = pad_case.copy()
+    plain.samples = 20
+    none = dtraj.run(plain)
+    assert none.shadow is None and none.shadow_samples is None
+    assert "shadow_end_reason" not in list(none.summary)
