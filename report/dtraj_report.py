@@ -352,6 +352,11 @@ class Run:
             if np.isfinite(n):
                 self.samples_total = max(self.samples, int(n))  # records the statistics counted
         self.case = os.path.basename(os.path.normpath(os.path.abspath(out_dir)))
+        # the paired 3-DOF shadow ([statistics] shadow_3dof): None without it
+        self.shadow = read_table(in_out(st, "shadow.csv"),
+                                 need=("event", "name", "samples", "k_6dof", "p_6dof", "k_3dof", "p_3dof", "only_6dof",
+                                       "only_3dof", "difference", "lo95", "hi95", "mcnemar_p"))
+        self.shadow_samples = read_table(in_out(st, "shadow_samples.csv"), need=("sample", "event", "name", "only_in"))
 
     def surface_index(self, name):
         try:
@@ -969,6 +974,97 @@ def plot_end_reasons(run, rep):
              "How the samples ended (summary.csv end_reason); red: ends that leave the model (domain, table, errors).")
 
 
+# --------------------------------------------------------------------------- 6-DOF against its 3-DOF shadow
+
+
+SHADOW = "6-DOF against 3-DOF"
+
+
+def shadow_rows(run):
+    """The hit and zone rows of shadow.csv, and the end reasons that happened in either mode."""
+    out = []
+    for r in run.shadow.records():
+        if r["event"] in ("hit", "zone", "energy") or fnum(r["k_6dof"], 0) + fnum(r["k_3dof"], 0) > 0:
+            out.append(r)
+    return out
+
+
+def plot_shadow(run, rep):
+    sec = SHADOW
+    if run.shadow is None:
+        return  # no shadow run: the section is not on the page
+    rows = [r for r in shadow_rows(run) if r["event"] in ("hit", "zone")]
+    if rows:
+        fig, ax = plt.subplots(figsize=(7.8, 1.3 + 0.5 * len(rows)))
+        y = np.arange(len(rows))[::-1].astype(float)
+        p6 = np.array([fnum(r["p_6dof"]) for r in rows])
+        p3 = np.array([fnum(r["p_3dof"]) for r in rows])
+        ax.barh(y + 0.2, p6, height=0.38, color="C0", alpha=0.85, label="6-DOF", zorder=2)
+        ax.barh(y - 0.2, p3, height=0.38, color="C7", alpha=0.85, label="3-DOF shadow", zorder=2)
+        for yy, r, a, b in zip(y, rows, p6, p3):
+            ax.annotate("only 6-DOF %d, only 3-DOF %d, McNemar p %s" % (
+                int(fnum(r["only_6dof"], 0)), int(fnum(r["only_3dof"], 0)), fmt_p(fnum(r["mcnemar_p"]))),
+                (max(a, b), yy), xytext=(4, 0), textcoords="offset points", va="center", fontsize=7, color="0.2")
+        ax.set_yticks(y)
+        ax.set_yticklabels(["%s: %s" % (r["event"], r["name"]) for r in rows])
+        ax.set_xlim(0, max(1e-3, float(np.nanmax(np.concatenate([p6, p3])))) * 1.9)
+        ax.set_xlabel("probability")
+        ax.grid(axis="y", visible=False)
+        ax.legend(loc="lower right")
+        n = int(fnum(rows[0]["samples"], 0))
+        ax.set_title("Each event in 6-DOF and as a 3-DOF point mass, %s paired" % plural(n, "sample"))
+        rep.save(fig, sec, "shadow.png",
+                 "P(event) of the 6-DOF flights and of their 3-DOF shadows (the same release and translational "
+                 "parameters); the discordant samples and McNemar's exact two-sided p-value at the right "
+                 "(statistics/shadow.csv, shadow_samples.csv).")
+    s = run.summary
+    if s.has("x_m", "y_m", "shadow_x_m", "shadow_y_m", "sample"):
+        differ = set()
+        if run.shadow_samples is not None:
+            for r in run.shadow_samples.records():
+                if r["event"] == "hit" and r["name"] != "ground":
+                    differ.add(int(fnum(r["sample"], -1)))
+        x6, y6, x3, y3 = s.num("x_m"), s.num("y_m"), s.num("shadow_x_m"), s.num("shadow_y_m")
+        sample = s.num("sample")
+        mark = np.array([int(k) in differ if np.isfinite(k) else False for k in sample], dtype=bool)
+        fig, ax = plt.subplots(figsize=(7.4, 5.6))
+        ax.scatter(x3, y3, s=4, color="C7", alpha=0.5, label="3-DOF shadow end", zorder=2)
+        ax.scatter(x6, y6, s=4, color="C0", alpha=0.5, label="6-DOF end", zorder=3)
+        if mark.any():
+            for i in np.flatnonzero(mark)[:500]:
+                ax.plot([x3[i], x6[i]], [y3[i], y6[i]], color="C3", lw=0.5, alpha=0.6, zorder=4)
+            ax.scatter(x6[mark], y6[mark], s=14, facecolors="none", edgecolors="C3", lw=0.8, zorder=5,
+                       label="a facility surface hit in one mode only (%d)" % int(mark.sum()))
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.legend(loc="best", markerscale=2)
+        ax.set_title("End points in both modes")
+        rep.save(fig, sec, "shadow_ends.png",
+                 "End points of the 6-DOF flights and of their 3-DOF shadows (summary.csv x_m, y_m and shadow_x_m, "
+                 "shadow_y_m), plan view; red: the samples that hit a facility surface in one mode only, joined to "
+                 "their shadow's end.")
+
+
+def shadow_table(run):
+    if run.shadow is None:
+        return ""
+    out = ["<table><tr><th class=l>event</th><th class=l>name</th><th>n</th><th>P 6-DOF</th><th>P 3-DOF</th>"
+           "<th>only 6-DOF</th><th>only 3-DOF</th><th>difference</th><th>95 % low</th><th>95 % high</th>"
+           "<th>McNemar p</th></tr>"]
+    for r in shadow_rows(run):
+        out.append("<tr><td class=l>%s</td><td class=l>%s</td><td>%d</td><td>%s</td><td>%s</td><td>%d</td><td>%d</td>"
+                   "<td>%s</td><td>%s</td><td>%s</td><td>%s</td></tr>" % (
+                       esc(r["event"]), esc(r["name"]), int(fnum(r["samples"], 0)), fmt_p(fnum(r["p_6dof"])),
+                       fmt_p(fnum(r["p_3dof"])), int(fnum(r["only_6dof"], 0)), int(fnum(r["only_3dof"], 0)),
+                       "%.4f" % fnum(r["difference"]), "%.4f" % fnum(r["lo95"]), "%.4f" % fnum(r["hi95"]),
+                       fmt_p(fnum(r["mcnemar_p"]))))
+    out.append("</table><p class=meta>The difference is P 6-DOF − P 3-DOF over the samples flown in both modes, with "
+               "Newcombe's hybrid score interval for paired proportions; McNemar's exact test counts the samples that "
+               "had the event in one mode only (statistics/shadow_samples.csv lists them).</p>")
+    return "\n".join(out)
+
+
 # --------------------------------------------------------------------------- 6. HTML
 
 
@@ -1040,7 +1136,8 @@ def human(n):
 
 
 LIFTOFF = "Release times, energies, impacts on moving surfaces"
-SECTIONS = ["End reasons", "Probabilities", "Impact maps", LIFTOFF, "Cross-range envelopes", "Sample trajectories"]
+SECTIONS = ["End reasons", "Probabilities", SHADOW, "Impact maps", LIFTOFF, "Cross-range envelopes",
+            "Sample trajectories"]
 
 
 def write_html(run, rep):
@@ -1052,10 +1149,13 @@ def write_html(run, rep):
                  esc(os.path.abspath(run.out)), plural(run.samples, "sample"),
                  (" of %d" % run.samples_total) if run.samples_total != run.samples else "",
                  esc(datetime.datetime.now().strftime("%Y-%m-%d %H:%M")))]
-    parts.append("<nav>" + "".join("<a href='#s%d'>%s</a>" % (i, esc(s)) for i, s in enumerate(SECTIONS)) +
+    sections = [sec for sec in SECTIONS if sec != SHADOW or run.shadow is not None]  # the shadow only when flown
+    parts.append("<nav>" + "".join("<a href='#s%d'>%s</a>" % (i, esc(s)) for i, s in enumerate(sections)) +
                  "<a href='#table'>Probability table</a><a href='#files'>Files</a></nav>")
-    for i, sec in enumerate(SECTIONS):
+    for i, sec in enumerate(sections):
         parts.append("<h2 id='s%d'>%s</h2>" % (i, esc(sec)))
+        if sec == SHADOW:
+            parts.append(shadow_table(run))
         for note in rep.notes.get(sec, []):
             parts.append("<p class=note>%s</p>" % esc(note))
         for s, name, caption, data in rep.plots:
@@ -1129,7 +1229,7 @@ def main(argv):
     except OSError as e:
         return error(rep.dir, "cannot create the report folder: %s" % (e.strerror or e))
     plt.rcParams.update(STYLE)
-    for sec, fn in (("End reasons", plot_end_reasons), ("Probabilities", plot_probabilities),
+    for sec, fn in (("End reasons", plot_end_reasons), ("Probabilities", plot_probabilities), (SHADOW, plot_shadow),
                     ("Impact maps", plot_impacts), ("Release times", plot_release_times),
                     ("Energies", plot_energies), ("Moving surfaces", plot_moving_impacts),
                     ("Cross-range envelopes", plot_envelopes),

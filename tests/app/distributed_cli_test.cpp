@@ -82,26 +82,9 @@ TEST_CASE("app distributed: three shards merged give the single run's folder byt
   CHECK(again.out.find("0 flown now") != std::string::npos);
 }
 
-// The pad demo with [statistics] shadow_3dof in `tmp` (its inputs named by
-// absolute path, so the copy reads the demo's files).
-std::string ShadowPad(const TempDir& tmp) {
-  const std::string dir = std::string(DTRAJ_SOURCE_DIR) + "/examples/pad/";
-  std::string text = ReadText(kPad);
-  for (const std::string name : {"../default/sphere.aero", "foam_plate.aero", "flow.xyz", "flow.q", "deck.obj",
-                                 "tower.obj", "vehicle.obj", "releases.csv"}) {
-    const std::string quoted = "\"" + name + "\"";
-    for (std::size_t at = text.find(quoted); at != std::string::npos; at = text.find(quoted, at + 1))
-      text.replace(at, quoted.size(), "\"" + dir + name + "\"");
-  }
-  const std::size_t at = text.find("[statistics]\n");
-  REQUIRE(at != std::string::npos);
-  text.insert(at + 13, "shadow_3dof = true\n");
-  return tmp.Write("pad_shadow.toml", text);
-}
-
 TEST_CASE("app distributed: with the 3-DOF shadow, shards merged give the single run's folder byte for byte") {
   TempDir tmp("dtraj-shadow-shards");
-  const std::string run = "run " + Quote(ShadowPad(tmp)) + " --samples 600";
+  const std::string run = "run " + Quote(ShadowPadCase(tmp)) + " --samples 600";
   const Result single = Dtraj(tmp, run + " --threads 2 --out " + Quote(tmp / "single"));
   INFO(single.err);
   REQUIRE(single.status == 0);

@@ -127,6 +127,22 @@ TEST_CASE("app report: a Monte Carlo run onto a deck and a tower gets its plots 
   CHECK(IsPng(out + "/report/impact_deck.png"));
 }
 
+TEST_CASE("app report: with the 3-DOF shadow, a section of both modes' probabilities, end points and table") {
+  TempDir tmp("dtraj-report-shadow");
+  const Result run = Dtraj(tmp, "run " + Quote(ShadowPadCase(tmp)) + " --samples 400 --threads 2 --out " + Quote(tmp / "out"));
+  INFO(run.err);
+  REQUIRE(run.status == 0);
+  const Result rep = Dtraj(tmp, "report " + Quote(tmp / "out"));
+  INFO(rep.err);
+  REQUIRE(rep.status == 0);
+  CHECK(std::filesystem::exists(tmp.path() / "out/report/shadow.png"));
+  CHECK(std::filesystem::exists(tmp.path() / "out/report/shadow_ends.png"));
+  const std::string html = ReadText(tmp / "out/report/report.html");
+  CHECK(html.find("6-DOF against 3-DOF") != std::string::npos);
+  CHECK(html.find("<th>McNemar p</th>") != std::string::npos);
+  CHECK(html.find("Newcombe") != std::string::npos);
+}
+
 TEST_CASE("app report: a folder that is not a run's output is refused, naming it") {
   TempDir tmp("dtraj-report");
   const std::string empty = tmp / "empty";

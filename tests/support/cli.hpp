@@ -9,6 +9,7 @@
 
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,23 @@ inline std::string Join(const std::vector<std::string>& cols) {
   std::string s;
   for (const std::string& c : cols) s += (s.empty() ? "" : ",") + c;
   return s;
+}
+
+// The pad demo with [statistics] shadow_3dof, written into `tmp` (its inputs
+// named by absolute path, so that the copy reads the demo's files); its path.
+inline std::string ShadowPadCase(const TempDir& tmp) {
+  const std::string dir = std::string(DTRAJ_SOURCE_DIR) + "/examples/pad/";
+  std::string text = ReadText(dir + "case.toml");
+  for (const std::string name : {"../default/sphere.aero", "foam_plate.aero", "flow.xyz", "flow.q", "deck.obj",
+                                 "tower.obj", "vehicle.obj", "releases.csv"}) {
+    const std::string quoted = "\"" + name + "\"";
+    for (std::size_t at = text.find(quoted); at != std::string::npos; at = text.find(quoted, at + 1))
+      text.replace(at, quoted.size(), "\"" + dir + name + "\"");
+  }
+  const std::size_t at = text.find("[statistics]\n");
+  if (at == std::string::npos) throw std::runtime_error("examples/pad/case.toml: no [statistics] section");
+  text.insert(at + 13, "shadow_3dof = true\n");
+  return tmp.Write("pad_shadow.toml", text);
 }
 
 }  // namespace dtraj::test
