@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace dtraj {
 namespace {
@@ -109,6 +110,8 @@ void StatisticsCollector::ConsumeShadow(const SampleBatch& batch) {
     shadow_in_.records.push_back(s);
   }
   for (const SampleContact& x : batch.shadow_contacts) shadow_in_.contacts.push_back(Impact(x, begin_));
+  if (shadow_in_.records.size() != in_.records.size())
+    throw std::logic_error("StatisticsCollector: batches with and without a 3-DOF shadow");
 }
 
 EnsembleStatistics StatisticsCollector::Compute(const std::vector<std::vector<double>>& references) {
@@ -120,6 +123,8 @@ EnsembleStatistics StatisticsCollector::Compute(const std::vector<std::vector<do
   }
   EnsembleStatistics st = ComputeStatistics(in_);
   if (shadow_) {
+    if (shadow_in_.records.size() != in_.records.size())
+      throw std::logic_error("StatisticsCollector: batches with and without a 3-DOF shadow");
     std::vector<std::int64_t> sample;
     std::vector<char> paired;
     for (std::size_t i = 0; i < in_.records.size(); ++i) {
