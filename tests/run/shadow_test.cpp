@@ -121,6 +121,21 @@ TEST_CASE("shadow: a lifting plate's events differ between the modes, and the di
   CHECK(ShadowTable(st).names() == std::vector<std::string>{"event", "name", "samples", "k_6dof", "p_6dof", "k_3dof",
                                                             "p_3dof", "only_6dof", "only_3dof", "difference", "lo95",
                                                             "hi95", "mcnemar_p"});
+  // the 6-DOF side is the run's own probabilities, which the shadow leaves as they are
+  Case plain = c;
+  plain.statistics.shadow_3dof = false;
+  plain.statistics.zones.clear();
+  const EnsembleStatistics without = Statistics(&plain);
+  CHECK_FALSE(without.shadow.enabled);
+  REQUIRE(without.probabilities.size() == st.probabilities.size());
+  for (std::size_t i = 0; i < st.probabilities.size(); ++i) CHECK(without.probabilities[i].prob.k == st.probabilities[i].prob.k);
+  for (const ShadowRow& r : st.shadow.rows) {
+    const auto it = std::find_if(st.probabilities.begin(), st.probabilities.end(), [&](const ProbabilityRow& p) {
+      return p.group == "all" && p.event == r.event && p.name == r.name;
+    });
+    REQUIRE(it != st.probabilities.end());
+    CHECK(it->prob.k == r.test.k_a);
+  }
 }
 
 TEST_CASE("shadow: each sample's shadow is the sample flown alone at dof = 3, bit for bit, in the summary too") {
