@@ -41,7 +41,7 @@ struct ShadowRow {
 };
 // A sample whose outcome of an event differs between the modes.
 struct ShadowSample {
-  std::int64_t sample = 0;  // as SampleRecord::sample
+  std::int64_t sample = 0;  // the sample number CompareShadow was given for its record (a run's: the summary's)
   std::string event, name;
   bool in_6dof = true;      // the event happened in 6-DOF only (false: in 3-DOF only)
 };

@@ -128,7 +128,7 @@ EnsembleStatistics StatisticsCollector::Compute(const std::vector<std::vector<do
     std::vector<std::int64_t> sample;
     std::vector<char> paired;
     for (std::size_t i = 0; i < in_.records.size(); ++i) {
-      sample.push_back(in_.records[i].sample);
+      sample.push_back(in_.records[i].sample + static_cast<std::int64_t>(begin_));  // the summary's sample number
       paired.push_back(shadow_in_.records[i].status != LaneStatus::kRunning);
     }
     st.shadow = CompareShadow(SampleEvents(in_), SampleEvents(shadow_in_), sample, paired);

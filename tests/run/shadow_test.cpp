@@ -49,9 +49,8 @@ const std::string kPlate = "[[debris]]\nname = \"plate\"\naero = \"" + kSource +
                            "/examples/aero/plate.aero\"\nmass = 0.3\ninertia = [2.25e-3, 2.25e-3, 4.5e-3]\n";
 
 // A ground zone downrange of the median 6-DOF end point, its edge half way
-// between two samples' (so that about half end in it, none on its edge),
-// then the statistics of the run.
-EnsembleStatistics Statistics(Case* c) {
+// between two samples' (so that about half end in it, none on its edge).
+void AddMedianZone(Case* c) {
   std::vector<double> x;
   {
     ResultCollector all;
@@ -63,6 +62,11 @@ EnsembleStatistics Statistics(Case* c) {
   std::sort(x.begin(), x.end());
   const double edge = 0.5 * (x[x.size() / 2 - 1] + x[x.size() / 2]);
   c->statistics.zones.push_back({"far", -1, {edge, -1e4, -1}, {1e4, 1e4, 1}});
+}
+
+// AddMedianZone, then the statistics of the run.
+EnsembleStatistics Statistics(Case* c) {
+  AddMedianZone(c);
   const CaseSampleSource source(*c);
   StatisticsCollector stats(*c, source, source.size());
   RunScenarioOptions ro;
@@ -140,7 +144,8 @@ TEST_CASE("shadow: a lifting plate's events differ between the modes, and the di
 
 TEST_CASE("shadow: each sample's shadow is the sample flown alone at dof = 3, bit for bit, in the summary too") {
   const test::TempDir tmp("dtraj-shadow");
-  const Case c = ShadowCase(tmp, kPlate, "");
+  Case c = ShadowCase(tmp, kPlate, "");
+  AddMedianZone(&c);
   RunScenarioOptions ro;
   ro.batch_samples = 13;
   ro.threads = 2;
@@ -175,6 +180,22 @@ TEST_CASE("shadow: each sample's shadow is the sample flown alone at dof = 3, bi
     CHECK(Bits(column("shadow_y_m").numbers[k], o.x.p_W().y));
     CHECK(Bits(column("shadow_z_m").numbers[k], o.x.p_W().z));
   }
+  // a range's differing samples are named by their sample numbers in the ensemble (the summary's)
+  RunScenarioOptions part;
+  part.begin = 120;
+  part.end = 200;
+  const InMemoryRun ranged(c, part);
+  REQUIRE(ranged.Statistics().has_value());
+  CHECK(ranged.Statistics()->shadow.pairs == 80);
+  REQUIRE_FALSE(ranged.Statistics()->shadow.samples.empty());
+  std::size_t same = 0, listed = 0;
+  for (const ShadowSample& x : run.Statistics()->shadow.samples) same += x.sample >= 120;
+  for (const ShadowSample& x : ranged.Statistics()->shadow.samples) {
+    CHECK(x.sample >= 120);
+    CHECK(x.sample < 200);
+    ++listed;
+  }
+  CHECK(listed == same);  // the same samples differ whether flown in the whole run or the range
 }
 
 TEST_CASE("shadow: a part file carries the shadow back bit for bit; a part of format 2 is refused by name") {
