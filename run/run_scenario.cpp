@@ -69,12 +69,17 @@ RunReport RunScenario(const Case& c, const CaseSampleSource& source, const RunSc
     // the arena's master), so the callback runs where its caller is (e.g.
     // under Python's GIL) and no thread is kept from the flight to report.
     const std::size_t before = report.finished;
-    eo.progress = [&](std::size_t done, std::size_t) {
-      if (!opt.progress || std::this_thread::get_id() != caller) return;
-      if (Since(last_report) < opt.progress_interval_s) return;
-      progress(before + done);
-      last_report = Clock::now();
+    // with the shadow a batch is two flights: each counts half its samples
+    // (the count is exact again once the batch is handed over)
+    auto flight_progress = [&](std::size_t first, std::size_t weight) {
+      return [&, first, weight](std::size_t done, std::size_t) {
+        if (!opt.progress || std::this_thread::get_id() != caller) return;
+        if (Since(last_report) < opt.progress_interval_s) return;
+        progress(before + first + done / weight);
+        last_report = Clock::now();
+      };
     };
+    eo.progress = flight_progress(0, shadow ? 2 : 1);
     EnsembleResult r = RunEnsemble(c.model, range, eo);
     report.finished += r.finished;
     SampleBatch batch;
@@ -89,6 +94,7 @@ RunReport RunScenario(const Case& c, const CaseSampleSource& source, const RunSc
       EnsembleOptions so;
       so.threads = opt.threads;
       so.cancel = opt.cancel;
+      so.progress = flight_progress(count / 2, 2);
       EnsembleResult s3 = RunEnsemble(m3, range, so);
       batch.shadow = true;
       batch.shadow_outcomes = std::move(s3.outcomes);

@@ -198,6 +198,26 @@ TEST_CASE("shadow: each sample's shadow is the sample flown alone at dof = 3, bi
   CHECK(listed == same);  // the same samples differ whether flown in the whole run or the range
 }
 
+TEST_CASE("shadow: progress counts both flights of a batch, never going back, and ends at the samples flown") {
+  const test::TempDir tmp("dtraj-shadow");
+  const Case c = ShadowCase(tmp, kPlate, "");
+  std::vector<std::size_t> done;
+  RunScenarioOptions ro;
+  ro.batch_samples = 90;
+  ro.threads = 1;
+  ro.progress_interval_s = 0;
+  ro.progress = [&](const RunProgress& p) {
+    CHECK(p.total == 200);
+    done.push_back(p.done);
+  };
+  RunScenario(c, CaseSampleSource(c), ro);
+  REQUIRE(done.size() > 3);
+  CHECK(std::is_sorted(done.begin(), done.end()));
+  CHECK(done.back() == 200);
+  // the first batch's 6-DOF flight counts up to half of it, then its shadow the rest
+  CHECK(std::any_of(done.begin(), done.end(), [](std::size_t d) { return d > 0 && d <= 45; }));
+}
+
 TEST_CASE("shadow: a part file carries the shadow back bit for bit; a part of format 2 is refused by name") {
   const test::TempDir tmp("dtraj-shadow");
   const Case c = ShadowCase(tmp, kPlate, "");
