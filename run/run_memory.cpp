@@ -48,6 +48,12 @@ SampleBytes BytesPerSample(const Case& c) {
     b.statistics = 2 * sizeof(SampleRecord) + sizeof(ImpactRecord) + sizeof(std::int64_t) +
                    (c.surface_specs.size() + 1 + c.statistics.zones.size()) + 3 * 2 * sizeof(std::size_t) +
                    (stations > 0 ? 2 * 2 * sizeof(double) : 0) + contacts * 2 * sizeof(ImpactRecord);
+    // the 3-DOF shadow: its records, ground ends and contacts as the 6-DOF's,
+    // and at the end both modes' event flags and the pair's sample number
+    if (c.statistics.shadow_3dof)
+      b.statistics += 2 * sizeof(SampleRecord) + sizeof(ImpactRecord) + contacts * 2 * sizeof(ImpactRecord) +
+                      2 * (2 * c.surface_specs.size() + 1 + c.statistics.zones.size() + kNumLaneStatus) +
+                      sizeof(std::int64_t) + 1;
   }
   if (c.output.paraview) {
     // impacts.vtp: a point per contact and ground end (vector grown up to
