@@ -9,9 +9,13 @@
 //   zones.csv           name, surface, min_x_m min_y_m min_z_m max_x_m max_y_m max_z_m (as [statistics] gives them)
 //   energies.csv        surface, debris ("all" or a class), impacts, threshold_J, above, q5_J q25_J q50_J
 //                       q75_J q95_J max_J: the contacts' kinetic energies per facility surface
+//   shadow.csv          with [statistics] shadow_3dof: event, name, samples, k_6dof, p_6dof, k_3dof, p_3dof,
+//                       only_6dof, only_3dof, difference (p_6dof - p_3dof), lo95, hi95 (Newcombe),
+//                       mcnemar_p (exact): each event of the "all" group in 6-DOF and its 3-DOF shadow
+//   shadow_samples.csv  sample, event, name, only_in (6dof or 3dof): every sample whose outcome differs
 //   statistics.h5       the same tables: /probabilities, /envelope, /zones, /energies, /impacts/<surface> (the bins,
-//                       with the plane as attributes), and the case name, sample counts, run_id and the
-//                       manifest's path (../manifest.json) on the root
+//                       with the plane as attributes), /shadow/events and /shadow/samples with the shadow, and
+//                       the case name, sample counts, run_id and the manifest's path (../manifest.json) on the root
 // With a run id (EnsembleStatistics::run_id), every CSV ends with a run_id column.
 // Columns and meanings are documented in docs/case_format.md, "Statistics".
 #pragma once
@@ -41,6 +45,8 @@ ColumnTable EnergyTable(const EnsembleStatistics& s);  // energies.csv
 ColumnTable ImpactBinTable(const ImpactDensity& d, const std::string& run_id = "");  // impacts_<surface>.csv
 // `t` with a last column run_id (every row the id), or unchanged for "".
 ColumnTable WithRunId(ColumnTable t, const std::string& run_id);
+ColumnTable ShadowTable(const EnsembleStatistics& s);        // shadow.csv (no rows without the shadow)
+ColumnTable ShadowSampleTable(const EnsembleStatistics& s);  // shadow_samples.csv
 
 // Writes every table into `dir` (which must exist); returns the paths written.
 // Throws std::runtime_error naming the file on failure.

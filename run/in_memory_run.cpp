@@ -35,14 +35,15 @@ InMemoryRun::InMemoryRun(Case c, RunScenarioOptions opt) : case_(std::make_uniqu
     report_ = RunScenario(*case_, *source_, opt);
   }
   if (case_->statistics.enabled) {
-    statistics_ = RunStatistics(*case_, *source_, collected_.result(), references, report_.begin);
+    statistics_ = RunStatistics(*case_, *source_, collected_.result(), references, report_.begin,
+                                case_->statistics.shadow_3dof ? &collected_.shadow() : nullptr);
     // the id `dtraj run` gives the same flights (run/provenance.hpp); a part of an ensemble has none
     if (whole) statistics_->run_id = RunId(*case_, source_->size());
   }
 }
 
 ColumnTable InMemoryRun::Summary() const {
-  return EnsembleSummaryTable(MakeEnsembleSummary(*case_, *source_, collected_.result(), report_.begin));
+  return EnsembleSummaryTable(MakeEnsembleSummary(*case_, *source_, collected_.result(), report_.begin, &collected_.shadow()));
 }
 
 ColumnTable InMemoryRun::Events() const {

@@ -46,6 +46,7 @@ set(DTRAJ_TESTS_GEOMETRY
   geometry/unstructured_field_test.cpp
 )
 set(DTRAJ_TESTS_ANALYSIS
+  analysis/paired_test.cpp
   analysis/statistics_test.cpp
   analysis/sequential_test.cpp
 )
@@ -92,6 +93,7 @@ set(DTRAJ_TESTS_RUN
   run/precision_test.cpp
   run/provenance_test.cpp
   run/run_scenario_test.cpp
+  run/shadow_test.cpp
   run/shards_test.cpp
 )
 set(DTRAJ_TESTS_APP

@@ -222,6 +222,11 @@ class Result:
                        doc="statistics/targets.csv of a precision-driven run ([monte_carlo] target; else None)")
     stopped_by = property(lambda self: self._s.stopped_by,
                           doc='a precision-driven run: "targets", "max_samples" or "interrupted"; else None')
+    shadow = property(lambda self: self._table("shadow"),
+                      doc="statistics/shadow.csv: each event in 6-DOF and its 3-DOF shadow, paired "
+                          "(None without [statistics] shadow_3dof)")
+    shadow_samples = property(lambda self: self._table("shadow_samples"),
+                              doc="statistics/shadow_samples.csv: the samples whose outcome differs between the modes")
 
     @property
     def impacts(self):

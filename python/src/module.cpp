@@ -238,6 +238,16 @@ PYBIND11_MODULE(_dtraj, m) {
                                if (!s.Precision()) return py::none();
                                return py::str(s.Precision()->stopped_by);
                              })
+      .def("shadow",
+           [](const InMemoryRun& s) -> py::object {
+             if (!s.Statistics() || !s.Statistics()->shadow.enabled) return py::none();
+             return Columns(ShadowTable(*s.Statistics()));
+           })
+      .def("shadow_samples",
+           [](const InMemoryRun& s) -> py::object {
+             if (!s.Statistics() || !s.Statistics()->shadow.enabled) return py::none();
+             return Columns(ShadowSampleTable(*s.Statistics()));
+           })
       .def("impacts",
            [](const InMemoryRun& s) -> py::object {
              if (!s.Statistics()) return py::none();
