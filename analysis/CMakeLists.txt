@@ -1,5 +1,5 @@
-add_library(dtraj_analysis statistics.cpp)
+add_library(dtraj_analysis statistics.cpp drivers.cpp)
 add_library(dtraj::analysis ALIAS dtraj_analysis)
 target_link_libraries(dtraj_analysis PUBLIC dtraj::kernel PRIVATE dtraj_warnings)
 
-dtraj_install_headers(analysis statistics.hpp)
+dtraj_install_headers(analysis statistics.hpp drivers.hpp)

@@ -47,6 +47,7 @@ set(DTRAJ_TESTS_GEOMETRY
 )
 set(DTRAJ_TESTS_ANALYSIS
   analysis/statistics_test.cpp
+  analysis/drivers_test.cpp
 )
 set(DTRAJ_TESTS_MODEL
   model/build_model_test.cpp
