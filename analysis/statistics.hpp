@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/drivers.hpp"
 #include "kernel/lane_status.hpp"
 #include "kernel/surface_scene.hpp"
 
@@ -158,6 +159,9 @@ struct EnsembleStatistics {
   std::vector<EnvelopeRow> envelopes;
   double energy_threshold_J = 0.0;    // as given (0: none)
   std::vector<EnergyRow> energies;    // per facility surface with contacts: every class, then each class
+  // what drives each event (analysis/drivers.hpp): filled by the run layer,
+  // which knows the drawn parameters (ComputeStatistics leaves it empty)
+  std::vector<DriverRow> drivers;
 };
 
 // Which events each finished sample had: one column per event a group's

@@ -118,6 +118,43 @@ ColumnTable Energies(const EnsembleStatistics& s) {
   return t;
 }
 
+ColumnTable Drivers(const EnsembleStatistics& s) {
+  ColumnTable t;
+  std::vector<std::string> event, name, parameter, category;
+  std::vector<double> with, samples, bins, index, null_sd, rank, q_event[5], q_all[5], share_event, share_all;
+  for (const DriverRow& r : s.drivers) {
+    event.push_back(r.event);
+    name.push_back(r.name);
+    parameter.push_back(r.parameter);
+    with.push_back(static_cast<double>(r.samples_with_event));
+    samples.push_back(static_cast<double>(r.samples));
+    bins.push_back(r.bins);
+    index.push_back(r.first_order_index);
+    null_sd.push_back(r.null_sd);
+    rank.push_back(r.rank);
+    for (int i = 0; i < 5; ++i) q_event[i].push_back(r.q_event[i]), q_all[i].push_back(r.q_all[i]);
+    category.push_back(r.category);
+    share_event.push_back(r.category_share_event);
+    share_all.push_back(r.category_share_all);
+  }
+  static const char* kQ[5] = {"q5", "q25", "q50", "q75", "q95"};
+  t.AddText("event", event);
+  t.AddText("name", name);
+  t.AddText("parameter", parameter);
+  t.AddNumbers("samples_with_event", with);
+  t.AddNumbers("samples", samples);
+  t.AddNumbers("bins", bins);
+  t.AddNumbers("first_order_index", index);
+  t.AddNumbers("null_sd", null_sd);
+  t.AddNumbers("rank", rank);
+  for (int i = 0; i < 5; ++i) t.AddNumbers(std::string(kQ[i]) + "_event", q_event[i]);
+  for (int i = 0; i < 5; ++i) t.AddNumbers(std::string(kQ[i]) + "_all", q_all[i]);
+  t.AddText("category", category);
+  t.AddNumbers("category_share_event", share_event);
+  t.AddNumbers("category_share_all", share_all);
+  return t;
+}
+
 ColumnTable Bins(const ImpactDensity& d) {
   ColumnTable t;
   std::vector<double> iu, iv, u, v, count, density;
@@ -145,6 +182,7 @@ ColumnTable ImpactPlaneTable(const EnsembleStatistics& s) { return Planes(s); }
 ColumnTable ZoneTable(const EnsembleStatistics& s) { return Zones(s); }
 ColumnTable EnergyTable(const EnsembleStatistics& s) { return Energies(s); }
 ColumnTable ImpactBinTable(const ImpactDensity& d) { return Bins(d); }
+ColumnTable DriverTable(const EnsembleStatistics& s) { return Drivers(s); }
 
 std::string SafeName(const std::string& surface) {
   std::string s = surface;
@@ -168,6 +206,7 @@ std::vector<std::string> WriteStatistics(const std::string& dir, const std::stri
   csv("impact_planes.csv", Planes(s));
   csv("zones.csv", Zones(s));
   csv("energies.csv", Energies(s));
+  csv("drivers.csv", Drivers(s));
   for (const ImpactDensity& d : s.densities) csv(ImpactTableName(d.surface), Bins(d));
 
   const std::string h5_path = (fs::path(dir) / "statistics.h5").string();
@@ -181,6 +220,7 @@ std::vector<std::string> WriteStatistics(const std::string& dir, const std::stri
     h5.AddTable("/envelope", Envelope(s));
     h5.AddTable("/zones", Zones(s));
     h5.AddTable("/energies", Energies(s));
+    h5.AddTable("/drivers", Drivers(s));
     h5.AddGroup("/impacts");
     for (const ImpactDensity& d : s.densities) {
       const std::string g = "/impacts/" + SafeName(d.surface);

@@ -9,7 +9,10 @@
 //   zones.csv           name, surface, min_x_m min_y_m min_z_m max_x_m max_y_m max_z_m (as [statistics] gives them)
 //   energies.csv        surface, debris ("all" or a class), impacts, threshold_J, above, q5_J q25_J q50_J
 //                       q75_J q95_J max_J: the contacts' kinetic energies per facility surface
-//   statistics.h5       the same tables: /probabilities, /envelope, /zones, /energies, /impacts/<surface> (the bins,
+//   drivers.csv         event, name, parameter, samples_with_event, samples, bins, first_order_index, null_sd,
+//                       rank, q5_event .. q95_event, q5_all .. q95_all, category, category_share_event,
+//                       category_share_all: what drives each event (analysis/drivers.hpp)
+//   statistics.h5       the same tables: /probabilities, /envelope, /zones, /energies, /drivers, /impacts/<surface> (the bins,
 //                       with the plane as attributes), and the case name and sample counts on the root
 // Columns and meanings are documented in docs/case_format.md, "Statistics".
 #pragma once
@@ -36,6 +39,7 @@ ColumnTable ImpactPlaneTable(const EnsembleStatistics& s);
 ColumnTable ZoneTable(const EnsembleStatistics& s);
 ColumnTable EnergyTable(const EnsembleStatistics& s);  // energies.csv
 ColumnTable ImpactBinTable(const ImpactDensity& d);  // impacts_<surface>.csv
+ColumnTable DriverTable(const EnsembleStatistics& s);  // drivers.csv
 
 // Writes every table into `dir` (which must exist); returns the paths written.
 // Throws std::runtime_error naming the file on failure.

@@ -55,6 +55,8 @@ StatisticsCollector::StatisticsCollector(const Case& c, const CaseSampleSource& 
   in_.bin_m = c.statistics.bin_m;
   in_.release_time_bin_s = c.statistics.release_time_bin_s;
   in_.energy_threshold_J = c.statistics.energy_threshold_J;
+  drivers_ = source.monte_carlo();
+  if (drivers_) parameter_names_ = source.ParameterNames();
 }
 
 void StatisticsCollector::Consume(const SampleBatch& batch) {
@@ -69,7 +71,8 @@ void StatisticsCollector::Consume(const SampleBatch& batch) {
     SampleRecord s;
     s.sample = static_cast<std::int64_t>(k - begin_);  // numbered within the run's range (0 .. samples - 1)
     BodyInit init;  // Draw always makes the body; only its indices are kept
-    source_.Draw(k, &init, nullptr, &s.release, &s.debris);
+    source_.Draw(k, &init, drivers_ ? &draw_ : nullptr, &s.release, &s.debris);
+    parameters_.insert(parameters_.end(), draw_.begin(), draw_.end());
     s.t_release_s = init.t0_s;
     s.status = o.status;
     s.p_end_W = o.x.p_W();
@@ -93,7 +96,37 @@ EnsembleStatistics StatisticsCollector::Compute(const std::vector<std::vector<do
     in_.records[i].stations =
         station_count_ > 0 ? stations_.data() + i * static_cast<std::size_t>(station_count_) : nullptr;
   }
-  return ComputeStatistics(in_);
+  EnsembleStatistics st = ComputeStatistics(in_);
+  if (drivers_) st.drivers = ComputeDrivers(Drivers(), SampleEvents(in_));
+  return st;
+}
+
+DriverInput StatisticsCollector::Drivers() {
+  // the drawn parameters, then the release and the debris class as
+  // categories where the samples have more than one
+  DriverInput d;
+  d.names = parameter_names_;
+  d.categories.assign(d.names.size(), {});
+  const std::size_t n = in_.records.size(), np = d.names.size();
+  bool releases = false, classes = false;
+  for (const SampleRecord& r : in_.records) {
+    releases = releases || r.release != in_.records.front().release;
+    classes = classes || r.debris != in_.records.front().debris;
+  }
+  if (!releases && !classes) {
+    d.values = parameters_;
+    return d;
+  }
+  if (releases) d.names.push_back("release"), d.categories.push_back(in_.release_names);
+  if (classes) d.names.push_back("debris"), d.categories.push_back(in_.debris_names);
+  d.values.reserve(n * d.names.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    d.values.insert(d.values.end(), parameters_.begin() + static_cast<std::ptrdiff_t>(i * np),
+                    parameters_.begin() + static_cast<std::ptrdiff_t>((i + 1) * np));
+    if (releases) d.values.push_back(in_.records[i].release);
+    if (classes) d.values.push_back(in_.records[i].debris);
+  }
+  return d;
 }
 
 EnsembleStatistics RunStatistics(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,

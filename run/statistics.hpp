@@ -25,8 +25,8 @@ std::vector<std::vector<double>> PrepareEnvelopes(Case* c);
 // SampleSink): per finished sample its record (release, debris class, end
 // state) and envelope stations, and its contacts; Compute() gives the
 // statistics of the samples seen (numbered from the run's first sample, so a
-// range [begin, end) is an ensemble of end - begin). Holds ~100 bytes per sample, 4 per station
-// and ~64 per contact, nothing else of the run.
+// range [begin, end) is an ensemble of end - begin). Holds ~100 bytes per sample, 4 per station,
+// 8 per drawn parameter (the drivers of each event) and ~64 per contact, nothing else of the run.
 class StatisticsCollector final : public SampleSink {
  public:
   // `source` must outlive the collector; `samples`: the samples the
@@ -36,9 +36,15 @@ class StatisticsCollector final : public SampleSink {
   EnsembleStatistics Compute(const std::vector<std::vector<double>>& references);
 
  private:
+  DriverInput Drivers();  // a copy of the parameters (8 bytes per parameter per record)
+
   const CaseSampleSource& source_;
   StatisticsInput in_;
   std::vector<float> stations_;  // station_count per record, in record order
+  bool drivers_ = false;  // a Monte Carlo run: the drivers of its events
+  std::vector<std::string> parameter_names_;
+  std::vector<double> parameters_;  // parameter_names_.size() per record, in record order
+  std::vector<double> draw_;        // one sample's, reused
   int station_count_ = 0;
   std::size_t begin_ = 0;  // the run's first sample: records are numbered from it
   bool started_ = false;
