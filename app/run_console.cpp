@@ -80,6 +80,25 @@ std::string DescribeCase(const Case& c, std::size_t samples) {
   return s;
 }
 
+namespace {
+
+// Per facility surface hit, the drawn input with the largest first-order
+// index of the hit (drivers.csv's rank 1), on one line.
+void PrintTopDrivers(const EnsembleStatistics& st, std::ostream& os) {
+  bool header = false;
+  for (const DriverRow& d : st.drivers) {
+    if (d.event != "hit" || d.name == "ground" || d.rank != 1) continue;
+    if (!header) os << "top driver per surface hit (first-order index of the hit; statistics/drivers.csv):\n";
+    header = true;
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-13s %-16s S = %.3f  (an input that does nothing: ~%.3f)\n", d.name.c_str(),
+                  d.parameter.c_str(), d.first_order_index, d.null_sd);
+    os << line;
+  }
+}
+
+}  // namespace
+
 void PrintProbabilities(const EnsembleStatistics& st, std::ostream& os) {
   bool header = false;
   for (const ProbabilityRow& r : st.probabilities) {
@@ -103,6 +122,7 @@ void PrintProbabilities(const EnsembleStatistics& st, std::ostream& os) {
                   static_cast<unsigned long long>(r.prob.k), static_cast<unsigned long long>(r.prob.n));
     os << line;
   }
+  PrintTopDrivers(st, os);
 }
 
 FolderRunOptions ConsoleFolderOptions(int threads, bool no_history, ProgressDisplay* progress) {

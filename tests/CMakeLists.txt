@@ -102,6 +102,7 @@ set(DTRAJ_TESTS_APP
   app/ensemble_cli_test.cpp
   app/field_cli_test.cpp
   app/limits_cli_test.cpp
+  app/drivers_cli_test.cpp
   app/output_lock_cli_test.cpp
   app/liftoff_demo_test.cpp
   app/pad_demo_test.cpp
