@@ -813,6 +813,116 @@ def plot_energies(run, rep):
              "percentiles per class and the count above the damage threshold).")
 
 
+def driver_rows(run):
+    """statistics/drivers.csv's records, or None."""
+    t = read_table(in_out(run.out, "statistics", "drivers.csv"),
+                   need=("event", "name", "parameter", "samples_with_event", "first_order_index", "null_sd", "rank",
+                         "q50_event", "q50_all", "category", "category_share_event", "category_share_all"))
+    return None if t is None else t.records()
+
+
+def hit_samples(run, name):
+    """The sample numbers that hit NAME (a surface, or "ground": ended on it), as the statistics count a hit."""
+    if name == "ground":
+        return {int(k) for k, e in zip(run.summary.num("sample"), run.summary.text("end_reason"))
+                if e == "ground" and np.isfinite(k)}
+    if run.events is None:
+        return set()
+    return {int(k) for k, s in zip(run.events.num("sample"), run.events.text("surface")) if s == name and np.isfinite(k)}
+
+
+def plot_drivers(run, rep):
+    sec = DRIVERS
+    recs = driver_rows(run)
+    if not recs:
+        rep.note(sec, "No statistics/drivers.csv rows (not a Monte Carlo run, or no event some but not all samples had).")
+        return
+    if not run.summary.has("sample"):
+        rep.note(sec, "summary.csv has no sample column: no distributions drawn.")
+        return
+    events = list(dict.fromkeys(r["name"] for r in recs if r["event"] == "hit"))[:8]
+    if not events:
+        rep.note(sec, "No hit event some but not all samples had.")
+        return
+    sample = run.summary.num("sample")
+    fig, axes = plt.subplots(len(events), 3, figsize=(11.0, 2.5 * len(events) + 0.6), squeeze=False)
+    for i, name in enumerate(events):
+        hit = hit_samples(run, name)
+        mask = np.array([np.isfinite(k) and int(k) in hit for k in sample])
+        top = sorted((r for r in recs if r["event"] == "hit" and r["name"] == name), key=lambda r: fnum(r["rank"]))[:3]
+        for j in range(3):
+            ax = axes[i][j]
+            if j >= len(top):
+                ax.axis("off")
+                continue
+            r = top[j]
+            par = r["parameter"]
+            title = "%s: %s  S = %.3f" % (name, par, fnum(r["first_order_index"]))
+            ax.set_title(title, fontsize=9)
+            if not run.summary.has(par):
+                ax.text(0.5, 0.5, "no column %s in summary.csv" % par, ha="center", va="center", transform=ax.transAxes)
+                continue
+            if r["category"]:  # a release or debris class: each category's share
+                vals = run.summary.text(par)
+                cats = list(dict.fromkeys(vals))
+                n_all, n_hit = max(len(vals), 1), max(int(mask.sum()), 1)
+                share_all = [sum(v == c for v in vals) / n_all for c in cats]
+                share_hit = [sum(v == c for v, m in zip(vals, mask) if m) / n_hit for c in cats]
+                x = np.arange(len(cats))
+                ax.bar(x - 0.2, share_all, 0.4, color="0.7", label="all samples")
+                ax.bar(x + 0.2, share_hit, 0.4, color="tab:red", label="hits")
+                ax.set_xticks(x)
+                ax.set_xticklabels(cats, fontsize=7, rotation=20)
+                ax.set_ylabel("share")
+            else:
+                v = run.summary.num(par)
+                good = np.isfinite(v)
+                if not good.any():
+                    continue
+                bins = np.histogram_bin_edges(v[good], bins=30)
+                ax.hist(v[good], bins=bins, density=True, color="0.75", label="all samples")
+                hv = v[good & mask]
+                if hv.size:
+                    ax.hist(hv, bins=bins, density=True, histtype="step", lw=1.6, color="tab:red",
+                            label="hits (%d)" % hv.size)
+                ax.set_xlabel(par)
+                ax.set_ylabel("density")
+            if i == 0 and j == 0:
+                ax.legend(fontsize=7)
+    fig.suptitle("What drives a hit: the three inputs with the largest first-order index, among hits against all")
+    fig.tight_layout()
+    rep.save(fig, sec, "drivers.png",
+             "For each surface hit (and the ground), the drawn inputs with the largest first-order index S of the hit "
+             "(the share of the hit's variance that the input explains alone): their distribution among the samples "
+             "that hit against all samples. statistics/drivers.csv ranks every input of every event.")
+
+
+def drivers_table(run):
+    recs = driver_rows(run)
+    if not recs:
+        return "<p class=note>No statistics/drivers.csv rows: no table.</p>"
+    out = ["<table><tr><th class=l>event</th><th class=l>name</th><th>k</th><th>rank</th><th class=l>parameter</th>"
+           "<th>S</th><th>null sd</th><th>median (event)</th><th>median (all)</th></tr>"]
+    for r in recs:
+        if fnum(r["rank"]) > 3:
+            continue
+        if r["category"]:
+            med_e = "%s %.0f %%" % (r["category"], 100 * fnum(r["category_share_event"]))
+            med_a = "%.0f %%" % (100 * fnum(r["category_share_all"]))
+        else:
+            med_e, med_a = "%.4g" % fnum(r["q50_event"]), "%.4g" % fnum(r["q50_all"])
+        out.append("<tr><td class=l>%s</td><td class=l>%s</td><td>%d</td><td>%d</td><td class=l>%s</td><td>%.3f</td>"
+                   "<td>%.3f</td><td>%s</td><td>%s</td></tr>" %
+                   (esc(r["event"]), esc(r["name"]), int(fnum(r["samples_with_event"], 0)), int(fnum(r["rank"], 0)),
+                    esc(r["parameter"]), fnum(r["first_order_index"]), fnum(r["null_sd"]), esc(med_e), esc(med_a)))
+    out.append("</table><p class=meta>The three inputs with the largest first-order index S of each event (S: the "
+               "share of the event indicator's variance the input explains alone, from the ensemble's own samples in "
+               "equal-count bins, bias-corrected so that an input that does nothing gives about 0, within a few "
+               "null sd). A categorical input shows its most frequent category among the event's samples and its "
+               "share of them and of all samples. statistics/drivers.csv has every input and the quantiles.</p>")
+    return "\n".join(out)
+
+
 def plot_moving_impacts(run, rep):
     """Impacts on a moving surface in its own frame, unrolled: station (z_S) against azimuth."""
     sec = LIFTOFF
@@ -1040,7 +1150,8 @@ def human(n):
 
 
 LIFTOFF = "Release times, energies, impacts on moving surfaces"
-SECTIONS = ["End reasons", "Probabilities", "Impact maps", LIFTOFF, "Cross-range envelopes", "Sample trajectories"]
+DRIVERS = "What drives a hit"
+SECTIONS = ["End reasons", "Probabilities", DRIVERS, "Impact maps", LIFTOFF, "Cross-range envelopes", "Sample trajectories"]
 
 
 def write_html(run, rep):
@@ -1053,7 +1164,8 @@ def write_html(run, rep):
                  (" of %d" % run.samples_total) if run.samples_total != run.samples else "",
                  esc(datetime.datetime.now().strftime("%Y-%m-%d %H:%M")))]
     parts.append("<nav>" + "".join("<a href='#s%d'>%s</a>" % (i, esc(s)) for i, s in enumerate(SECTIONS)) +
-                 "<a href='#table'>Probability table</a><a href='#files'>Files</a></nav>")
+                 "<a href='#table'>Probability table</a><a href='#drivers'>Drivers table</a>"
+                 "<a href='#files'>Files</a></nav>")
     for i, sec in enumerate(SECTIONS):
         parts.append("<h2 id='s%d'>%s</h2>" % (i, esc(sec)))
         for note in rep.notes.get(sec, []):
@@ -1068,6 +1180,8 @@ def write_html(run, rep):
             parts.append("<p class=note>Nothing to draw.</p>")
     parts.append("<h2 id='table'>Probabilities, all samples (95 % Wilson score intervals)</h2>")
     parts.append(prob_table(run))
+    parts.append("<h2 id='drivers'>DRIVERS: what drives each event (first-order index of its indicator)</h2>")
+    parts.append(drivers_table(run))
     for note in run.read_notes:
         parts.append("<p class=note>%s</p>" % esc(note))
     entries = file_list(run.out)
@@ -1130,6 +1244,7 @@ def main(argv):
         return error(rep.dir, "cannot create the report folder: %s" % (e.strerror or e))
     plt.rcParams.update(STYLE)
     for sec, fn in (("End reasons", plot_end_reasons), ("Probabilities", plot_probabilities),
+                    (DRIVERS, plot_drivers),
                     ("Impact maps", plot_impacts), ("Release times", plot_release_times),
                     ("Energies", plot_energies), ("Moving surfaces", plot_moving_impacts),
                     ("Cross-range envelopes", plot_envelopes),

@@ -218,6 +218,8 @@ class Result:
     impact_planes = property(lambda self: self._table("impact_planes"), doc="statistics/impact_planes.csv")
     zones = property(lambda self: self._table("zones"), doc="statistics/zones.csv")
     energies = property(lambda self: self._table("energies"), doc="statistics/energies.csv")
+    drivers = property(lambda self: self._table("drivers"),
+                       doc="statistics/drivers.csv: per event, each drawn input's first-order index and quantiles")
 
     @property
     def impacts(self):

@@ -228,6 +228,7 @@ PYBIND11_MODULE(_dtraj, m) {
       .def("impact_planes", [](const InMemoryRun& s) { return StatisticsColumns(s, ImpactPlaneTable); })
       .def("zones", [](const InMemoryRun& s) { return StatisticsColumns(s, ZoneTable); })
       .def("energies", [](const InMemoryRun& s) { return StatisticsColumns(s, EnergyTable); })
+      .def("drivers", [](const InMemoryRun& s) { return StatisticsColumns(s, DriverTable); })
       .def("impacts",
            [](const InMemoryRun& s) -> py::object {
              if (!s.Statistics()) return py::none();

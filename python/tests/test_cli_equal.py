@@ -33,6 +33,15 @@ def test_pad_summary_and_events_equal_the_cli(pad_case, tmp_path):
     assert r.events.rows > 100  # the pad's debris bounces: about 3 contacts per sample
     assert_table_equals_csv(r.events, out / "events.csv")
     assert_table_equals_csv(r.zones, out / "statistics/zones.csv")
+    # what drives each event: equal to the CLI's table, every event's inputs ranked 1, 2, ...
+    assert_table_equals_csv(r.drivers, out / "statistics/drivers.csv")
+    d = r.drivers
+    assert d.rows > 0 and "release" in set(d["parameter"]) and "debris" in set(d["parameter"])
+    ranks = {}
+    for e, n, k in zip(d["event"], d["name"], d["rank"]):
+        ranks.setdefault((e, n), []).append(k)
+    assert ("hit", "deck") in ranks
+    assert all(v == list(range(1, len(v) + 1)) for v in ranks.values())
     assert r.events.to_pandas().shape == (r.events.rows, len(r.events))
 
 
