@@ -29,6 +29,8 @@ TEST_CASE("app pad demo: 300 samples give statistics, events and ParaView files 
   CHECK(Has(r.out, "300 samples of 3 releases"));
   CHECK(Has(r.out, "probabilities (95 % Wilson intervals, 300 samples)"));
   CHECK(Has(r.out, "zone   launch_mount"));
+  CHECK(Has(r.out, "top driver per surface hit"));  // statistics/drivers.csv's rank 1 of each surface hit
+  CHECK(Has(r.out, "  deck          "));
 
   // every sample is accounted for once in the end reasons, and the vehicle
   // strikes of the probabilities are the target ends of the summary

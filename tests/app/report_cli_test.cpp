@@ -116,6 +116,12 @@ TEST_CASE("app report: a Monte Carlo run onto a deck and a tower gets its plots 
   CHECK_FALSE(Has(page, "https://"));
   // the probability table and the list of files
   CHECK(Has(page, "pad_east"));
+  // what drives the zone (every sample hits the deck, none the tower: no hit
+  // some but not all samples had, so no drivers.png; the table has the zone)
+  CHECK(Has(page, "DRIVERS: what drives each event"));
+  CHECK(Has(page, "<td class=l>zone</td><td class=l>pad_east</td>"));
+  CHECK(Has(page, "No hit event some but not all samples had."));
+  CHECK_FALSE(fs::exists(out + "/report/drivers.png"));
   CHECK(Has(page, "statistics/probabilities.csv"));
   CHECK(Has(page, "events.csv"));
   // no temporary file is left behind
