@@ -67,8 +67,10 @@ double FirstOrderIndex(const std::vector<char>& y, const std::vector<int>& bin, 
 
 // Every event column of `events` that some but not all records had (an end
 // reason whose flags equal an earlier column's, such as ending on the ground
-// and hitting it, is left out), its rows ranked by index. Throws
-// std::invalid_argument when the input's records differ from the matrix's.
+// and hitting it, is left out), its rows ranked by index. Works one
+// parameter at a time: besides the result it holds ~12 bytes per record.
+// Throws std::invalid_argument when the input's records differ from the
+// matrix's.
 std::vector<DriverRow> ComputeDrivers(const DriverInput& in, const EventMatrix& events);
 
 }  // namespace dtraj

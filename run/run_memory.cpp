@@ -16,6 +16,7 @@
 #include "io/ensemble_writers.hpp"
 #include "io/vtk_writers.hpp"
 #include "kernel/ensemble.hpp"
+#include "run/statistics.hpp"
 
 namespace dtraj {
 namespace {
@@ -48,9 +49,9 @@ SampleBytes BytesPerSample(const Case& c) {
     b.statistics = 2 * sizeof(SampleRecord) + sizeof(ImpactRecord) + sizeof(std::int64_t) +
                    (c.surface_specs.size() + 1 + c.statistics.zones.size()) + 3 * 2 * sizeof(std::size_t) +
                    (stations > 0 ? 2 * 2 * sizeof(double) : 0) + contacts * 2 * sizeof(ImpactRecord);
-    // the drivers of each event: the drawn parameters (a double each, the
-    // vector grown up to twice, or copied for the drivers at the end)
-    if (c.monte_carlo.enabled) b.statistics += 2 * sizeof(double) * CaseSampleSource(c).ParameterNames().size();
+    // the drivers of each event: the drawn parameters, release and class (a
+    // double each, the vector grown up to twice)
+    if (c.monte_carlo.enabled) b.statistics += 2 * sizeof(double) * DriverColumnsOf(c, CaseSampleSource(c)).names.size();
   }
   if (c.output.paraview) {
     // impacts.vtp: a point per contact and ground end (vector grown up to

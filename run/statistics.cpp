@@ -37,6 +37,18 @@ std::vector<std::vector<double>> PrepareEnvelopes(Case* c) {
   return refs;
 }
 
+DriverColumns DriverColumnsOf(const Case& c, const CaseSampleSource& source) {
+  DriverColumns d;
+  if (!source.monte_carlo()) return d;
+  d.names = source.ParameterNames();
+  d.release = c.releases.size() > 1;
+  d.debris = c.dispersions.debris_classes.size() > 1;
+  for (const ReleaseSpec& r : c.releases) d.debris = d.debris || r.debris_index != c.releases.front().debris_index;
+  if (d.release) d.names.push_back("release");
+  if (d.debris) d.names.push_back("debris");
+  return d;
+}
+
 StatisticsCollector::StatisticsCollector(const Case& c, const CaseSampleSource& source, std::uint64_t samples)
     : source_(source) {
   for (const ReleaseSpec& x : c.releases) in_.release_names.push_back(x.id);
@@ -56,7 +68,15 @@ StatisticsCollector::StatisticsCollector(const Case& c, const CaseSampleSource& 
   in_.release_time_bin_s = c.statistics.release_time_bin_s;
   in_.energy_threshold_J = c.statistics.energy_threshold_J;
   drivers_ = source.monte_carlo();
-  if (drivers_) parameter_names_ = source.ParameterNames();
+  if (drivers_) {
+    const DriverColumns d = DriverColumnsOf(c, source);
+    driver_names_ = d.names;
+    driver_categories_.assign(driver_names_.size() - d.release - d.debris, {});
+    release_column_ = d.release;
+    debris_column_ = d.debris;
+    if (release_column_) driver_categories_.push_back(in_.release_names);
+    if (debris_column_) driver_categories_.push_back(in_.debris_names);
+  }
 }
 
 void StatisticsCollector::Consume(const SampleBatch& batch) {
@@ -72,7 +92,11 @@ void StatisticsCollector::Consume(const SampleBatch& batch) {
     s.sample = static_cast<std::int64_t>(k - begin_);  // numbered within the run's range (0 .. samples - 1)
     BodyInit init;  // Draw always makes the body; only its indices are kept
     source_.Draw(k, &init, drivers_ ? &draw_ : nullptr, &s.release, &s.debris);
-    parameters_.insert(parameters_.end(), draw_.begin(), draw_.end());
+    if (drivers_) {
+      parameters_.insert(parameters_.end(), draw_.begin(), draw_.end());
+      if (release_column_) parameters_.push_back(s.release);
+      if (debris_column_) parameters_.push_back(s.debris);
+    }
     s.t_release_s = init.t0_s;
     s.status = o.status;
     s.p_end_W = o.x.p_W();
@@ -97,36 +121,12 @@ EnsembleStatistics StatisticsCollector::Compute(const std::vector<std::vector<do
         station_count_ > 0 ? stations_.data() + i * static_cast<std::size_t>(station_count_) : nullptr;
   }
   EnsembleStatistics st = ComputeStatistics(in_);
-  if (drivers_) st.drivers = ComputeDrivers(Drivers(), SampleEvents(in_));
+  if (drivers_) {
+    DriverInput d{driver_names_, driver_categories_, std::move(parameters_)};  // lent, not copied
+    st.drivers = ComputeDrivers(d, SampleEvents(in_));
+    parameters_ = std::move(d.values);
+  }
   return st;
-}
-
-DriverInput StatisticsCollector::Drivers() {
-  // the drawn parameters, then the release and the debris class as
-  // categories where the samples have more than one
-  DriverInput d;
-  d.names = parameter_names_;
-  d.categories.assign(d.names.size(), {});
-  const std::size_t n = in_.records.size(), np = d.names.size();
-  bool releases = false, classes = false;
-  for (const SampleRecord& r : in_.records) {
-    releases = releases || r.release != in_.records.front().release;
-    classes = classes || r.debris != in_.records.front().debris;
-  }
-  if (!releases && !classes) {
-    d.values = parameters_;
-    return d;
-  }
-  if (releases) d.names.push_back("release"), d.categories.push_back(in_.release_names);
-  if (classes) d.names.push_back("debris"), d.categories.push_back(in_.debris_names);
-  d.values.reserve(n * d.names.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    d.values.insert(d.values.end(), parameters_.begin() + static_cast<std::ptrdiff_t>(i * np),
-                    parameters_.begin() + static_cast<std::ptrdiff_t>((i + 1) * np));
-    if (releases) d.values.push_back(in_.records[i].release);
-    if (classes) d.values.push_back(in_.records[i].debris);
-  }
-  return d;
 }
 
 EnsembleStatistics RunStatistics(const Case& c, const CaseSampleSource& source, const EnsembleResult& r,

@@ -21,12 +21,24 @@ namespace dtraj {
 // model as it is and returns nothing.
 std::vector<std::vector<double>> PrepareEnvelopes(Case* c);
 
+// The inputs whose part in each event the statistics give (drivers.csv) and
+// the collector holds a double of per sample: a Monte Carlo run's drawn
+// parameters (CaseSampleSource::ParameterNames), then "release" and "debris"
+// as categories where the case has several releases or debris classes.
+// None without [monte_carlo].
+struct DriverColumns {
+  std::vector<std::string> names;
+  bool release = false, debris = false;
+};
+DriverColumns DriverColumnsOf(const Case& c, const CaseSampleSource& source);
+
 // The statistics' input gathered batch by batch while a run streams (a
 // SampleSink): per finished sample its record (release, debris class, end
 // state) and envelope stations, and its contacts; Compute() gives the
 // statistics of the samples seen (numbered from the run's first sample, so a
 // range [begin, end) is an ensemble of end - begin). Holds ~100 bytes per sample, 4 per station,
-// 8 per drawn parameter (the drivers of each event) and ~64 per contact, nothing else of the run.
+// 8 per drawn parameter (and per release and debris class where they vary: the drivers of
+// each event) and ~64 per contact, nothing else of the run.
 class StatisticsCollector final : public SampleSink {
  public:
   // `source` must outlive the collector; `samples`: the samples the
@@ -36,14 +48,15 @@ class StatisticsCollector final : public SampleSink {
   EnsembleStatistics Compute(const std::vector<std::vector<double>>& references);
 
  private:
-  DriverInput Drivers();  // a copy of the parameters (8 bytes per parameter per record)
-
   const CaseSampleSource& source_;
   StatisticsInput in_;
   std::vector<float> stations_;  // station_count per record, in record order
-  bool drivers_ = false;  // a Monte Carlo run: the drivers of its events
-  std::vector<std::string> parameter_names_;
-  std::vector<double> parameters_;  // parameter_names_.size() per record, in record order
+  // the drivers of each event (a Monte Carlo run): per record its drawn
+  // parameters, then its release and debris class where the case has several
+  bool drivers_ = false, release_column_ = false, debris_column_ = false;
+  std::vector<std::string> driver_names_;
+  std::vector<std::vector<std::string>> driver_categories_;
+  std::vector<double> parameters_;  // driver_names_.size() per record, in record order
   std::vector<double> draw_;        // one sample's, reused
   int station_count_ = 0;
   std::size_t begin_ = 0;  // the run's first sample: records are numbered from it
