@@ -28,14 +28,18 @@ EnsembleStatistics Small() {
     in.records.push_back(s);
   }
   in.contacts.push_back({2, 0, ContactKind::kAtRest, {3, 1, 10}, {0, 0, 1}});
-  return ComputeStatistics(in);
+  EnsembleStatistics st = ComputeStatistics(in);
+  // one drawn input, x = 0 1 2 3: the ground ends (samples 0, 1) are its low half
+  DriverInput d{{"dx_m"}, {{}}, {0, 1, 2, 3}};
+  st.drivers = ComputeDrivers(d, SampleEvents(in));
+  return st;
 }
 
 TEST_CASE("Statistics tables are written as CSV and HDF5 with the documented columns") {
   TempDir dir;
   const EnsembleStatistics s = Small();
   const std::vector<std::string> files = WriteStatistics(dir.path().string(), "pad", s);
-  CHECK(files.size() == 8);  // probabilities, envelope, planes, zones, energies, two density tables, statistics.h5
+  CHECK(files.size() == 9);  // probabilities, envelope, planes, zones, energies, drivers, two density tables, statistics.h5
   for (const std::string& f : files) CHECK(std::filesystem::exists(f));
   CHECK_FALSE(std::filesystem::exists(dir / "probabilities.csv.tmp"));
 
@@ -62,6 +66,24 @@ TEST_CASE("Statistics tables are written as CSV and HDF5 with the documented col
   const CsvTable e = CsvTable::Read(dir / "energies.csv");
   CHECK(e.columns() == std::vector<std::string>{"surface", "debris", "impacts", "threshold_J", "above", "q5_J", "q25_J",
                                                 "q50_J", "q75_J", "q95_J", "max_J"});
+  const CsvTable d = CsvTable::Read(dir / "drivers.csv");
+  CHECK(d.columns() == std::vector<std::string>{"event", "name", "parameter", "samples_with_event", "samples", "bins",
+                                                "first_order_index", "null_sd", "rank", "q5_event", "q25_event",
+                                                "q50_event", "q75_event", "q95_event", "q5_all", "q25_all", "q50_all",
+                                                "q75_all", "q95_all", "category", "category_share_event",
+                                                "category_share_all"});
+  // hit ground (samples 0, 1), hit deck/top (2) and end at_rest (2, 3); end ground repeats hit ground: left out
+  REQUIRE(d.rows().size() == 3);
+  const CsvTable::Row& ground_row = d.rows()[0];
+  CHECK(ground_row.fields[0] == "hit");
+  CHECK(ground_row.fields[1] == "ground");
+  CHECK(ground_row.fields[2] == "dx_m");
+  CHECK(*d.Number(ground_row, 3) == 2.0);
+  CHECK(*d.Number(ground_row, 5) == 2.0);  // 4 samples: 2 bins, {0, 1} and {2, 3}
+  CHECK(*d.Number(ground_row, 6) == doctest::Approx(2.0 / 3.0));  // pure bins: 1 - 1/3
+  CHECK(*d.Number(ground_row, 8) == 1.0);
+  CHECK(*d.Number(ground_row, 11) == 0.5);  // median of 0 and 1
+  CHECK(*d.Number(ground_row, 16) == 1.5);  // median of all
 }
 
 TEST_CASE("The HDF5 file holds the same tables with the plane of each density") {
@@ -71,6 +93,8 @@ TEST_CASE("The HDF5 file holds the same tables with the plane of each density") 
   CHECK(ReadStrings(f.id(), "/", "case") == std::vector<std::string>{"pad"});
   CHECK(ReadStrings(f.id(), "/probabilities/name").size() == f.ReadReals("/probabilities/p").size());
   CHECK(f.Exists("/envelope/q50_m"));
+  CHECK(f.Exists("/drivers/first_order_index"));
+  CHECK(ReadStrings(f.id(), "/drivers/parameter").front() == "dx_m");
   CHECK(f.Exists("/impacts/ground/density_per_m2"));
   CHECK(f.Exists("/impacts/deck_top/count"));
   CHECK(ReadStrings(f.id(), "/impacts/ground", "columns").front() == "iu");
