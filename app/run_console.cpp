@@ -91,7 +91,7 @@ void PrintTopDrivers(const EnsembleStatistics& st, std::ostream& os) {
     if (!header) os << "top driver per surface hit (first-order index of the hit; statistics/drivers.csv):\n";
     header = true;
     char line[256];
-    std::snprintf(line, sizeof line, "  %-13s %-16s S = %.3f  (an input that does nothing: ~%.3f)\n", d.name.c_str(),
+    std::snprintf(line, sizeof line, "  %-13s %-16s S = %.3f  (an input that does nothing: ~%.2g)\n", d.name.c_str(),
                   d.parameter.c_str(), d.first_order_index, d.null_sd);
     os << line;
   }

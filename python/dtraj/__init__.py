@@ -7,6 +7,7 @@
     result = dtraj.run(case, threads=2, progress=print)
     result.summary.to_pandas()                         # summary.csv's columns
     result.probabilities                               # statistics/probabilities.csv's, a dict of arrays
+    result.drivers                                     # statistics/drivers.csv: what drives each event
     result.replay(17)                                  # sample 17's time history
 
 The engine runs with the GIL released, on `threads` oneTBB threads. Results
