@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/paired.hpp"
+#include "analysis/drivers.hpp"
 #include "kernel/lane_status.hpp"
 #include "kernel/surface_scene.hpp"
 
@@ -163,6 +164,9 @@ struct EnsembleStatistics {
   // the run's id (run/provenance.hpp: its manifest.json holds it too); "" for none. The statistics
   // tables end with a run_id column of it, so that every file names the run it came from.
   std::string run_id;
+  // what drives each event (analysis/drivers.hpp): filled by the run layer,
+  // which knows the drawn parameters (ComputeStatistics leaves it empty)
+  std::vector<DriverRow> drivers;
 };
 
 // Which events each finished sample had: one column per event a group's

@@ -13,9 +13,13 @@
 //                       only_6dof, only_3dof, difference (p_6dof - p_3dof), lo95, hi95 (Newcombe),
 //                       mcnemar_p (exact): each event of the "all" group in 6-DOF and its 3-DOF shadow
 //   shadow_samples.csv  sample, event, name, only_in (6dof or 3dof): every sample whose outcome differs
-//   statistics.h5       the same tables: /probabilities, /envelope, /zones, /energies, /impacts/<surface> (the bins,
-//                       with the plane as attributes), /shadow/events and /shadow/samples with the shadow, and
-//                       the case name, sample counts, run_id and the manifest's path (../manifest.json) on the root
+//   drivers.csv         event, name, parameter, samples_with_event, samples, bins, first_order_index, null_sd,
+//                       rank, q5_event .. q95_event, q5_all .. q95_all, category, category_share_event,
+//                       category_share_all: what drives each event (analysis/drivers.hpp)
+//   statistics.h5       the same tables: /probabilities, /envelope, /zones, /energies, /drivers, /impacts/<surface>
+//                       (the bins, with the plane as attributes), /shadow/events and /shadow/samples with the
+//                       shadow, and the case name, sample counts, run_id and the manifest's path
+//                       (../manifest.json) on the root
 // With a run id (EnsembleStatistics::run_id), every CSV ends with a run_id column.
 // Columns and meanings are documented in docs/case_format.md, "Statistics".
 #pragma once
@@ -47,6 +51,7 @@ ColumnTable ImpactBinTable(const ImpactDensity& d, const std::string& run_id = "
 ColumnTable WithRunId(ColumnTable t, const std::string& run_id);
 ColumnTable ShadowTable(const EnsembleStatistics& s);        // shadow.csv (no rows without the shadow)
 ColumnTable ShadowSampleTable(const EnsembleStatistics& s);  // shadow_samples.csv
+ColumnTable DriverTable(const EnsembleStatistics& s);  // drivers.csv
 
 // Writes every table into `dir` (which must exist); returns the paths written.
 // Throws std::runtime_error naming the file on failure.

@@ -16,6 +16,7 @@
 #include "io/ensemble_writers.hpp"
 #include "io/vtk_writers.hpp"
 #include "kernel/ensemble.hpp"
+#include "run/statistics.hpp"
 
 namespace dtraj {
 namespace {
@@ -54,6 +55,9 @@ SampleBytes BytesPerSample(const Case& c) {
       b.statistics += 2 * sizeof(SampleRecord) + sizeof(ImpactRecord) + contacts * 2 * sizeof(ImpactRecord) +
                       2 * (2 * c.surface_specs.size() + 1 + c.statistics.zones.size() + kNumLaneStatus) +
                       sizeof(std::int64_t) + 1;
+    // the drivers of each event: the drawn parameters, release and class (a
+    // double each, the vector grown up to twice)
+    if (c.monte_carlo.enabled) b.statistics += 2 * sizeof(double) * DriverColumnsOf(c, CaseSampleSource(c)).names.size();
   }
   if (c.output.paraview) {
     // impacts.vtp: a point per contact and ground end (vector grown up to

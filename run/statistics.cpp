@@ -44,6 +44,18 @@ std::vector<std::vector<double>> PrepareEnvelopes(Case* c) {
   return refs;
 }
 
+DriverColumns DriverColumnsOf(const Case& c, const CaseSampleSource& source) {
+  DriverColumns d;
+  if (!source.monte_carlo()) return d;
+  d.names = source.ParameterNames();
+  d.release = c.releases.size() > 1;
+  d.debris = c.dispersions.debris_classes.size() > 1;
+  for (const ReleaseSpec& r : c.releases) d.debris = d.debris || r.debris_index != c.releases.front().debris_index;
+  if (d.release) d.names.push_back("release");
+  if (d.debris) d.names.push_back("debris");
+  return d;
+}
+
 StatisticsCollector::StatisticsCollector(const Case& c, const CaseSampleSource& source, std::uint64_t samples)
     : source_(source) {
   for (const ReleaseSpec& x : c.releases) in_.release_names.push_back(x.id);
@@ -62,6 +74,16 @@ StatisticsCollector::StatisticsCollector(const Case& c, const CaseSampleSource& 
   in_.bin_m = c.statistics.bin_m;
   in_.release_time_bin_s = c.statistics.release_time_bin_s;
   in_.energy_threshold_J = c.statistics.energy_threshold_J;
+  drivers_ = source.monte_carlo();
+  if (drivers_) {
+    const DriverColumns d = DriverColumnsOf(c, source);
+    driver_names_ = d.names;
+    driver_categories_.assign(driver_names_.size() - d.release - d.debris, {});
+    release_column_ = d.release;
+    debris_column_ = d.debris;
+    if (release_column_) driver_categories_.push_back(in_.release_names);
+    if (debris_column_) driver_categories_.push_back(in_.debris_names);
+  }
 }
 
 void StatisticsCollector::Consume(const SampleBatch& batch) {
@@ -76,7 +98,12 @@ void StatisticsCollector::Consume(const SampleBatch& batch) {
     SampleRecord s;
     s.sample = static_cast<std::int64_t>(k - begin_);  // numbered within the run's range (0 .. samples - 1)
     BodyInit init;  // Draw always makes the body; only its indices are kept
-    source_.Draw(k, &init, nullptr, &s.release, &s.debris);
+    source_.Draw(k, &init, drivers_ ? &draw_ : nullptr, &s.release, &s.debris);
+    if (drivers_) {
+      parameters_.insert(parameters_.end(), draw_.begin(), draw_.end());
+      if (release_column_) parameters_.push_back(s.release);
+      if (debris_column_) parameters_.push_back(s.debris);
+    }
     s.t_release_s = init.t0_s;
     s.status = o.status;
     s.p_end_W = o.x.p_W();
@@ -122,7 +149,9 @@ EnsembleStatistics StatisticsCollector::Compute(const std::vector<std::vector<do
         station_count_ > 0 ? stations_.data() + i * static_cast<std::size_t>(station_count_) : nullptr;
   }
   EnsembleStatistics st = ComputeStatistics(in_);
-  if (shadow_) {
+  const bool shadow = shadow_, drivers = drivers_;
+  const EventMatrix events = shadow || drivers ? SampleEvents(in_) : EventMatrix{};
+  if (shadow) {
     if (shadow_in_.records.size() != in_.records.size())
       throw std::logic_error("StatisticsCollector: batches with and without a 3-DOF shadow");
     std::vector<std::int64_t> sample;
@@ -131,7 +160,12 @@ EnsembleStatistics StatisticsCollector::Compute(const std::vector<std::vector<do
       sample.push_back(in_.records[i].sample + static_cast<std::int64_t>(begin_));  // the summary's sample number
       paired.push_back(shadow_in_.records[i].status != LaneStatus::kRunning);
     }
-    st.shadow = CompareShadow(SampleEvents(in_), SampleEvents(shadow_in_), sample, paired);
+    st.shadow = CompareShadow(events, SampleEvents(shadow_in_), sample, paired);
+  }
+  if (drivers) {
+    DriverInput d{driver_names_, driver_categories_, std::move(parameters_)};  // lent, not copied
+    st.drivers = ComputeDrivers(d, events);
+    parameters_ = std::move(d.values);
   }
   return st;
 }

@@ -49,6 +49,7 @@ set(DTRAJ_TESTS_ANALYSIS
   analysis/paired_test.cpp
   analysis/statistics_test.cpp
   analysis/sequential_test.cpp
+  analysis/drivers_test.cpp
 )
 set(DTRAJ_TESTS_MODEL
   model/build_model_test.cpp
@@ -106,6 +107,7 @@ set(DTRAJ_TESTS_APP
   app/ensemble_cli_test.cpp
   app/field_cli_test.cpp
   app/limits_cli_test.cpp
+  app/drivers_cli_test.cpp
   app/output_lock_cli_test.cpp
   app/liftoff_demo_test.cpp
   app/pad_demo_test.cpp

@@ -7,6 +7,7 @@
     result = dtraj.run(case, threads=2, progress=print)
     result.summary.to_pandas()                         # summary.csv's columns
     result.probabilities                               # statistics/probabilities.csv's, a dict of arrays
+    result.drivers                                     # statistics/drivers.csv: what drives each event
     result.replay(17)                                  # sample 17's time history
 
 The engine runs with the GIL released, on `threads` oneTBB threads. Results
@@ -227,6 +228,8 @@ class Result:
                           "(None without [statistics] shadow_3dof)")
     shadow_samples = property(lambda self: self._table("shadow_samples"),
                               doc="statistics/shadow_samples.csv: the samples whose outcome differs between the modes")
+    drivers = property(lambda self: self._table("drivers"),
+                       doc="statistics/drivers.csv: per event, each drawn input's first-order index and quantiles")
 
     @property
     def impacts(self):

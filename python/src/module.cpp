@@ -248,6 +248,7 @@ PYBIND11_MODULE(_dtraj, m) {
              if (!s.Statistics() || !s.Statistics()->shadow.enabled) return py::none();
              return Columns(ShadowSampleTable(*s.Statistics()));
            })
+      .def("drivers", [](const InMemoryRun& s) { return StatisticsColumns(s, DriverTable); })
       .def("impacts",
            [](const InMemoryRun& s) -> py::object {
              if (!s.Statistics()) return py::none();
