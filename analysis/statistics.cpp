@@ -49,8 +49,8 @@ double UnrolledRadius(const std::vector<const ImpactRecord*>& pts) {
   return med > 0 ? med : 1.0;
 }
 
-ImpactDensity Bin(const StatisticsInput& in, const std::string& name, const std::vector<const ImpactRecord*>& pts,
-                  bool unrolled) {
+ImpactDensity Bin(const StatisticsInput& in, const std::vector<std::int64_t>& record_of, const std::string& name,
+                  const std::vector<const ImpactRecord*>& pts, bool unrolled) {
   ImpactDensity d;
   d.surface = name;
   d.samples = in.samples;
@@ -85,12 +85,15 @@ ImpactDensity Bin(const StatisticsInput& in, const std::string& name, const std:
   d.nu = std::min(kMaxBins, static_cast<int>(std::floor((u_hi - d.u0_m) / bin)) + 1);
   d.nv = std::min(kMaxBins, static_cast<int>(std::floor((v_hi - d.v0_m) / bin)) + 1);
   d.counts.assign(static_cast<std::size_t>(d.nu) * static_cast<std::size_t>(d.nv), 0);
+  if (in.weighted) d.weights.assign(d.counts.size(), 0.0);
   for (const ImpactRecord* p : pts) {
     double u, v;
     uv(p, &u, &v);
     const int iu = std::clamp(static_cast<int>(std::floor((u - d.u0_m) / bin)), 0, d.nu - 1);
     const int iv = std::clamp(static_cast<int>(std::floor((v - d.v0_m) / bin)), 0, d.nv - 1);
-    ++d.counts[static_cast<std::size_t>(iv) * static_cast<std::size_t>(d.nu) + static_cast<std::size_t>(iu)];
+    const std::size_t bin_index = static_cast<std::size_t>(iv) * static_cast<std::size_t>(d.nu) + static_cast<std::size_t>(iu);
+    ++d.counts[bin_index];
+    if (in.weighted) d.weights[bin_index] += in.records[static_cast<std::size_t>(record_of[static_cast<std::size_t>(p->sample)])].weight;
     ++d.impacts;
   }
   return d;
@@ -101,43 +104,66 @@ bool InBox(const Zone& z, const Vec3d& p) {
          p.z <= z.max_W.z;
 }
 
-void AddGroupRows(const EventMatrix& m, const std::string& group, const std::string& name,
+void AddGroupRows(const StatisticsInput& in, const EventMatrix& m, const std::string& group, const std::string& name,
                   const std::vector<std::size_t>& members, std::vector<ProbabilityRow>* out) {
   const std::uint64_t n = members.size();
+  std::vector<double> w;
+  std::vector<char> y(members.size());
+  if (in.weighted)
+    for (std::size_t r : members) w.push_back(in.records[r].weight);
   for (std::size_t c = 0; c < m.columns(); ++c) {
     std::uint64_t k = 0;
     for (std::size_t r : members) k += m.Has(r, c);
-    out->push_back({group, name, m.event[c], m.name[c], WilsonInterval(k, n)});
+    if (!in.weighted) {
+      out->push_back({group, name, m.event[c], m.name[c], WilsonInterval(k, n)});
+      continue;
+    }
+    for (std::size_t i = 0; i < members.size(); ++i) y[i] = m.Has(members[i], c);
+    // the whole ensemble's probability, unbiased; a group's, relative to the group's own (estimated) share
+    out->push_back({group, name, m.event[c], m.name[c], WeightedProportion(w, y, group != "all")});
   }
+}
+
+// Sorted values with their weights, and their percentiles (weighted or not).
+void Percentiles(std::vector<std::pair<double, double>>* vw, bool weighted, const double* qs, int nq, double* out) {
+  std::sort(vw->begin(), vw->end());
+  if (weighted) {
+    for (int i = 0; i < nq; ++i) out[i] = WeightedQuantile(*vw, qs[i]);
+    return;
+  }
+  std::vector<double> v;
+  v.reserve(vw->size());
+  for (const auto& [x, wx] : *vw) v.push_back(x);
+  for (int i = 0; i < nq; ++i) out[i] = Quantile(v, qs[i]);
 }
 
 // The contacts' kinetic energies per facility surface, all classes and each.
 void Energies(const StatisticsInput& in, const std::vector<std::int64_t>& record_of, std::vector<EnergyRow>* out) {
   const std::size_t nsurf = in.surface_names.size(), nd = in.debris_names.size();
-  std::vector<std::vector<double>> e(nsurf * (nd + 1));  // [surface * (nd + 1) + 0 (all) or 1 + class]
+  std::vector<std::vector<std::pair<double, double>>> e(nsurf * (nd + 1));  // [surface * (nd + 1) + 0 (all) or 1 + class]
   for (const ImpactRecord& c : in.contacts) {
     if (!std::isfinite(c.kinetic_energy_J) || c.sample < 0 || static_cast<std::size_t>(c.sample) >= record_of.size())
       continue;
     const std::int64_t r = record_of[static_cast<std::size_t>(c.sample)];
     if (r < 0) continue;
     const std::size_t base = static_cast<std::size_t>(c.surface) * (nd + 1);
-    e[base].push_back(c.kinetic_energy_J);
-    e[base + 1 + static_cast<std::size_t>(in.records[static_cast<std::size_t>(r)].debris)].push_back(c.kinetic_energy_J);
+    const SampleRecord& rec = in.records[static_cast<std::size_t>(r)];
+    e[base].emplace_back(c.kinetic_energy_J, rec.weight);
+    e[base + 1 + static_cast<std::size_t>(rec.debris)].emplace_back(c.kinetic_energy_J, rec.weight);
   }
   for (std::size_t s = 0; s < nsurf; ++s) {
     if (e[s * (nd + 1)].empty()) continue;
     for (std::size_t d = 0; d <= nd; ++d) {
-      std::vector<double>& v = e[s * (nd + 1) + d];
+      std::vector<std::pair<double, double>>& v = e[s * (nd + 1) + d];
       if (d > 0 && v.empty()) continue;
-      std::sort(v.begin(), v.end());
       EnergyRow row;
       row.surface = in.surface_names[s];
       row.debris = d == 0 ? "all" : in.debris_names[d - 1];
       row.impacts = v.size();
+      Percentiles(&v, in.weighted, kEnergyQuantiles, 5, row.q);
       if (in.energy_threshold_J > 0.0)
-        row.above = static_cast<std::uint64_t>(v.end() - std::upper_bound(v.begin(), v.end(), in.energy_threshold_J));
-      for (int i = 0; i < 5; ++i) row.q[i] = Quantile(v, kEnergyQuantiles[i]);
-      row.q[5] = v.back();
+        for (const auto& [x, wx] : v) row.above += x > in.energy_threshold_J;
+      row.q[5] = v.back().first;
       out->push_back(row);
     }
   }
@@ -180,7 +206,7 @@ void ReleaseTimeGroups(const StatisticsInput& in, const EventMatrix& m, std::vec
       return ShortestText(std::round(e * scale) / scale);
     };
     const std::string name = edge(b) + ":" + edge(b + 1);
-    AddGroupRows(m, "release_time", name, members[static_cast<std::size_t>(b)], out);
+    AddGroupRows(in, m, "release_time", name, members[static_cast<std::size_t>(b)], out);
   }
 }
 
@@ -189,7 +215,7 @@ void Envelopes(const StatisticsInput& in, std::vector<EnvelopeRow>* out) {
   if (in.station_count <= 0 || in.reference_stations.size() != nr) return;
   std::vector<std::vector<double>> held(nr);
   for (std::size_t r = 0; r < nr; ++r) held[r] = HeldReference(in.reference_stations[r]);
-  std::vector<std::vector<double>> dev(nr + 1);  // per release, then pooled
+  std::vector<std::vector<std::pair<double, double>>> dev(nr + 1);  // per release, then pooled: (deviation, weight)
   for (int j = 0; j < in.station_count; ++j) {
     for (auto& v : dev) v.clear();
     for (const SampleRecord& s : in.records) {
@@ -198,23 +224,36 @@ void Envelopes(const StatisticsInput& in, std::vector<EnvelopeRow>* out) {
       if (std::isnan(c)) continue;
       const std::vector<double>& ref = held[static_cast<std::size_t>(s.release)];
       const double x = c - (static_cast<std::size_t>(j) < ref.size() ? ref[static_cast<std::size_t>(j)] : 0.0);
-      dev[static_cast<std::size_t>(s.release)].push_back(x);
-      dev[nr].push_back(x);
+      dev[static_cast<std::size_t>(s.release)].emplace_back(x, s.weight);
+      dev[nr].emplace_back(x, s.weight);
     }
     for (std::size_t r = 0; r <= nr; ++r) {
       if (r == nr && nr == 1) break;  // one release: the pooled rows would repeat it
-      std::vector<double>& v = dev[r];
-      std::sort(v.begin(), v.end());
+      std::vector<std::pair<double, double>>& v = dev[r];
       EnvelopeRow row;
       row.release = r < nr ? in.release_names[r] : "all";
       row.station = j;
       row.downrange_m = (j + 1) * in.station_step_m;
       row.reference_m = r < nr && static_cast<std::size_t>(j) < held[r].size() ? held[r][static_cast<std::size_t>(j)] : kNaN;
       row.reached = v.size();
-      for (int i = 0; i < 7; ++i) row.q[i] = Quantile(v, kEnvelopeQuantiles[i]);
+      Percentiles(&v, in.weighted, kEnvelopeQuantiles, 7, row.q);
       out->push_back(row);
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Wilson's score interval of an estimate p from nn (possibly effective, not
+// whole) samples; at p = 0 (or 1) it ends exactly at 0 (or 1).
+void WilsonScore(double p, double nn, double z, double* lo, double* hi) {
+  const double z2 = z * z;
+  const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
+  const double half = z / (1 + z2 / nn) * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
+  *lo = p <= 0.0 ? 0.0 : std::max(0.0, centre - half);  // clamp the round-off
+  *hi = p >= 1.0 ? 1.0 : std::min(1.0, centre + half);
 }
 
 }  // namespace
@@ -223,18 +262,68 @@ Proportion WilsonInterval(std::uint64_t k, std::uint64_t n, double z) {
   Proportion r;
   r.k = k;
   r.n = n;
+  r.ess = static_cast<double>(n);
   if (n == 0) {
     r.p = r.lo = r.hi = kNaN;
     return r;
   }
-  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
-  const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
-  const double half = z / (1 + z2 / nn) * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
-  r.p = p;
-  // at k = 0 (or n) the interval ends exactly at 0 (or 1); clamp the round-off
-  r.lo = k == 0 ? 0.0 : std::max(0.0, centre - half);
-  r.hi = k == n ? 1.0 : std::min(1.0, centre + half);
+  const double nn = static_cast<double>(n);
+  r.p = static_cast<double>(k) / nn;
+  WilsonScore(k == n ? 1.0 : r.p, nn, z, &r.lo, &r.hi);
   return r;
+}
+
+double KishEss(const std::vector<double>& w) {
+  double s = 0, s2 = 0;
+  for (double x : w) s += x, s2 += x * x;
+  return s2 > 0 ? s * s / s2 : 0.0;
+}
+
+Proportion WeightedProportion(const std::vector<double>& w, const std::vector<char>& y, bool ratio, double z) {
+  if (w.size() != y.size()) throw std::invalid_argument("WeightedProportion: one event flag per weight expected");
+  Proportion r;
+  r.n = w.size();
+  for (char e : y) r.k += e != 0;
+  double sw = 0, swy = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) sw += w[i], swy += y[i] ? w[i] : 0.0;
+  const double n = static_cast<double>(w.size());
+  if (w.empty() || !(sw > 0)) {
+    r.p = r.lo = r.hi = kNaN;
+    return r;
+  }
+  r.p = ratio ? swy / sw : swy / n;
+  double v = 0;  // the estimate's variance
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const double d = ratio ? w[i] * ((y[i] ? 1.0 : 0.0) - r.p) : (y[i] ? w[i] : 0.0) - r.p;
+    v += d * d;
+  }
+  v /= ratio ? sw * sw : n * n;
+  const double p = std::clamp(r.p, 0.0, 1.0);  // weights can carry an unbiased estimate past 1
+  r.ess = v > 0 && p > 0 && p < 1 ? p * (1 - p) / v : KishEss(w);
+  WilsonScore(p, r.ess, z, &r.lo, &r.hi);
+  return r;
+}
+
+double WeightedQuantile(const std::vector<std::pair<double, double>>& all, double q) {
+  // values of weight 0 (the nominal cannot draw them) are not there at all
+  std::vector<std::pair<double, double>> kept;
+  const bool drop = std::any_of(all.begin(), all.end(), [](const auto& v) { return !(v.second > 0); });
+  if (drop)
+    for (const auto& v : all)
+      if (v.second > 0) kept.push_back(v);
+  const std::vector<std::pair<double, double>>& sorted = drop ? kept : all;
+  if (sorted.empty()) return kNaN;
+  double total = 0;
+  for (const auto& [x, w] : sorted) total += w;
+  const double span = total - sorted.back().second;  // value i sits at (weight below it) / span: the last at 1
+  if (!(span > 0)) return sorted.back().first;
+  double below = 0;
+  for (std::size_t i = 0; i + 1 < sorted.size(); ++i) {
+    const double at = below / span, next = (below + sorted[i].second) / span;
+    if (q <= next && next > at) return sorted[i].first + (q - at) / (next - at) * (sorted[i + 1].first - sorted[i].first);
+    below += sorted[i].second;
+  }
+  return sorted.back().first;
 }
 
 double NiceCeil(double x) {
@@ -253,8 +342,9 @@ double Quantile(const std::vector<double>& sorted, double q) {
 }
 
 double ImpactDensity::Density(int iu, int iv) const {
-  const std::uint64_t c = counts[static_cast<std::size_t>(iv) * static_cast<std::size_t>(nu) + static_cast<std::size_t>(iu)];
-  return samples > 0 ? static_cast<double>(c) / (static_cast<double>(samples) * bin_m * bin_m) : kNaN;
+  const std::size_t i = static_cast<std::size_t>(iv) * static_cast<std::size_t>(nu) + static_cast<std::size_t>(iu);
+  const double c = weights.empty() ? static_cast<double>(counts[i]) : weights[i];
+  return samples > 0 ? c / (static_cast<double>(samples) * bin_m * bin_m) : kNaN;
 }
 
 std::vector<double> HeldReference(const std::vector<double>& reference) {
@@ -376,25 +466,31 @@ EnsembleStatistics ComputeStatistics(const StatisticsInput& in) {
   out.zones = in.zones;
   std::vector<std::size_t> all(nrec);
   for (std::size_t r = 0; r < nrec; ++r) all[r] = r;
-  AddGroupRows(f, "all", "all", all, &out.probabilities);
+  out.weighted = in.weighted;
+  if (in.weighted) {
+    std::vector<double> w;
+    for (const SampleRecord& r : in.records) w.push_back(r.weight);
+    out.ess = KishEss(w);
+  }
+  AddGroupRows(in, f, "all", "all", all, &out.probabilities);
   for (std::size_t d = 0; d < in.debris_names.size(); ++d) {
     std::vector<std::size_t> m;
     for (std::size_t r = 0; r < nrec; ++r)
       if (static_cast<std::size_t>(in.records[r].debris) == d) m.push_back(r);
-    AddGroupRows(f, "debris", in.debris_names[d], m, &out.probabilities);
+    AddGroupRows(in, f, "debris", in.debris_names[d], m, &out.probabilities);
   }
   for (std::size_t q = 0; q < in.release_names.size(); ++q) {
     std::vector<std::size_t> m;
     for (std::size_t r = 0; r < nrec; ++r)
       if (static_cast<std::size_t>(in.records[r].release) == q) m.push_back(r);
-    AddGroupRows(f, "release", in.release_names[q], m, &out.probabilities);
+    AddGroupRows(in, f, "release", in.release_names[q], m, &out.probabilities);
   }
   ReleaseTimeGroups(in, f, &out.probabilities);
 
   for (std::size_t s = 0; s < ns; ++s) {
     if (s > 0 && by_surface[s].empty()) continue;
     const bool moves = s > 0 && s - 1 < in.surface_moves.size() && in.surface_moves[s - 1];
-    out.densities.push_back(Bin(in, s == 0 ? "ground" : in.surface_names[s - 1], by_surface[s], moves));
+    out.densities.push_back(Bin(in, prep.record_of, s == 0 ? "ground" : in.surface_names[s - 1], by_surface[s], moves));
   }
   Envelopes(in, &out.envelopes);
   out.energy_threshold_J = in.energy_threshold_J;

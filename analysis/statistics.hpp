@@ -24,9 +24,33 @@ namespace dtraj {
 struct Proportion {
   std::uint64_t k = 0, n = 0;
   double p = 0, lo = 0, hi = 0;  // n = 0: all NaN
+  double ess = 0;  // the effective sample size the interval stands on: n, or a weighted estimate's n_eff
 };
 inline constexpr double kZ95 = 1.959963984540054;
 Proportion WilsonInterval(std::uint64_t k, std::uint64_t n, double z = kZ95);
+
+// An importance-sampled probability (docs/physics.md, importance sampling):
+// samples with likelihood ratios w[i] (nominal over proposal density), y[i]
+// whether sample i had the event. With ratio = false (the whole ensemble)
+// the unbiased estimate p = sum(w y) / n, of variance v = sum((w y - p)^2) / n^2;
+// with ratio = true (a group: a class, a release, whose share is estimated
+// too) the ratio estimate p = sum(w y) / sum(w), of delta-method variance
+// v = sum(w^2 (y - p)^2) / sum(w)^2. The interval is Wilson's at the
+// effective sample size n_eff = p (1 - p) / v (Korn and Graubard 1998), so
+// it stays in [0, 1]; without the event (or with it in every sample) n_eff
+// is Kish's (sum w)^2 / sum(w^2). Unit weights give Wilson(k, n) exactly
+// in exact arithmetic (n_eff = n). k: the samples with the event.
+Proportion WeightedProportion(const std::vector<double>& w, const std::vector<char>& y, bool ratio, double z = kZ95);
+
+// Kish's effective sample size (sum w)^2 / sum(w^2) of weights (0 for none).
+double KishEss(const std::vector<double>& w);
+
+// The q-quantile of weighted values (value, weight >= 0) sorted by value:
+// Quantile's rule (type 7) with weights: value i sits at the weight below it
+// over the total but the last value's (the first at 0, the last at 1),
+// linear between; unit weights give Quantile's values (to round-off). NaN
+// for no values.
+double WeightedQuantile(const std::vector<std::pair<double, double>>& sorted, double q);
 
 // The q-quantile (q in [0, 1]) of sorted values by linear interpolation
 // between order statistics (Hyndman and Fan type 7, numpy's default);
@@ -60,6 +84,7 @@ struct SampleRecord {
   Vec3d p_end_W{0, 0, 0};
   bool out_of_table = false;  // spent a step outside its aero table's range
   const float* stations = nullptr;  // station_count signed cross-ranges (NaN where not reached) or null
+  double weight = 1.0;  // importance sampling: its likelihood ratio (StatisticsInput::weighted)
 };
 
 // One point where a sample reached a surface (contacts and ground ends).
@@ -92,6 +117,9 @@ struct StatisticsInput {
   double release_time_bin_s = 0.0;
   // > 0: a damage criterion: the "energy" events (a contact with a surface above it) [J]
   double energy_threshold_J = 0.0;
+  // importance-sampled draws: every statistic is weighted by the records' weights
+  // (probabilities by WeightedProportion, densities by summed weights, percentiles by WeightedQuantile)
+  bool weighted = false;
 };
 
 // --- results ------------------------------------------------------------------------
@@ -121,9 +149,10 @@ struct ImpactDensity {
   double u0_m = 0, v0_m = 0, bin_m = 1;
   int nu = 0, nv = 0;
   std::vector<std::uint64_t> counts;  // [iv * nu + iu]
+  std::vector<double> weights;        // weighted statistics: the summed likelihood ratios per bin (else empty)
   std::uint64_t impacts = 0;          // points binned
   std::uint64_t samples = 0;          // ensemble samples the density is per
-  // expected impacts per m^2 per released body in bin (iu, iv)
+  // expected impacts per m^2 per released body in bin (iu, iv) (weighted: the summed weights per m^2 per body)
   double Density(int iu, int iv) const;
 };
 
@@ -153,6 +182,8 @@ inline constexpr double kEnergyQuantiles[5] = {0.05, 0.25, 0.5, 0.75, 0.95};
 
 struct EnsembleStatistics {
   std::uint64_t samples = 0, finished = 0;
+  bool weighted = false;  // importance-sampled: every estimate weighted (StatisticsInput::weighted)
+  double ess = 0;         // weighted: Kish's effective sample size of the finished samples' weights
   std::vector<std::string> surface_names;  // of the input, for the zones' surfaces
   std::vector<Zone> zones;                 // as given
   std::vector<ProbabilityRow> probabilities;

@@ -125,7 +125,11 @@ void PrintProbabilities(const EnsembleStatistics& st, std::ostream& os) {
   for (const ProbabilityRow& r : st.probabilities) {
     if (r.group != "all" || (r.event != "hit" && r.event != "zone" && r.event != "energy")) continue;
     if (!header) {
-      os << "probabilities (95 % Wilson intervals, " << r.prob.n << " samples):\n";
+      if (st.weighted)  // importance-sampled: each row's interval is Wilson's at its effective sample size
+        os << "probabilities (importance-sampled: weighted estimates, 95 % intervals; the weights' effective sample "
+              "size is " << G4(st.ess) << " of " << r.prob.n << " samples):\n";
+      else
+        os << "probabilities (95 % Wilson intervals, " << r.prob.n << " samples):\n";
       header = true;
     }
     char line[256];

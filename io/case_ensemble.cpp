@@ -142,7 +142,7 @@ void CaseParser::ReadAxes(const Section& s, std::string_view key, const char* un
 // debris = { names = ["a", "b"], weights = [0.7, 0.3] }
 void CaseParser::ReadDebrisChoice(const Section& s) {
   const toml::table* t = s.Table("debris");
-  const Section a(src_, *t, s.Key("debris"), {"names", "weights"});
+  const Section a(src_, *t, s.Key("debris"), {"names", "weights", "proposal_weights"});
   a.Require("names");
   const toml::node* n = a.Get("names");
   const toml::array* names = n->as_array();
@@ -170,6 +170,17 @@ void CaseParser::ReadDebrisChoice(const Section& s) {
     d.debris_classes.push_back(index);
   }
   d.debris_cumulative = ReadWeights(a, "weights", d.debris_classes.size(), "names");
+  if (a.Has("proposal_weights")) {  // importance sampling of the class
+    d.debris_proposal_cumulative = ReadWeights(a, "proposal_weights", d.debris_classes.size(), "names");
+    for (std::size_t i = 0; i < d.debris_classes.size(); ++i) {
+      const double nominal = d.debris_cumulative[i] - (i ? d.debris_cumulative[i - 1] : 0.0);
+      const double proposed = d.debris_proposal_cumulative[i] - (i ? d.debris_proposal_cumulative[i - 1] : 0.0);
+      if (nominal > 0.0 && !(proposed > 0.0))
+        a.Fail("proposal_weights", "element " + std::to_string(i + 1) +
+                                       " is 0 where the nominal weight is not: every class the ensemble can draw "
+                                       "needs a proposal weight > 0");
+    }
+  }
 }
 
 // Running sums of `key`'s weights, one per entry of `of` (equal weights when
@@ -202,7 +213,8 @@ Distribution CaseParser::ReadDistribution(const Section& parent, std::string_vie
                                  "got ") + Shown(*n));
   }
   const Section s(src_, *t, parent.Key(key),
-                  {"dist", "value", "min", "max", "mean", "sd", "mu", "sigma", "median", "gsd", "values", "weights"});
+                  {"dist", "value", "min", "max", "mean", "sd", "mu", "sigma", "median", "gsd", "values", "weights",
+                   "proposal"});
   const std::vector<std::string> kinds = {"fixed", "uniform", "normal", "truncated_normal", "lognormal", "discrete"};
   const int kind = s.Choice("dist", kinds, -1);
   if (kind < 0) s.FailTable("missing required key " + Quoted(s.Key("dist")) + " (one of " + JoinQuoted(kinds) + ")");
@@ -268,6 +280,19 @@ Distribution CaseParser::ReadDistribution(const Section& parent, std::string_vie
       if (d.values.empty()) s.Fail("values", "expected at least one value, got an empty array");
       d.cumulative = ReadWeights(s, "weights", d.values.size(), "values");
       break;
+  }
+  // importance sampling: drawn from the proposal, weighted by the likelihood ratio
+  if (s.Has("proposal")) {
+    const std::string k = s.Key("proposal");
+    if (k.size() > 18 && k.compare(k.size() - 18, 18, ".proposal.proposal") == 0)
+      s.Fail("proposal", "a proposal has no proposal of its own");
+    const Distribution proposal = ReadDistribution(s, "proposal");
+    if (!proposal.Covers(d))
+      s.Fail("proposal", std::string("the proposal must be able to draw every value the distribution can (its "
+                                     "support must cover the nominal's") +
+                             (d.kind == DistKind::kFixed || proposal.kind == DistKind::kFixed ? "; a fixed value has none" : "") +
+                             "), or the weighted estimates are biased");
+    d = d.WithProposal(proposal);
   }
   return d;
 }

@@ -72,6 +72,7 @@ std::vector<Column> MakeColumns(const EnsembleSummary& s) {
   for (std::size_t j = 0; j < s.parameter_names.size(); ++j) {
     number(s.parameter_names[j], [j](const EnsembleRow& r) { return r.params[j]; });
   }
+  if (s.weighted) number("weight", [](const EnsembleRow& r) { return r.weight; });
   if (s.shadow) {  // the 3-DOF shadow's end (appended: the columns before keep their places)
     text("shadow_end_reason", [](const EnsembleRow& r) { return std::string(LaneStatusName(r.shadow.status)); });
     auto finished = [](const EnsembleRow& r) { return r.shadow.status != LaneStatus::kRunning; };
@@ -110,7 +111,7 @@ EnsembleRow MakeEnsembleRow(const Case& c, const CaseSampleSource& source, std::
   EnsembleRow row;
   BodyInit init;
   int release = 0, debris = 0;
-  source.Draw(k, &init, &row.params, &release, &debris);
+  source.Draw(k, &init, &row.params, &release, &debris, &row.weight);
   row.sample = k;
   row.id = source.SampleId(k);
   row.release = c.releases[static_cast<std::size_t>(release)].id;
@@ -132,6 +133,7 @@ EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& sourc
   s.units = c.units;
   s.parameter_names = source.ParameterNames();
   s.shadow = c.statistics.shadow_3dof;
+  s.weighted = source.weighted();
   if (shadow && shadow->outcomes.size() != r.outcomes.size()) shadow = nullptr;
   s.rows.reserve(r.finished);
   for (std::size_t i = 0; i < r.outcomes.size(); ++i) {

@@ -30,6 +30,7 @@ struct EnsembleRow {
   std::vector<double> params;  // values of EnsembleSummary::parameter_names
   SampleOutcome outcome;       // status != kRunning
   SampleOutcome shadow;        // with EnsembleSummary::shadow: its 3-DOF shadow's (kRunning: not finished)
+  double weight = 1.0;         // its likelihood ratio (CaseSampleSource::Draw): the weight column when weighted
 };
 
 struct EnsembleSummary {
@@ -42,6 +43,7 @@ struct EnsembleSummary {
   UnitSystem units = UnitSystem::kSI;  // of the position, velocity and cross-range columns
   std::vector<std::string> parameter_names;
   bool shadow = false;            // [statistics] shadow_3dof: the shadow_* columns
+  bool weighted = false;          // importance-sampled draws (CaseSampleSource::weighted): the weight column
   std::vector<EnsembleRow> rows;  // the finished samples, in sample order
 
   bool interrupted() const { return rows.size() < samples; }
@@ -65,6 +67,7 @@ EnsembleSummary MakeEnsembleSummary(const Case& c, const CaseSampleSource& sourc
 // min_step_steps, sample, release, end attitude psi_deg theta_deg phi_deg
 // (3-2-1, B relative to L), end body rates p_degps q_degps r_degps,
 // max_cross_range_m, then the drawn parameters (CaseSampleSource::ParameterNames),
+// then with importance-sampled draws `weight` (the sample's likelihood ratio),
 // then with the shadow shadow_end_reason, shadow_t_end_s, shadow_x_m
 // shadow_y_m shadow_z_m (the 3-DOF shadow's end; NaN where it did not finish).
 // id, debris, end_reason, release and shadow_end_reason are text, the others numbers.

@@ -14,11 +14,11 @@ namespace fs = std::filesystem;
 ColumnTable Probabilities(const EnsembleStatistics& s) {
   ColumnTable t;
   std::vector<std::string> group, group_name, event, name;
-  std::vector<double> k, n, p, lo, hi;
+  std::vector<double> k, n, p, lo, hi, ess;
   for (const ProbabilityRow& r : s.probabilities) {
     group.push_back(r.group), group_name.push_back(r.group_name), event.push_back(r.event), name.push_back(r.name);
     k.push_back(static_cast<double>(r.prob.k)), n.push_back(static_cast<double>(r.prob.n));
-    p.push_back(r.prob.p), lo.push_back(r.prob.lo), hi.push_back(r.prob.hi);
+    p.push_back(r.prob.p), lo.push_back(r.prob.lo), hi.push_back(r.prob.hi), ess.push_back(r.prob.ess);
   }
   t.AddText("group", group);
   t.AddText("group_name", group_name);
@@ -29,6 +29,7 @@ ColumnTable Probabilities(const EnsembleStatistics& s) {
   t.AddNumbers("p", p);
   t.AddNumbers("lo95", lo);
   t.AddNumbers("hi95", hi);
+  if (s.weighted) t.AddNumbers("ess", ess);  // importance-sampled: the effective sample size of each interval
   return t;
 }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace dtraj {
@@ -158,7 +159,101 @@ double Distribution::Sample(SampleRng* rng) const {
   return value;
 }
 
+double Distribution::SampleWeighted(SampleRng* rng, double* log_weight) const {
+  if (!proposal) return Sample(rng);
+  const double x = proposal->Sample(rng);
+  *log_weight += LogDensity(x) - proposal->LogDensity(x);
+  return x;
+}
+
+namespace {
+
+constexpr double kLogSqrt2Pi = 0.91893853320467274178;  // ln sqrt(2 pi)
+
+// ln P(a <= Z <= b) of a standard normal Z (a < b), accurate far in either
+// tail: the mass from the tail nearer the interval, by erfc; beyond where
+// erfc underflows, Mills' ratio (ln phi(a) - ln a, a -> +inf).
+double LogNormalMass(double a, double b) {
+  if (a < -b) std::swap(a, b), a = -a, b = -b;  // the mirror image: now a >= -b, the interval leans right
+  const double tail_a = 0.5 * std::erfc(a / std::sqrt(2.0)), tail_b = 0.5 * std::erfc(b / std::sqrt(2.0));
+  const double mass = tail_a - tail_b;
+  if (mass > 1e-300) return std::log(mass);
+  if (a > 0.0) return -0.5 * a * a - kLogSqrt2Pi - std::log(a);  // far right: P(Z >= a) ~ phi(a) / a (b further)
+  const double c = 0.5 * (a + b);  // a sliver about the middle: its width times the density there
+  return std::log(b - a) - 0.5 * c * c - kLogSqrt2Pi;
+}
+
+// the support [lo, hi] of a continuous distribution
+void SupportOf(const Distribution& d, double* lo, double* hi) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  switch (d.kind) {
+    case DistKind::kUniform:
+    case DistKind::kTruncatedNormal: *lo = d.min, *hi = d.max; return;
+    case DistKind::kLognormal: *lo = 0.0, *hi = kInf; return;
+    default: *lo = -kInf, *hi = kInf; return;
+  }
+}
+
+}  // namespace
+
+double Distribution::LogDensity(double x) const {
+  constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+  switch (kind) {
+    case DistKind::kFixed: return x == value ? 0.0 : kNegInf;
+    case DistKind::kUniform: return x >= min && x <= max ? -std::log(max - min) : kNegInf;
+    case DistKind::kNormal: {
+      const double z = (x - mean) / sd;
+      return -0.5 * z * z - std::log(sd) - kLogSqrt2Pi;
+    }
+    case DistKind::kTruncatedNormal: {
+      if (!(x >= min && x <= max)) return kNegInf;
+      const double z = (x - mean) / sd;
+      return -0.5 * z * z - std::log(sd) - kLogSqrt2Pi - LogNormalMass((min - mean) / sd, (max - mean) / sd);
+    }
+    case DistKind::kLognormal: {
+      if (!(x > 0.0)) return kNegInf;
+      const double z = (std::log(x) - mu) / sigma;
+      return -0.5 * z * z - std::log(x * sigma) - kLogSqrt2Pi;
+    }
+    case DistKind::kDiscrete: {
+      double p = 0.0, prev = 0.0;
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        if (values[i] == x) p += cumulative[i] - prev;
+        prev = cumulative[i];
+      }
+      return p > 0.0 ? std::log(p / cumulative.back()) : kNegInf;
+    }
+  }
+  return kNegInf;
+}
+
+bool Distribution::Covers(const Distribution& nominal) const {
+  if (kind == DistKind::kFixed || nominal.kind == DistKind::kFixed) return false;
+  if ((kind == DistKind::kDiscrete) != (nominal.kind == DistKind::kDiscrete)) return false;
+  if (kind == DistKind::kDiscrete) {  // every value the nominal can draw, this can
+    double prev = 0.0;
+    for (std::size_t i = 0; i < nominal.values.size(); ++i) {
+      const bool drawn = nominal.cumulative[i] > prev;
+      prev = nominal.cumulative[i];
+      if (drawn && !std::isfinite(LogDensity(nominal.values[i]))) return false;
+    }
+    return true;
+  }
+  double lo = 0, hi = 0, nlo = 0, nhi = 0;
+  SupportOf(*this, &lo, &hi);
+  SupportOf(nominal, &nlo, &nhi);
+  return lo <= nlo && hi >= nhi;
+}
+
+Distribution Distribution::WithProposal(Distribution p) const {
+  Distribution d = *this;
+  p.proposal = nullptr;
+  d.proposal = std::make_shared<const Distribution>(std::move(p));
+  return d;
+}
+
 Distribution Scaled(Distribution d, double unit) {
+  if (d.proposal) d.proposal = std::make_shared<const Distribution>(Scaled(*d.proposal, unit));
   d.value *= unit;
   d.min *= unit;
   d.max *= unit;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "kernel/quat.hpp"
@@ -28,11 +29,29 @@ struct Distribution {
   double mu = 0.0, sigma = 0.0;    // lognormal: mean and standard deviation of ln X
   std::vector<double> values;      // discrete
   std::vector<double> cumulative;  // discrete: running sums of the weights (the last one > 0)
+  // Importance sampling: the distribution the draws are taken from instead
+  // (null: this one). A sample then carries the likelihood ratio of its
+  // draws, this density over the proposal's (docs/physics.md, importance
+  // sampling). It must cover this distribution's support (Covers).
+  std::shared_ptr<const Distribution> proposal;
 
   // One draw. Uniforms used: fixed 0, uniform 1, normal 2 (Box-Muller),
   // truncated_normal 1 (inverse distribution function), lognormal 2,
   // discrete 1. Deterministic and of bounded work for any valid parameters.
   double Sample(SampleRng* rng) const;
+  // The draw of an importance-sampled quantity: from the proposal when there
+  // is one, adding ln(this density / the proposal's) at it to *log_weight;
+  // else Sample (the weight unchanged).
+  double SampleWeighted(SampleRng* rng, double* log_weight) const;
+  // ln of the density at x (a discrete distribution: of the probability of
+  // the value x); -infinity outside the support. Fixed: 0 at its value.
+  double LogDensity(double x) const;
+  // Whether this distribution, as a proposal, can stand for `nominal`: it
+  // has density (or, discrete, probability) wherever `nominal` has. False
+  // for fixed distributions and for a continuous and a discrete one.
+  bool Covers(const Distribution& nominal) const;
+  // This distribution drawn from `proposal` instead (importance sampling).
+  Distribution WithProposal(Distribution proposal) const;
 
   // Each kind, as a program fills a scenario in code (BuildModel checks the
   // parameters as the case reader does).

@@ -438,7 +438,20 @@ class Builder {
                                                " debris classes, got " + std::to_string(cls));
       }
       CheckWeights("dispersions.debris.weights", d.debris_cumulative, d.debris_classes.size());
+      if (!d.debris_proposal_cumulative.empty()) {
+        CheckWeights("dispersions.debris.proposal_weights", d.debris_proposal_cumulative, d.debris_classes.size());
+        for (std::size_t i = 0; i < d.debris_classes.size(); ++i) {
+          const auto w = [i](const std::vector<double>& c) { return c[i] - (i ? c[i - 1] : 0.0); };
+          if (w(d.debris_cumulative) > 0.0 && !(w(d.debris_proposal_cumulative) > 0.0))
+            Fail("dispersions.debris.proposal_weights",
+                 "every class the ensemble can draw needs a proposal weight > 0 (element " + std::to_string(i + 1) + ")");
+        }
+      }
     }
+    // the exact intervals a precision-driven run stops on count unweighted samples
+    if (d.Weighted() && !s_.targets.empty())
+      Fail("monte_carlo.target[1]", "a precision-driven run draws from the nominal distributions: its exact "
+                                    "intervals count unweighted samples; remove the proposals or the target");
   }
 
   // Running sums of weights, one per entry: nondecreasing from >= 0, the last one > 0 and finite.
@@ -481,12 +494,20 @@ class Builder {
         CheckWeights(field + ".weights", d.cumulative, d.values.size());
         break;
     }
+    if (d.proposal) {  // importance sampling: a proposal drawn instead, that covers the nominal
+      if (d.proposal->proposal) Fail(field + ".proposal", "a proposal has no proposal of its own");
+      CheckDistribution(field + ".proposal", *d.proposal);
+      if (!d.proposal->Covers(d))
+        Fail(field + ".proposal", "the proposal must be able to draw every value the distribution can (its support "
+                                  "must cover the nominal's), or the weighted estimates are biased");
+    }
   }
 
   // A multiplicative factor: its distribution may only draw values > 0.
   void CheckScale(const std::string& field, const std::optional<Distribution>& dist) const {
     if (!dist) return;
     CheckDistribution(field, *dist);
+    if (dist->proposal) CheckScale(field + ".proposal", *dist->proposal);  // what is drawn must stay > 0 too
     const Distribution& d = *dist;
     const std::string rule = "a scale factor must stay > 0";
     switch (d.kind) {

@@ -58,8 +58,20 @@ struct DispersionSpec {
   std::optional<Distribution> release_time_s;       // offset added to the release's time [s]
   std::vector<int> debris_classes;                  // classes to choose from (empty: the release's)
   std::vector<double> debris_cumulative;            // running sums of their weights
+  // importance sampling of the class: the running sums of the weights it is
+  // drawn with instead (empty: the nominal weights)
+  std::vector<double> debris_proposal_cumulative;
 
   bool RateDispersed() const { return rate_magnitude_degps.has_value() || rate_direction_given; }
+  // Some quantity is drawn from a proposal (Distribution::proposal, or the
+  // class's proposal weights): every sample carries its likelihood ratio.
+  bool Weighted() const {
+    const auto has = [](const std::optional<Distribution>& d) { return d && d->proposal; };
+    bool any = !debris_proposal_cumulative.empty() || has(rate_magnitude_degps) || has(mass_scale) ||
+               has(inertia_scale) || has(cm_offset_scale) || has(release_time_s);
+    for (int i = 0; i < 3; ++i) any = any || has(position_m[i]) || has(velocity_mps[i]) || has(euler_deg[i]);
+    return any;
+  }
 };
 
 // Stream ids of SampleRng per dispersed quantity (docs/case_format.md).

@@ -52,8 +52,18 @@ BodyInit CaseSampleSource::Make(std::size_t k) const {
   return init;
 }
 
+bool CaseSampleSource::weighted() const { return c_.monte_carlo.enabled && c_.dispersions.Weighted(); }
+
 void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* params, int* release_index,
-                            int* debris_index) const {
+                            int* debris_index, double* weight) const {
+  double log_weight = 0.0;  // ln of the likelihood ratio of the draws so far
+  struct SetWeight {  // on every way out
+    double* out;
+    const double& log_w;
+    ~SetWeight() {
+      if (out) *out = log_w == 0.0 ? 1.0 : std::exp(log_w);
+    }
+  } set_weight{weight, log_weight};
   const std::size_t n_releases = c_.releases.size();
   const std::size_t r = c_.monte_carlo.enabled ? k % n_releases : k;
   const ReleaseSpec& rel = c_.releases[r];
@@ -67,7 +77,7 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
   const std::uint64_t sample = static_cast<std::uint64_t>(k);
   auto draw = [&](const Distribution& dist, std::uint32_t stream) {
     SampleRng rng(seed, sample, stream);
-    return dist.Sample(&rng);
+    return dist.SampleWeighted(&rng, &log_weight);
   };
   // the release time (absolute, as the fields, surfaces and end.t_max see it): the release's, plus a draw
   if (c_.monte_carlo.enabled && d.release_time_s) init->t0_s += draw(*d.release_time_s, kStreamReleaseTime);
@@ -83,7 +93,13 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
   // release CSV belong to the release's own class and do not carry over)
   if (!d.debris_classes.empty()) {
     SampleRng rng(seed, sample, kStreamDebris);
-    const int cls = d.debris_classes[DiscreteIndex(d.debris_cumulative, rng.Uniform01())];
+    const bool proposed = !d.debris_proposal_cumulative.empty();
+    const std::size_t i = DiscreteIndex(proposed ? d.debris_proposal_cumulative : d.debris_cumulative, rng.Uniform01());
+    if (proposed) {  // the class's probability, nominal over proposed
+      const auto share = [i](const std::vector<double>& c) { return (c[i] - (i > 0 ? c[i - 1] : 0.0)) / c.back(); };
+      log_weight += std::log(share(d.debris_cumulative)) - std::log(share(d.debris_proposal_cumulative));
+    }
+    const int cls = d.debris_classes[i];
     init->params = class_params_[static_cast<std::size_t>(cls)];
     if (debris_index) *debris_index = cls;
   }

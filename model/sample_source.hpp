@@ -41,9 +41,15 @@ class CaseSampleSource : public SampleSource {
   std::vector<std::string> ParameterNames() const;
 
   // Sample k: its initial state and body, the values of ParameterNames(),
-  // the release it starts from (index into Case::releases) and its debris
-  // class (index into Case::debris). Any output but `init` may be null.
-  void Draw(std::size_t k, BodyInit* init, std::vector<double>* params, int* release_index, int* debris_index) const;
+  // the release it starts from (index into Case::releases), its debris
+  // class (index into Case::debris) and its weight: the likelihood ratio of
+  // its draws, the product over every importance-sampled quantity of the
+  // nominal density over the proposal's (exactly 1 without proposals). Any
+  // output but `init` may be null.
+  void Draw(std::size_t k, BodyInit* init, std::vector<double>* params, int* release_index, int* debris_index,
+            double* weight = nullptr) const;
+  // Whether samples carry weights other than 1 (DispersionSpec::Weighted).
+  bool weighted() const;
 
   // The id of sample k in outputs: the release id without [monte_carlo],
   // "sample_K" with it (it names the history file trajectories/<id>.csv).

@@ -137,6 +137,13 @@ FolderRunReport WriteFolder(Case c, const std::string& dir, const FolderRunOptio
   if (folder.statistics()) {
     report.statistics = folder.statistics()->Compute(references);
     report.statistics->run_id = run_id;
+    const EnsembleStatistics& st = *report.statistics;
+    if (st.weighted && st.ess < 0.1 * static_cast<double>(st.finished))  // a proposal far from the nominal
+      report.warnings.push_back("importance sampling: the weights' effective sample size is " +
+                                std::to_string(static_cast<long long>(std::llround(st.ess))) + " of " +
+                                std::to_string(st.finished) +
+                                " samples; the estimates of events the proposal does not aim at rest on few "
+                                "samples (probabilities.csv's ess column gives each one's)");
     const fs::path stats_dir = out / "statistics";
     MakeDirs(stats_dir);
     WriteStatistics(stats_dir.string(), c.name, *report.statistics);
@@ -347,7 +354,7 @@ FolderRunReport ResumeIntoFolder(Case c, const std::string& dir, const FolderRun
     std::error_code ec;
     fs::remove_all(checkpoint, ec);
   }
-  report.warnings = std::move(warnings);
+  report.warnings.insert(report.warnings.begin(), warnings.begin(), warnings.end());  // the damaged parts first
   return report;
 }
 
@@ -465,6 +472,7 @@ SampleRunReport RunSampleIntoFolder(const Case& c, std::size_t k, const std::str
   s.units = c.units;
   s.parameter_names = source.ParameterNames();
   s.shadow = c.statistics.shadow_3dof;
+  s.weighted = source.weighted();
   s.rows.push_back(MakeEnsembleRow(c, source, k, r.outcomes[0],
                                    collected.shadow().outcomes.empty() ? nullptr : &collected.shadow().outcomes[0]));
 

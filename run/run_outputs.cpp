@@ -80,6 +80,7 @@ RunFolderWriter::RunFolderWriter(const Case& c, const CaseSampleSource& source, 
   header.units = c.units;
   header.parameter_names = source.ParameterNames();
   header.shadow = c.statistics.shadow_3dof;
+  header.weighted = source.weighted();
   summary_ = std::make_unique<EnsembleSummaryStream>(summary_csv, summary_h5, header);
   if (c.facility) {
     events_csv = (d / "events.csv").string();

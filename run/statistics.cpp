@@ -74,6 +74,7 @@ StatisticsCollector::StatisticsCollector(const Case& c, const CaseSampleSource& 
   in_.bin_m = c.statistics.bin_m;
   in_.release_time_bin_s = c.statistics.release_time_bin_s;
   in_.energy_threshold_J = c.statistics.energy_threshold_J;
+  in_.weighted = source.weighted();
   drivers_ = source.monte_carlo();
   if (drivers_) {
     const DriverColumns d = DriverColumnsOf(c, source);
@@ -98,7 +99,7 @@ void StatisticsCollector::Consume(const SampleBatch& batch) {
     SampleRecord s;
     s.sample = static_cast<std::int64_t>(k - begin_);  // numbered within the run's range (0 .. samples - 1)
     BodyInit init;  // Draw always makes the body; only its indices are kept
-    source_.Draw(k, &init, drivers_ ? &draw_ : nullptr, &s.release, &s.debris);
+    source_.Draw(k, &init, drivers_ ? &draw_ : nullptr, &s.release, &s.debris, &s.weight);
     if (drivers_) {
       parameters_.insert(parameters_.end(), draw_.begin(), draw_.end());
       if (release_column_) parameters_.push_back(s.release);

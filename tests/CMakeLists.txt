@@ -49,6 +49,7 @@ set(DTRAJ_TESTS_ANALYSIS
   analysis/paired_test.cpp
   analysis/statistics_test.cpp
   analysis/sequential_test.cpp
+  analysis/importance_test.cpp
   analysis/drivers_test.cpp
 )
 set(DTRAJ_TESTS_MODEL
@@ -93,6 +94,7 @@ set(DTRAJ_TESTS_RUN
   run/run_folder_test.cpp
   run/precision_test.cpp
   run/provenance_test.cpp
+  run/importance_test.cpp
   run/run_scenario_test.cpp
   run/shadow_test.cpp
   run/shards_test.cpp

@@ -176,5 +176,86 @@ TEST_CASE("sampling: UniformRotation is uniform on SO(3), UniformUnitVector on t
   }
 }
 
+// The integral of exp(LogDensity) over [a, b] by the composite Simpson rule on n panels.
+double Mass(const Distribution& d, double a, double b, int n = 20000) {
+  const double h = (b - a) / n;
+  double s = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double w = i == 0 || i == n ? 1 : i % 2 ? 4 : 2;
+    s += w * std::exp(d.LogDensity(a + i * h));
+  }
+  return s * h / 3;
+}
+
+TEST_CASE("importance sampling: each density integrates to one, matches its closed form, and is 0 outside") {
+  CHECK(Normal(1.0, 2.0).LogDensity(1.0) == doctest::Approx(-std::log(2.0 * std::sqrt(2 * kPi))).epsilon(1e-14));
+  CHECK(Uniform(-1.0, 3.0).LogDensity(0.5) == doctest::Approx(-std::log(4.0)));
+  CHECK(std::isinf(Uniform(-1.0, 3.0).LogDensity(3.5)));
+  CHECK(Lognormal(0.0, 1.0).LogDensity(1.0) == doctest::Approx(-0.5 * std::log(2 * kPi)).epsilon(1e-14));
+  CHECK(std::isinf(Lognormal(0.0, 1.0).LogDensity(-1.0)));
+  // truncated: the normal's density over its mass; far in the tail (40 to 41 sd) still a density that integrates to 1
+  CHECK(TruncatedNormal(0.0, 1.0, 0.0, 50.0).LogDensity(0.0) ==
+        doctest::Approx(std::log(2.0) - 0.5 * std::log(2 * kPi)).epsilon(1e-13));
+  CHECK(Mass(TruncatedNormal(0.0, 1.0, -1.0, 2.0), -1.0, 2.0) == doctest::Approx(1.0).epsilon(1e-9));
+  CHECK(Mass(TruncatedNormal(0.0, 1.0, 40.0, 41.0), 40.0, 41.0) == doctest::Approx(1.0).epsilon(1e-3));
+  CHECK(Mass(TruncatedNormal(0.0, 1.0, -41.0, -40.0), -41.0, -40.0) == doctest::Approx(1.0).epsilon(1e-3));
+  CHECK(Mass(TruncatedNormal(5.0, 1e-3, 5.0, 5.0 + 1e-9), 5.0, 5.0 + 1e-9) == doctest::Approx(1.0).epsilon(1e-6));
+  CHECK(Mass(Normal(-3.0, 0.5), -10.0, 4.0) == doctest::Approx(1.0).epsilon(1e-9));
+  CHECK(Mass(Lognormal(0.3, 0.4), 1e-9, 40.0) == doctest::Approx(1.0).epsilon(1e-7));
+  // discrete: the probability of each value, repeated values summed
+  const Distribution d = Discrete({1.0, 2.0, 1.0}, {1.0, 2.0, 1.0});
+  CHECK(std::exp(d.LogDensity(1.0)) == doctest::Approx(0.5));
+  CHECK(std::exp(d.LogDensity(2.0)) == doctest::Approx(0.5));
+  CHECK(std::isinf(d.LogDensity(3.0)));
+}
+
+TEST_CASE("importance sampling: what may propose for what (supports), and the proposal survives scaling") {
+  CHECK(Normal(0, 5).Covers(Uniform(-1, 1)));
+  CHECK(Uniform(-2, 2).Covers(Uniform(-1, 1)));
+  CHECK_FALSE(Uniform(0, 2).Covers(Uniform(-1, 1)));  // the nominal's [-1, 0) is never drawn: biased
+  CHECK_FALSE(Uniform(-1, 1).Covers(Normal(0, 1)));
+  CHECK_FALSE(Lognormal(0, 1).Covers(Normal(3, 1)));
+  CHECK(Lognormal(0, 1).Covers(TruncatedNormal(1, 1, 0.5, 3)));
+  CHECK_FALSE(Fixed(1).Covers(Fixed(1)));
+  CHECK_FALSE(Normal(0, 1).Covers(Discrete({1.0, 2.0}, {})));
+  CHECK(Discrete({1.0, 2.0, 3.0}, {1, 1, 1}).Covers(Discrete({1.0, 2.0}, {1, 3})));
+  CHECK_FALSE(Discrete({1.0, 2.0, 3.0}, {1, 0, 1}).Covers(Discrete({1.0, 2.0}, {1, 3})));
+  CHECK(Discrete({1.0, 3.0}, {}).Covers(Discrete({1.0, 2.0}, {1, 0})));  // a value of weight 0 is never drawn
+  // the ft-to-m scaling of an offset scales its proposal alike: the same likelihood ratio at the same draw
+  const Distribution ft = Normal(0.0, 3.0).WithProposal(Normal(4.0, 2.0));
+  const Distribution m = Scaled(ft, 0.3048);
+  REQUIRE(m.proposal);
+  CHECK(m.proposal->mean == doctest::Approx(4.0 * 0.3048));
+  double lw_ft = 0, lw_m = 0;
+  SampleRng a(7, 3, 2), b(7, 3, 2);
+  const double x_ft = ft.SampleWeighted(&a, &lw_ft), x_m = m.SampleWeighted(&b, &lw_m);
+  CHECK(x_m == doctest::Approx(0.3048 * x_ft).epsilon(1e-14));
+  CHECK(lw_m == doctest::Approx(lw_ft).epsilon(1e-12));
+}
+
+TEST_CASE("importance sampling: draws from the proposal, weighted, give the nominal's expectations") {
+  // E_q[w] = 1 and E_q[w x^2] = E_p[x^2] = sd^2 + mean^2, within four standard errors
+  const Distribution nominal = Normal(1.0, 2.0).WithProposal(Normal(3.0, 3.0));
+  const int n = 200000;
+  double sw = 0, swx2 = 0, sw2 = 0, swx2_2 = 0;
+  for (int k = 0; k < n; ++k) {
+    SampleRng rng(5, static_cast<std::uint64_t>(k), 4);
+    double lw = 0;
+    const double x = nominal.SampleWeighted(&rng, &lw);
+    const double w = std::exp(lw);
+    sw += w, sw2 += w * w, swx2 += w * x * x, swx2_2 += w * w * x * x * x * x;
+  }
+  const double mw = sw / n, se_w = std::sqrt((sw2 / n - mw * mw) / n);
+  const double m2 = swx2 / n, se_2 = std::sqrt((swx2_2 / n - m2 * m2) / n);
+  CHECK(std::fabs(mw - 1.0) < 4 * se_w);
+  CHECK(std::fabs(m2 - 5.0) < 4 * se_2);
+  CHECK(se_w < 0.01);
+  // without a proposal: the plain draw, the weight untouched
+  double lw = 0.25;
+  SampleRng r1(5, 1, 4), r2(5, 1, 4);
+  CHECK(Normal(1.0, 2.0).SampleWeighted(&r1, &lw) == Normal(1.0, 2.0).Sample(&r2));
+  CHECK(lw == 0.25);
+}
+
 }  // namespace
 }  // namespace dtraj::test
