@@ -13,7 +13,9 @@ statistics/, paraview/scene.vtp) and writes into OUTDIR/report/:
     probabilities_groups.png the same per debris class and per release
     trajectories.png         the recorded histories in three views (top, side, front)
     end_reasons.png          how the samples ended
-    report.html              one self-contained page with all of them embedded
+    precision.png            a precision-driven run: each target's interval at the stop against its goal
+    report.html              one self-contained page with all of them embedded,
+                             with the run's provenance (manifest.json) first
 
 Any input may be missing (no surfaces, statistics disabled, no histories, an
 interrupted run): that plot is left out and the page says why. Every file is
@@ -27,6 +29,7 @@ import csv
 import datetime
 import html
 import io
+import json
 import math
 import os
 import re
@@ -139,6 +142,26 @@ def read_table(path, need=(), notes=None, what=None):
             notes.append("%s: lacks the column(s) %s" % (rel, ", ".join(missing)))
         return None
     return t
+
+
+MANIFEST_FORMAT = "dtraj-run 1"
+
+
+def read_manifest(path):
+    """(the manifest as a dict, None) or (None, why there is none)."""
+    if not os.path.isfile(path):
+        return None, ("This folder has no manifest.json: it was written by a dtraj without run manifests (or the run "
+                      "ended before writing it), so its build, inputs' hashes and stopping rule are not recorded.")
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            m = json.load(f)
+    except (OSError, ValueError) as e:
+        return None, "manifest.json is unreadable (%s): no provenance to show." % e
+    if not isinstance(m, dict) or m.get("format") != MANIFEST_FORMAT:
+        got = m.get("format") if isinstance(m, dict) else None
+        return None, ("manifest.json is not a run manifest (format %r, expected %r; a shard's or checkpoint's "
+                      "manifest?): no provenance to show." % (got, MANIFEST_FORMAT))
+    return m, None
 
 
 def fnum(s, default=math.nan):
@@ -357,6 +380,17 @@ class Run:
                                  need=("event", "name", "samples", "k_6dof", "p_6dof", "k_3dof", "p_3dof", "only_6dof",
                                        "only_3dof", "difference", "lo95", "hi95", "mcnemar_p"))
         self.shadow_samples = read_table(in_out(st, "shadow_samples.csv"), need=("sample", "event", "name", "only_in"))
+        # what the results rest on (run/provenance.hpp): None in a folder written before manifests
+        self.manifest, self.manifest_note = read_manifest(in_out(out_dir, "manifest.json"))
+        # a precision-driven run's targets (run/precision.hpp, TargetTable)
+        self.targets = read_table(in_out(st, "targets.csv"),
+                                  need=("event", "name", "goal", "goal_value", "count", "samples", "p", "lo", "hi",
+                                        "confidence_per_look", "confidence", "met"))
+        # the run id every statistics table carries in its last column
+        self.table_run_ids = {}
+        for name, t in (("probabilities.csv", self.prob), ("targets.csv", self.targets)):
+            if t is not None and t.has("run_id") and len(t):
+                self.table_run_ids[name] = t.text("run_id")[0]
 
     def surface_index(self, name):
         try:
@@ -1175,7 +1209,215 @@ def shadow_table(run):
     return "\n".join(out)
 
 
-# --------------------------------------------------------------------------- 6. HTML
+# --------------------------------------------------------------------------- 6. provenance and precision
+
+
+PROVENANCE = "Provenance"
+PRECISION = "Precision"
+
+
+def get(d, *keys, default=None):
+    """d[k1][k2]... or DEFAULT where a level is missing (a manifest from another dtraj)."""
+    for k in keys:
+        if not isinstance(d, dict) or k not in d:
+            return default
+        d = d[k]
+    return d
+
+
+def short_hash(h, n=12):
+    h = str(h or "")
+    return h[:n] + "…" if len(h) > n else h
+
+
+def fmt_seconds(s):
+    s = fnum(s)
+    if not np.isfinite(s):
+        return "–"
+    if s < 100:
+        return "%.3g s" % s
+    return "%.0f s (%s)" % (s, str(datetime.timedelta(seconds=int(round(s)))))
+
+
+def stop_reason(m):
+    """The stopping rule in words, from the manifest's stopping object."""
+    st = get(m, "stopping", default={}) or {}
+    rule, by = st.get("rule"), st.get("stopped_by")
+    if rule == "precision":
+        rule_text = "precision-driven: looks until the interval of every target meets its goal, at most %s samples" % (
+            get(st, "max_samples", default="?"))
+    elif rule == "fixed":
+        rule_text = "fixed size: every sample of the ensemble"
+    else:
+        rule_text = str(rule)
+    why = {"targets": "every target met", "max_samples": "max_samples reached before every target was met",
+           "samples": "every sample flown", "interrupted": "interrupted (Ctrl-C or a stop) before the end"}.get(by, by)
+    return rule_text, ("met" if st.get("met") else "not met"), why
+
+
+def provenance_html(run):
+    m = run.manifest
+    if m is None:
+        out = ["<p class=note>%s</p>" % esc(run.manifest_note)]
+        if run.table_run_ids:
+            out.append("<p class=meta>The statistics tables name the run %s.</p>" %
+                       esc(", ".join(sorted(set(run.table_run_ids.values())))))
+        return "\n".join(out)
+    rule_text, met, why = stop_reason(m)
+    samples = get(m, "samples")
+    finished = get(m, "samples_finished")
+    rows = [
+        ("run id", "<code>%s</code>" % esc(get(m, "run_id", default="–"))),
+        ("dtraj", "%s, %s build, %s, -march=%s, SIMD %s" % tuple(esc(get(m, "dtraj", k, default="?")) for k in (
+            "version", "build_type", "compiler", "arch", "simd_target"))),
+        ("case", "%s (name %s)" % (esc(get(m, "case", "path", default="?")), esc(get(m, "case", "name", default="?")))),
+        ("case SHA-256", "<code>%s</code>" % esc(get(m, "case", "sha256", default="–"))),
+        ("how", esc(get(m, "how", default="–"))),
+        ("seed", esc(get(m, "seed")) if get(m, "monte_carlo") else "– (no Monte Carlo ensemble: each release once)"),
+        ("samples", "%s flown, %s finished%s" % (esc(samples), esc(finished),
+                                                   ", interrupted" if get(m, "interrupted") else "")),
+        ("stopping rule", esc(rule_text)),
+        ("stopping", "%s: %s" % (esc(met), esc(why))),
+        ("started, finished (UTC)", "%s, %s" % (esc(get(m, "started_utc", default="?")),
+                                                esc(get(m, "finished_utc", default="?")))),
+        ("wall time", "%s (flight %s)" % (fmt_seconds(get(m, "wall_time_s")), fmt_seconds(get(m, "flight_s")))),
+        ("threads", esc(get(m, "threads", default="?"))),
+        ("machine", "%s, %s cores, host %s" % (esc(get(m, "machine", "cpu", default="?")),
+                                              esc(get(m, "machine", "cores", default="?")),
+                                              esc(get(m, "machine", "host", default="?")))),
+    ]
+    out = ["<table class=kv>"]
+    for k, v in rows:
+        out.append("<tr><th class=l>%s</th><td class=l>%s</td></tr>" % (esc(k), v))
+    out.append("</table>")
+    inputs = get(m, "inputs", default=[]) or []
+    if inputs:
+        out.append("<p class=meta>The case reads %s, hashed when the run started:</p>" % plural(len(inputs), "input file"))
+        out.append("<table><tr><th class=l>input</th><th>bytes</th><th class=l>SHA-256</th></tr>")
+        for i in inputs:
+            out.append("<tr><td class=l>%s</td><td>%s</td><td class=l><code>%s</code></td></tr>" % (
+                esc(get(i, "path", default="?")), esc(get(i, "bytes", default="?")), esc(get(i, "sha256", default="?"))))
+        out.append("</table>")
+    else:
+        out.append("<p class=meta>The case reads no other file.</p>")
+    rid = get(m, "run_id")
+    other = sorted({v for v in run.table_run_ids.values() if v != rid})
+    if other:
+        out.append("<p class=note>The statistics tables name the run %s, not this manifest's %s: they were written by "
+                   "another run into this folder.</p>" % (esc(", ".join(other)), esc(rid)))
+    out.append("<p class=meta>From manifest.json. The run id is a hash of the dtraj version, the ensemble size, the "
+               "seed, the case text and every input's SHA-256: runs that fly the same samples share it (resumed, "
+               "merged, MPI), and every statistics table ends with a run_id column naming it.</p>")
+    return "\n".join(out)
+
+
+def target_rows(run):
+    """The targets as dicts (targets.csv, or the manifest's when the table is missing)."""
+    if run.targets is not None:
+        rows = []
+        for r in run.targets.records():
+            rows.append({"event": r["event"], "name": r["name"], "goal": r["goal"], "goal_value": fnum(r["goal_value"]),
+                         "count": fnum(r["count"], 0), "samples": fnum(r["samples"], 0), "p": fnum(r["p"]),
+                         "lo": fnum(r["lo"]), "hi": fnum(r["hi"]), "met": r["met"].strip() in ("1", "true")})
+        return rows
+    rows = []
+    for t in get(run.manifest, "stopping", "targets", default=[]) or []:
+        goal = "half_width" if "half_width" in t else "rel_half_width"
+        rows.append({"event": get(t, "event", default="?"), "name": get(t, "name", default="?"), "goal": goal,
+                     "goal_value": fnum(get(t, goal)), "count": fnum(get(t, "count"), 0),
+                     "samples": fnum(get(t, "samples"), 0), "p": fnum(get(t, "p")), "lo": fnum(get(t, "lo")),
+                     "hi": fnum(get(t, "hi")), "met": bool(get(t, "met"))})
+    return rows
+
+
+def is_precision(run):
+    return run.targets is not None or get(run.manifest, "stopping", "rule") == "precision"
+
+
+def goal_text(r):
+    if r["goal"] == "rel_half_width":
+        return "±%g %% of the estimate" % (100 * r["goal_value"])
+    return "±%g" % r["goal_value"]
+
+
+def allowed_half_width(r):
+    return r["goal_value"] * r["p"] if r["goal"] == "rel_half_width" else r["goal_value"]
+
+
+def precision_html(run):
+    rows = target_rows(run)
+    st = get(run.manifest, "stopping", default={}) or {}
+    out = []
+    looks = st.get("looks") or []
+    reached = int(fnum(st.get("looks_reached"), 0))
+    if looks:
+        shown_looks = ", ".join(("<b>%d</b>" if i == reached - 1 else "%d") % n for i, n in enumerate(looks))
+        _, met, why = stop_reason(run.manifest)
+        out.append("<p>Stopped after look %d of %d at %s samples: %s. Looks planned (samples): %s.</p>" % (
+            reached, len(looks), esc(get(run.manifest, "samples", default="?")), esc(why), shown_looks))
+        out.append("<p class=meta>Each look's interval is the exact (Clopper–Pearson) interval at %.4g %% "
+                   "(1 − α/J, J = %d looks), so the interval where the run stopped covers with at least %.4g %% "
+                   "whichever look stopped it (Bonferroni over the planned looks; docs/physics.md §12).</p>" % (
+                       100 * fnum(st.get("per_look_confidence")), len(looks), 100 * fnum(st.get("confidence"))))
+    elif run.manifest is None:
+        out.append("<p class=note>No manifest.json: the look schedule is not known.</p>")
+    if not rows:
+        out.append("<p class=note>No statistics/targets.csv: no targets to show.</p>")
+        return "\n".join(out)
+    out.append("<table><tr><th class=l>event</th><th class=l>name</th><th class=l>goal</th><th>k</th><th>n</th>"
+               "<th>p</th><th>low</th><th>high</th><th>half width</th><th>allowed</th><th class=l>met</th></tr>")
+    for r in rows:
+        out.append("<tr><td class=l>%s</td><td class=l>%s</td><td class=l>%s</td><td>%d</td><td>%d</td><td>%s</td>"
+                   "<td>%s</td><td>%s</td><td>%s</td><td>%s</td><td class=l>%s</td></tr>" % (
+                       esc(r["event"]), esc(r["name"]), esc(goal_text(r)), int(r["count"]), int(r["samples"]),
+                       fmt_p(r["p"]), fmt_p(r["lo"]), fmt_p(r["hi"]), fmt_p((r["hi"] - r["lo"]) / 2),
+                       fmt_p(allowed_half_width(r)), "yes" if r["met"] else "no"))
+    out.append("</table><p class=meta>statistics/targets.csv: the interval of the last look reached; a relative goal "
+               "allows a half width of that fraction of the estimate (never met while no sample has the event). The "
+               "probabilities table below has the 95 % Wilson intervals of the same samples, as a fixed-size run "
+               "of that size would.</p>")
+    return "\n".join(out)
+
+
+def plot_precision(run, rep):
+    if not is_precision(run):
+        return  # a fixed-size run: the section is not on the page
+    rows = target_rows(run)
+    if not rows:
+        return
+    fig, axes = plt.subplots(len(rows), 1, figsize=(7.4, 0.6 + 1.3 * len(rows)), squeeze=False)
+    for ax, r in zip(axes[:, 0], rows):
+        p, lo, hi = r["p"], r["lo"], r["hi"]
+        allowed = allowed_half_width(r)
+        ax.set_yticks([0])
+        ax.set_yticklabels(["%s: %s" % (r["event"], r["name"])])
+        ax.grid(axis="y", visible=False)
+        if not np.isfinite(p):
+            ax.text(0.5, 0, "no look reached", ha="center", va="center", transform=ax.get_yaxis_transform())
+            continue
+        color = "C2" if r["met"] else "C3"
+        mid = 0.5 * (lo + hi)  # met: the interval fits in a band of the allowed half width about its middle
+        if np.isfinite(allowed):
+            ax.axvspan(mid - allowed, mid + allowed, ymin=0.2, ymax=0.8, color="0.85", zorder=1,
+                       label="allowed width: %s" % goal_text(r))
+        ax.errorbar([p], [0], xerr=[[p - lo], [hi - p]], fmt="o", color=color, capsize=5, lw=2, zorder=3,
+                    label="estimate and interval at the stop (%s)" % ("met" if r["met"] else "not met"))
+        a = allowed if np.isfinite(allowed) else 0.0
+        span = max(hi - lo, 2 * a, 1e-9)
+        x0, x1 = min(lo, mid - a) - 0.25 * span, max(hi, mid + a) + 0.25 * span
+        ax.set_xlim(max(0.0, x0) if x1 - max(0.0, x0) > 0 else 0.0, min(1.0, x1))
+        ax.set_ylim(-1, 1.9)
+        ax.legend(loc="upper center", fontsize=7, ncol=2)
+        ax.set_title("%d of %d samples" % (int(r["count"]), int(r["samples"])), fontsize=8, loc="left")
+    axes[-1, 0].set_xlabel("probability")
+    fig.tight_layout()
+    rep.save(fig, PRECISION, "precision.png",
+             "Each target's estimate and exact interval at the look that stopped the run (green: met, red: not met) "
+             "against the width its goal allows (grey, centred on the interval: a target is met when its interval "
+             "fits inside); statistics/targets.csv.")
+
+
+# --------------------------------------------------------------------------- 7. HTML
 
 
 CSS = """
@@ -1192,6 +1434,8 @@ th,td{border:1px solid #ddd;padding:.25em .6em;text-align:right} th{background:#
 td.l,th.l{text-align:left}
 ul.files{columns:2;font-size:.82em;font-family:ui-monospace,Menlo,Consolas,monospace}
 nav a{margin-right:1em;font-size:.9em}
+code{font-family:ui-monospace,Menlo,Consolas,monospace;font-size:.92em;word-break:break-all}
+table.kv th{width:13em}
 """
 
 
@@ -1247,7 +1491,7 @@ def human(n):
 
 LIFTOFF = "Release times, energies, impacts on moving surfaces"
 DRIVERS = "What drives a hit"
-SECTIONS = ["End reasons", "Probabilities", DRIVERS, SHADOW, "Impact maps", LIFTOFF, "Cross-range envelopes",
+SECTIONS = [PROVENANCE, PRECISION, "End reasons", "Probabilities", DRIVERS, SHADOW, "Impact maps", LIFTOFF, "Cross-range envelopes",
             "Sample trajectories"]
 
 
@@ -1256,11 +1500,14 @@ def write_html(run, rep):
              "<meta name=viewport content='width=device-width,initial-scale=1'>",
              "<title>dtraj report: %s</title><style>%s</style></head><body><main>" % (esc(run.case), CSS),
              "<h1>dtraj report: %s</h1>" % esc(run.case),
-             "<p class=meta>%s · %s finished%s · written %s</p>" % (
+             "<p class=meta>%s · %s finished%s%s · written %s</p>" % (
                  esc(os.path.abspath(run.out)), plural(run.samples, "sample"),
                  (" of %d" % run.samples_total) if run.samples_total != run.samples else "",
+                 (" · run %s" % esc(get(run.manifest, "run_id"))) if run.manifest else "",
                  esc(datetime.datetime.now().strftime("%Y-%m-%d %H:%M")))]
-    sections = [sec for sec in SECTIONS if sec != SHADOW or run.shadow is not None]  # the shadow only when flown
+    sections = [sec for sec in SECTIONS
+                if (sec != SHADOW or run.shadow is not None)      # the shadow only when flown
+                and (sec != PRECISION or is_precision(run))]      # the targets only when set
     parts.append("<nav>" + "".join("<a href='#s%d'>%s</a>" % (i, esc(s)) for i, s in enumerate(sections)) +
                  "<a href='#table'>Probability table</a><a href='#drivers'>Drivers table</a>"
                  "<a href='#files'>Files</a></nav>")
@@ -1268,6 +1515,10 @@ def write_html(run, rep):
         parts.append("<h2 id='s%d'>%s</h2>" % (i, esc(sec)))
         if sec == SHADOW:
             parts.append(shadow_table(run))
+        elif sec == PROVENANCE:
+            parts.append(provenance_html(run))
+        elif sec == PRECISION:
+            parts.append(precision_html(run))
         for note in rep.notes.get(sec, []):
             parts.append("<p class=note>%s</p>" % esc(note))
         for s, name, caption, data in rep.plots:
@@ -1343,7 +1594,7 @@ def main(argv):
     except OSError as e:
         return error(rep.dir, "cannot create the report folder: %s" % (e.strerror or e))
     plt.rcParams.update(STYLE)
-    for sec, fn in (("End reasons", plot_end_reasons), ("Probabilities", plot_probabilities),
+    for sec, fn in ((PRECISION, plot_precision), ("End reasons", plot_end_reasons), ("Probabilities", plot_probabilities),
                     (DRIVERS, plot_drivers), (SHADOW, plot_shadow),
                     ("Impact maps", plot_impacts), ("Release times", plot_release_times),
                     ("Energies", plot_energies), ("Moving surfaces", plot_moving_impacts),

@@ -1,6 +1,8 @@
 // `dtraj report OUTDIR` (app/cmd_report.cpp, report/dtraj_report.py): a Monte
 // Carlo run onto a deck beside a tower, then its plots and its self-contained
-// HTML page; and a folder that is not a run's output is refused by name.
+// HTML page with the run's provenance (manifest.json); a precision-driven
+// run's targets; a folder of an older run without a manifest still reports;
+// and a folder that is not a run's output is refused by name.
 #include <doctest/doctest.h>
 
 #include <cstdlib>
@@ -8,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "run/provenance.hpp"
 #include "support/cli.hpp"
 #include "support/temp_dir.hpp"
 
@@ -19,6 +22,15 @@ namespace fs = std::filesystem;
 const std::string kSourceDir = DTRAJ_SOURCE_DIR;
 
 bool Has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+
+// The string value of "key": "..." in a JSON text (the first one), or "".
+std::string JsonString(const std::string& json, const std::string& key) {
+  const std::string open = "\"" + key + "\": \"";
+  const std::size_t at = json.find(open);
+  if (at == std::string::npos) return "";
+  const std::size_t from = at + open.size();
+  return json.substr(from, json.find('"', from) - from);
+}
 
 bool IsPng(const std::string& path) { return ReadText(path).rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
 
@@ -124,6 +136,26 @@ TEST_CASE("app report: a Monte Carlo run onto a deck and a tower gets its plots 
   CHECK_FALSE(fs::exists(out + "/report/drivers.png"));
   CHECK(Has(page, "statistics/probabilities.csv"));
   CHECK(Has(page, "events.csv"));
+  // the provenance: the manifest's run id and every input with its bytes and full SHA-256
+  const std::string manifest = ReadText(out + "/manifest.json");
+  const std::string run_id = JsonString(manifest, "run_id");
+  REQUIRE(run_id.size() == 16);
+  CHECK(Has(page, "<h2 id='s0'>Provenance</h2>"));
+  CHECK(Has(page, "<code>" + run_id + "</code>"));
+  CHECK(Has(page, "run " + run_id + " · written"));  // and in the header line
+  const std::string deck_sha = Sha256OfFile(tmp / "deck.stl");
+  CHECK(Has(page, "deck.stl</td><td>" + std::to_string(kDeckStl.size()) + "</td><td class=l><code>" + deck_sha +
+                      "</code></td>"));
+  CHECK(Has(page, "<code>" + Sha256Hex(ReadText(path)) + "</code>"));  // the case file's
+  CHECK(Has(page, "<th class=l>seed</th><td class=l>5</td>"));
+  CHECK(Has(page, "<th class=l>samples</th><td class=l>48 flown, 48 finished</td>"));
+  CHECK(Has(page, "fixed size: every sample of the ensemble"));
+  CHECK(Has(page, "met: every sample flown"));
+  CHECK(Has(page, JsonString(manifest, "started_utc")));
+  CHECK(Has(page, JsonString(manifest, "simd_target")));
+  CHECK(Has(page, JsonString(manifest, "cpu")));
+  CHECK_FALSE(Has(page, ">Precision</a>"));  // no targets: no precision section
+  CHECK_FALSE(fs::exists(out + "/report/precision.png"));
   // no temporary file is left behind
   for (const auto& e : fs::directory_iterator(out + "/report")) CHECK(e.path().extension() != ".tmp");
 
@@ -147,6 +179,81 @@ TEST_CASE("app report: with the 3-DOF shadow, a section of both modes' probabili
   CHECK(html.find("6-DOF against 3-DOF") != std::string::npos);
   CHECK(html.find("<th>McNemar p</th>") != std::string::npos);
   CHECK(html.find("Newcombe") != std::string::npos);
+}
+
+TEST_CASE("app report: a precision-driven run gets its targets table, look schedule and precision.png") {
+  REQUIRE(ReportPythonWorks());
+  TempDir tmp("dtraj-report-precision");
+  // the zone to +-10 % of its estimate (met at a look), the ground to +-0.01; and one out of reach
+  const std::string path = tmp.Write(
+      "drop.toml", QuarterDropCase("max_samples = 5000\ntarget = [{ event = \"east\", rel_half_width = 0.1 }, "
+                            "{ event = \"hit\", name = \"ground\", half_width = 0.01 }]"));
+  const Result run = Dtraj(tmp, "run " + Quote(path) + " --threads 2 --out " + Quote(tmp / "out"));
+  INFO(run.out << run.err);
+  REQUIRE(run.status == 0);
+  const std::string targets = ReadText(tmp / "out/statistics/targets.csv");
+  REQUIRE(Lines(targets).size() == 3);
+  const std::string manifest = ReadText(tmp / "out/manifest.json");
+  const Result rep = Dtraj(tmp, "report " + Quote(tmp / "out"));
+  INFO(rep.out << rep.err);
+  REQUIRE(rep.status == 0);
+  CHECK_FALSE(Has(rep.err, "warning"));
+  CHECK(IsPng(tmp / "out/report/precision.png"));
+  const std::string page = ReadText(tmp / "out/report/report.html");
+  CHECK(Has(page, "<h2 id='s1'>Precision</h2>"));
+  CHECK(Has(page, "<th class=l>goal</th>"));
+  // the run stopped at the first look where both were met: 2250 samples (look 3 of 5: 1000, 1500, 2250, 3375, 5000)
+  CHECK(Has(page, "Stopped after look 3 of 5 at 2250 samples: every target met."));
+  CHECK(Has(page, "1000, 1500, <b>2250</b>, 3375, 5000"));
+  CHECK(Has(page, "<td class=l>zone</td><td class=l>east</td><td class=l>±10 % of the estimate</td><td>583</td>"
+                  "<td>2250</td>"));
+  CHECK(Has(page, "<td class=l>hit</td><td class=l>ground</td><td class=l>±0.01</td><td>2250</td><td>2250</td>"));
+  CHECK(Has(page, "<td class=l>yes</td>"));
+  CHECK(Has(page, "at 99 % (1 − α/J, J = 5 looks)"));
+  CHECK(Has(page, "precision-driven: looks until the interval of every target meets its goal, at most 5000 samples"));
+  CHECK(Has(page, "<th class=l>samples</th><td class=l>2250 flown, 2250 finished</td>"));
+  CHECK(Has(page, "<code>" + JsonString(manifest, "run_id") + "</code>"));
+  CHECK(Has(page, "sphere.aero</td>"));
+  CHECK(Has(page, "report/precision.png"));
+
+  // a goal out of reach: the run flies max_samples and the page says so
+  const std::string far = tmp.Write(
+      "far.toml", QuarterDropCase("max_samples = 1500\ntarget = { event = \"east\", rel_half_width = 0.01 }"));
+  REQUIRE(Dtraj(tmp, "run " + Quote(far) + " --threads 2 --out " + Quote(tmp / "far")).status == 0);
+  const Result rep_far = Dtraj(tmp, "report " + Quote(tmp / "far"));
+  REQUIRE(rep_far.status == 0);
+  const std::string far_page = ReadText(tmp / "far/report/report.html");
+  CHECK(Has(far_page, "Stopped after look 2 of 2 at 1500 samples: max_samples reached before every target was met."));
+  CHECK(Has(far_page, "<td class=l>no</td>"));
+  CHECK(Has(far_page, "not met: max_samples reached"));
+}
+
+TEST_CASE("app report: a folder without manifest.json (an older run) still reports, saying it has none") {
+  REQUIRE(ReportPythonWorks());
+  TempDir tmp("dtraj-report-old");
+  const std::string path = tmp.Write("drop.toml", QuarterDropCase("samples = 200"));
+  REQUIRE(Dtraj(tmp, "run " + Quote(path) + " --threads 2 --out " + Quote(tmp / "out")).status == 0);
+  REQUIRE(fs::remove(tmp.path() / "out/manifest.json"));
+  const Result rep = Dtraj(tmp, "report " + Quote(tmp / "out"));
+  INFO(rep.out << rep.err);
+  REQUIRE(rep.status == 0);
+  CHECK_FALSE(Has(rep.err, "warning"));
+  const std::string page = ReadText(tmp / "out/report/report.html");
+  CHECK(Has(page, "<h2 id='s0'>Provenance</h2>"));
+  CHECK(Has(page, "This folder has no manifest.json"));
+  CHECK(Has(page, "<td class=l>zone</td><td class=l>east</td>"));  // the rest of the report is there
+  CHECK(IsPng(tmp / "out/report/probabilities.png"));
+  CHECK_FALSE(Has(page, ">Precision</a>"));
+
+  // a manifest that is not a run's (a shard's, or damaged): reported, not trusted, not fatal
+  tmp.Write("out/manifest.json", "{\"format\": \"dtraj-parts 1\"}\n");
+  const Result shard = Dtraj(tmp, "report " + Quote(tmp / "out"));
+  REQUIRE(shard.status == 0);
+  CHECK(Has(ReadText(tmp / "out/report/report.html"), "manifest.json is not a run manifest"));
+  tmp.Write("out/manifest.json", "{ not json");
+  const Result bad = Dtraj(tmp, "report " + Quote(tmp / "out"));
+  REQUIRE(bad.status == 0);
+  CHECK(Has(ReadText(tmp / "out/report/report.html"), "manifest.json is unreadable"));
 }
 
 TEST_CASE("app report: a folder that is not a run's output is refused, naming it") {

@@ -30,27 +30,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kSphere = std::string(DTRAJ_SOURCE_DIR) + "/examples/default/sphere.aero";
-
-// `size` is "samples = N" or "max_samples = N" and the targets
-std::string DropCase(const std::string& size) {
-  return "name = \"drop\"\n"
-         "[debris]\naero = \"" + kSphere + "\"\nmass = 0.5\ninertia = [5e-4, 5e-4, 5e-4]\n"
-         "[environment]\natmosphere = \"uniform\"\n"
-         "[integrator]\nmethod = \"rk4\"\ndt = 0.02\n[end]\nt_max = 10.0\n"
-         "[initial]\nposition = [0.0, 0.0, 5.0]\n"
-         "[monte_carlo]\nseed = 11\n" + size + "\n"
-         "[dispersions]\nposition = { x = { dist = \"uniform\", min = -1.0, max = 1.0 } }\n"
-         "[statistics]\nenvelope = false\n"
-         "[[statistics.zones]]\nname = \"east\"\nsurface = \"ground\"\nmin = [0.5, -1, -1]\nmax = [2, 1, 1]\n"
-         "[output]\nhistory = false\nparaview = false\n";
-}
-
 const std::string kTarget = "max_samples = 100000\ntarget = { event = \"east\", rel_half_width = 0.1 }";
 
 Case DropIn(const TempDir& tmp, const std::string& name, const std::string& size) {
   const std::string path = tmp / name;
-  std::ofstream(path) << DropCase(size);
+  std::ofstream(path) << QuarterDropCase(size);
   return ReadCase(path);
 }
 
@@ -237,7 +221,7 @@ TEST_CASE("precision-driven run: in memory it stops where dtraj run does; shards
 TEST_CASE("precision-driven run: bad targets are refused at their line") {
   TempDir tmp("dtraj-precision");
   const auto error = [&](const std::string& size) {
-    return ErrorOf([&] { ParseCase(DropCase(size), tmp / "case.toml"); });
+    return ErrorOf([&] { ParseCase(QuarterDropCase(size), tmp / "case.toml"); });
   };
   const std::string both = error("samples = 10\nmax_samples = 10");
   CHECK(Has(both, "case.toml:"));
@@ -260,7 +244,7 @@ TEST_CASE("precision-driven run: bad targets are refused at their line") {
   CHECK(Has(error("max_samples = 10\ntarget = { event = \"land\", name = \"west\", rel_half_width = 0.1 }"),
             "unknown event kind \"land\""));
   // an end reason is an event too
-  const Case ok = ParseCase(DropCase("max_samples = 10\ntarget = { event = \"end\", name = \"ground\", half_width = 0.1 }"),
+  const Case ok = ParseCase(QuarterDropCase("max_samples = 10\ntarget = { event = \"end\", name = \"ground\", half_width = 0.1 }"),
                             tmp / "case.toml");
   REQUIRE(ok.targets.size() == 1);
   CHECK(ok.targets[0].event == "end");

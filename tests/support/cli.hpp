@@ -116,4 +116,22 @@ inline std::string ShadowPadCase(const TempDir& tmp) {
   return tmp.Write("pad_shadow.toml", text);
 }
 
+// A sphere dropped from rest in still air from 5 m falls straight down, so it
+// lands at its drawn x offset, uniform on [-1, 1] m: in the ground zone "east"
+// (x in [0.5, 2] m) with probability 1/4 exactly. `size` is "samples = N", or
+// "max_samples = N" and the targets of a precision-driven run.
+inline std::string QuarterDropCase(const std::string& size) {
+  return "name = \"drop\"\n"
+         "[debris]\naero = \"" + std::string(DTRAJ_SOURCE_DIR) + "/examples/default/sphere.aero\"\nmass = 0.5\n"
+         "inertia = [5e-4, 5e-4, 5e-4]\n"
+         "[environment]\natmosphere = \"uniform\"\n"
+         "[integrator]\nmethod = \"rk4\"\ndt = 0.02\n[end]\nt_max = 10.0\n"
+         "[initial]\nposition = [0.0, 0.0, 5.0]\n"
+         "[monte_carlo]\nseed = 11\n" + size + "\n"
+         "[dispersions]\nposition = { x = { dist = \"uniform\", min = -1.0, max = 1.0 } }\n"
+         "[statistics]\nenvelope = false\n"
+         "[[statistics.zones]]\nname = \"east\"\nsurface = \"ground\"\nmin = [0.5, -1, -1]\nmax = [2, 1, 1]\n"
+         "[output]\nhistory = false\nparaview = false\n";
+}
+
 }  // namespace dtraj::test
