@@ -1,4 +1,4 @@
-// Precision-driven runs (docs/statistics.md, "Runs that stop when precise
+// Precision-driven runs (docs/physics.md §12, "Runs that stop when precise
 // enough"): an ensemble is flown in looks n_1 < n_2 < ... < n_J = the
 // largest ensemble allowed, a schedule fixed before the first sample, and
 // stops at the first look where every target's interval is narrow enough.
