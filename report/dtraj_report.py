@@ -1353,8 +1353,10 @@ def precision_html(run):
     if looks:
         shown_looks = ", ".join(("<b>%d</b>" if i == reached - 1 else "%d") % n for i, n in enumerate(looks))
         _, met, why = stop_reason(run.manifest)
-        out.append("<p>Stopped after look %d of %d at %s samples: %s. Looks planned (samples): %s.</p>" % (
-            reached, len(looks), esc(get(run.manifest, "samples", default="?")), esc(why), shown_looks))
+        flown = esc(get(run.manifest, "samples_finished" if reached == 0 else "samples", default="?"))
+        where = ("No look reached (%s samples finished)" % flown if reached == 0 else
+                 "Stopped after look %d of %d at %s samples" % (reached, len(looks), flown))
+        out.append("<p>%s: %s. Looks planned (samples): %s.</p>" % (where, esc(why), shown_looks))
         out.append("<p class=meta>Each look's interval is the exact (Clopper–Pearson) interval at %.4g %% "
                    "(1 − α/J, J = %d looks), so the interval where the run stopped covers with at least %.4g %% "
                    "whichever look stopped it (Bonferroni over the planned looks; docs/physics.md §12).</p>" % (
