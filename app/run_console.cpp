@@ -211,6 +211,15 @@ void PrintReport(const Case& c, const FolderRunReport& r, const std::string& out
   if (r.out_of_table > 0)
     std::cout << "out of table: " << r.out_of_table << (r.out_of_table == 1 ? " sample" : " samples")
               << " left the aero table's range (clamped; summary column out_of_table_steps)\n";
+  if (r.adapt) {  // the pilots of the automatic proposal, and what it found
+    const AdaptReport& a = *r.adapt;
+    std::cout << "auto proposal (cross-entropy, " << a.iterations.size() << " pilots toward " << a.event << " "
+              << a.name << ", " << G4(a.seconds) << " s):";
+    for (const AdaptIteration& it : a.iterations) std::cout << " " << it.events << "/" << it.samples;
+    std::cout << " samples with the event\n";
+    if (!a.iterations.empty())
+      for (const std::string& p : a.iterations.back().proposals) std::cout << "  " << p << "\n";
+  }
   if (r.precision) PrintPrecision(*r.precision, std::cout);
   if (r.statistics) PrintProbabilities(*r.statistics, std::cout);
   if (r.statistics) PrintShadow(*r.statistics, std::cout);

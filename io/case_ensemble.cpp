@@ -13,7 +13,7 @@ namespace dtraj::case_io {
 void CaseParser::ReadMonteCarlo(const Section& top) {
   const toml::table* t = top.Table("monte_carlo");
   if (!t) return;
-  const Section s(src_, *t, "monte_carlo", {"samples", "max_samples", "seed", "downrange", "target"});
+  const Section s(src_, *t, "monte_carlo", {"samples", "max_samples", "seed", "downrange", "target", "auto_proposal"});
   MonteCarloSpec& mc = sc_.monte_carlo;
   mc.enabled = true;
   // a precision-driven run decides its size: max_samples is its largest
@@ -30,6 +30,7 @@ void CaseParser::ReadMonteCarlo(const Section& top) {
   mc.samples = static_cast<std::uint64_t>(n);
   Locate("monte_carlo.samples", s.At(size_key));
   if (precision) ReadTargets(s);
+  if (s.Has("auto_proposal")) ReadAutoProposal(s);
   s.Require("seed");
   const long long seed = *s.Integer("seed");
   if (seed < 0) s.Fail("seed", "expected an integer >= 0, got " + std::to_string(seed));
@@ -70,6 +71,31 @@ void CaseParser::ReadTargets(const Section& mc_s) {
     Locate("monte_carlo.target[" + std::to_string(i + 1) + "]", ts.At(t.name.empty() ? "event" : "name"));
     sc_.targets.push_back(std::move(t));
   }
+}
+
+// auto_proposal = { event = "vehicle", pilot = 2000, iterations = 3, smoothing = 0.7, min_events = 20 }
+void CaseParser::ReadAutoProposal(const Section& mc_s) {
+  const toml::table* t = mc_s.Table("auto_proposal");
+  if (!t) mc_s.Fail("auto_proposal", "expected { event = ..., pilot = ..., iterations = ... }");
+  const Section a(src_, *t, "monte_carlo.auto_proposal", {"event", "name", "pilot", "iterations", "smoothing", "min_events"});
+  AutoProposalSpec spec;
+  a.Require("event");
+  spec.event = *a.String("event");
+  spec.name = a.String("name").value_or("");
+  const auto whole = [&](const char* key, double lo, double hi, double def) {
+    const double v = a.Number(key, def);
+    if (!(v >= lo && v <= hi) || std::floor(v) != v)
+      a.Fail(key, "expected a whole number from " + Num(lo) + " to " + Num(hi) + ", got " + Num(v));
+    return v;
+  };
+  spec.pilot = static_cast<std::uint64_t>(whole("pilot", 100, 1e8, 2000));
+  spec.iterations = static_cast<int>(whole("iterations", 1, 50, 3));
+  spec.min_events = static_cast<std::uint64_t>(whole("min_events", 1, 1e8, 20));
+  spec.smoothing = a.Number("smoothing", 0.7);
+  if (!(spec.smoothing > 0.0 && spec.smoothing <= 1.0))
+    a.Fail("smoothing", "expected a number in (0, 1], got " + Num(spec.smoothing));
+  Locate("monte_carlo.auto_proposal", a.At(spec.name.empty() ? "event" : "name"));
+  sc_.auto_proposal = spec;
 }
 
 void CaseParser::ReadDispersions(const Section& top) {

@@ -67,6 +67,7 @@ class CaseParser {
   void ReadOutput(const Section& top);
   void ReadStatistics(const Section& top);
   void ReadTargets(const Section& monte_carlo);
+  void ReadAutoProposal(const Section& monte_carlo);
 
   void ReadEarth(const Section& top);
   void ReadEnvironment(const Section& top);

@@ -53,6 +53,7 @@ class Builder {
     BuildOutput();
     BuildStatistics();
     BuildTargets();
+    BuildAutoProposal();
     c_.warnings = s_.warnings;
     c_.motions = s_.motions;
     c_.text = s_.text;
@@ -587,18 +588,48 @@ class Builder {
     c_.statistics = st;
   }
 
-  // [monte_carlo] target: each names an event of the probabilities (the
-  // columns of analysis' EventMatrix), a surface or zone name alone for its hit
-  void BuildTargets() {
-    c_.targets = s_.targets;
-    std::vector<PrecisionTargetSpec>& targets = c_.targets;
-    if (targets.empty()) return;
-    if (!c_.monte_carlo.enabled) Fail("monte_carlo.target[1]", "a target needs a [monte_carlo] ensemble to draw from");
+  // An event of the probabilities (the columns of analysis' EventMatrix) as
+  // a target or the auto proposal names it: `event` and `name`, or a surface
+  // or zone name alone for its hit (rewritten to the full form).
+  void ResolveEvent(const std::string& f, std::string* event, std::string* name) const {
     StatisticsInput columns_of;  // no records: only the event columns
     for (const SurfaceSpec& x : c_.surface_specs) columns_of.surface_names.push_back(x.name);
     for (const ZoneSpec& z : c_.statistics.zones) columns_of.zones.push_back({z.name, z.surface, z.min_W, z.max_W});
     columns_of.energy_threshold_J = c_.statistics.energy_threshold_J;
     const EventMatrix m = SampleEvents(columns_of);
+    if (name->empty()) {  // event = "vehicle": a surface (or the ground), or a zone
+      const bool hit = m.Find("hit", *event) >= 0, zone = m.Find("zone", *event) >= 0;
+      if (hit && zone)
+        Fail(f, "\"" + *event + "\" is both a surface and a zone: write event = \"hit\" or \"zone\" and name = \"" +
+                    *event + "\"");
+      if (!hit && !zone) {
+        std::string names = "\"ground\"";
+        for (std::size_t c = 0; c < m.columns(); ++c)
+          if ((m.event[c] == "hit" || m.event[c] == "zone") && m.name[c] != "ground") names += ", \"" + m.name[c] + "\"";
+        Fail(f, "unknown event \"" + *event + "\"; expected a surface or zone name (" + names +
+                    "), or event = \"hit\", \"zone\", \"energy\" or \"end\" with a name");
+      }
+      *name = *event;
+      *event = hit ? "hit" : "zone";
+    } else if (m.Find(*event, *name) < 0) {
+      if (*event != "hit" && *event != "zone" && *event != "energy" && *event != "end")
+        Fail(f, "unknown event kind \"" + *event + "\"; expected \"hit\", \"zone\", \"energy\" or \"end\"");
+      if (*event == "energy" && !(c_.statistics.energy_threshold_J > 0.0))
+        Fail(f, "an energy " + std::string(f.find("target") != std::string::npos ? "target" : "event") +
+                    " needs [statistics] energy_threshold");
+      std::string names;
+      for (std::size_t c = 0; c < m.columns(); ++c)
+        if (m.event[c] == *event) names += (names.empty() ? "\"" : ", \"") + m.name[c] + "\"";
+      Fail(f, "no " + *event + " event named \"" + *name + "\"; expected one of " + names);
+    }
+  }
+
+  // [monte_carlo] target: each names an event of the probabilities and a goal
+  void BuildTargets() {
+    c_.targets = s_.targets;
+    std::vector<PrecisionTargetSpec>& targets = c_.targets;
+    if (targets.empty()) return;
+    if (!c_.monte_carlo.enabled) Fail("monte_carlo.target[1]", "a target needs a [monte_carlo] ensemble to draw from");
     for (std::size_t i = 0; i < targets.size(); ++i) {
       PrecisionTargetSpec& t = targets[i];
       const std::string f = Indexed("monte_carlo.target", i);
@@ -606,31 +637,28 @@ class Builder {
         Fail(f, "expected one of half_width (of the probability) or rel_half_width (of the estimate) > 0");
       if (!(t.half_width < 0.5 && t.rel_half_width < 1.0))
         Fail(f, "expected half_width < 0.5 or rel_half_width < 1");
-      if (t.name.empty()) {  // event = "vehicle": a surface (or the ground), or a zone
-        const bool hit = m.Find("hit", t.event) >= 0, zone = m.Find("zone", t.event) >= 0;
-        if (hit && zone)
-          Fail(f, "\"" + t.event + "\" is both a surface and a zone: write event = \"hit\" or \"zone\" and name = \"" +
-                      t.event + "\"");
-        if (!hit && !zone) {
-          std::string names = "\"ground\"";
-          for (std::size_t c = 0; c < m.columns(); ++c)
-            if ((m.event[c] == "hit" || m.event[c] == "zone") && m.name[c] != "ground") names += ", \"" + m.name[c] + "\"";
-          Fail(f, "unknown event \"" + t.event + "\"; expected a surface or zone name (" + names +
-                      "), or event = \"hit\", \"zone\", \"energy\" or \"end\" with a name");
-        }
-        t.name = t.event;
-        t.event = hit ? "hit" : "zone";
-      } else if (m.Find(t.event, t.name) < 0) {
-        if (t.event != "hit" && t.event != "zone" && t.event != "energy" && t.event != "end")
-          Fail(f, "unknown event kind \"" + t.event + "\"; expected \"hit\", \"zone\", \"energy\" or \"end\"");
-        if (t.event == "energy" && !(c_.statistics.energy_threshold_J > 0.0))
-          Fail(f, "an energy target needs [statistics] energy_threshold");
-        std::string names;
-        for (std::size_t c = 0; c < m.columns(); ++c)
-          if (m.event[c] == t.event) names += (names.empty() ? "\"" : ", \"") + m.name[c] + "\"";
-        Fail(f, "no " + t.event + " event named \"" + t.name + "\"; expected one of " + names);
-      }
+      ResolveEvent(f, &t.event, &t.name);
     }
+  }
+
+  // [monte_carlo] auto_proposal: its event, and something to adapt
+  void BuildAutoProposal() {
+    c_.auto_proposal = s_.auto_proposal;
+    if (!c_.auto_proposal) return;
+    AutoProposalSpec& a = *c_.auto_proposal;
+    const std::string f = "monte_carlo.auto_proposal";
+    if (!c_.monte_carlo.enabled) Fail(f, "an automatic proposal needs a [monte_carlo] ensemble to draw from");
+    if (!c_.targets.empty())
+      Fail(f, "a precision-driven run draws from the nominal distributions: remove the target or the auto_proposal");
+    if (a.pilot < 100 || a.iterations < 1 || a.min_events < 1 || !(a.smoothing > 0.0 && a.smoothing <= 1.0))
+      Fail(f, "expected pilot >= 100, iterations >= 1, min_events >= 1 and smoothing in (0, 1]");
+    const DispersionSpec& d = c_.dispersions;
+    bool any = !d.debris_classes.empty() || d.rate_magnitude_degps || d.mass_scale || d.inertia_scale ||
+               d.cm_offset_scale || d.release_time_s;
+    for (int i = 0; i < 3; ++i) any = any || d.position_m[i] || d.velocity_mps[i] || d.euler_deg[i];
+    if (!any) Fail(f, "nothing to adapt: no [dispersions] quantity with a distribution (a uniform attitude or rate "
+                      "direction takes no proposal)");
+    ResolveEvent(f, &a.event, &a.name);
   }
 
   const Scenario& s_;

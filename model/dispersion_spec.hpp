@@ -26,6 +26,18 @@ struct PrecisionTargetSpec {
   double rel_half_width = 0.0;  // > 0: a half width relative to the estimate
 };
 
+// [monte_carlo] auto_proposal: importance sampling with proposals found by
+// the cross-entropy method (run/auto_proposal.hpp): pilot runs of `pilot`
+// samples, each moving every dispersed quantity's proposal toward the
+// samples with the event (`event`, `name` as a target's).
+struct AutoProposalSpec {
+  std::string event, name;
+  std::uint64_t pilot = 2000;     // samples per pilot run
+  int iterations = 3;             // pilot runs (updates)
+  double smoothing = 0.7;         // weight of each update against the proposal before it, in (0, 1]
+  std::uint64_t min_events = 20;  // a pilot with fewer samples with the event cannot update: an error
+};
+
 // [monte_carlo]
 struct MonteCarloSpec {
   bool enabled = false;       // the section is present

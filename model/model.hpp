@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,7 @@ struct Case {
   std::vector<ReleaseSpec> releases;
   MonteCarloSpec monte_carlo;  // [monte_carlo]; enabled = false without the section
   std::vector<PrecisionTargetSpec> targets;  // [monte_carlo] target: a precision-driven run (empty: a fixed size)
+  std::optional<AutoProposalSpec> auto_proposal;  // [monte_carlo] auto_proposal: proposals by cross-entropy
   DispersionSpec dispersions;  // [dispersions] (only with [monte_carlo])
   OutputSpec output;
   StatisticsSpec statistics;  // [statistics]

@@ -55,7 +55,8 @@ BodyInit CaseSampleSource::Make(std::size_t k) const {
 bool CaseSampleSource::weighted() const { return c_.monte_carlo.enabled && c_.dispersions.Weighted(); }
 
 void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* params, int* release_index,
-                            int* debris_index, double* weight) const {
+                            int* debris_index, double* weight, std::vector<StreamDraw>* draws) const {
+  if (draws) draws->clear();
   double log_weight = 0.0;  // ln of the likelihood ratio of the draws so far
   struct SetWeight {  // on every way out
     double* out;
@@ -77,7 +78,9 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
   const std::uint64_t sample = static_cast<std::uint64_t>(k);
   auto draw = [&](const Distribution& dist, std::uint32_t stream) {
     SampleRng rng(seed, sample, stream);
-    return dist.SampleWeighted(&rng, &log_weight);
+    const double x = dist.SampleWeighted(&rng, &log_weight);
+    if (draws) draws->push_back({stream, x});
+    return x;
   };
   // the release time (absolute, as the fields, surfaces and end.t_max see it): the release's, plus a draw
   if (c_.monte_carlo.enabled && d.release_time_s) init->t0_s += draw(*d.release_time_s, kStreamReleaseTime);
@@ -99,6 +102,7 @@ void CaseSampleSource::Draw(std::size_t k, BodyInit* init, std::vector<double>* 
       const auto share = [i](const std::vector<double>& c) { return (c[i] - (i > 0 ? c[i - 1] : 0.0)) / c.back(); };
       log_weight += std::log(share(d.debris_cumulative)) - std::log(share(d.debris_proposal_cumulative));
     }
+    if (draws) draws->push_back({kStreamDebris, static_cast<double>(i)});
     const int cls = d.debris_classes[i];
     init->params = class_params_[static_cast<std::size_t>(cls)];
     if (debris_index) *debris_index = cls;

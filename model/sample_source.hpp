@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,12 @@
 namespace dtraj {
 
 struct Case;
+
+// One random draw of a sample: the quantity's stream id and the value drawn (SI).
+struct StreamDraw {
+  std::uint32_t stream = 0;
+  double value = 0.0;
+};
 
 // The samples of a case. Without [monte_carlo], sample k is release k
 // exactly (no draws); with it, sample k is release k % n_releases with the
@@ -46,8 +53,11 @@ class CaseSampleSource : public SampleSource {
   // its draws, the product over every importance-sampled quantity of the
   // nominal density over the proposal's (exactly 1 without proposals). Any
   // output but `init` may be null.
+  // With `draws`, also every random draw as drawn, by its stream id (kStream*;
+  // a class: the index of the choice among DispersionSpec::debris_classes):
+  // what the cross-entropy update of a proposal learns from.
   void Draw(std::size_t k, BodyInit* init, std::vector<double>* params, int* release_index, int* debris_index,
-            double* weight = nullptr) const;
+            double* weight = nullptr, std::vector<StreamDraw>* draws = nullptr) const;
   // Whether samples carry weights other than 1 (DispersionSpec::Weighted).
   bool weighted() const;
 

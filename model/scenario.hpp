@@ -118,6 +118,7 @@ struct Scenario {
   std::vector<Release> releases;        // at least one
   MonteCarloSpec monte_carlo;
   std::vector<PrecisionTargetSpec> targets;  // [monte_carlo] target: a precision-driven run (empty: a fixed size)
+  std::optional<AutoProposalSpec> auto_proposal;  // [monte_carlo] auto_proposal: proposals by cross-entropy
   DispersionSpec dispersions;           // only with monte_carlo.enabled
   std::optional<Vec3d> downrange_W;     // default: x_W (made horizontal)
   OutputSettings output;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "run/auto_proposal.hpp"
 #include "run/run_scenario.hpp"
 #include "run/shards.hpp"
 #include "run/statistics.hpp"
@@ -193,6 +194,7 @@ FolderRunReport MpiRunIntoFolder(MPI_Comm comm, Case c, const std::string& dir, 
                              "): every rank must read the same files, unchanged since");
 
   const Case unprepared = c;  // what ResumeIntoFolder takes
+  AdaptProposals(&c, opt.folder.threads);  // [monte_carlo] auto_proposal: the same proposals on every rank
   PrepareEnvelopes(&c);       // the stations every part carries, on every rank alike
   const CaseSampleSource source(c);
   const std::size_t n = source.size();

@@ -7,6 +7,7 @@
 #include "io/ensemble_writers.hpp"
 #include "io/event_writers.hpp"
 #include "io/output_writers.hpp"
+#include "run/auto_proposal.hpp"
 #include "run/provenance.hpp"
 #include "run/replay.hpp"
 #include "run/run_outputs.hpp"
@@ -15,6 +16,7 @@
 namespace dtraj {
 
 InMemoryRun::InMemoryRun(Case c, RunScenarioOptions opt) : case_(std::make_unique<Case>(std::move(c))) {
+  AdaptProposals(case_.get(), opt.threads);  // [monte_carlo] auto_proposal: as dtraj run finds them
   const std::vector<std::vector<double>> references = PrepareEnvelopes(case_.get());
   source_ = std::make_unique<CaseSampleSource>(*case_);
   opt.sink = &collected_;

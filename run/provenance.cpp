@@ -203,6 +203,19 @@ std::string RunManifestJson(const RunManifest& m) {
     stop["stopped_by"] = m.interrupted ? "interrupted" : "samples";
   }
   j["stopping"] = stop;
+  if (m.weighted) {
+    nlohmann::ordered_json is;
+    is["proposals"] = m.proposals;
+    is["ess"] = m.ess;
+    if (m.adapt) {
+      nlohmann::ordered_json pilots = nlohmann::ordered_json::array();
+      for (const AdaptIteration& it : m.adapt->iterations)
+        pilots.push_back({{"samples", it.samples}, {"events", it.events}, {"estimate", it.estimate}, {"proposals", it.proposals}});
+      is["auto"] = {{"method", "cross-entropy"}, {"event", m.adapt->event}, {"name", m.adapt->name},
+                    {"seconds", m.adapt->seconds}, {"pilots", pilots}};
+    }
+    j["importance_sampling"] = is;
+  }
   j["started_utc"] = m.started_utc;
   j["finished_utc"] = m.finished_utc;
   j["wall_time_s"] = m.wall_time_s;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "io/case_reader.hpp"
+#include "run/auto_proposal.hpp"
 #include "run/precision.hpp"
 
 namespace dtraj {
@@ -65,6 +66,11 @@ struct RunManifest {
   // the stopping rule: "fixed" (a set size) or "precision" ([monte_carlo] target)
   std::string stopping = "fixed";
   std::optional<PrecisionReport> precision;
+  // importance sampling: the proposals drawn from, the weights' Kish size, the pilots of an automatic proposal
+  bool weighted = false;
+  std::vector<std::string> proposals;
+  double ess = 0;
+  std::optional<AdaptReport> adapt;
   std::string started_utc, finished_utc;  // ISO 8601
   double wall_time_s = 0;       // from the start to the last file written
   double flight_s = 0;          // of which flying (or reading parts)

@@ -20,6 +20,7 @@
 #include "io/statistics_writers.hpp"
 #include "io/vtk_writers.hpp"
 #include "kernel/euler.hpp"
+#include "run/auto_proposal.hpp"
 #include "run/provenance.hpp"
 #include "run/replay.hpp"
 #include "run/run_memory.hpp"
@@ -83,6 +84,7 @@ FolderRunReport WriteFolder(Case c, const std::string& dir, const FolderRunOptio
                             const Producer& produce) {
   const auto started = std::chrono::system_clock::now();
   const auto t0 = std::chrono::steady_clock::now();
+  const AdaptReport adapt = AdaptProposals(&c, opt.threads);  // [monte_carlo] auto_proposal: pilots first
   const std::vector<std::vector<double>> references = PrepareEnvelopes(&c);
   const CaseSampleSource source(c);
   const std::size_t n = source.size();
@@ -113,6 +115,7 @@ FolderRunReport WriteFolder(Case c, const std::string& dir, const FolderRunOptio
   FolderRunReport report;
   report.samples = precision && !run.cancelled ? run.end : n;
   report.precision = std::move(precision);
+  if (c.auto_proposal) report.adapt = adapt;
   report.seconds = run.seconds;
   report.finished = folder.finished();
   report.contacts = folder.contacts();
@@ -178,6 +181,12 @@ FolderRunReport WriteFolder(Case c, const std::string& dir, const FolderRunOptio
   if (report.precision) {
     m.stopping = "precision";
     m.precision = report.precision;
+  }
+  m.weighted = source.weighted();
+  if (m.weighted) {
+    m.proposals = DescribeProposals(c);
+    m.ess = report.statistics ? report.statistics->ess : 0.0;
+    m.adapt = report.adapt;
   }
   m.started_utc = UtcTimestamp(std::chrono::duration_cast<std::chrono::seconds>(started.time_since_epoch()).count());
   m.finished_utc = UtcTimestamp(
@@ -374,6 +383,7 @@ void RequireFixedSize(const Case& c, const char* what) {
 
 ShardReport RunShard(Case c, std::size_t begin, std::size_t end, const std::string& dir, const FolderRunOptions& opt) {
   RequireFixedSize(c, "shard");
+  AdaptProposals(&c, opt.threads);  // the proposals every shard finds alike
   PrepareEnvelopes(&c);  // the stations the parts carry, as the merged run's
   const CaseSampleSource source(c);
   const std::size_t n = source.size();

@@ -17,6 +17,7 @@
 
 #include "analysis/statistics.hpp"
 #include "io/case_reader.hpp"
+#include "run/auto_proposal.hpp"
 #include "run/precision.hpp"
 #include "run/run_scenario.hpp"
 
@@ -45,6 +46,7 @@ struct FolderRunReport {
   std::size_t histories_wanted = 0;     // ... of these
   std::optional<EnsembleStatistics> statistics;
   std::optional<PrecisionReport> precision;  // a precision-driven run ([monte_carlo] target): where it stopped, and why
+  std::optional<AdaptReport> adapt;          // [monte_carlo] auto_proposal: the pilots and the proposals they found
   std::string summary_csv, summary_h5, events_csv, events_h5;
   std::string trajectories_dir, statistics_dir, paraview_dir;
   std::string manifest;                 // DIR/manifest.json: what the result set rests on (run/provenance.hpp)

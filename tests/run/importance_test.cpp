@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <stdexcept>
 #include <map>
 #include <string>
 #include <vector>
@@ -152,6 +153,48 @@ TEST_CASE("importance sampling: a class drawn by proposal weights carries their 
   CHECK(std::stod(ground_a.at("p")) == doctest::Approx(1.0));
 }
 
+TEST_CASE("importance sampling: the cross-entropy proposal finds the rare zone by itself, the same in every process") {
+  TempDir tmp("dtraj-importance");
+  std::string text = DropCase(kNominal + " }");
+  text.replace(text.find("samples = 4000"), 14,
+               "samples = 4000\nauto_proposal = { event = \"far\", pilot = 10000, iterations = 3, min_events = 10 }");
+  const FolderRunReport r = Run(tmp, "auto", text);
+  REQUIRE(r.adapt.has_value());
+  REQUIRE(r.adapt->iterations.size() == 3);
+  // each pilot finds more of the zone: from 1.35e-3 of the nominal's samples to most of the proposal's
+  CHECK(r.adapt->iterations[0].events >= 10);
+  CHECK(r.adapt->iterations[2].events > 2000);
+  for (const AdaptIteration& it : r.adapt->iterations)  // every pilot's own estimate is near the exact one
+    CHECK(std::fabs(it.estimate - kExact) < 0.5 * kExact);
+  const std::string proposal = r.adapt->iterations.back().proposals.at(0);
+  CHECK(Has(proposal, "dispersions.position.x: normal(mean 3."));
+  const auto far = Row(r.statistics_dir + "/probabilities.csv", "all", "far");
+  const double lo = std::stod(far.at("lo95")), hi = std::stod(far.at("hi95"));
+  INFO("P(far) = " << far.at("p") << " [" << lo << ", " << hi << "], exact " << kExact);
+  CHECK(lo <= kExact);
+  CHECK(hi >= kExact);
+  const double h = (hi - lo) / 2;  // plain sampling's samples for that half width: over 100 times these 4000
+  CHECK(1.959963984540054 * 1.959963984540054 * kExact * (1 - kExact) / (h * h) > 400000.0);
+  // the manifest names the method, the pilots and the proposal; a second run finds the same (deterministic)
+  const std::string manifest = ReadText(r.manifest);
+  CHECK(Has(manifest, "\"method\": \"cross-entropy\""));
+  CHECK(Has(manifest, proposal));
+  const FolderRunReport again = Run(tmp, "again", text);
+  CHECK(again.adapt->iterations.back().proposals == r.adapt->iterations.back().proposals);
+  CHECK(ReadText(again.summary_csv) == ReadText(r.summary_csv));
+  // too rare for the pilot: a clear error, nothing flown
+  std::string rare = text;
+  rare.replace(rare.find("pilot = 10000"), 13, "pilot = 1000");
+  std::ofstream(tmp / "rare.toml") << rare;
+  try {
+    RunIntoFolder(ReadCase(tmp / "rare.toml"), tmp / "rare", FolderRunOptions{});
+    FAIL("a pilot without enough events ran");
+  } catch (const std::runtime_error& e) {
+    CHECK(Has(e.what(), "pilot 1 of 1000 samples had"));
+    CHECK(Has(e.what(), "raise pilot"));
+  }
+}
+
 TEST_CASE("importance sampling: bad proposals are refused at their line") {
   TempDir tmp("dtraj-importance");
   const auto error = [&](const std::string& x, const std::string& more = "") {
@@ -171,6 +214,12 @@ TEST_CASE("importance sampling: bad proposals are refused at their line") {
   std::string text = DropCase(kNominal + ", proposal = " + kNominal + " } }");
   text.replace(text.find("samples = 4000"), 14, "max_samples = 4000\ntarget = { event = \"far\", rel_half_width = 0.5 }");
   CHECK(Has(ErrorOf([&] { ParseCase(text, tmp / "case.toml"); }), "remove the proposals or the target"));
+  std::string auto_bad = DropCase(kNominal + " }");
+  auto_bad.replace(auto_bad.find("samples = 4000"), 14, "samples = 4000\nauto_proposal = { event = \"near\" }");
+  CHECK(Has(ErrorOf([&] { ParseCase(auto_bad, tmp / "case.toml"); }),
+            "monte_carlo.auto_proposal.event: unknown event \"near\""));
+  auto_bad.replace(auto_bad.find("event = \"near\""), 14, "event = \"far\", smoothing = 0");
+  CHECK(Has(ErrorOf([&] { ParseCase(auto_bad, tmp / "case.toml"); }), "smoothing: expected a number in (0, 1]"));
 }
 
 }  // namespace
