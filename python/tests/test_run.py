@@ -192,6 +192,59 @@ paraview = false
     assert fixed.targets is None and fixed.stopped_by is None
 
 
+def test_an_importance_sampled_run_gives_the_clis_weights(tmp_path):
+    """A proposal (and class proposal weights): the summary's weight column and
+    probabilities' ess column from dtraj.run equal dtraj run's files; each
+    weight is the likelihood ratio of the draw."""
+    sphere = ROOT / "examples/default/sphere.aero"
+    (tmp_path / "case.toml").write_text(f"""name = "drop"
+[[debris]]
+name = "a"
+aero = "{sphere}"
+mass = 0.5
+inertia = [5e-4, 5e-4, 5e-4]
+[[debris]]
+name = "b"
+aero = "{sphere}"
+mass = 0.25
+inertia = [2.5e-4, 2.5e-4, 2.5e-4]
+[integrator]
+method = "rk4"
+dt = 0.02
+[end]
+t_max = 10.0
+[initial]
+position = [0.0, 0.0, 5.0]
+debris = "a"
+[monte_carlo]
+seed = 11
+samples = 500
+[dispersions]
+position = {{ x = {{ dist = "normal", mean = 0.0, sd = 1.0, proposal = {{ dist = "normal", mean = 3.0, sd = 1.5 }} }} }}
+debris = {{ names = ["a", "b"], weights = [0.9, 0.1], proposal_weights = [0.5, 0.5] }}
+[statistics]
+envelope = false
+[[statistics.zones]]
+name = "far"
+surface = "ground"
+min = [3, -1, -1]
+max = [5, 1, 1]
+[output]
+history = false
+paraview = false
+""")
+    r = dtraj.run(dtraj.load_case(tmp_path / "case.toml"), threads=2)
+    run_cli("run", tmp_path / "case.toml", "--out", tmp_path / "out")
+    assert "weight" in r.summary and "ess" in r.probabilities
+    assert_table_equals_csv(r.summary, tmp_path / "out/summary.csv")
+    assert_table_equals_csv(r.probabilities, tmp_path / "out/statistics/probabilities.csv")
+    x, cls = r.summary["dx_m"], r.summary["debris"]
+    share = np.where(cls == "a", 0.9 / 0.5, 0.1 / 0.5)
+    ratio = 1.5 * np.exp(-0.5 * x**2 + 0.5 * ((x - 3.0) / 1.5) ** 2)  # phi(x) / (phi((x - 3) / 1.5) / 1.5)
+    np.testing.assert_allclose(r.summary["weight"], share * ratio, rtol=1e-12)
+    assert np.all(r.probabilities["ess"] > 0)
+
+
 def test_shadow_pairs_each_sample_with_its_3dof_flight(pad_case):
     path = ROOT / "examples/pad/case.toml"
     text = path.read_text().replace("[statistics]\n", "[statistics]\nshadow_3dof = true\n", 1)

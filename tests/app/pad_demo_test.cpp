@@ -64,6 +64,33 @@ TEST_CASE("app pad demo: 300 samples give statistics, events and ParaView files 
   CHECK(Has(ReadText(dir / "out/paraview/bodies.pvd"), "bodies/bodies_0000.vtp"));
 }
 
+TEST_CASE("app pad demo: the importance-sampled case runs with a weight column and effective sample sizes") {
+  TempDir dir;
+  const Result r = Dtraj(dir, "run " + Quote(kPad + "/importance.toml") + " --samples 300 --no-history --out " +
+                                  Quote(dir / "out"));
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  CHECK(Has(r.out, "probabilities (importance-sampled: weighted estimates"));
+  const CsvTable summary = CsvTable::Read(dir / "out/summary.csv");
+  CHECK(summary.rows().size() == 300);
+  const int weight = summary.Find("weight");
+  REQUIRE(weight >= 0);
+  for (const CsvTable::Row& row : summary.rows()) CHECK(*summary.Number(row, weight) > 0.0);
+  const CsvTable p = CsvTable::Read(dir / "out/statistics/probabilities.csv");
+  const int ess = p.Find("ess"), prob = p.Find("p"), lo = p.Find("lo95"), hi = p.Find("hi95");
+  REQUIRE(ess >= 0);
+  bool found = false;
+  for (const CsvTable::Row& row : p.rows()) {
+    if (row.fields[0] == "all" && row.fields[2] == "hit" && row.fields[3] == "vehicle") {
+      found = true;
+      const auto at = [&](int c) { return *p.Number(row, c); };
+      CHECK(at(ess) > 0.0);
+      CHECK(at(lo) <= at(prob));
+      CHECK(at(prob) <= at(hi));
+    }
+  }
+  CHECK(found);
+}
+
 TEST_CASE("app pad demo: make_pad.py reproduces the bundled scene, field and aero files") {
   if (!fs::exists("/usr/bin/python3")) {
     MESSAGE("no /usr/bin/python3: skipped (scripts/setup.sh installs it)");
