@@ -146,15 +146,11 @@ def test_bad_arguments_are_refused(mc_case):
         r.replay(mc_case.size)
 
 
-def test_a_precision_driven_run_stops_where_the_cli_does(tmp_path):
-    """[monte_carlo] target: the run stops at the same look in Python and in
-    `dtraj run`, with the same targets table; a fixed case has none."""
-    sphere = ROOT / "examples/default/sphere.aero"
-    (tmp_path / "case.toml").write_text(f"""name = "drop"
-[debris]
-aero = "{sphere}"
-mass = 0.5
-inertia = [5e-4, 5e-4, 5e-4]
+def _write_drop_case(path, debris, monte_carlo, dispersions):
+    """A sphere dropped from rest at 5 m, landing at its drawn x offset; the
+    ground zone "east" is 0.5 <= x <= 2 m, "far" 3 <= x <= 5 m."""
+    path.write_text(f"""name = "drop"
+{debris}
 [integrator]
 method = "rk4"
 dt = 0.02
@@ -163,11 +159,9 @@ t_max = 10.0
 [initial]
 position = [0.0, 0.0, 5.0]
 [monte_carlo]
-seed = 11
-max_samples = 100000
-target = {{ event = "east", rel_half_width = 0.15 }}
+{monte_carlo}
 [dispersions]
-position = {{ x = {{ dist = "uniform", min = -1.0, max = 1.0 }} }}
+{dispersions}
 [statistics]
 envelope = false
 [[statistics.zones]]
@@ -175,10 +169,28 @@ name = "east"
 surface = "ground"
 min = [0.5, -1, -1]
 max = [2, 1, 1]
+[[statistics.zones]]
+name = "far"
+surface = "ground"
+min = [3, -1, -1]
+max = [5, 1, 1]
 [output]
 history = false
 paraview = false
 """)
+    return path
+
+
+def test_a_precision_driven_run_stops_where_the_cli_does(tmp_path):
+    """[monte_carlo] target: the run stops at the same look in Python and in
+    `dtraj run`, with the same targets table; a fixed case has none."""
+    sphere = ROOT / "examples/default/sphere.aero"
+    _write_drop_case(
+        tmp_path / "case.toml",
+        f'[debris]\naero = "{sphere}"\nmass = 0.5\ninertia = [5e-4, 5e-4, 5e-4]',
+        'seed = 11\nmax_samples = 100000\ntarget = { event = "east", rel_half_width = 0.15 }',
+        'position = { x = { dist = "uniform", min = -1.0, max = 1.0 } }',
+    )
     r = dtraj.run(dtraj.load_case(tmp_path / "case.toml"), threads=2)
     assert r.stopped_by == "targets"
     assert r.samples == r.finished == len(r.summary["sample"])
@@ -197,42 +209,15 @@ def test_an_importance_sampled_run_gives_the_clis_weights(tmp_path):
     probabilities' ess column from dtraj.run equal dtraj run's files; each
     weight is the likelihood ratio of the draw."""
     sphere = ROOT / "examples/default/sphere.aero"
-    (tmp_path / "case.toml").write_text(f"""name = "drop"
-[[debris]]
-name = "a"
-aero = "{sphere}"
-mass = 0.5
-inertia = [5e-4, 5e-4, 5e-4]
-[[debris]]
-name = "b"
-aero = "{sphere}"
-mass = 0.25
-inertia = [2.5e-4, 2.5e-4, 2.5e-4]
-[integrator]
-method = "rk4"
-dt = 0.02
-[end]
-t_max = 10.0
-[initial]
-position = [0.0, 0.0, 5.0]
-debris = "a"
-[monte_carlo]
-seed = 11
-samples = 500
-[dispersions]
-position = {{ x = {{ dist = "normal", mean = 0.0, sd = 1.0, proposal = {{ dist = "normal", mean = 3.0, sd = 1.5 }} }} }}
-debris = {{ names = ["a", "b"], weights = [0.9, 0.1], proposal_weights = [0.5, 0.5] }}
-[statistics]
-envelope = false
-[[statistics.zones]]
-name = "far"
-surface = "ground"
-min = [3, -1, -1]
-max = [5, 1, 1]
-[output]
-history = false
-paraview = false
-""")
+    body = f'aero = "{sphere}"\nmass = 0.5\ninertia = [5e-4, 5e-4, 5e-4]'
+    _write_drop_case(
+        tmp_path / "case.toml",
+        f'[[debris]]\nname = "a"\n{body}\n[[debris]]\nname = "b"\n{body}',
+        "seed = 11\nsamples = 500",
+        'position = { x = { dist = "normal", mean = 0.0, sd = 1.0, '
+        'proposal = { dist = "normal", mean = 3.0, sd = 1.5 } } }\n'
+        'debris = { names = ["a", "b"], weights = [0.9, 0.1], proposal_weights = [0.5, 0.5] }',
+    )
     r = dtraj.run(dtraj.load_case(tmp_path / "case.toml"), threads=2)
     run_cli("run", tmp_path / "case.toml", "--out", tmp_path / "out")
     assert "weight" in r.summary and "ess" in r.probabilities
