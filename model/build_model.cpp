@@ -505,12 +505,13 @@ class Builder {
   }
 
   // A multiplicative factor: its distribution may only draw values > 0.
-  void CheckScale(const std::string& field, const std::optional<Distribution>& dist) const {
+  // (`of` names the proposal in the message: it is located where its quantity is)
+  void CheckScale(const std::string& field, const std::optional<Distribution>& dist, const std::string& of = "") const {
     if (!dist) return;
-    CheckDistribution(field, *dist);
-    if (dist->proposal) CheckScale(field + ".proposal", *dist->proposal);  // what is drawn must stay > 0 too
+    if (of.empty()) CheckDistribution(field, *dist);
+    if (dist->proposal) CheckScale(field, *dist->proposal, "its proposal: ");  // what is drawn must stay > 0 too
     const Distribution& d = *dist;
-    const std::string rule = "a scale factor must stay > 0";
+    const std::string rule = of + "a scale factor must stay > 0";
     switch (d.kind) {
       case DistKind::kFixed:
         if (!(d.value > 0.0)) Fail(field, rule + ", got value = " + ShortestNum(d.value));

@@ -210,6 +210,9 @@ TEST_CASE("importance sampling: bad proposals are refused at their line") {
   CHECK(Has(error(kNominal + ", proposal = { dist = \"normal\", mean = 0.0, sd = -1.0 } }"), "sd"));
   CHECK(Has(error(kNominal + " }", "debris = { names = [\"a\", \"b\"], weights = [1, 1], proposal_weights = [1, 0] }\n"),
             "element 2 is 0 where the nominal weight is not"));
+  const std::string scale = error(kNominal + " }", "mass_scale = { dist = \"lognormal\", mu = 0.0, sigma = 0.1, proposal = "
+                                                   "{ dist = \"normal\", mean = 1.0, sd = 0.1 } }\n");
+  CHECK(Has(scale, "case.toml:27: dispersions.mass_scale: its proposal: a scale factor must stay > 0"));
   // a precision-driven run counts unweighted samples
   std::string text = DropCase(kNominal + ", proposal = " + kNominal + " } }");
   text.replace(text.find("samples = 4000"), 14, "max_samples = 4000\ntarget = { event = \"far\", rel_half_width = 0.5 }");
