@@ -1300,6 +1300,22 @@ def provenance_html(run):
         out.append("</table>")
     else:
         out.append("<p class=meta>The case reads no other file.</p>")
+    imp = get(m, "importance_sampling")
+    if imp:  # the proposals the samples were drawn from, the weights' size, and an automatic proposal's pilots
+        out.append("<p class=meta>Importance-sampled: every statistic is weighted by the samples' likelihood ratios "
+                   "(Kish's effective sample size of the weights: %s of %s).</p>" % (
+                       esc("%.4g" % get(imp, "ess", default=float("nan"))), esc(samples)))
+        pilots = get(imp, "auto", "pilots", default=[]) or []
+        if pilots:
+            out.append("<p class=meta>Proposals found by the cross-entropy method (%s toward %s %s): %s samples with "
+                       "the event.</p>" % (plural(len(pilots), "pilot"), esc(get(imp, "auto", "event", default="?")),
+                                           esc(get(imp, "auto", "name", default="?")),
+                                           esc(", ".join("%s of %s" % (get(p_, "events"), get(p_, "samples"))
+                                                         for p_ in pilots))))
+        out.append("<table><tr><th class=l>proposal (SI)</th></tr>")
+        for p_ in get(imp, "proposals", default=[]) or []:
+            out.append("<tr><td class=l><code>%s</code></td></tr>" % esc(p_))
+        out.append("</table>")
     rid = get(m, "run_id")
     other = sorted({v for v in run.table_run_ids.values() if v != rid})
     if other:

@@ -230,6 +230,24 @@ def test_an_importance_sampled_run_gives_the_clis_weights(tmp_path):
     assert np.all(r.probabilities["ess"] > 0)
 
 
+def test_an_automatic_proposal_is_found_alike_in_python_and_the_cli(tmp_path):
+    """[monte_carlo] auto_proposal: the cross-entropy pilots give the same
+    proposals, weights and estimates from dtraj.run as from dtraj run."""
+    sphere = ROOT / "examples/default/sphere.aero"
+    _write_drop_case(
+        tmp_path / "case.toml",
+        f'[debris]\naero = "{sphere}"\nmass = 0.5\ninertia = [5e-4, 5e-4, 5e-4]',
+        'seed = 11\nsamples = 1000\nauto_proposal = { event = "far", pilot = 5000, iterations = 2, min_events = 3 }',
+        'position = { x = { dist = "normal", mean = 0.0, sd = 1.0 } }',
+    )
+    r = dtraj.run(dtraj.load_case(tmp_path / "case.toml"), threads=2)
+    run_cli("run", tmp_path / "case.toml", "--out", tmp_path / "out")
+    assert_table_equals_csv(r.summary, tmp_path / "out/summary.csv")
+    assert_table_equals_csv(r.probabilities, tmp_path / "out/statistics/probabilities.csv")
+    far = list(r.probabilities["name"]).index("far")
+    assert r.probabilities["count"][far] > 200  # the proposal aims at the zone: a fifth of the samples or more
+
+
 def test_shadow_pairs_each_sample_with_its_3dof_flight(pad_case):
     path = ROOT / "examples/pad/case.toml"
     text = path.read_text().replace("[statistics]\n", "[statistics]\nshadow_3dof = true\n", 1)

@@ -89,6 +89,12 @@ TEST_CASE("app pad demo: the importance-sampled case runs with a weight column a
     }
   }
   CHECK(found);
+  // the report says it is weighted and lists the proposals (the manifest's)
+  const Result rep = Dtraj(dir, "report " + Quote(dir / "out"));
+  REQUIRE_MESSAGE(rep.status == 0, rep.err);
+  const std::string html = ReadText(dir / "out/report/report.html");
+  CHECK(Has(html, "Importance-sampled: every statistic is weighted"));
+  CHECK(Has(html, "dispersions.velocity.y: truncated_normal(mean 2.5"));
 }
 
 TEST_CASE("app pad demo: make_pad.py reproduces the bundled scene, field and aero files") {
