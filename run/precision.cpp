@@ -55,6 +55,7 @@ void TargetMonitor::Consume(const SampleBatch& batch) {
   StatisticsCollector collector(c_, source_, batch.size());
   collector.Consume(batch);
   const EventMatrix m = collector.Events();
+  if (m.records != batch.size()) return;  // unfinished samples (a cancel): the look is not reached, the run is interrupted
   std::vector<std::uint64_t> has;
   for (const TargetStatus& s : rule_->status()) {
     const int col = m.Find(s.target.event, s.target.name);
@@ -63,8 +64,7 @@ void TargetMonitor::Consume(const SampleBatch& batch) {
       for (std::size_t r = 0; r < m.records; ++r) k += m.Has(r, static_cast<std::size_t>(col));
     has.push_back(k);
   }
-  // an unfinished sample (a cancelled batch) is not counted: the run is interrupted and reports no interval
-  rule_->Add(m.records == batch.size() ? batch.size() : 0, m.records == batch.size() ? has : std::vector<std::uint64_t>(has.size(), 0));
+  rule_->Add(batch.size(), has);
 }
 
 PrecisionReport RunToPrecision(const Case& c, const CaseSampleSource& source, SampleSink& sink, const RangeFlight& fly,
