@@ -42,7 +42,9 @@ InputError = _dtraj.InputError
 
 # What a progress callback receives: samples of the range finished, samples in
 # the range, seconds since the run started.
-Progress = namedtuple("Progress", ["done", "total", "elapsed_s"])
+# targets: a precision-driven run's targets as of its last look, a list of
+# dicts (event, name, count, samples, p, lo, hi, met); None otherwise
+Progress = namedtuple("Progress", ["done", "total", "elapsed_s", "targets"], defaults=[None])
 
 
 class Table(dict):
@@ -267,9 +269,9 @@ def run(case, threads=None, begin=0, end=None, progress=None, batch_samples=6553
     if end is None:
         end = 2**64 - 1
 
-    def poll(done, total, elapsed_s):
+    def poll(done, total, elapsed_s, targets=None):
         if progress is not None:
-            progress(Progress(done, total, elapsed_s))
+            progress(Progress(done, total, elapsed_s, targets))
         return bool(cancel()) if cancel is not None else False
 
     session, error = _dtraj.run(case._native, int(threads), int(begin), int(end), int(batch_samples), poll)

@@ -267,7 +267,7 @@ PYBIND11_MODULE(_dtraj, m) {
         return Columns(std::move(t));
       });
 
-  // Flies the run with the GIL released. `poll(done, total, elapsed_s)` is
+  // Flies the run with the GIL released. `poll(done, total, elapsed_s, targets)` is
   // called on this thread at each progress report (RunScenario's throttle)
   // after a check for signals (Ctrl-C); it returns True to stop. An
   // exception from either stops the run and is returned beside the session
@@ -288,7 +288,17 @@ PYBIND11_MODULE(_dtraj, m) {
           if (cancel.load()) return;
           try {
             if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-            if (!poll.is_none() && poll(p.done, p.total, p.elapsed_s).cast<bool>()) cancel.store(true);
+            py::object targets = py::none();  // a precision-driven run's, as of its last look
+            if (p.targets) {
+              py::list list;
+              for (const TargetStatus& t : *p.targets)
+                list.append(py::dict(py::arg("event") = t.target.event, py::arg("name") = t.target.name,
+                                     py::arg("count") = t.k, py::arg("samples") = t.n, py::arg("p") = t.interval.p,
+                                     py::arg("lo") = t.interval.lo, py::arg("hi") = t.interval.hi,
+                                     py::arg("met") = t.met));
+              targets = list;
+            }
+            if (!poll.is_none() && poll(p.done, p.total, p.elapsed_s, targets).cast<bool>()) cancel.store(true);
           } catch (py::error_already_set& e) {
             error = e.value();
             cancel.store(true);

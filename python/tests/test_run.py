@@ -191,8 +191,13 @@ def test_a_precision_driven_run_stops_where_the_cli_does(tmp_path):
         'seed = 11\nmax_samples = 100000\ntarget = { event = "east", rel_half_width = 0.15 }',
         'position = { x = { dist = "uniform", min = -1.0, max = 1.0 } }',
     )
-    r = dtraj.run(dtraj.load_case(tmp_path / "case.toml"), threads=2)
+    seen = []
+    r = dtraj.run(dtraj.load_case(tmp_path / "case.toml"), threads=2, progress=seen.append)
     assert r.stopped_by == "targets"
+    # the progress carries each target's interval as of the last look
+    looked = [p.targets for p in seen if p.targets is not None and p.targets[0]["samples"] > 0]
+    assert looked and looked[-1][0]["name"] == "east" and looked[-1][0]["met"]
+    assert looked[-1][0]["lo"] <= looked[-1][0]["p"] <= looked[-1][0]["hi"]
     assert r.samples == r.finished == len(r.summary["sample"])
     t = r.targets
     assert list(t["name"]) == ["east"] and t["met"][0] == 1
