@@ -97,6 +97,18 @@ TEST_CASE("app pad demo: the importance-sampled case runs with a weight column a
   CHECK(Has(html, "dispersions.velocity.y: truncated_normal(mean 2.5"));
 }
 
+TEST_CASE("app pad demo: the precision-driven case stops at a planned look and says why") {
+  TempDir dir;
+  // --samples caps it at 1500: looks at 1000 and 1500, far too few for +-20 %, so the cap stops it
+  const Result r = Dtraj(dir, "run " + Quote(kPad + "/precision.toml") + " --samples 1500 --no-history --out " +
+                                  Quote(dir / "out"));
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  CHECK(Has(r.out, "precision: 1500 of at most 1500 samples (look 2 of 2): max_samples reached, not every target met"));
+  CHECK(Has(r.out, "hit vehicle: "));
+  CHECK(Has(ReadText(dir / "out/statistics/targets.csv"), "hit,vehicle,rel_half_width,0.2,"));
+  CHECK(Has(ReadText(dir / "out/manifest.json"), "\"stopped_by\": \"max_samples\""));
+}
+
 TEST_CASE("app pad demo: make_pad.py reproduces the bundled scene, field and aero files") {
   if (!fs::exists("/usr/bin/python3")) {
     MESSAGE("no /usr/bin/python3: skipped (scripts/setup.sh installs it)");
