@@ -84,6 +84,17 @@ class NotARun(Exception):
 # --------------------------------------------------------------------------- reading
 
 
+# column suffixes of a US-units case and their SI ones, with the factor to SI
+US_TO_SI = (("_ftps", "_mps", 0.3048), ("_ft", "_m", 0.3048), ("_slug", "_kg", 14.59390293720636))
+
+
+def si_text(v, factor):
+    try:
+        return repr(float(v) * factor)
+    except ValueError:
+        return v
+
+
 class Table:
     """A CSV table read as columns: text as str, numbers as float (nan where empty)."""
 
@@ -100,6 +111,12 @@ class Table:
         self.cols = {}
         for j, name in enumerate(self.header):
             self.cols[name] = [r[j] for r in body]
+        # a US-units case's summary and histories (x_ft, vx_ftps): their SI columns too, so that
+        # every plot reads metres (the events, zones and statistics are SI already)
+        for name in self.header:
+            for us, si, factor in US_TO_SI:
+                if name.endswith(us) and name[:-len(us)] + si not in self.cols:
+                    self.cols[name[:-len(us)] + si] = [si_text(v, factor) for v in self.cols[name]]
 
     def __len__(self):
         return len(self.rows)

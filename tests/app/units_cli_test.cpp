@@ -14,6 +14,7 @@
 #include "io/output_writers.hpp"
 #include "io/units.hpp"
 #include "support/cli.hpp"
+#include "support/errors.hpp"
 #include "support/temp_dir.hpp"
 
 namespace dtraj::test {
@@ -182,6 +183,15 @@ TEST_CASE("app units: a US Monte Carlo case with dispersions, surfaces and stati
   CHECK(ReadText(us + "/statistics/probabilities.csv").find("zone,centre") != std::string::npos);
   // the histories are in the case's units, as before
   CHECK(Lines(ReadText(us + "/trajectories/sample_0.csv"))[0].find("x_ft") != std::string::npos);
+  // the report reads the US summary and histories in metres: the same plots as the SI twin's, none missing
+  const Result ru = Dtraj(tmp, "report " + Quote(us)), rs = Dtraj(tmp, "report " + Quote(si));
+  INFO(ru.out << ru.err);
+  REQUIRE(ru.status == 0);
+  REQUIRE(rs.status == 0);
+  CHECK(Has(ru.out, "plots)"));
+  CHECK(ru.out.substr(ru.out.rfind('(')) == rs.out.substr(rs.out.rfind('(')));  // "(N plots)"
+  const std::string html = ReadText(us + "/report/report.html");
+  CHECK_FALSE(Has(html, "lacks the column"));
 }
 
 TEST_CASE("app units: a US case through a Plot3D field flies as its SI twin") {
