@@ -160,15 +160,6 @@ class EliteSink final : public SampleSink {
   std::vector<std::vector<StreamDraw>> draws_;
 };
 
-// The event's column among the statistics' events
-int EventColumn(const Case& c, const std::string& event, const std::string& name) {
-  StatisticsInput columns_of;
-  for (const SurfaceSpec& x : c.surface_specs) columns_of.surface_names.push_back(x.name);
-  for (const ZoneSpec& z : c.statistics.zones) columns_of.zones.push_back({z.name, z.surface, z.min_W, z.max_W});
-  columns_of.energy_threshold_J = c.statistics.energy_threshold_J;
-  return SampleEvents(columns_of).Find(event, name);
-}
-
 }  // namespace
 
 std::vector<std::string> DescribeProposals(const Case& c) {
@@ -193,7 +184,8 @@ AdaptReport AdaptProposals(Case* c, int threads) {
   const AutoProposalSpec spec = *c->auto_proposal;
   report.event = spec.event;
   report.name = spec.name;
-  const int column = EventColumn(*c, spec.event, spec.name);
+  // the event's column among the statistics' own events (a collector of no samples has them all)
+  const int column = StatisticsCollector(*c, CaseSampleSource(*c), 0).Events().Find(spec.event, spec.name);
   if (column < 0) throw std::logic_error("AdaptProposals: the auto proposal's event is not one of the case's");
   const auto t0 = std::chrono::steady_clock::now();
   for (int it = 0; it < spec.iterations; ++it) {
