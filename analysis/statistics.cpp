@@ -287,8 +287,9 @@ Proportion WeightedProportion(const std::vector<double>& w, const std::vector<ch
   double sw = 0, swy = 0;
   for (std::size_t i = 0; i < w.size(); ++i) sw += w[i], swy += y[i] ? w[i] : 0.0;
   const double n = static_cast<double>(w.size());
-  if (w.empty() || !(sw > 0)) {
-    r.p = r.lo = r.hi = kNaN;
+  // no weight, or one overflowed (a likelihood ratio past 1e308): no estimate rather than a wrong one
+  if (w.empty() || !(sw > 0) || !std::isfinite(sw)) {
+    r.p = r.lo = r.hi = r.ess = kNaN;
     return r;
   }
   r.p = ratio ? swy / sw : swy / n;

@@ -39,7 +39,8 @@ Proportion WilsonInterval(std::uint64_t k, std::uint64_t n, double z = kZ95);
 // effective sample size n_eff = p (1 - p) / v (Korn and Graubard 1998), so
 // it stays in [0, 1]; without the event (or with it in every sample) n_eff
 // is Kish's (sum w)^2 / sum(w^2). Unit weights give Wilson(k, n) exactly
-// in exact arithmetic (n_eff = n). k: the samples with the event.
+// in exact arithmetic (n_eff = n). k: the samples with the event. Without
+// a positive total weight, or with an infinite one, p, lo, hi and ess are NaN.
 Proportion WeightedProportion(const std::vector<double>& w, const std::vector<char>& y, bool ratio, double z = kZ95);
 
 // Kish's effective sample size (sum w)^2 / sum(w^2) of weights (0 for none).

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <utility>
@@ -54,6 +55,17 @@ TEST_CASE("weighted proportion: unit weights are the Wilson interval; hand value
   CHECK(none.ess == doctest::Approx(KishEss(w)));
   CHECK(KishEss(w) == doctest::Approx(16.0 / 5.5));
   CHECK_THROWS_AS(WeightedProportion(w, {1}, false), std::invalid_argument);
+  // hostile weights: an overflowed likelihood ratio, or none that counts, give no estimate (NaN), not a wrong one
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const bool ratio : {false, true}) {
+    const Proportion bad = WeightedProportion({1.0, inf, 2.0}, {1, 0, 1}, ratio);
+    CHECK(std::isnan(bad.p));
+    CHECK(std::isnan(bad.lo));
+    CHECK(std::isnan(bad.hi));
+    CHECK(std::isnan(bad.ess));
+    CHECK(std::isnan(WeightedProportion({0.0, 0.0}, {1, 0}, ratio).p));
+    CHECK(bad.k == 2);
+  }
 }
 
 TEST_CASE("weighted quantile: unit weights are Quantile's values; weights move it") {
