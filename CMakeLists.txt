@@ -12,9 +12,12 @@ option(DTRAJ_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI)" OFF)
 option(DTRAJ_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(DTRAJ_BUILD_BENCH "Build the benchmark harness dtraj-bench" ${PROJECT_IS_TOP_LEVEL})
 option(DTRAJ_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; everything under ASan + UBSan)" OFF)
-# The SIMD batch engine is compiled for one instruction set (Highway static
-# dispatch): "native" for the build machine, or any -march value.
-set(DTRAJ_ARCH "native" CACHE STRING "Target instruction set (-march value; empty: compiler default)")
+# The package is built for the portable x86-64 baseline, and its SIMD batch
+# paths once more for each target of DTRAJ_SIMD_TARGETS, chosen at run time
+# (kernel/dispatch.hpp). DTRAJ_ARCH (a -march value such as "native")
+# instead builds everything for one instruction set, the batch paths for
+# that one target only (Highway's static dispatch): a binary for one machine.
+set(DTRAJ_ARCH "" CACHE STRING "Build for one instruction set only (-march value; empty: portable, dispatched at run time)")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -61,11 +64,25 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(dtraj_fp INTERFACE $<BUILD_INTERFACE:-fno-tree-slp-vectorize>)
 endif()
 if(DTRAJ_ARCH)
+  # one instruction set: only the target the compiler flags select (static
+  # dispatch; Highway 1.0's dynamic-target list does not know every
+  # -march=native of GCC 12)
   target_compile_options(dtraj_fp INTERFACE $<BUILD_INTERFACE:-march=${DTRAJ_ARCH}>)
+  target_compile_definitions(dtraj_fp INTERFACE $<BUILD_INTERFACE:HWY_COMPILE_ONLY_STATIC=1>)
+else()
+  # the targets the batch paths are compiled for, besides the baseline
+  # (Highway's SCALAR, one lane): AVX2 (Haswell and later, Zen) and AVX-512
+  # (AVX3: Skylake-SP and later, Zen 4). SSSE3 and SSE4 are left out: two
+  # lanes gain little over the baseline and cost a compilation each.
+  target_compile_definitions(dtraj_fp INTERFACE $<BUILD_INTERFACE:HWY_DISABLED_TARGETS=HWY_SSSE3|HWY_SSE4>)
 endif()
-# Highway: only the target the compiler flags select (static dispatch); its
-# dynamic-target list does not know every -march=native of GCC 12.
-target_compile_definitions(dtraj_fp INTERFACE $<BUILD_INTERFACE:HWY_COMPILE_ONLY_STATIC=1>)
+# Tests and benchmarks that instantiate the lane types themselves (not
+# through the dispatched library) do so for the build machine's own target.
+add_library(dtraj_native_lanes INTERFACE)
+if(NOT DTRAJ_ARCH)
+  target_compile_options(dtraj_native_lanes INTERFACE -march=native)
+  target_compile_definitions(dtraj_native_lanes INTERFACE HWY_COMPILE_ONLY_STATIC=1)
+endif()
 set_target_properties(dtraj_warnings PROPERTIES EXPORT_NAME internal_warnings)
 set_target_properties(dtraj_fp PROPERTIES EXPORT_NAME internal_fp)
 

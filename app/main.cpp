@@ -7,11 +7,13 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "app/commands.hpp"
 #include "io/input_error.hpp"
+#include "kernel/build_info.hpp"
 
 namespace {
 
@@ -27,6 +29,18 @@ std::string OneLine(std::string s) {
   return dtraj::Printable(s);
 }
 
+std::string Joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+// The version and what the batch paths run on here (chosen at run time).
+std::string VersionText() {
+  return "dtraj " DTRAJ_VERSION "\nSIMD: " + dtraj::SimdTarget() + " (this CPU runs " + Joined(dtraj::SimdTargets()) +
+         "; compiled: " + Joined(dtraj::CompiledSimdTargets()) + ")";
+}
+
 int Fail(const std::string& what) {
   std::cerr << "dtraj: error: " << OneLine(what) << "\n";
   return kExitInput;
@@ -36,8 +50,13 @@ int Fail(const std::string& what) {
 
 int main(int argc, char** argv) {
   CLI::App app{"dtraj: database-driven 6-DOF debris trajectories", "dtraj"};
-  app.set_version_flag("--version", "dtraj " DTRAJ_VERSION);
+  app.set_version_flag("--version", VersionText);
   app.require_subcommand(1);
+  std::string simd;
+  app.add_option("--simd", simd,
+                 "Run the batch paths on this SIMD target (AVX3, AVX2 or SCALAR; default: the best this CPU runs). "
+                 "Results are the same bit for bit; only the speed differs")
+      ->envname("DTRAJ_SIMD");
 
   dtraj::cli::RunOptions run;
   CLI::App* run_cmd =
@@ -192,6 +211,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (!simd.empty()) dtraj::ForceSimdTarget(simd);
     if (run_cmd->parsed()) return dtraj::cli::RunCase(run);
     if (merge_cmd->parsed()) return dtraj::cli::Merge(merge);
     if (report_cmd->parsed()) return dtraj::cli::Report(report);

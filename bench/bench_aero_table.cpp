@@ -2,15 +2,28 @@
 // table_lookup/* the six static coefficients (damping constant), as the
 // batch-engine issue specifies; table_lookup_damping/* all eleven values with
 // the damping derivatives as tables too.
+//
+// The batch loop is compiled for every SIMD target, as the library's batch
+// paths are, and runs on the one the library runs on (kernel/dispatch.hpp).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "bench_aero_table.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+#include "kernel/simd_lanes-inl.hpp"
+
+#ifndef DTRAJ_BENCH_AERO_TABLE_SHARED_
+#define DTRAJ_BENCH_AERO_TABLE_SHARED_
+
 #include <benchmark/benchmark.h>
 
 #include <random>
 
 #include "bench_models.hpp"
-#include "kernel/simd_lanes.hpp"
+#include "kernel/dispatch.hpp"
 
 namespace dtraj::bench {
-namespace {
 
 constexpr int kPoints = 4096;
 
@@ -58,18 +71,46 @@ void BM_LookupScalar(benchmark::State& state, bool damping) {
 BENCHMARK_CAPTURE(BM_LookupScalar, six, false)->Name("table_lookup/scalar");
 BENCHMARK_CAPTURE(BM_LookupScalar, eleven, true)->Name("table_lookup_damping/scalar");
 
+}  // namespace dtraj::bench
+#endif  // DTRAJ_BENCH_AERO_TABLE_SHARED_
+
+HWY_BEFORE_NAMESPACE();
+namespace dtraj::bench {
+namespace HWY_NAMESPACE {
+
+// One pass over the points in lane groups of this target: the sum of CX + Cn.
+DTRAJ_TARGET_FLATTEN double LookupPoints(const AeroTableSet& set, const Points& p) {
+  using V = dtraj::HWY_NAMESPACE::SimdD;
+  constexpr int W = LaneTraits<V>::kWidth;
+  V sink(0.0);
+  for (int i = 0; i < kPoints; i += W) {
+    const AeroCoefs<V> c =
+        LookupAero(set, V(0.0), LoadLanes<V>(p.alpha + i), LoadLanes<V>(p.beta + i), LoadLanes<V>(p.mach + i));
+    sink = sink + c.c[kCX] + c.c[kCn];
+  }
+  alignas(64) double lanes[W];
+  StoreLanes(sink, lanes);
+  double sum = 0;
+  for (double x : lanes) sum += x;
+  return sum;
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace dtraj::bench
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace dtraj::bench {
+
+HWY_EXPORT(LookupPoints);
+
 void BM_LookupBatch(benchmark::State& state, bool damping) {
   AeroTableSet set;
   set.Add(damping ? BrickAero() : LookupAero6());
   const Points p;
-  constexpr int W = LaneTraits<SimdD>::kWidth;
-  SimdD sink(0.0);
+  double sink = 0;
   for (auto _ : state) {
-    for (int i = 0; i < kPoints; i += W) {
-      const AeroCoefs<SimdD> c = LookupAero(set, SimdD(0.0), LoadLanes<SimdD>(p.alpha + i),
-                                            LoadLanes<SimdD>(p.beta + i), LoadLanes<SimdD>(p.mach + i));
-      sink = sink + c.c[kCX] + c.c[kCn];
-    }
+    sink += HWY_DYNAMIC_DISPATCH(LookupPoints)(set, p);
     benchmark::DoNotOptimize(sink);
   }
   SetLookupCounters(state);
@@ -77,5 +118,5 @@ void BM_LookupBatch(benchmark::State& state, bool damping) {
 BENCHMARK_CAPTURE(BM_LookupBatch, six, false)->Name("table_lookup/batch");
 BENCHMARK_CAPTURE(BM_LookupBatch, eleven, true)->Name("table_lookup_damping/batch");
 
-}  // namespace
 }  // namespace dtraj::bench
+#endif  // HWY_ONCE

@@ -53,6 +53,34 @@ BENCHMARK_CAPTURE(BM_TumblingBrick, scalar, false, 1)->Name("tumbling_brick/scal
 BENCHMARK_CAPTURE(BM_TumblingBrick, batch, true, 1)->Name("tumbling_brick/batch")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_TumblingBrick, batch2, true, 2)->Name("tumbling_brick/batch_threads:2")->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The realism tax: tumbling_brick (a flat Earth, US76 air and a power-law
+// wind) with one model added or taken away, the same bodies and steps, so
+// that each ratio to tumbling_brick/batch in the same run is that model's
+// cost. realism/still_air: no wind (the wind's cost is its inverse ratio);
+// realism/wgs84_j2: over the rotating WGS-84 ellipsoid with J2 gravity,
+// Coriolis and centrifugal terms, the wind given in the local NED axes.
+SimulationModel StillAirBrick() {
+  SimulationModel m = BrickModel(Method::kRk4, 1e-3, 0.25);
+  m.env.wind.kind = WindKind::kNone;
+  return m;
+}
+SimulationModel RotatingEarthBrick() {
+  SimulationModel m = BrickModel(Method::kRk4, 1e-3, 0.25);
+  EarthSpec s;
+  s.shape = EarthShape::kWgs84;
+  s.anchor = {28.6 * kDegToRad, -80.6 * kDegToRad, 0.0};  // the pad's latitude and longitude, datum height 0
+  m.env.earth = MakeEarthModel(s);
+  m.env.wind.frame = WindFrame::kNed;
+  return m;
+}
+void BM_Realism(benchmark::State& state, SimulationModel (*model)(), bool batch) {
+  Fly(state, model(), BrickBodies(kBricks), batch, 1);
+}
+BENCHMARK_CAPTURE(BM_Realism, a, StillAirBrick, false)->Name("realism/still_air/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Realism, b, StillAirBrick, true)->Name("realism/still_air/batch")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Realism, c, RotatingEarthBrick, false)->Name("realism/wgs84_j2/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Realism, d, RotatingEarthBrick, true)->Name("realism/wgs84_j2/batch")->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // accepted steps, derivative evaluations and simulated seconds per wall second
 void BM_TumblingBrickAdaptive(benchmark::State& state, Method method, bool batch) {
   Fly(state, BrickModel(method, 1e-3, 1.0), BrickBodies(kBricks / 4), batch, 1);

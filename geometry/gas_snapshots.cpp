@@ -1,13 +1,22 @@
-#include "geometry/gas_snapshots.hpp"
+// Gas snapshots: the packing (once) and the blends, compiled once per SIMD
+// target and chosen at run time (kernel/dispatch.hpp).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "geometry/gas_snapshots.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+#include "kernel/simd_lanes-inl.hpp"
+
+#ifndef DTRAJ_GEOMETRY_GAS_SNAPSHOTS_SHARED_
+#define DTRAJ_GEOMETRY_GAS_SNAPSHOTS_SHARED_
 
 #include <algorithm>
 #include <stdexcept>
 
-#include "kernel/simd_lanes.hpp"
+#include "geometry/gas_snapshots.hpp"
 
 namespace dtraj {
-
-namespace hn = hwy::HWY_NAMESPACE;
 
 void GasSnapshots::Add(double t_s, const NodalGas& gas, std::size_t node_offset, std::size_t num_nodes_total) {
   // A block-by-block build adds the same time repeatedly, filling one snapshot.
@@ -51,23 +60,36 @@ void GasSnapshots::Bracket(double t_s, std::size_t* k0, double* w1) const {
   }
 }
 
+}  // namespace dtraj
+#endif  // DTRAJ_GEOMETRY_GAS_SNAPSHOTS_SHARED_
+
+HWY_BEFORE_NAMESPACE();
+namespace dtraj {
+
+// This target's blends: its friend access reads the packed rows.
+template <>
+struct GasSnapshotsLanes<hwy::HWY_NAMESPACE::ScalableTag<double>> {
+  using G = GasSnapshots;
+  static constexpr int kStride = G::kStride;
+
 // A node's values fill one cache line: accumulate them as whole vectors
 // (Mul then Add, never fused, so every build rounds the same way). Node k
 // and its weight are nodes[k * stride], w[k * stride].
 template <class Node>
-void GasSnapshots::Accumulate(double t_s, const Node* nodes, const double* w, int count, int stride,
-                              double* row) const {
+static void Accumulate(const G& g_, double t_s, const Node* nodes, const double* w, int count, int stride,
+                       double* row) {
+  namespace hn = hwy::HWY_NAMESPACE;
   // Bracket t between snapshots k0 and k0 + 1 with weight w1 on the later one.
   std::size_t k0 = 0;
   double w1 = 0.0;
-  Bracket(t_s, &k0, &w1);
+  g_.Bracket(t_s, &k0, &w1);
   const hn::CappedTag<double, kStride> d;  // at most one node per vector
   const std::size_t lanes = hn::Lanes(d), nvec = kStride / lanes;
   hn::Vec<decltype(d)> sum[kStride];
   for (std::size_t v = 0; v < nvec; ++v) sum[v] = hn::Zero(d);
   for (int s = 0; s < (w1 > 0 ? 2 : 1); ++s) {
     const double ws = s == 0 ? 1.0 - w1 : w1;
-    const double* base = packed(k0 + static_cast<std::size_t>(s));
+    const double* base = g_.packed(k0 + static_cast<std::size_t>(s));
     for (int n = 0; n < count; ++n) {
       const double* g = base + static_cast<std::int64_t>(nodes[n * stride]) * kStride;
       const auto wn = hn::Set(d, ws * w[n * stride]);
@@ -77,9 +99,9 @@ void GasSnapshots::Accumulate(double t_s, const Node* nodes, const double* w, in
   for (std::size_t v = 0; v < nvec; ++v) hn::StoreU(sum[v], d, row + v * lanes);
 }
 
-void GasSnapshots::Blend(double t_s, const std::int64_t* nodes, const double* w, int count, GasSample* out) const {
+static void Blend(const G& g_, double t_s, const std::int64_t* nodes, const double* w, int count, GasSample* out) {
   HWY_ALIGN double row[kStride];
-  Accumulate(t_s, nodes, w, count, 1, row);
+  Accumulate(g_, t_s, nodes, w, count, 1, row);
   out->rho_kgpm3 = row[0];
   out->p_Pa = row[1];
   out->T_K = row[2];
@@ -90,8 +112,8 @@ void GasSnapshots::Blend(double t_s, const std::int64_t* nodes, const double* w,
 // Lane by lane: a node's row is one vector already, so summing rows per lane
 // costs fewer operations than transposing them across lanes would; the
 // lanes' result rows are transposed once, into the quantities' arrays.
-void GasSnapshots::BlendLanes(int width, const double* t_s, const int* count, const double* nodes, const double* w,
-                              const GasLanes& out, int first) const {
+static void BlendLanes(const G& g_, int width, const double* t_s, const int* count, const double* nodes,
+                       const double* w, const GasLanes& out, int first) {
   static_assert(kStride == 8 && GasLanes::kVz < kStride);
   constexpr int kMaxWidth = 16;
   HWY_ALIGN double rows[kMaxWidth][kStride];
@@ -99,7 +121,7 @@ void GasSnapshots::BlendLanes(int width, const double* t_s, const int* count, co
     const int m = std::min(kMaxWidth, width - l0);
     for (int l = 0; l < m; ++l) {
       if (count[l0 + l] > 0) {
-        Accumulate(t_s[l0 + l], nodes + l0 + l, w + l0 + l, count[l0 + l], width, rows[l]);
+        Accumulate(g_, t_s[l0 + l], nodes + l0 + l, w + l0 + l, count[l0 + l], width, rows[l]);
       } else {
         std::fill(rows[l], rows[l] + kStride, 0.0);
       }
@@ -108,7 +130,7 @@ void GasSnapshots::BlendLanes(int width, const double* t_s, const int* count, co
     if (m == 8) {
       __m512d r[8], t[8];
       for (int l = 0; l < 8; ++l) r[l] = _mm512_loadu_pd(rows[l]);
-      simd::Transpose8x8(r, t);
+      HWY_NAMESPACE::simd::Transpose8x8(r, t);
       for (int q = 0; q <= GasLanes::kVz; ++q) _mm512_storeu_pd(out.row(q) + first + l0, t[q]);
       continue;
     }
@@ -117,5 +139,37 @@ void GasSnapshots::BlendLanes(int width, const double* t_s, const int* count, co
       for (int l = 0; l < m; ++l) out.at(q, first + l0 + l) = rows[l][q];
   }
 }
+};
+
+namespace HWY_NAMESPACE {
+using GasLanesOfTarget = GasSnapshotsLanes<hwy::HWY_NAMESPACE::ScalableTag<double>>;
+void BlendGas(const GasSnapshots& g, double t_s, const std::int64_t* nodes, const double* w, int count,
+              GasSample* out) {
+  GasLanesOfTarget::Blend(g, t_s, nodes, w, count, out);
+}
+void BlendGasLanes(const GasSnapshots& g, int width, const double* t_s, const int* count, const double* nodes,
+                   const double* w, const GasLanes& out, int first) {
+  GasLanesOfTarget::BlendLanes(g, width, t_s, count, nodes, w, out, first);
+}
+}  // namespace HWY_NAMESPACE
 
 }  // namespace dtraj
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace dtraj {
+
+HWY_EXPORT(BlendGas);
+HWY_EXPORT(BlendGasLanes);
+
+void GasSnapshots::Blend(double t_s, const std::int64_t* nodes, const double* w, int count, GasSample* out) const {
+  HWY_DYNAMIC_DISPATCH(BlendGas)(*this, t_s, nodes, w, count, out);
+}
+
+void GasSnapshots::BlendLanes(int width, const double* t_s, const int* count, const double* nodes, const double* w,
+                              const GasLanes& out, int first) const {
+  HWY_DYNAMIC_DISPATCH(BlendGasLanes)(*this, width, t_s, count, nodes, w, out, first);
+}
+
+}  // namespace dtraj
+#endif  // HWY_ONCE

@@ -14,6 +14,9 @@
 
 namespace dtraj {
 
+template <class Tag>
+struct GasSnapshotsLanes;
+
 // Eight doubles on one 64-byte cache line: the unit of packed tables, so
 // that a node's gas state (or a batch cell's record, which a lane group
 // loads as transposed rows, LoadRows8) costs one line, never two.
@@ -55,9 +58,9 @@ class GasSnapshots {
  private:
   // The snapshots around t: k0 and the weight w1 of snapshot k0 + 1 (0: k0 alone).
   void Bracket(double t_s, std::size_t* k0, double* w1) const;
-  // The blended row of kStride values (rho, p, T, a, vx, vy, vz, 0).
-  template <class Node>
-  void Accumulate(double t_s, const Node* nodes, const double* w, int count, int stride, double* row) const;
+  // Blend and BlendLanes, compiled once per SIMD target (gas_snapshots.cpp).
+  template <class Tag>
+  friend struct GasSnapshotsLanes;
 
   std::vector<double> times_;
   std::size_t num_nodes_ = 0;

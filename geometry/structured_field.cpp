@@ -1,12 +1,24 @@
-#include "geometry/structured_field.hpp"
+// Structured (curvilinear multi-block) fields: the scalar lookups once, the
+// batch path once per SIMD target, chosen at run time (kernel/dispatch.hpp).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "geometry/structured_field.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+#include "kernel/simd_lanes-inl.hpp"
+
+#ifndef DTRAJ_GEOMETRY_STRUCTURED_FIELD_SHARED_
+#define DTRAJ_GEOMETRY_STRUCTURED_FIELD_SHARED_
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "geometry/structured_field.hpp"
 #include "geometry/trilinear.hpp"
-#include "kernel/simd_lanes.hpp"
+#include "kernel/dispatch.hpp"
 
 namespace dtraj {
 
@@ -254,14 +266,35 @@ void StructuredField::Serve(const StructuredLocation& loc, double t_s, GasSample
   out->cell_size_m = loc.cell_size_m;
 }
 
+bool StructuredField::Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const {
+  StructuredLocation loc;
+  if (!Locate(p_W, hint, &loc)) return false;
+  Serve(loc, t_s, out);
+  return true;
+}
+
+}  // namespace dtraj
+#endif  // DTRAJ_GEOMETRY_STRUCTURED_FIELD_SHARED_
+
+HWY_BEFORE_NAMESPACE();
+namespace dtraj {
+
+template <>
+struct StructuredFieldLanes<hwy::HWY_NAMESPACE::ScalableTag<double>> {
+  using SimdD = HWY_NAMESPACE::SimdD;
+  using StructuredLocationT = StructuredLocation;
+  using BlockLanes = StructuredField::BlockLanes;
+  using BlockCells = StructuredField::BlockCells;
+  static constexpr std::uint8_t kHidden = StructuredField::kHidden, kShared = StructuredField::kShared;
+
 // The interpolation of a lane group at its locations (lanes `served`:
 // local coordinates s, first corner node n0, the node strides dj and dk of
 // their blocks): the corner weights of CornerNodes computed in SIMD, in its
 // order of products, then blended lane by lane (GasSnapshots::BlendLanes: a
 // node's values are one vector, so per-lane sums beat transposing the rows).
-void StructuredField::ServeLanes(const MaskOf<SimdD>& served, const Vec3<SimdD>& s, const SimdD& n0,
-                                 const SimdD& dj, const SimdD& dk, const MaskOf<SimdD>& planar,
-                                 const SimdD& cell_size, const double* t_s, const GasLanes& out, int first) const {
+static void ServeLanes(const StructuredField& f, const MaskOf<SimdD>& served, const Vec3<SimdD>& s,
+                       const SimdD& n0, const SimdD& dj, const SimdD& dk, const MaskOf<SimdD>& planar,
+                       const SimdD& cell_size, const double* t_s, const GasLanes& out, int first) {
   using V = SimdD;
   constexpr int W = LaneTraits<V>::kWidth;
   double nodes[8 * W], w[8 * W], count_d[W];
@@ -278,16 +311,9 @@ void StructuredField::ServeLanes(const MaskOf<SimdD>& served, const Vec3<SimdD>&
   StoreLanes(Select(served, Select(planar, V(4.0), V(8.0)), V(0.0)), count_d);
   int count[W];
   for (int l = 0; l < W; ++l) count[l] = static_cast<int>(count_d[l]);
-  gas_.BlendLanes(W, t_s, count, nodes, w, out, first);
+  f.gas_.BlendLanes(W, t_s, count, nodes, w, out, first);
   StoreLanes(Select(served, cell_size, V(0.0)), out.row(GasLanes::kCellSize) + first);
   for (int l = 0; l < W; ++l) out.inside[first + l] = count[l] > 0;
-}
-
-bool StructuredField::Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasSample* out) const {
-  StructuredLocation loc;
-  if (!Locate(p_W, hint, &loc)) return false;
-  Serve(loc, t_s, out);
-  return true;
 }
 
 // The batch path. A lane group walks together: each round gathers the
@@ -300,8 +326,9 @@ bool StructuredField::Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasS
 // The walk's index arithmetic (node and cell indices, WalkStep, the clamps
 // to the block) runs in SIMD too, on exact integers held in doubles; only
 // the hints, the blocks' strides and the overlap flags are read per lane.
-void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
-                                  FieldHint* hints, const GasLanes& out) const {
+DTRAJ_TARGET_FLATTEN static void SampleLanes(const StructuredField& f, int n, const double* x_W, const double* y_W,
+                                              const double* z_W, const double* t_s, FieldHint* hints,
+                                              const GasLanes& out) {
   using V = SimdD;
   using M = MaskOf<V>;
   constexpr int W = LaneTraits<V>::kWidth;
@@ -316,9 +343,9 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
     bool one_block = true;
     for (int l = 0; l < W; ++l) {
       const FieldHint& h = hints[first + l];
-      const bool hinted = h.block >= 0 && h.block < static_cast<std::int64_t>(blocks_.size()) && h.cell >= 0 &&
-                          h.cell < cell_offset_[static_cast<std::size_t>(h.block) + 1] -
-                                       cell_offset_[static_cast<std::size_t>(h.block)];
+      const bool hinted = h.block >= 0 && h.block < static_cast<std::int64_t>(f.blocks_.size()) && h.cell >= 0 &&
+                          h.cell < f.cell_offset_[static_cast<std::size_t>(h.block) + 1] -
+                                       f.cell_offset_[static_cast<std::size_t>(h.block)];
       scalar[l] = !hinted;
       hinted_d[l] = hinted ? 1.0 : 0.0;
       blk[l] = hinted ? static_cast<int>(h.block) : 0;
@@ -326,7 +353,7 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
       if (hinted && h.ijk[0] >= 0) {
         i_d[l] = h.ijk[0], j_d[l] = h.ijk[1], k_d[l] = h.ijk[2];
       } else {
-        const BlockCells& C = cells_[static_cast<std::size_t>(blk[l])];
+        const BlockCells& C = f.cells_[static_cast<std::size_t>(blk[l])];
         const std::int64_t cell = hinted ? h.cell : 0;
         i_d[l] = static_cast<double>(cell % C.ci), j_d[l] = static_cast<double>((cell / C.ci) % C.cj),
         k_d[l] = static_cast<double>(cell / (static_cast<std::int64_t>(C.ci) * C.cj));
@@ -334,17 +361,17 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
     }
     V bc[BlockLanes::kCount];
     if (one_block) {
-      for (int q = 0; q < BlockLanes::kCount; ++q) bc[q] = V(block_lanes_[static_cast<std::size_t>(blk[0])].v[q]);
+      for (int q = 0; q < BlockLanes::kCount; ++q) bc[q] = V(f.block_lanes_[static_cast<std::size_t>(blk[0])].v[q]);
     } else {
       double t[W];
       for (int q = 0; q < BlockLanes::kCount; ++q) {
-        for (int l = 0; l < W; ++l) t[l] = block_lanes_[static_cast<std::size_t>(blk[l])].v[q];
+        for (int l = 0; l < W; ++l) t[l] = f.block_lanes_[static_cast<std::size_t>(blk[l])].v[q];
         bc[q] = LoadLanes<V>(t);
       }
     }
     // the overlap policy's flags need reading only where a lane's block has such cells
     bool policy = false;
-    for (int l = 0; l < W; ++l) policy = policy || cells_[static_cast<std::size_t>(blk[l])].any_policy;
+    for (int l = 0; l < W; ++l) policy = policy || f.cells_[static_cast<std::size_t>(blk[l])].any_policy;
     V ci = LoadLanes<V>(i_d), cj = LoadLanes<V>(j_d), ck = LoadLanes<V>(k_d);
     const V noff = bc[BlockLanes::kNodeOffset], dj = bc[BlockLanes::kDj], nij = bc[BlockLanes::kNij];
     const V dk = bc[BlockLanes::kDk];
@@ -368,7 +395,7 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
         V node = n0;
         if (q & 1) node = node + dj;
         if (q & 2) node = node + dk;
-        LoadRows8(xyz4_.data(), ToIndex(V(4.0) * node), r);
+        LoadRows8(f.xyz4_.data(), ToIndex(V(4.0) * node), r);
         const V z0 = Select(planar, V(static_cast<double>(q >> 1)), r[2]), z1 = Select(planar, V(static_cast<double>(q >> 1)), r[6]);
         corners[2 * q] = {r[0], r[1], z0};
         corners[2 * q + 1] = {r[4], r[5], z1};
@@ -403,7 +430,7 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
           if (at_d[l] == 0.0) continue;
           const std::int64_t cell = static_cast<std::int64_t>(cell_d[l]);
           if (policy &&
-              (cells_[static_cast<std::size_t>(blk[l])].flags[static_cast<std::size_t>(cell)] & (kShared | kHidden))) {
+              (f.cells_[static_cast<std::size_t>(blk[l])].flags[static_cast<std::size_t>(cell)] & (kShared | kHidden))) {
             scalar[l] = true;
             continue;
           }
@@ -431,13 +458,35 @@ void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, c
       ci = Select(moves, ni, ci), cj = Select(moves, nj, cj), ck = Select(moves, nk, ck);
       active = moves;
     }
-    ServeLanes(served, s_served, n0_served, dj, dk, planar, size_served, t_s + first, out, first);
+    ServeLanes(f, served, s_served, n0_served, dj, dk, planar, size_served, t_s + first, out, first);
     for (int l = 0; l < W; ++l) {
       const int g = first + l;
-      if (scalar[l]) SampleInto({x_W[g], y_W[g], z_W[g]}, t_s[g], &hints[g], out, g);
+      if (scalar[l]) f.SampleInto({x_W[g], y_W[g], z_W[g]}, t_s[g], &hints[g], out, g);
     }
   }
-  for (int g = first; g < n; ++g) SampleInto({x_W[g], y_W[g], z_W[g]}, t_s[g], &hints[g], out, g);
+  for (int g = first; g < n; ++g) f.SampleInto({x_W[g], y_W[g], z_W[g]}, t_s[g], &hints[g], out, g);
+}
+};
+
+namespace HWY_NAMESPACE {
+void StructuredSampleLanes(const StructuredField& f, int n, const double* x_W, const double* y_W, const double* z_W,
+                           const double* t_s, FieldHint* hints, const GasLanes& out) {
+  StructuredFieldLanes<hwy::HWY_NAMESPACE::ScalableTag<double>>::SampleLanes(f, n, x_W, y_W, z_W, t_s, hints, out);
+}
+}  // namespace HWY_NAMESPACE
+
+}  // namespace dtraj
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace dtraj {
+
+HWY_EXPORT(StructuredSampleLanes);
+
+void StructuredField::SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
+                                  FieldHint* hints, const GasLanes& out) const {
+  HWY_DYNAMIC_DISPATCH(StructuredSampleLanes)(*this, n, x_W, y_W, z_W, t_s, hints, out);
 }
 
 }  // namespace dtraj
+#endif  // HWY_ONCE

@@ -19,7 +19,6 @@
 #include "geometry/gas_snapshots.hpp"
 #include "geometry/structured_grid.hpp"
 #include "kernel/flow_field.hpp"
-#include "kernel/simd_lanes.hpp"
 
 namespace dtraj {
 
@@ -32,6 +31,9 @@ struct StructuredLocation {
   double volume_m3 = 0;    // |det J| at the cell centre
   std::uint8_t flags = 0;
 };
+
+template <class Tag>
+struct StructuredFieldLanes;
 
 class StructuredField final : public FlowField {
  public:
@@ -75,9 +77,9 @@ class StructuredField final : public FlowField {
   std::int64_t CellIndex(int block, int i, int j, int k) const;
   void CornerNodes(const StructuredLocation& loc, std::int64_t nodes[8], double w[8], int* count) const;
   void Serve(const StructuredLocation& loc, double t_s, GasSample* out) const;  // interpolate at a location
-  void ServeLanes(const MaskOf<SimdD>& served, const Vec3<SimdD>& s, const SimdD& n0, const SimdD& dj, const SimdD& dk,
-                  const MaskOf<SimdD>& planar, const SimdD& cell_size, const double* t_s, const GasLanes& out,
-                  int first) const;
+  // The batch path, compiled once per SIMD target (structured_field.cpp).
+  template <class Tag>
+  friend struct StructuredFieldLanes;
 
   std::vector<StructuredBlock> blocks_;
   std::vector<BlockCells> cells_;

@@ -1,4 +1,15 @@
-#include "geometry/unstructured_field.hpp"
+// Unstructured (polyhedral) fields: the scalar lookups once, the batch path
+// once per SIMD target, chosen at run time (kernel/dispatch.hpp).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "geometry/unstructured_field.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+#include "kernel/simd_lanes-inl.hpp"
+
+#ifndef DTRAJ_GEOMETRY_UNSTRUCTURED_FIELD_SHARED_
+#define DTRAJ_GEOMETRY_UNSTRUCTURED_FIELD_SHARED_
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +17,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "kernel/simd_lanes.hpp"
+#include "geometry/unstructured_field.hpp"
+#include "kernel/dispatch.hpp"
 
 namespace dtraj {
 
@@ -314,14 +326,24 @@ void UnstructuredField::SampleFrom(const Vec3d& p, double t_s, std::int64_t cell
   out.Set(lane, in, g);
 }
 
-void UnstructuredField::SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
-                                    FieldHint* hints, const GasLanes& out) const {
-  constexpr int W = LaneTraits<SimdD>::kWidth;
-  int first = 0;
-  for (; W > 1 && first + W <= n; first += W)
-    SampleGroup(x_W + first, y_W + first, z_W + first, t_s + first, hints + first, out, first);
-  for (int i = first; i < n; ++i) SampleInto({x_W[i], y_W[i], z_W[i]}, t_s[i], &hints[i], out, i);
-}
+}  // namespace dtraj
+#endif  // DTRAJ_GEOMETRY_UNSTRUCTURED_FIELD_SHARED_
+
+HWY_BEFORE_NAMESPACE();
+namespace dtraj {
+
+template <>
+struct UnstructuredFieldLanes<hwy::HWY_NAMESPACE::ScalableTag<double>> {
+  using SimdD = HWY_NAMESPACE::SimdD;
+  static constexpr int kLaneFaces = UnstructuredField::kLaneFaces, kLaneNodes = UnstructuredField::kLaneNodes;
+  static constexpr int kLaneRows = UnstructuredField::kLaneRows;
+  using FacePlane = UnstructuredField::FacePlane;
+
+  static void SampleInto(const UnstructuredField& self, const Vec3d& p_W, double t_s, FieldHint* hint,
+                         const GasLanes& out, int lane) {
+    self.SampleInto(p_W, t_s, hint, out, lane);
+  }
+
 
 // The batch path for one lane group. Each round tests every walking lane
 // against its cell's face planes in SIMD (Test's arithmetic, face by face in
@@ -332,14 +354,15 @@ void UnstructuredField::SampleLanes(int n, const double* x_W, const double* y_W,
 // in SIMD too. Lanes that need more (a warped face's slab, the boundary, a
 // larger cell, more rounds, the all-faces tetrahedron search) go on where
 // they are on the scalar path, which continues exactly as Sample would.
-void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const double* z_W, const double* t_s,
-                                    FieldHint* hints, const GasLanes& out, int first) const {
+DTRAJ_TARGET_FLATTEN static void SampleGroup(const UnstructuredField& self, const double* x_W, const double* y_W,
+                                              const double* z_W, const double* t_s,
+                                    FieldHint* hints, const GasLanes& out, int first) {
   using V = SimdD;
   using M = MaskOf<V>;
   constexpr int W = LaneTraits<V>::kWidth;
   constexpr int kRounds = 3;
-  const double* cells = lane_cells_[0].v;
-  const double* planes = &face_plane_[0].n.x;
+  const double* cells = self.lane_cells_[0].v;
+  const double* planes = &self.face_plane_[0].n.x;
   static_assert(sizeof(FacePlane) == 8 * sizeof(double) && offsetof(FacePlane, mid) == 5 * sizeof(double));
   static_assert(sizeof(Vec3d) == 3 * sizeof(double));
   constexpr double kRow = 8.0 * kLaneRows, kPlane = 8.0;
@@ -353,9 +376,9 @@ void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const 
   bool any = false;
   for (int l = 0; l < W; ++l) {
     const std::int64_t c = hints[l].cell;
-    const bool hinted = c >= 0 && c < mesh_.num_cells;
+    const bool hinted = c >= 0 && c < self.mesh_.num_cells;
     walking[l] = hinted && std::isfinite(x_W[l]) && std::isfinite(y_W[l]) && std::isfinite(z_W[l]) &&
-                 lane_cells_[kLaneRows * static_cast<std::size_t>(c)].v[4] > 0;
+                 self.lane_cells_[kLaneRows * static_cast<std::size_t>(c)].v[4] > 0;
     cell[l] = walking[l] ? c : 0;
     resume[l] = hinted ? c : -1;
     steps_left[l] = kMaxWalkSteps;
@@ -425,12 +448,12 @@ void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const 
       if (out_d[l] == 0.0) continue;
       // Walk's move
       const std::size_t f = static_cast<std::size_t>(static_cast<std::int64_t>(worst_d[l]) >> 1);
-      const std::int64_t next = mesh_.face_cl[f] == cell[l] ? mesh_.face_cr[f] : mesh_.face_cl[f];
+      const std::int64_t next = self.mesh_.face_cl[f] == cell[l] ? self.mesh_.face_cr[f] : self.mesh_.face_cl[f];
       --steps_left[l];
       resume[l] = next;  // -1 at the boundary: the search decides
       if (next < 0) continue;
       cell[l] = next;
-      walking[l] = round + 1 < kRounds && lane_cells_[kLaneRows * static_cast<std::size_t>(next)].v[4] > 0;
+      walking[l] = round + 1 < kRounds && self.lane_cells_[kLaneRows * static_cast<std::size_t>(next)].v[4] > 0;
       any = any || walking[l];
     }
   }
@@ -442,11 +465,11 @@ void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const 
   const M rev = exit_code - face - face > V(0.0);
   // the face's node ids, then their positions: transposed rows, not gathers
   V quad[8];
-  LoadRows8(face_quad_.data(), ToIndex(face * V(4.0)), quad);
+  LoadRows8(self.face_quad_.data(), ToIndex(face * V(4.0)), quad);
   Vec3<V> rel[4];  // the face's nodes relative to the apex
   for (int j = 0; j < 4; ++j) {
     V P[8];
-    LoadRows8(node_xyz4_.data(), ToIndex(Select(quad[j] >= V(0.0), quad[j], quad[0]) * V(4.0)), P);
+    LoadRows8(self.node_xyz4_.data(), ToIndex(Select(quad[j] >= V(0.0), quad[j], quad[0]) * V(4.0)), P);
     rel[j] = Vec3<V>{P[0], P[1], P[2]} - X_f;
   }
   const M quad4 = quad[3] >= V(0.0);
@@ -495,21 +518,49 @@ void UnstructuredField::SampleGroup(const double* x_W, const double* y_W, const 
   StoreLanes(nn, nn_d);
   int count[W];
   for (int l = 0; l < W; ++l) count[l] = ok_d[l] != 0.0 ? static_cast<int>(nn_d[l]) : 0;
-  gas_.BlendLanes(W, t_s, count, nodes, w, out, first);
+  self.gas_.BlendLanes(W, t_s, count, nodes, w, out, first);
   for (int l = 0; l < W; ++l) {
     const Vec3d pl{x_W[l], y_W[l], z_W[l]};
     if (count[l] > 0) {
       hints[l].block = 0;
       hints[l].cell = cell[l];
-      out.at(GasLanes::kCellSize, first + l) = cell_size_m_[static_cast<std::size_t>(cell[l])];
+      out.at(GasLanes::kCellSize, first + l) = self.cell_size_m_[static_cast<std::size_t>(cell[l])];
       out.inside[first + l] = true;
     } else if (found[l]) {
-      SampleFrom(pl, t_s[l], cell[l], &hints[l], out, first + l);
+      self.SampleFrom(pl, t_s[l], cell[l], &hints[l], out, first + l);
     } else if (resume[l] >= 0) {
-      SampleFrom(pl, t_s[l], Walk(pl, resume[l], steps_left[l]), &hints[l], out, first + l);
+      self.SampleFrom(pl, t_s[l], self.Walk(pl, resume[l], steps_left[l]), &hints[l], out, first + l);
     } else {
-      SampleFrom(pl, t_s[l], -1, &hints[l], out, first + l);
+      self.SampleFrom(pl, t_s[l], -1, &hints[l], out, first + l);
     }
   }
 }
+};
+
+namespace HWY_NAMESPACE {
+void UnstructuredSampleLanes(const UnstructuredField& self, int n, const double* x_W, const double* y_W,
+                             const double* z_W, const double* t_s, FieldHint* hints, const GasLanes& out) {
+  using Lanes = UnstructuredFieldLanes<hwy::HWY_NAMESPACE::ScalableTag<double>>;
+  constexpr int W = LaneTraits<SimdD>::kWidth;
+  int first = 0;
+  for (; W > 1 && first + W <= n; first += W)
+    Lanes::SampleGroup(self, x_W + first, y_W + first, z_W + first, t_s + first, hints + first, out, first);
+  for (int i = first; i < n; ++i) Lanes::SampleInto(self, {x_W[i], y_W[i], z_W[i]}, t_s[i], &hints[i], out, i);
+}
+}  // namespace HWY_NAMESPACE
+
 }  // namespace dtraj
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace dtraj {
+
+HWY_EXPORT(UnstructuredSampleLanes);
+
+void UnstructuredField::SampleLanes(int n, const double* x_W, const double* y_W, const double* z_W, const double* t_s,
+                                    FieldHint* hints, const GasLanes& out) const {
+  HWY_DYNAMIC_DISPATCH(UnstructuredSampleLanes)(*this, n, x_W, y_W, z_W, t_s, hints, out);
+}
+
+}  // namespace dtraj
+#endif  // HWY_ONCE

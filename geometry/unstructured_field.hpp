@@ -41,6 +41,9 @@
 
 namespace dtraj {
 
+template <class Tag>
+struct UnstructuredFieldLanes;
+
 class UnstructuredField final : public FlowField {
  public:
   static constexpr int kMaxCellNodes = 64;
@@ -118,10 +121,9 @@ class UnstructuredField final : public FlowField {
   bool SampleFrom(const Vec3d& p, double t_s, std::int64_t cell, FieldHint* hint, GasSample* out) const;
   // SampleFrom into lane `lane` of a batch.
   void SampleFrom(const Vec3d& p, double t_s, std::int64_t cell, FieldHint* hint, const GasLanes& out, int lane) const;
-  // One lane group of the batch path (SimdD's width): lanes first.. of the
-  // batch, whose positions, times and hints start at x_W ... hints.
-  void SampleGroup(const double* x_W, const double* y_W, const double* z_W, const double* t_s, FieldHint* hints,
-                   const GasLanes& out, int first) const;
+  // The batch path, compiled once per SIMD target (unstructured_field.cpp).
+  template <class Tag>
+  friend struct UnstructuredFieldLanes;
 
   PolyMesh mesh_;
   std::vector<std::int64_t> cell_face_offsets_;

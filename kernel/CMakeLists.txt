@@ -18,13 +18,13 @@ target_include_directories(dtraj_kernel PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dtraj>)
 # Highway and the fp policy reach dtraj's own sources (and the internal header
-# kernel/simd_lanes.hpp in its tests and benchmarks), never an installed consumer.
+# kernel/simd_lanes-inl.hpp in its tests and benchmarks), never an installed consumer.
 target_link_libraries(dtraj_kernel
   PUBLIC dtraj_fp $<BUILD_INTERFACE:hwy::hwy>
   PRIVATE hwy::hwy TBB::tbb dtraj_warnings)
 target_compile_features(dtraj_kernel PUBLIC cxx_std_20)
 
-# simd_lanes.hpp (Highway) is internal.
+# simd_lanes-inl.hpp (Highway) and dispatch.hpp are internal.
 dtraj_install_headers(kernel
   aero_database.hpp
   aero_loads.hpp

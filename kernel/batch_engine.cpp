@@ -1,6 +1,24 @@
-// The SIMD batch engine behind RunEnsemble (kernel/ensemble.hpp).
-#include "kernel/simd_lanes.hpp"  // first: the lane vocabulary before the kernels that use it
+// The SIMD batch engine behind RunEnsemble (kernel/ensemble.hpp), compiled
+// for every SIMD target Highway builds (AVX-512, AVX2 and the portable
+// baseline; CMakeLists.txt) and chosen at run time for the CPU it runs on
+// (kernel/dispatch.hpp).
+//
+// The file is read once per target (hwy/foreach_target.h): what every target
+// shares (the run's context, the scalar lane, the sinks) is guarded to be
+// defined once; the lane groups and their sweep are defined again in
+// dtraj::HWY_NAMESPACE for each.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "kernel/batch_engine.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
 
+#include <hwy/highway.h>
+
+#include "kernel/simd_lanes-inl.hpp"  // the lane vocabulary of this target
+
+#ifndef DTRAJ_KERNEL_BATCH_ENGINE_SHARED_
+#define DTRAJ_KERNEL_BATCH_ENGINE_SHARED_
+
+#include <hwy/aligned_allocator.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -9,56 +27,17 @@
 #include <cmath>
 #include <cstdint>
 #include <mutex>
+#include <new>
+#include <span>
+#include <type_traits>
 #include <vector>
 
+#include "kernel/dispatch.hpp"
 #include "kernel/ensemble.hpp"
 
 namespace dtraj {
-namespace {
+namespace batch {
 
-using V = SimdD;
-constexpr int kW = LaneTraits<V>::kWidth;
-constexpr int kMaxLaneValues = 64;  // more than any lane struct has
-
-// A group of kW lanes: integration state, body constants, ground track and
-// the sample each lane flies (-1: empty, parked).
-struct LaneGroup {
-  LaneIntegrator<V> L;
-  BodyParams<V> params;
-  Track<V> track;
-  std::int64_t sample[kW];
-  FieldHint hints[kW];
-};
-
-// The memory budget: at most 1 KiB per body in flight.
-static_assert(sizeof(LaneGroup) / kW <= 1024, "lane state exceeds 1 KiB per body");
-
-// --- lane access through the field visitors ---------------------------------
-template <class GroupT, class ScalarT>
-void CopyLaneIn(GroupT* g, int lane, ScalarT s) {
-  double vals[kMaxLaneValues];
-  int n = 0;
-  ForEachLaneValue(s, [&](double& x) { vals[n++] = x; });
-  int k = 0;
-  ForEachLaneValue(*g, [&](V& v) {
-    alignas(64) double t[kW];
-    StoreLanes(v, t);
-    t[lane] = vals[k++];
-    v = LoadLanes<V>(t);
-  });
-}
-template <class GroupT, class ScalarT>
-void CopyLaneOut(GroupT& g, int lane, ScalarT* s) {
-  double vals[kMaxLaneValues];
-  int n = 0;
-  ForEachLaneValue(g, [&](V& v) {
-    alignas(64) double t[kW];
-    StoreLanes(v, t);
-    vals[n++] = t[lane];
-  });
-  int k = 0;
-  ForEachLaneValue(*s, [&](double& x) { x = vals[k++]; });
-}
 // What one lane carries, in scalar form (for refill, compaction and the tail).
 struct ScalarLane {
   LaneIntegrator<double> L;
@@ -67,24 +46,6 @@ struct ScalarLane {
   std::int64_t sample;
   FieldHint hint;
 };
-
-ScalarLane Extract(LaneGroup& g, int lane) {
-  ScalarLane s;
-  CopyLaneOut(g.L, lane, &s.L);
-  CopyLaneOut(g.params, lane, &s.params);
-  CopyLaneOut(g.track, lane, &s.track);
-  s.sample = g.sample[lane];
-  s.hint = g.hints[lane];
-  return s;
-}
-
-void Insert(const ScalarLane& s, LaneGroup* g, int lane) {
-  CopyLaneIn(&g->L, lane, s.L);
-  CopyLaneIn(&g->params, lane, s.params);
-  CopyLaneIn(&g->track, lane, s.track);
-  g->sample[lane] = s.sample;
-  g->hints[lane] = s.hint;
-}
 
 // Shared by the workers of one run.
 struct RunContext {
@@ -167,18 +128,6 @@ struct TileSinks {
   }
 };
 
-// Up to `steps` steps of every running lane of a group.
-void Sweep(const RunContext& ctx, LaneGroup* g, int steps, TileSinks* sinks) {
-  const SimulationModel& m = ctx.model;
-  BodySystem<V> sys(m, g->params, g->hints);
-  sinks->Bind(g->sample);
-  for (int s = 0; s < steps; ++s) {
-    const MaskOf<V> running = g->L.status == V(double(LaneStatus::kRunning));
-    if (NoneOf(running)) break;
-    AdvanceTracked(sys, m, ctx.axes, &g->track, &g->L, running, &sinks->contacts, &sinks->stations);
-  }
-}
-
 // The scalar path for one lane to its end: the same templates with V = double.
 void FinishScalar(const RunContext& ctx, ScalarLane* s, TileSinks* sinks) {
   const SimulationModel& m = ctx.model;
@@ -188,11 +137,114 @@ void FinishScalar(const RunContext& ctx, ScalarLane* s, TileSinks* sinks) {
     AdvanceTracked(sys, m, ctx.axes, &s->track, &s->L, true, &sinks->contacts, &sinks->stations);
 }
 
+}  // namespace batch
+}  // namespace dtraj
+
+#endif  // DTRAJ_KERNEL_BATCH_ENGINE_SHARED_
+
+HWY_BEFORE_NAMESPACE();
+namespace dtraj {
+namespace HWY_NAMESPACE {
+namespace {
+
+using namespace batch;  // NOLINT: the shared context and sinks above
+
+using V = SimdD;
+constexpr int kW = LaneTraits<V>::kWidth;
+constexpr int kMaxLaneValues = 64;  // more than any lane struct has
+
+// A group of kW lanes: integration state, body constants, ground track and
+// the sample each lane flies (-1: empty, parked).
+struct LaneGroup {
+  LaneIntegrator<V> L;
+  BodyParams<V> params;
+  Track<V> track;
+  std::int64_t sample[kW];
+  FieldHint hints[kW];
+};
+
+// The memory budget: at most 1 KiB per body in flight.
+static_assert(sizeof(LaneGroup) / kW <= 1024, "lane state exceeds 1 KiB per body");
+
+// The body system the sweep steps: BodySystem with its derivative as one
+// out-of-line function of this target, which the flattened sweep calls at
+// every stage instead of inlining each stage's copy (kernel/dispatch.hpp).
+class TargetSystem final : public BodySystem<V> {
+ public:
+  using BodySystem<V>::BodySystem;
+  HWY_NOINLINE DTRAJ_TARGET_FLATTEN BodyState<V> Derivative(const V& t_s, const BodyState<V>& x) {
+    return BodySystem<V>::Derivative(t_s, x);
+  }
+};
+
+// --- lane access through the field visitors ---------------------------------
+template <class GroupT, class ScalarT>
+void CopyLaneIn(GroupT* g, int lane, ScalarT s) {
+  double vals[kMaxLaneValues];
+  int n = 0;
+  ForEachLaneValue(s, [&](double& x) { vals[n++] = x; });
+  int k = 0;
+  ForEachLaneValue(*g, [&](V& v) {
+    alignas(64) double t[kW];
+    StoreLanes(v, t);
+    t[lane] = vals[k++];
+    v = LoadLanes<V>(t);
+  });
+}
+template <class GroupT, class ScalarT>
+void CopyLaneOut(GroupT& g, int lane, ScalarT* s) {
+  double vals[kMaxLaneValues];
+  int n = 0;
+  ForEachLaneValue(g, [&](V& v) {
+    alignas(64) double t[kW];
+    StoreLanes(v, t);
+    vals[n++] = t[lane];
+  });
+  int k = 0;
+  ForEachLaneValue(*s, [&](double& x) { x = vals[k++]; });
+}
+DTRAJ_TARGET_FLATTEN ScalarLane Extract(LaneGroup& g, int lane) {
+  ScalarLane s;
+  CopyLaneOut(g.L, lane, &s.L);
+  CopyLaneOut(g.params, lane, &s.params);
+  CopyLaneOut(g.track, lane, &s.track);
+  s.sample = g.sample[lane];
+  s.hint = g.hints[lane];
+  return s;
+}
+
+DTRAJ_TARGET_FLATTEN void Insert(const ScalarLane& s, LaneGroup* g, int lane) {
+  CopyLaneIn(&g->L, lane, s.L);
+  CopyLaneIn(&g->params, lane, s.params);
+  CopyLaneIn(&g->track, lane, s.track);
+  g->sample[lane] = s.sample;
+  g->hints[lane] = s.hint;
+}
+
+// Up to `steps` steps of every running lane of a group.
+// The hot path: flattened into target code (kernel/dispatch.hpp).
+DTRAJ_TARGET_FLATTEN void Sweep(const RunContext& ctx, LaneGroup* g, int steps, TileSinks* sinks) {
+  const SimulationModel& m = ctx.model;
+  TargetSystem sys(m, g->params, g->hints);
+  sinks->Bind(g->sample);
+  for (int s = 0; s < steps; ++s) {
+    const MaskOf<V> running = g->L.status == V(double(LaneStatus::kRunning));
+    if (NoneOf(running)) break;
+    AdvanceTracked(sys, m, ctx.axes, &g->track, &g->L, running, &sinks->contacts, &sinks->stations);
+  }
+}
+
 void RunTile(RunContext& ctx) {
   const int groups = std::max(1, (ctx.opt.tile_lanes + kW - 1) / kW);
   const int tail = ctx.opt.scalar_tail >= 0 ? ctx.opt.scalar_tail : kW / 2;
   const int sweep = std::max(1, ctx.opt.steps_per_sweep);
-  std::vector<LaneGroup> tile(static_cast<std::size_t>(groups));
+  // not a std::vector: GCC 12 allocates a container of a type with vectors
+  // of a target's region at the default 16-byte alignment (kernel/dispatch.hpp)
+  static_assert(std::is_trivially_destructible_v<LaneGroup>);  // freed without destructor calls
+  const hwy::AlignedFreeUniquePtr<LaneGroup[]> tile_groups =
+      hwy::AllocateAligned<LaneGroup>(static_cast<std::size_t>(groups));
+  const std::span<LaneGroup> tile(tile_groups.get(), static_cast<std::size_t>(groups));
+  for (LaneGroup& g : tile) new (&g) LaneGroup();
 
   // every lane starts as a parked copy of a valid body, so that masked-out
   // arithmetic stays finite; then the lanes are filled from the pending samples
@@ -269,15 +321,28 @@ void RunTile(RunContext& ctx) {
 
 }  // namespace
 
+// The workers' loop of this target: each worker flies tiles of lane groups
+// until no sample is left.
+void RunWorker(batch::RunContext* ctx) { RunTile(*ctx); }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace dtraj
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace dtraj {
+
+HWY_EXPORT(RunWorker);
+
 EnsembleResult RunEnsemble(const SimulationModel& model, const SampleSource& source, const EnsembleOptions& opt) {
   EnsembleResult result;
-  RunContext ctx{model, source, opt, model.Axes(), source.size(), {}, {}, &result, {}};
+  batch::RunContext ctx{model, source, opt, model.Axes(), source.size(), {}, {}, &result, {}};
   result.outcomes.resize(ctx.n);
   StartStations(model, &result);
   const int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    tbb::parallel_for(0, threads, [&](int) { RunTile(ctx); }, tbb::static_partitioner());
+    tbb::parallel_for(0, threads, [&](int) { HWY_DYNAMIC_DISPATCH(RunWorker)(&ctx); }, tbb::static_partitioner());
   });
   result.finished = ctx.finished.load();
   result.cancelled = ctx.Cancelled() && result.finished < ctx.n;
@@ -294,3 +359,4 @@ EnsembleResult RunEnsemble(const SimulationModel& model, const SampleSource& sou
 }
 
 }  // namespace dtraj
+#endif  // HWY_ONCE

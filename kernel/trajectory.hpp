@@ -68,9 +68,10 @@ class ContactList final : public ContactSink {
 // One step of the lanes in `active` and their ground track (facility-surface
 // contacts go to `contacts`, station values to `stations`, lane by lane):
 // the step every driver takes (scalar driver, batch sweep, scalar tail), so
-// that their outcomes agree bit for bit.
-template <class V>
-DTRAJ_HD void AdvanceTracked(BodySystem<V>& sys, const SimulationModel& m, const TrackAxes& axes, Track<V>* track,
+// that their outcomes agree bit for bit. System is BodySystem<V> or a
+// subclass of it (the batch engine's, kernel/batch_engine.cpp).
+template <class V, class System>
+DTRAJ_HD void AdvanceTracked(System& sys, const SimulationModel& m, const TrackAxes& axes, Track<V>* track,
                              LaneIntegrator<V>* L, MaskOf<V> active, ContactSink* contacts = nullptr,
                              StationSink* stations = nullptr) {
   AdvanceLanes(sys, m.integrator, m.end, m.dynamics.aero.out_of_table, L, active, contacts);

@@ -24,6 +24,7 @@ set(DTRAJ_TESTS_KERNEL
   kernel/aero_table_test.cpp
   kernel/atmosphere_test.cpp
   kernel/batch_engine_test.cpp
+  kernel/dispatch_test.cpp
   kernel/earth_test.cpp
   kernel/environment_test.cpp
   kernel/euler_test.cpp
@@ -117,6 +118,21 @@ set(DTRAJ_TESTS_APP
   app/surfaces_cli_test.cpp
   app/units_cli_test.cpp
 )
+# Tests that instantiate the lane types themselves (support/native_lanes.hpp)
+# do so for the build machine's own SIMD target.
+set(DTRAJ_TESTS_NATIVE_LANES
+  kernel/aero_table_test.cpp
+  kernel/batch_engine_test.cpp
+  kernel/earth_test.cpp
+  geometry/rebound_test.cpp
+)
+list(TRANSFORM DTRAJ_TESTS_NATIVE_LANES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+get_target_property(DTRAJ_NATIVE_LANES_OPTIONS dtraj_native_lanes INTERFACE_COMPILE_OPTIONS)
+get_target_property(DTRAJ_NATIVE_LANES_DEFS dtraj_native_lanes INTERFACE_COMPILE_DEFINITIONS)
+if(DTRAJ_NATIVE_LANES_OPTIONS)
+  set_source_files_properties(${DTRAJ_TESTS_NATIVE_LANES} PROPERTIES
+    COMPILE_OPTIONS "${DTRAJ_NATIVE_LANES_OPTIONS}" COMPILE_DEFINITIONS "${DTRAJ_NATIVE_LANES_DEFS}")
+endif()
 foreach(suite kernel geometry analysis model io aero oracle run app)
   string(TOUPPER ${suite} SUITE)
   list(TRANSFORM DTRAJ_TESTS_${SUITE} PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
@@ -125,6 +141,25 @@ endforeach()
 if(TARGET app_tests AND TARGET dtraj_cli)
   add_dependencies(app_tests dtraj_cli)
 endif()
+target_link_libraries(kernel_tests PRIVATE dtraj_version)  # dispatch_test: a one-machine build (kArch)
+
+# Run-time SIMD dispatch (kernel/dispatch.hpp): no lane template of a target
+# out of line outside that target's code, in the libraries' batch paths and
+# the benchmarks'; and the check itself fails on an object that has one.
+set(DTRAJ_DISPATCH_OBJECTS "$<TARGET_OBJECTS:dtraj_kernel>" "$<TARGET_OBJECTS:dtraj_geometry>")
+if(TARGET dtraj_bench)
+  list(APPEND DTRAJ_DISPATCH_OBJECTS "$<TARGET_OBJECTS:dtraj_bench>")
+endif()
+add_test(NAME dispatch_symbols COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+  "-DOBJECTS=$<JOIN:${DTRAJ_DISPATCH_OBJECTS},|>" -P ${CMAKE_CURRENT_SOURCE_DIR}/dispatch/check_symbols.cmake)
+add_library(dtraj_dispatch_probe OBJECT dispatch/escape_probe.cpp)
+target_link_libraries(dtraj_dispatch_probe PRIVATE hwy::hwy dtraj_fp)
+target_include_directories(dtraj_dispatch_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME dispatch_symbols_probe COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+  "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:dtraj_dispatch_probe>,|>" -P ${CMAKE_CURRENT_SOURCE_DIR}/dispatch/check_symbols.cmake)
+set_tests_properties(dispatch_symbols_probe PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(dispatch_symbols dispatch_symbols_probe PROPERTIES LABELS kernel)
+
 # io, app and run tests read HDF5 back (and write Loci fixtures) through the C API
 find_package(HDF5 REQUIRED COMPONENTS C)
 foreach(suite io_tests app_tests run_tests)

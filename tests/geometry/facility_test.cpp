@@ -13,6 +13,7 @@
 #include "kernel/ensemble.hpp"
 #include "support/meshes.hpp"
 #include "support/models.hpp"
+#include "support/simd_targets.hpp"
 
 namespace dtraj {
 namespace {
@@ -148,25 +149,27 @@ TEST_CASE("facility: the batch engine gives the scalar path's outcomes and event
                                     {3 * u(rng), 3 * u(rng), 3 * u(rng)}));
   const ListSampleSource src(bodies);
   const EnsembleResult ref = RunEnsembleScalar(m, src);
-  EnsembleOptions opt;
-  opt.threads = 2;
-  opt.tile_lanes = 16;
-  const EnsembleResult r = RunEnsemble(m, src, opt);
-  REQUIRE(r.contacts.size() == ref.contacts.size());
-  CHECK(ref.contacts.size() > 37);  // every body hits the tower or the deck, most bounce more than once
-  for (std::size_t k = 0; k < ref.contacts.size(); ++k) {
-    const ContactEvent &a = r.contacts[k].event, &b = ref.contacts[k].event;
-    CHECK(r.contacts[k].sample == ref.contacts[k].sample);
-    CHECK(a.kind == b.kind);
-    CHECK(a.surface == b.surface);
-    CHECK(Same(a.t_s, b.t_s));
-    CHECK(Same(a.p_W.x, b.p_W.x));
-    CHECK(Same(a.v_out_W.z, b.v_out_W.z));
-  }
-  for (std::size_t k = 0; k < ref.outcomes.size(); ++k) {
-    CHECK(r.outcomes[k].status == ref.outcomes[k].status);
-    for (int i = 0; i < BodyState<double>::kSize; ++i) CHECK(Same(r.outcomes[k].x.s[i], ref.outcomes[k].x.s[i]));
-  }
+  test::ForEachSimdTarget([&](int) {
+    EnsembleOptions opt;
+    opt.threads = 2;
+    opt.tile_lanes = 16;
+    const EnsembleResult r = RunEnsemble(m, src, opt);
+    REQUIRE(r.contacts.size() == ref.contacts.size());
+    CHECK(ref.contacts.size() > 37);  // every body hits the tower or the deck, most bounce more than once
+    for (std::size_t k = 0; k < ref.contacts.size(); ++k) {
+      const ContactEvent &a = r.contacts[k].event, &b = ref.contacts[k].event;
+      CHECK(r.contacts[k].sample == ref.contacts[k].sample);
+      CHECK(a.kind == b.kind);
+      CHECK(a.surface == b.surface);
+      CHECK(Same(a.t_s, b.t_s));
+      CHECK(Same(a.p_W.x, b.p_W.x));
+      CHECK(Same(a.v_out_W.z, b.v_out_W.z));
+    }
+    for (std::size_t k = 0; k < ref.outcomes.size(); ++k) {
+      CHECK(r.outcomes[k].status == ref.outcomes[k].status);
+      for (int i = 0; i < BodyState<double>::kSize; ++i) CHECK(Same(r.outcomes[k].x.s[i], ref.outcomes[k].x.s[i]));
+    }
+  });
 }
 
 }  // namespace
@@ -330,34 +333,36 @@ TEST_CASE("facility: coarse steps, rests and out-of-range lanes: the batch engin
   }
   const ListSampleSource src(bodies);
   const EnsembleResult ref = RunEnsembleScalar(m, src);
-  EnsembleOptions opt;
-  opt.threads = 2;
-  opt.tile_lanes = 8;
-  const EnsembleResult r = RunEnsemble(m, src, opt);
-  int far = 0, blown = 0, rest = 0;
-  for (const SampleOutcome& o : ref.outcomes) {
-    far += o.status == LaneStatus::kOutOfRange;
-    blown += o.status == LaneStatus::kNonFinite;
-    rest += o.status == LaneStatus::kAtRest || o.status == LaneStatus::kMaxContacts;
-  }
-  CHECK(far == 4);
-  CHECK(blown == 4);
-  CHECK(rest > 10);
-  REQUIRE(r.contacts.size() == ref.contacts.size());
-  for (std::size_t k = 0; k < ref.contacts.size(); ++k) {
-    const ContactEvent &a = r.contacts[k].event, &b = ref.contacts[k].event;
-    CHECK(r.contacts[k].sample == ref.contacts[k].sample);
-    CHECK(b.normal_speed_mps > 0);
-    CHECK(a.kind == b.kind);
-    CHECK(Same(a.t_s, b.t_s));
-    CHECK(Same(a.p_W.x, b.p_W.x));
-    CHECK(Same(a.v_out_W.z, b.v_out_W.z));
-  }
-  for (std::size_t k = 0; k < ref.outcomes.size(); ++k) {
-    CHECK(r.outcomes[k].status == ref.outcomes[k].status);
-    CHECK(Same(r.outcomes[k].t_s, ref.outcomes[k].t_s));
-    for (int i = 0; i < BodyState<double>::kSize; ++i) CHECK(Same(r.outcomes[k].x.s[i], ref.outcomes[k].x.s[i]));
-  }
+  test::ForEachSimdTarget([&](int) {
+    EnsembleOptions opt;
+    opt.threads = 2;
+    opt.tile_lanes = 8;
+    const EnsembleResult r = RunEnsemble(m, src, opt);
+    int far = 0, blown = 0, rest = 0;
+    for (const SampleOutcome& o : ref.outcomes) {
+      far += o.status == LaneStatus::kOutOfRange;
+      blown += o.status == LaneStatus::kNonFinite;
+      rest += o.status == LaneStatus::kAtRest || o.status == LaneStatus::kMaxContacts;
+    }
+    CHECK(far == 4);
+    CHECK(blown == 4);
+    CHECK(rest > 10);
+    REQUIRE(r.contacts.size() == ref.contacts.size());
+    for (std::size_t k = 0; k < ref.contacts.size(); ++k) {
+      const ContactEvent &a = r.contacts[k].event, &b = ref.contacts[k].event;
+      CHECK(r.contacts[k].sample == ref.contacts[k].sample);
+      CHECK(b.normal_speed_mps > 0);
+      CHECK(a.kind == b.kind);
+      CHECK(Same(a.t_s, b.t_s));
+      CHECK(Same(a.p_W.x, b.p_W.x));
+      CHECK(Same(a.v_out_W.z, b.v_out_W.z));
+    }
+    for (std::size_t k = 0; k < ref.outcomes.size(); ++k) {
+      CHECK(r.outcomes[k].status == ref.outcomes[k].status);
+      CHECK(Same(r.outcomes[k].t_s, ref.outcomes[k].t_s));
+      for (int i = 0; i < BodyState<double>::kSize; ++i) CHECK(Same(r.outcomes[k].x.s[i], ref.outcomes[k].x.s[i]));
+    }
+  });
 }
 
 }  // namespace

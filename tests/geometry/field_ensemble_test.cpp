@@ -12,6 +12,7 @@
 #include "kernel/ensemble.hpp"
 #include "support/grids.hpp"
 #include "support/models.hpp"
+#include "support/simd_targets.hpp"
 
 namespace dtraj {
 namespace {
@@ -55,21 +56,23 @@ void CheckBatchEqualsScalar(const FlowField& field, Method method) {
   test::SetTolerances(&m, 1e-8);
   const ListSampleSource src(Bodies(45));
   const EnsembleResult ref = RunEnsembleScalar(m, src);
-  EnsembleOptions opt;
-  opt.threads = 2;
-  opt.tile_lanes = 16;
-  const EnsembleResult r = RunEnsemble(m, src, opt);
-  REQUIRE(r.finished == ref.finished);
-  for (std::size_t k = 0; k < ref.outcomes.size(); ++k) {
-    const SampleOutcome &a = r.outcomes[k], &b = ref.outcomes[k];
-    CAPTURE(k);
-    CHECK(b.status == LaneStatus::kTimeLimit);  // flown to the end, through the field
-    CHECK(b.steps > 10);
-    CHECK(a.status == b.status);
-    CHECK(Same(a.t_s, b.t_s));
-    CHECK(Same(a.steps, b.steps));
-    for (int i = 0; i < BodyState<double>::kSize; ++i) CHECK(Same(a.x.s[i], b.x.s[i]));
-  }
+  test::ForEachSimdTarget([&](int) {
+    EnsembleOptions opt;
+    opt.threads = 2;
+    opt.tile_lanes = 16;
+    const EnsembleResult r = RunEnsemble(m, src, opt);
+    REQUIRE(r.finished == ref.finished);
+    for (std::size_t k = 0; k < ref.outcomes.size(); ++k) {
+      const SampleOutcome &a = r.outcomes[k], &b = ref.outcomes[k];
+      CAPTURE(k);
+      CHECK(b.status == LaneStatus::kTimeLimit);  // flown to the end, through the field
+      CHECK(b.steps > 10);
+      CHECK(a.status == b.status);
+      CHECK(Same(a.t_s, b.t_s));
+      CHECK(Same(a.steps, b.steps));
+      for (int i = 0; i < BodyState<double>::kSize; ++i) CHECK(Same(a.x.s[i], b.x.s[i]));
+    }
+  });
 }
 
 TEST_CASE("field ensemble: through a moving, rolling grid the batch engine equals the scalar path bit for bit") {

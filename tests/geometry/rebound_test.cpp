@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "kernel/simd_lanes.hpp"
+#include "support/native_lanes.hpp"
 
 namespace dtraj {
 namespace {

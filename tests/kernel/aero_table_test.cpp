@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "kernel/interp.hpp"
-#include "kernel/simd_lanes.hpp"
+#include "support/native_lanes.hpp"
 #include "support/models.hpp"
 
 namespace dtraj::test {

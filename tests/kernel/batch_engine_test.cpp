@@ -10,7 +10,8 @@
 #include <random>
 
 #include "kernel/ensemble.hpp"
-#include "kernel/simd_lanes.hpp"
+#include "support/native_lanes.hpp"
+#include "support/simd_targets.hpp"
 #include "support/lane_groups.hpp"
 #include "support/models.hpp"
 
@@ -119,8 +120,8 @@ TEST_CASE("lane structs are visited field by field: the visitors cover every mem
   CHECK(n * sizeof(double) == sizeof(BodyParams<double>));
 }
 
-TEST_CASE("batch engine equals the scalar path bit for bit") {
-  const int W = LaneTraits<SimdD>::kWidth;
+TEST_CASE("batch engine equals the scalar path bit for bit, on every SIMD target") {
+  ForEachSimdTarget([](int W) {
   for (Method method : {Method::kRk4, Method::kRk4Doubling, Method::kDormandPrince54}) {
     CAPTURE(static_cast<int>(method));
     const SimulationModel m = PadModel(method);
@@ -150,6 +151,7 @@ TEST_CASE("batch engine equals the scalar path bit for bit") {
       }
     }
   }
+  });
 }
 
 TEST_CASE("a batch step allocates nothing on the heap") {

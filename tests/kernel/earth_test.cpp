@@ -9,7 +9,8 @@
 #include <vector>
 
 #include "kernel/ensemble.hpp"
-#include "kernel/simd_lanes.hpp"
+#include "support/native_lanes.hpp"
+#include "support/simd_targets.hpp"
 #include "support/lane_groups.hpp"
 #include "support/models.hpp"
 
@@ -311,8 +312,8 @@ TEST_CASE_TEMPLATE("Earth model on: every lane width flies each body exactly lik
     }
 }
 
-TEST_CASE("Earth model on: the batch engine equals the scalar path bit for bit") {
-  const int W = LaneTraits<SimdD>::kWidth;
+TEST_CASE("Earth model on: the batch engine equals the scalar path bit for bit, on every SIMD target") {
+  ForEachSimdTarget([](int W) {
   for (Method method : {Method::kRk4, Method::kDormandPrince54}) {
     const SimulationModel m = EarthPadModel(method, EarthShape::kWgs84);
     for (int n : {1, W + 1, 3 * W + 5}) {
@@ -334,6 +335,7 @@ TEST_CASE("Earth model on: the batch engine equals the scalar path bit for bit")
       }
     }
   }
+  });
 }
 
 }  // namespace dtraj::test

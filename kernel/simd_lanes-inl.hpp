@@ -1,0 +1,327 @@
+// Lane vocabulary of the SIMD instantiations: Lanes<D> holds one Highway
+// vector of doubles for the tag D, LanesMask<D> its mask, LanesIndex<D> the
+// int64 lanes used for gathers. SimdD is the engine's type, the full width of
+// the target being compiled (8 lanes with AVX-512, 4 with AVX2, 1 on the
+// portable baseline); narrower widths (FixedTag<double, 2>, 4) instantiate
+// the same physics in the tests. The kernels see the same operations as for
+// double (kernel/lanes.hpp), so one template source serves all; every
+// operation here rounds exactly like its scalar counterpart (IEEE add, mul,
+// div, sqrt; no fused multiply-add), which makes the batch path reproduce the
+// scalar path bit for bit.
+//
+// A per-target header in Highway's sense (no include guard of its own): a
+// source that dispatches at run time includes it after hwy/foreach_target.h,
+// and every pass defines the vocabulary again in dtraj::HWY_NAMESPACE, under
+// that target's code-generation attributes (HWY_BEFORE_NAMESPACE). How the
+// kernels' templates, defined outside those regions, become target code is
+// in kernel/dispatch.hpp.
+
+
+// Per-target include guard (Highway's toggle idiom).
+#if defined(DTRAJ_KERNEL_SIMD_LANES_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef DTRAJ_KERNEL_SIMD_LANES_INL_H_
+#undef DTRAJ_KERNEL_SIMD_LANES_INL_H_
+#else
+#define DTRAJ_KERNEL_SIMD_LANES_INL_H_
+#endif
+
+#include <hwy/highway.h>
+
+#include <cstdint>
+
+#include "kernel/lanes.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace dtraj {
+namespace HWY_NAMESPACE {
+namespace simd {
+
+namespace hn = hwy::HWY_NAMESPACE;
+
+template <class D>
+struct LanesMask {
+  hn::Mask<D> m;
+};
+
+template <class D>
+struct LanesIndex {
+  hn::Vec<hn::RebindToSigned<D>> v;
+};
+
+template <class D>
+struct Lanes {
+  using Tag = D;
+  using TagI = hn::RebindToSigned<D>;
+  static constexpr int kCount = static_cast<int>(hn::MaxLanes(D()));
+
+  hn::Vec<D> v;
+  Lanes() = default;
+  Lanes(double x) : v(hn::Set(D(), x)) {}  // NOLINT: broadcast, like a scalar constant
+  explicit Lanes(hn::Vec<D> x) : v(x) {}
+};
+
+template <class D>
+inline Lanes<D> operator+(Lanes<D> a, Lanes<D> b) { return Lanes<D>(a.v + b.v); }
+template <class D>
+inline Lanes<D> operator-(Lanes<D> a, Lanes<D> b) { return Lanes<D>(a.v - b.v); }
+template <class D>
+inline Lanes<D> operator*(Lanes<D> a, Lanes<D> b) { return Lanes<D>(a.v * b.v); }
+template <class D>
+inline Lanes<D> operator/(Lanes<D> a, Lanes<D> b) { return Lanes<D>(a.v / b.v); }
+template <class D>
+inline Lanes<D> operator-(Lanes<D> a) { return Lanes<D>(hn::Neg(a.v)); }
+// mixed with a scalar constant (templates do not convert their arguments)
+template <class D>
+inline Lanes<D> operator+(Lanes<D> a, double b) { return a + Lanes<D>(b); }
+template <class D>
+inline Lanes<D> operator+(double a, Lanes<D> b) { return Lanes<D>(a) + b; }
+template <class D>
+inline Lanes<D> operator-(Lanes<D> a, double b) { return a - Lanes<D>(b); }
+template <class D>
+inline Lanes<D> operator-(double a, Lanes<D> b) { return Lanes<D>(a) - b; }
+template <class D>
+inline Lanes<D> operator*(Lanes<D> a, double b) { return a * Lanes<D>(b); }
+template <class D>
+inline Lanes<D> operator*(double a, Lanes<D> b) { return Lanes<D>(a) * b; }
+template <class D>
+inline Lanes<D> operator/(Lanes<D> a, double b) { return a / Lanes<D>(b); }
+template <class D>
+inline Lanes<D> operator/(double a, Lanes<D> b) { return Lanes<D>(a) / b; }
+template <class D>
+inline LanesMask<D> operator<(Lanes<D> a, Lanes<D> b) { return {a.v < b.v}; }
+template <class D>
+inline LanesMask<D> operator<=(Lanes<D> a, Lanes<D> b) { return {a.v <= b.v}; }
+template <class D>
+inline LanesMask<D> operator>(Lanes<D> a, Lanes<D> b) { return {a.v > b.v}; }
+template <class D>
+inline LanesMask<D> operator>=(Lanes<D> a, Lanes<D> b) { return {a.v >= b.v}; }
+template <class D>
+inline LanesMask<D> operator==(Lanes<D> a, Lanes<D> b) { return {a.v == b.v}; }
+template <class D>
+inline LanesMask<D> operator!=(Lanes<D> a, Lanes<D> b) { return {hn::Not(a.v == b.v)}; }
+// masks combine lane-wise (both sides are always evaluated)
+template <class D>
+inline LanesMask<D> operator&&(LanesMask<D> a, LanesMask<D> b) { return {hn::And(a.m, b.m)}; }
+template <class D>
+inline LanesMask<D> operator||(LanesMask<D> a, LanesMask<D> b) { return {hn::Or(a.m, b.m)}; }
+template <class D>
+inline LanesMask<D> operator!(LanesMask<D> a) { return {hn::Not(a.m)}; }
+
+// --- the lane vocabulary (found by argument-dependent lookup from the kernels) ---
+template <class D>
+inline Lanes<D> Select(LanesMask<D> m, Lanes<D> a, Lanes<D> b) { return Lanes<D>(hn::IfThenElse(m.m, a.v, b.v)); }
+template <class D>
+inline LanesMask<D> Select(LanesMask<D> m, LanesMask<D> a, LanesMask<D> b) {
+  return {hn::Or(hn::And(m.m, a.m), hn::AndNot(m.m, b.m))};
+}
+template <class D>
+inline bool AnyOf(LanesMask<D> m) { return !hn::AllFalse(D(), m.m); }
+template <class D>
+inline bool AllOf(LanesMask<D> m) { return hn::AllTrue(D(), m.m); }
+template <class D>
+inline bool NoneOf(LanesMask<D> m) { return hn::AllFalse(D(), m.m); }
+template <class D>
+inline LanesMask<D> IsFinite(Lanes<D> x) { return {hn::IsFinite(x.v)}; }
+
+template <class D>
+inline Lanes<D> MulAdd(Lanes<D> a, Lanes<D> b, Lanes<D> c) { return a * b + c; }  // unfused, like the scalar path
+template <class D>
+inline Lanes<D> Abs(Lanes<D> x) { return Lanes<D>(hn::Abs(x.v)); }
+// Min/Max follow the scalar a < b ? a : b, also for NaN operands
+template <class D>
+inline Lanes<D> Min(Lanes<D> a, Lanes<D> b) { return Select(a < b, a, b); }
+template <class D>
+inline Lanes<D> Max(Lanes<D> a, Lanes<D> b) { return Select(a > b, a, b); }
+template <class D>
+inline Lanes<D> Clamp(Lanes<D> x, Lanes<D> lo, Lanes<D> hi) { return Min(Max(x, lo), hi); }
+template <class D>
+inline Lanes<D> Sqrt(Lanes<D> x) { return Lanes<D>(hn::Sqrt(x.v)); }
+template <class D>
+inline Lanes<D> Floor(Lanes<D> x) { return Lanes<D>(hn::Floor(x.v)); }
+
+template <class D>
+inline Lanes<D> Gather(const double* base, LanesIndex<D> i) { return Lanes<D>(hn::GatherIndex(D(), base, i.v)); }
+template <class D>
+inline LanesIndex<D> ToIndex(Lanes<D> x) { return {hn::ConvertTo(hn::RebindToSigned<D>(), x.v)}; }
+template <class D>
+inline Lanes<D> ToDouble(LanesIndex<D> i) { return Lanes<D>(hn::ConvertTo(D(), i.v)); }
+
+template <class D>
+inline void StoreLanes(Lanes<D> x, double* p) { hn::StoreU(x.v, D(), p); }
+
+#if HWY_TARGET <= HWY_AVX3
+// out[j] lane i = r[i][j]: eight rows of eight doubles transposed (24 shuffles).
+inline void Transpose8x8(const __m512d r[8], __m512d out[8]) {
+  // pairs within 128-bit blocks, then blocks across registers
+  const __m512d t0 = _mm512_unpacklo_pd(r[0], r[1]), t1 = _mm512_unpackhi_pd(r[0], r[1]);
+  const __m512d t2 = _mm512_unpacklo_pd(r[2], r[3]), t3 = _mm512_unpackhi_pd(r[2], r[3]);
+  const __m512d t4 = _mm512_unpacklo_pd(r[4], r[5]), t5 = _mm512_unpackhi_pd(r[4], r[5]);
+  const __m512d t6 = _mm512_unpacklo_pd(r[6], r[7]), t7 = _mm512_unpackhi_pd(r[6], r[7]);
+  const __m512d u0 = _mm512_shuffle_f64x2(t0, t2, 0x88), u2 = _mm512_shuffle_f64x2(t0, t2, 0xdd);
+  const __m512d u1 = _mm512_shuffle_f64x2(t1, t3, 0x88), u3 = _mm512_shuffle_f64x2(t1, t3, 0xdd);
+  const __m512d u4 = _mm512_shuffle_f64x2(t4, t6, 0x88), u6 = _mm512_shuffle_f64x2(t4, t6, 0xdd);
+  const __m512d u5 = _mm512_shuffle_f64x2(t5, t7, 0x88), u7 = _mm512_shuffle_f64x2(t5, t7, 0xdd);
+  out[0] = _mm512_shuffle_f64x2(u0, u4, 0x88);
+  out[4] = _mm512_shuffle_f64x2(u0, u4, 0xdd);
+  out[1] = _mm512_shuffle_f64x2(u1, u5, 0x88);
+  out[5] = _mm512_shuffle_f64x2(u1, u5, 0xdd);
+  out[2] = _mm512_shuffle_f64x2(u2, u6, 0x88);
+  out[6] = _mm512_shuffle_f64x2(u2, u6, 0xdd);
+  out[3] = _mm512_shuffle_f64x2(u3, u7, 0x88);
+  out[7] = _mm512_shuffle_f64x2(u3, u7, 0xdd);
+}
+#endif
+
+// out[j] lane i = base[offset_i + j]: with eight AVX-512 lanes, eight rows
+// loaded and transposed where a gather per j costs far more.
+template <class D>
+inline void LoadRows8(const double* base, LanesIndex<D> offset, Lanes<D>* out) {
+#if HWY_TARGET <= HWY_AVX3
+  if constexpr (Lanes<D>::kCount == 8) {
+    alignas(64) std::int64_t o[8];
+    hn::Store(offset.v, hn::RebindToSigned<D>(), o);
+    __m512d r[8], t[8];
+    for (int i = 0; i < 8; ++i) r[i] = _mm512_loadu_pd(base + o[i]);
+    Transpose8x8(r, t);
+    for (int j = 0; j < 8; ++j) out[j] = Lanes<D>(hn::Vec512<double>{t[j]});
+    return;
+  }
+#endif
+  for (int j = 0; j < 8; ++j) out[j] = Lanes<D>(hn::GatherIndex(D(), base + j, offset.v));
+}
+
+// BlendCornerRows (kernel/lanes.hpp) for a lane group: with eight AVX-512
+// lanes each lane blends its corner rows as vectors of kRow values (the
+// products and sums of the transposed form, one lane at a time, without
+// transposing the 8 x 2 x kRow corner values), and only the kRow results
+// are transposed. Elsewhere the transposed form on gathers.
+template <int kRow, class D>
+inline void BlendCornerRows(const double* base, const LanesIndex<D> corner[8], const Lanes<D> w[6], bool vary_b,
+                            bool vary_m, Lanes<D>* out) {
+  static_assert(kRow == 4 || kRow == 8);
+#if HWY_TARGET <= HWY_AVX3
+  if constexpr (Lanes<D>::kCount == 8) {
+    const hn::RebindToSigned<D> di;
+    alignas(64) std::int64_t o[8][8];
+    alignas(64) double wl[6][8];
+    for (int k = 0; k < 8; ++k) hn::Store(corner[k].v, di, o[k]);
+    for (int k = 0; k < 6; ++k) hn::Store(w[k].v, D(), wl[k]);
+    const hn::FixedTag<double, kRow> dr;
+    // a row as a lane type of this target: TrilinearBlend is defined outside
+    // the target's region and may only see the lane vocabulary's operators
+    using Row = Lanes<hn::FixedTag<double, kRow>>;
+    __m512d rows[8], t[8];
+    for (int l = 0; l < 8; ++l) {
+      Row wr[6];
+      for (int k = 0; k < 6; ++k) wr[k] = Row(wl[k][l]);
+      const Row r = TrilinearBlend<Row>([&](int k) { return Row(hn::LoadU(dr, base + o[k][l])); }, wr, vary_b, vary_m);
+      if constexpr (kRow == 8) {
+        rows[l] = r.v.raw;
+      } else {
+        rows[l] = _mm512_castpd256_pd512(r.v.raw);  // the upper half is never read
+      }
+    }
+    Transpose8x8(rows, t);
+    for (int j = 0; j < kRow; ++j) out[j] = Lanes<D>(hn::Vec512<double>{t[j]});
+    return;
+  }
+#endif
+  for (int j = 0; j < kRow; ++j)
+    out[j] = TrilinearBlend<Lanes<D>>([&](int k) { return Gather(base + j, corner[k]); }, w, vary_b, vary_m);
+}
+
+// a gather from a table of at most 16 values, by register permutes
+template <class D>
+inline Lanes<D> GatherSmall(const double* table, [[maybe_unused]] int n, LanesIndex<D> i) {
+#if HWY_TARGET <= HWY_AVX3
+  if constexpr (Lanes<D>::kCount == 8) {
+    using V512 = hn::Vec512<double>;
+    if (n <= 8) {
+      const __m512d t = _mm512_maskz_loadu_pd(static_cast<__mmask8>((1u << n) - 1u), table);
+      return Lanes<D>(V512{_mm512_permutexvar_pd(i.v.raw, t)});
+    }
+    if (n <= 16) {
+      const __m512d lo = _mm512_loadu_pd(table);
+      const __m512d hi = _mm512_maskz_loadu_pd(static_cast<__mmask8>((1u << (n - 8)) - 1u), table + 8);
+      return Lanes<D>(V512{_mm512_permutex2var_pd(lo, i.v.raw, hi)});
+    }
+  }
+#endif
+  return Gather(table, i);
+}
+
+template <class D>
+inline double FirstLane(Lanes<D> x) { return hn::GetLane(x.v); }
+template <class D>
+inline double GetLane(Lanes<D> x, int i) {
+  alignas(64) double t[Lanes<D>::kCount];
+  hn::Store(x.v, D(), t);
+  return t[i];
+}
+
+// bit-level helpers of kernel/lane_math.hpp, with the bit formulas of the
+// double versions in kernel/lanes.hpp
+template <class D>
+inline Lanes<D> ExponentOf(Lanes<D> x) {
+  const hn::RebindToSigned<D> di;
+  const auto b = hn::BitCast(di, x.v);
+  const auto e = hn::And(hn::ShiftRight<52>(b), hn::Set(di, 0x7ff));
+  return Lanes<D>(hn::ConvertTo(D(), hn::Sub(e, hn::Set(di, 1023))));
+}
+template <class D>
+inline Lanes<D> MantissaOf(Lanes<D> x) {
+  const hn::RebindToSigned<D> di;
+  const auto b = hn::BitCast(di, x.v);
+  const auto m = hn::Or(hn::And(b, hn::Set(di, 0x000fffffffffffffLL)), hn::Set(di, 0x3ff0000000000000LL));
+  return Lanes<D>(hn::BitCast(D(), m));
+}
+template <class D>
+inline Lanes<D> Ldexp2k(Lanes<D> x, Lanes<D> k) {
+  const hn::RebindToSigned<D> di;
+  const Lanes<D> kc = Select(k > Lanes<D>(2046.0), Lanes<D>(2046.0), Select(k >= Lanes<D>(-2044.0), k, Lanes<D>(-2044.0)));
+  const auto ki = hn::ConvertTo(di, kc.v);
+  const auto k1 = hn::ShiftRight<1>(ki);  // arithmetic: floor(k / 2)
+  const auto k2 = hn::Sub(ki, k1);
+  const auto bias = hn::Set(di, 1023);
+  const Lanes<D> p1(hn::BitCast(D(), hn::ShiftLeft<52>(hn::Add(k1, bias))));
+  const Lanes<D> p2(hn::BitCast(D(), hn::ShiftLeft<52>(hn::Add(k2, bias))));
+  return (x * p1) * p2;
+}
+
+// the transcendental functions: the lane-generic templates, as for double
+template <class D>
+inline Lanes<D> Exp(Lanes<D> x) { return ExpT(x); }
+template <class D>
+inline Lanes<D> Log(Lanes<D> x) { return LogT(x); }
+template <class D>
+inline Lanes<D> Pow(Lanes<D> x, Lanes<D> y) { return PowT(x, y); }
+template <class D>
+inline Lanes<D> Atan2(Lanes<D> y, Lanes<D> x) { return Atan2T(y, x); }
+
+}  // namespace simd
+
+// The engine's lane type: the full width of this target.
+using SimdD = simd::Lanes<simd::hn::ScalableTag<double>>;
+using SimdMask = simd::LanesMask<simd::hn::ScalableTag<double>>;
+using SimdIndex = simd::LanesIndex<simd::hn::ScalableTag<double>>;
+// Narrower lane types for tests across widths.
+template <int N>
+using FixedLanes = simd::Lanes<simd::hn::FixedTag<double, N>>;
+
+}  // namespace HWY_NAMESPACE
+
+template <class D>
+struct LaneTraits<HWY_NAMESPACE::simd::Lanes<D>> {
+  using Mask = HWY_NAMESPACE::simd::LanesMask<D>;
+  using Index = HWY_NAMESPACE::simd::LanesIndex<D>;
+  static constexpr int kWidth = HWY_NAMESPACE::simd::Lanes<D>::kCount;
+  static Mask NoLanes() { return {hwy::HWY_NAMESPACE::FirstN(D(), 0)}; }
+  static HWY_NAMESPACE::simd::Lanes<D> Load(const double* p) {
+    return HWY_NAMESPACE::simd::Lanes<D>(hwy::HWY_NAMESPACE::LoadU(D(), p));
+  }
+};
+
+}  // namespace dtraj
+HWY_AFTER_NAMESPACE();
+
+#endif  // DTRAJ_KERNEL_SIMD_LANES_INL_H_
