@@ -49,6 +49,7 @@ inline SimulationModel BrickModel(Method method, double dt_s, double t_max_s) {
   m.env.atmosphere = AtmosphereKind::kUs76;
   m.env.wind.kind = WindKind::kPowerLaw;
   m.env.wind.v_ref_W = {10.0, 2.0, 0.0};
+  PrepareWind(m.env.wind);  // as BuildModel does
   m.integrator.method = method;
   for (int i = 0; i < 13; ++i) {
     m.integrator.tol.abs[i] = 1e-8;

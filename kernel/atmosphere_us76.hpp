@@ -1,5 +1,7 @@
 // US Standard Atmosphere 1976, -5 km .. 86 km geometric altitude (docs/physics.md §3),
 // as a lane kernel: the same source serves V = double and every SIMD lane type.
+// This is the exact model (Us76Exact); the kernels evaluate its table
+// (kernel/atmosphere_us76_table.hpp).
 //
 // The model is the seven-layer piecewise-linear molecular-scale temperature
 // profile T_M(H) in geopotential altitude H = r0 z / (r0 + z), with the
@@ -153,9 +155,89 @@ inline constexpr std::array<double, kNumLayers + 1> kBaseP_Pa = detail::BasePres
 // g0 M0 / (R* L_b) per layer [1]; 0 for isothermal layers.
 inline constexpr std::array<double, kNumLayers> kPressureExponent = detail::PressureExponents();
 
+// The altitude clamped to [kUs76MinAltitude_m, kUs76MaxAltitude_m] (NaN to
+// the bottom), with *out_of_range OR-ed with "z_m was outside" (NaN included);
+// out_of_range may be null. Shared by the exact model and the table.
+template <class V>
+DTRAJ_HD V ClampedAltitude(const V& z_m, MaskOf<V>* out_of_range) {
+  const V z = Clamp(z_m, V(kUs76MinAltitude_m), V(kUs76MaxAltitude_m));
+  if (out_of_range != nullptr) {  // a pointer test, uniform across lanes
+    const MaskOf<V> outside = z != z_m;  // true also for NaN (NaN != anything)
+    *out_of_range = Select(outside, outside, *out_of_range);
+  }
+  return z;
+}
+
+// Pressure and molecular-scale temperature of the exact model.
+template <class V>
+struct MolecularState {
+  V p;   // pressure [Pa]
+  V TM;  // molecular-scale temperature [K]
+};
+
+// The exact model's P and T_M at a geometric altitude z_m inside the range.
+template <class V>
+DTRAJ_HD MolecularState<V> ExactMolecular(const V& z) {
+  // Geopotential altitude and layer index b = #{b >= 1 : H >= H_b}, branch-free.
+  const V H = V(kR0) * z / (V(kR0) + z);
+  V count(0.0);
+  for (std::size_t b = 1; b < kNumLayers; ++b) {
+    count = count + Select(H >= V(kBaseH_m[b]), V(1.0), V(0.0));
+  }
+  const IndexOf<V> ib = ToIndex(count);
+  constexpr int kL = static_cast<int>(kNumLayers);
+  const V Hb = GatherSmall(kBaseH_m.data(), kL, ib);
+  const V Lb = GatherSmall(kLapse_K_per_m.data(), kL, ib);
+  const V Tb = GatherSmall(kBaseT_K.data(), kL, ib);
+  const V Pb = GatherSmall(kBaseP_Pa.data(), kL, ib);
+  const V expo = GatherSmall(kPressureExponent.data(), kL, ib);
+
+  const V dH = H - Hb;
+  const V TM = Tb + Lb * dH;  // molecular-scale temperature [K]
+  // Both pressure formulas are finite for every layer (expo = 0 where
+  // L_b = 0, T_M > 0 always); the lane's layer picks one.
+  // One Exp for both: P = P_b exp(expo ln(T_b/T_M)) or P_b exp(-g0 M0 dH/(R* T_b)).
+  // Plain Log is enough here: the exponent's argument |ln(P/P_b)| < 3 carries
+  // its 1-ulp error into a ~1e-16 relative error of P (no double-double pow).
+  const V gradient_arg = expo * Log(Tb / TM);
+  const V isothermal_arg = V(-kGMR) * dH / Tb;
+  const V p = Pb * Exp(Select(Lb == V(0.0), isothermal_arg, gradient_arg));
+  return {p, TM};
+}
+
+// Kinetic temperature T = T_M (M/M0), M/M0 interpolated linearly in z on the
+// 0.5 km grid of Table 8 from 80 km; below 80 km s clamps to 0 and the ratio
+// is exactly 1, T = T_M to the bit. That is also why the interpolation may be
+// skipped when no lane is above 80 km: it would give every lane T_M * 1.
+template <class V>
+DTRAJ_HD V KineticTemperature(const V& z, const V& TM) {
+  if (NoneOf(z > V(kMolarRatioZ0_m))) return TM;  // uniform, and bit-identical to the formula
+  const V s = Clamp((z - V(kMolarRatioZ0_m)) / V(kMolarRatioStep_m), V(0.0),
+                    V(static_cast<double>(kNumMolarRatioNodes - 1)));
+  const IndexOf<V> im = ToIndex(Min(s, V(static_cast<double>(kNumMolarRatioNodes - 2))));
+  const V frac = s - ToDouble(im);
+  constexpr int kM = static_cast<int>(kNumMolarRatioNodes);
+  const V m0 = GatherSmall(kMolarRatio.data(), kM, im);
+  const V m1 = GatherSmall(kMolarRatio.data() + 1, kM - 1, im);  // node im + 1
+  return TM * (m0 + frac * (m1 - m0));
+}
+
+// The air state from z (in range), P, T_M and rho: kinetic T, a and mu as
+// the model defines them (see Us76Exact).
+template <class V>
+DTRAJ_HD AirState<V> AirFromMolecular(const V& z, const V& p, const V& TM, const V& rho) {
+  const V T = KineticTemperature(z, TM);
+  const V a = Sqrt(V(kGamma * kRstar / kM0) * TM);
+  const V mu = V(kSutherlandBeta) * T * Sqrt(T) / (T + V(kSutherlandS));
+  return {rho, p, T, a, mu};
+}
+
 }  // namespace us76
 
-// US Standard Atmosphere 1976 at geometric altitude z_m [m].
+// US Standard Atmosphere 1976 at geometric altitude z_m [m], evaluated from
+// its formulas (two transcendental calls per evaluation). This is the oracle
+// and the source of the table that the kernels use (Us76 in
+// kernel/atmosphere_us76_table.hpp, within 1e-10 of this).
 //
 // Valid for kUs76MinAltitude_m <= z_m <= kUs76MaxAltitude_m (-5 km .. 86 km).
 // Outside that range (NaN included) the altitude is clamped to the range, the
@@ -175,54 +257,11 @@ inline constexpr std::array<double, kNumLayers> kPressureExponent = detail::Pres
 //    uses the kinetic temperature: mu = beta_s T^1.5 / (T + S), with
 //    T = T_M (M/M0) from 80 to 86 km (M/M0 of US76 Table 8, linear in z).
 template <class V>
-DTRAJ_HD AirState<V> Us76(const V& z_m, MaskOf<V>* out_of_range) {
+DTRAJ_HD AirState<V> Us76Exact(const V& z_m, MaskOf<V>* out_of_range) {
   namespace u = us76;
-  const V z = Clamp(z_m, V(kUs76MinAltitude_m), V(kUs76MaxAltitude_m));
-  if (out_of_range != nullptr) {  // a pointer test, uniform across lanes
-    const MaskOf<V> outside = z != z_m;  // true also for NaN (NaN != anything)
-    *out_of_range = Select(outside, outside, *out_of_range);
-  }
-
-  // Geopotential altitude and layer index b = #{b >= 1 : H >= H_b}, branch-free.
-  const V H = V(u::kR0) * z / (V(u::kR0) + z);
-  V count(0.0);
-  for (std::size_t b = 1; b < u::kNumLayers; ++b) {
-    count = count + Select(H >= V(u::kBaseH_m[b]), V(1.0), V(0.0));
-  }
-  const IndexOf<V> ib = ToIndex(count);
-  constexpr int kL = static_cast<int>(u::kNumLayers);
-  const V Hb = GatherSmall(u::kBaseH_m.data(), kL, ib);
-  const V Lb = GatherSmall(u::kLapse_K_per_m.data(), kL, ib);
-  const V Tb = GatherSmall(u::kBaseT_K.data(), kL, ib);
-  const V Pb = GatherSmall(u::kBaseP_Pa.data(), kL, ib);
-  const V expo = GatherSmall(u::kPressureExponent.data(), kL, ib);
-
-  const V dH = H - Hb;
-  const V TM = Tb + Lb * dH;  // molecular-scale temperature [K]
-  // Both pressure formulas are finite for every layer (expo = 0 where
-  // L_b = 0, T_M > 0 always); the lane's layer picks one.
-  // One Exp for both: P = P_b exp(expo ln(T_b/T_M)) or P_b exp(-g0 M0 dH/(R* T_b)).
-  // Plain Log is enough here: the exponent's argument |ln(P/P_b)| < 3 carries
-  // its 1-ulp error into a ~1e-16 relative error of P (no double-double pow).
-  const V gradient_arg = expo * Log(Tb / TM);
-  const V isothermal_arg = V(-u::kGMR) * dH / Tb;
-  const V p = Pb * Exp(Select(Lb == V(0.0), isothermal_arg, gradient_arg));
-
-  // Kinetic temperature: M/M0 interpolated linearly in z on the 0.5 km grid;
-  // below 80 km s clamps to 0 and the ratio is exactly 1.
-  const V s = Clamp((z - V(u::kMolarRatioZ0_m)) / V(u::kMolarRatioStep_m), V(0.0),
-                    V(static_cast<double>(u::kNumMolarRatioNodes - 1)));
-  const IndexOf<V> im = ToIndex(Min(s, V(static_cast<double>(u::kNumMolarRatioNodes - 2))));
-  const V frac = s - ToDouble(im);
-  constexpr int kM = static_cast<int>(u::kNumMolarRatioNodes);
-  const V m0 = GatherSmall(u::kMolarRatio.data(), kM, im);
-  const V m1 = GatherSmall(u::kMolarRatio.data() + 1, kM - 1, im);  // node im + 1
-  const V T = TM * (m0 + frac * (m1 - m0));
-
-  const V rho = p * V(u::kM0 / u::kRstar) / TM;
-  const V a = Sqrt(V(u::kGamma * u::kRstar / u::kM0) * TM);
-  const V mu = V(u::kSutherlandBeta) * T * Sqrt(T) / (T + V(u::kSutherlandS));
-  return {rho, p, T, a, mu};
+  const V z = u::ClampedAltitude(z_m, out_of_range);
+  const u::MolecularState<V> m = u::ExactMolecular(z);
+  return u::AirFromMolecular(z, m.p, m.TM, m.p * V(u::kM0 / u::kRstar) / m.TM);
 }
 
 }  // namespace dtraj

@@ -7,13 +7,15 @@
 #pragma once
 
 #include <limits>
+#include <memory>
 #include <vector>
 
-#include "kernel/atmosphere_us76.hpp"
+#include "kernel/atmosphere_us76_table.hpp"
 #include "kernel/earth.hpp"
 #include "kernel/euler.hpp"
 #include "kernel/interp.hpp"
 #include "kernel/quat.hpp"
+#include "kernel/wind_power_law.hpp"
 
 namespace dtraj {
 
@@ -43,7 +45,9 @@ struct UniformAir {
 //   table:        linear in h between rows, held constant beyond the ends
 // The vectors (v_ref_W, shear_W, the table's) are in W, or in local NED
 // (components north, east, down) when frame is kNed and the Earth model is on;
-// the names keep _W either way.
+// the names keep _W either way. The power law is evaluated from a table
+// (kernel/wind_power_law.hpp) that PrepareWind builds once the fields are
+// set; without it, or for fields changed since, from its formula.
 struct WindModel {
   WindKind kind = WindKind::kNone;
   WindFrame frame = WindFrame::kWorld;
@@ -54,7 +58,14 @@ struct WindModel {
   Vec3d shear_W{0, 0, 0};     // dv/dh [1/s]
   std::vector<double> table_h_m;  // increasing altitudes [m]
   std::vector<double> table_vx_W, table_vy_W, table_vz_W;  // [m/s]
+  std::shared_ptr<const PowerLawTable> power_law;  // built by PrepareWind (shared, read-only)
 };
+
+// Builds what the wind model evaluates from (the power law's table); set-up
+// code, to be called once the fields are final (BuildModel does).
+inline void PrepareWind(WindModel& w) {
+  w.power_law = w.kind == WindKind::kPowerLaw ? MakePowerLawTable(w.exponent, w.ref_height_m) : nullptr;
+}
 
 struct GravityModel {
   GravityKind kind = GravityKind::kConstant;
@@ -105,10 +116,8 @@ DTRAJ_HD Vec3<V> WindAt(const WindModel& w, const V& h_m) {
   switch (w.kind) {
     case WindKind::kNone: return {V(0.0), V(0.0), V(0.0)};
     case WindKind::kConstant: return v_ref;
-    case WindKind::kPowerLaw:
-      // (h_s/h_ref)^e as exp(e ln(.)): e ln(.) is small, so plain Log keeps the
-      // result within a few ulp; h_s <= 0 gives ln 0 = -inf and a wind of 0
-      return Exp(V(w.exponent) * Log(Max(hs, V(0.0)) / V(w.ref_height_m))) * v_ref;
+    case WindKind::kPowerLaw:  // 0 at and below the surface
+      return PowerLawFactor(w.power_law.get(), w.exponent, w.ref_height_m, hs) * v_ref;
     case WindKind::kLinearShear: return v_ref + (hs - V(w.ref_height_m)) * Splat<V>(w.shear_W);
     case WindKind::kTable: {
       const Interval<V> iv = Locate(w.table_h_m.data(), V(0.0), V(double(w.table_h_m.size())), h_m, 0.0);

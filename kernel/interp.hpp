@@ -1,5 +1,6 @@
-// Interval location on non-uniform ordinates, lane-generic. Shared by the aero
-// tables and the tabulated wind profile.
+// Interval location on non-uniform ordinates, and polynomial pieces, lane-generic.
+// Shared by the aero tables, the tabulated wind profile, the US76 table and
+// the power-law wind.
 #pragma once
 
 #include <cstddef>
@@ -100,6 +101,37 @@ DTRAJ_HD Interval<V> Locate(const double* ord, const V& offset, const V& n, cons
   }
   w = Select(single, V(0.0), w);
   return {i, w, outside};
+}
+
+// c[0] + c[1] u + ... + c[N-1] u^(N-1) by Horner's rule (unfused MulAdd):
+// the value of a table's polynomial piece at its local coordinate u.
+template <int N, class V>
+DTRAJ_HD V Polynomial(const V* c, const V& u) {
+  V r = c[N - 1];
+  for (int k = N - 2; k >= 0; --k) r = MulAdd(r, u, c[k]);
+  return r;
+}
+
+// Set-up code: the monomial coefficients in u in [0, 1] of the Hermite
+// polynomial with the given ends. f is a value, d = h f' and s = h^2 f'' are
+// the derivatives scaled by the interval length h (d/du = h d/dz). Computed
+// in long double so that the differences of nearly equal ends round once.
+inline void CubicHermite(long double f0, long double d0, long double f1, long double d1, double c[4]) {
+  const long double df = f1 - f0;
+  c[0] = static_cast<double>(f0);
+  c[1] = static_cast<double>(d0);
+  c[2] = static_cast<double>(3 * df - 2 * d0 - d1);
+  c[3] = static_cast<double>(-2 * df + d0 + d1);
+}
+inline void QuinticHermite(long double f0, long double d0, long double s0, long double f1, long double d1,
+                           long double s1, double c[6]) {
+  const long double df = f1 - f0;
+  c[0] = static_cast<double>(f0);
+  c[1] = static_cast<double>(d0);
+  c[2] = static_cast<double>(s0 / 2);
+  c[3] = static_cast<double>(10 * df - 6 * d0 - 4 * d1 - (3 * s0 - s1) / 2);
+  c[4] = static_cast<double>(-15 * df + 8 * d0 + 7 * d1 + (3 * s0 - 2 * s1) / 2);
+  c[5] = static_cast<double>(6 * df - 3 * d0 - 3 * d1 - (s0 - s1) / 2);
 }
 
 }  // namespace dtraj

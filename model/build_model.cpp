@@ -119,6 +119,7 @@ class Builder {
       if (w.table_vx_W.size() != n || w.table_vy_W.size() != n || w.table_vz_W.size() != n)
         Fail("env.wind.table_vx_W", "expected one wind vector per altitude");
     }
+    PrepareWind(env.wind);  // the power law's table
     env.field = s_.field.get();
     if (!s_.surface_specs.empty() && !s_.facility)
       Fail("facility", "surface_specs are given but no facility (build it from them, io/facility_loader.hpp)");

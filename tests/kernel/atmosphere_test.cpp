@@ -1,5 +1,7 @@
 // US Standard Atmosphere 1976 kernel (kernel/atmosphere_us76.hpp) against the
-// oracles of docs/verification.md §7 (the model: docs/physics.md §3), with the scalar lane type V = double.
+// oracles of docs/verification.md §7 (the model: docs/physics.md §3), with the scalar lane type V = double;
+// and the table the kernels evaluate (kernel/atmosphere_us76_table.hpp)
+// against that exact model.
 //
 // Reference values are written exactly as printed in the reference tables (as strings),
 // so every tolerance can be stated in terms of the printed digits: half a
@@ -10,15 +12,18 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <random>
 #include <string>
+#include <vector>
 #include <string_view>
 
-#include "kernel/atmosphere_us76.hpp"
+#include "kernel/atmosphere_us76_table.hpp"
 
 namespace {
 
 using dtraj::AirState;
 using dtraj::Us76;
+using dtraj::Us76Exact;
 namespace u = dtraj::us76;
 
 // A value as printed in a reference table: the number and half a unit in its
@@ -48,9 +53,10 @@ void CheckPrinted(double actual, const Printed& ref, double rel_tol, const char*
   CHECK(std::fabs(actual - ref.value) <= tol);
 }
 
+// The exact model, which the oracle tests below check.
 AirState<double> At(double z_m) {
   bool oor = false;
-  const AirState<double> s = Us76(z_m, &oor);
+  const AirState<double> s = Us76Exact(z_m, &oor);
   REQUIRE_FALSE(oor);
   return s;
 }
@@ -234,38 +240,110 @@ TEST_CASE("us76: continuity at layer bases and M/M0 nodes") {
   }
 }
 
-TEST_CASE("us76: out-of-range altitudes are clamped and flagged") {
+// The exact model and the table, as template parameters.
+struct ExactModel {
+  static AirState<double> Eval(double z, bool* oor) { return Us76Exact(z, oor); }
+};
+struct TableModel {
+  static AirState<double> Eval(double z, bool* oor) { return Us76(z, oor); }
+};
+
+TEST_CASE_TEMPLATE("us76: out-of-range altitudes are clamped and flagged", M, ExactModel, TableModel) {
   auto same = [](const AirState<double>& x, const AirState<double>& y) {
     return x.rho == y.rho && x.p == y.p && x.T == y.T && x.a == y.a && x.mu == y.mu;
   };
-  const AirState<double> bottom = At(dtraj::kUs76MinAltitude_m);
-  const AirState<double> top = At(dtraj::kUs76MaxAltitude_m);
+  const auto eval = [](double z, bool* oor) { return M::Eval(z, oor); };
+  bool in_range = false;
+  const AirState<double> bottom = eval(dtraj::kUs76MinAltitude_m, &in_range);
+  const AirState<double> top = eval(dtraj::kUs76MaxAltitude_m, &in_range);
+  REQUIRE_FALSE(in_range);
 
   bool oor = false;
-  CHECK(same(Us76(-6000.0, &oor), bottom));
+  CHECK(same(eval(-6000.0, &oor), bottom));
   CHECK(oor);
   oor = false;
-  CHECK(same(Us76(90000.0, &oor), top));
+  CHECK(same(eval(90000.0, &oor), top));
   CHECK(oor);
   oor = false;
-  Us76(std::numeric_limits<double>::quiet_NaN(), &oor);
+  CHECK(same(eval(std::numeric_limits<double>::quiet_NaN(), &oor), bottom));  // NaN clamps to the bottom
   CHECK(oor);  // NaN is never "in range"
+  for (double z : {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                   std::nextafter(dtraj::kUs76MinAltitude_m, -1e9), std::nextafter(dtraj::kUs76MaxAltitude_m, 1e9)}) {
+    oor = false;
+    CHECK(same(eval(z, &oor), z < 0.0 ? bottom : top));
+    INFO("z = " << z);
+    CHECK(oor);
+  }
 
   // Inside the closed range the flag stays clear ...
   for (double z : {-5000.0, -4999.0, -1000.0, 0.0, 11019.0, 47350.0, 80000.0, 85999.0, 86000.0}) {
     oor = false;
-    Us76(z, &oor);
+    eval(z, &oor);
     INFO("z = " << z);
     CHECK_FALSE(oor);
   }
   // ... and a flag already set is never cleared (OR-ed in).
   oor = true;
-  Us76(1000.0, &oor);
+  eval(1000.0, &oor);
   CHECK(oor);
   // A null flag pointer is allowed.
-  CHECK(same(Us76(-6000.0, static_cast<bool*>(nullptr)), bottom));
+  CHECK(same(eval(-6000.0, nullptr), bottom));
 
   // Below sea level the first layer's lapse rate continues: T(-5 km) = 288.15
   // + 0.0065 H(-5 km).
   CHECK(bottom.T == doctest::Approx(288.15 - 0.0065 * GeopotentialFromGeometric(-5000.0)).epsilon(1e-14));
+  // Sea level is a node of the table, where its pieces start with the exact
+  // model's values: the defining state is exact in both models.
+  const AirState<double> sl = eval(0.0, nullptr);
+  CHECK(sl.T == 288.15);
+  CHECK(sl.p == 101325.0);
+  CHECK(same(sl, Us76Exact(0.0, static_cast<bool*>(nullptr))));
+}
+
+TEST_CASE("us76 table: within 1e-11 of the exact model for rho, p, T, a and mu") {
+  // Altitudes: 2e5 uniform over the range, 1e5 random, every node of the
+  // table and its midpoints, every segment bound (sea level and the layer
+  // bases) and M/M0 node +- 1 mm, and the range ends.
+  // Measured (2e6 uniform altitudes and the points below): max 4.1e-12 (rho
+  // at 32.4 km, in the 0.001 K/m layer), p 2.7e-12; T, a and mu < 1e-15
+  // (T_M's cubic pieces are exact to round-off). Required: 1e-10.
+  namespace u = dtraj::us76;
+  std::vector<double> z;
+  for (int i = 0; i <= 200000; ++i) z.push_back(-5000.0 + 91000.0 * i / 200000.0);
+  std::mt19937_64 rng(76);
+  std::uniform_real_distribution<double> any(dtraj::kUs76MinAltitude_m, dtraj::kUs76MaxAltitude_m);
+  for (int i = 0; i < 100000; ++i) z.push_back(any(rng));
+  const u::Table& tab = u::TheTable();
+  for (std::size_t s = 0; s < u::kTableSegments; ++s) {
+    const double h = 1.0 / tab.inv_h_per_m[s];
+    for (double i = 0.0; i <= tab.last_interval[s] + 1.0; i += 0.5) z.push_back(tab.z0_m[s] + i * h);
+  }
+  std::vector<double> kinks(u::table_detail::kBounds_m.begin(), u::table_detail::kBounds_m.end());
+  for (std::size_t i = 0; i < u::kNumMolarRatioNodes; ++i)
+    kinks.push_back(u::kMolarRatioZ0_m + u::kMolarRatioStep_m * static_cast<double>(i));
+  for (double k : kinks) {
+    for (double dz : {-1e-3, 0.0, 1e-3}) z.push_back(std::clamp(k + dz, dtraj::kUs76MinAltitude_m, dtraj::kUs76MaxAltitude_m));
+  }
+  const std::string names[5] = {"rho", "p", "T", "a", "mu"};
+  double worst[5] = {0, 0, 0, 0, 0}, where[5] = {0, 0, 0, 0, 0};
+  for (double zi : z) {
+    bool oor_t = false, oor_e = false;
+    const AirState<double> t = Us76(zi, &oor_t);
+    const AirState<double> e = Us76Exact(zi, &oor_e);
+    REQUIRE_FALSE(oor_t);
+    REQUIRE_FALSE(oor_e);
+    const double err[5] = {RelErr(t.rho, e.rho), RelErr(t.p, e.p), RelErr(t.T, e.T), RelErr(t.a, e.a),
+                           RelErr(t.mu, e.mu)};
+    for (int k = 0; k < 5; ++k) {
+      if (err[k] > worst[k]) {
+        worst[k] = err[k];
+        where[k] = zi;
+      }
+    }
+  }
+  for (int k = 0; k < 5; ++k) {
+    MESSAGE(names[k] << ": max relative error " << worst[k] << " at z = " << where[k] << " m");
+    CHECK(worst[k] <= u::kUs76TableMaxRelErr);
+  }
+  CHECK(u::kUs76TableMaxRelErr <= 1e-10);  // what the kernels promise (docs/physics.md §3)
 }

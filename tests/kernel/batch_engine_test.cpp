@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <new>
 #include <random>
 
@@ -40,6 +41,7 @@ SimulationModel PadModel(Method method) {
   m.env.atmosphere = AtmosphereKind::kUs76;
   m.env.wind.kind = WindKind::kPowerLaw;
   m.env.wind.v_ref_W = {8.0, 2.0, 0.0};
+  PrepareWind(m.env.wind);  // the table, as BuildModel builds it
   m.integrator.method = method;
   for (int i = 0; i < 13; ++i) m.integrator.tol.abs[i] = m.integrator.tol.rel[i] = 1e-7;
   m.integrator.dt_max_s = 0.2;
@@ -86,6 +88,71 @@ TEST_CASE("SIMD transcendental functions equal the scalar ones bit for bit") {
     for (int i = 0; i < W; ++i) CHECK(Same(out[i], Log(std::fabs(a[i]))));
     StoreLanes(Pow(Abs(A), B), out);
     for (int i = 0; i < W; ++i) CHECK(Same(out[i], Pow(std::fabs(a[i]), b[i])));
+  }
+}
+
+TEST_CASE_TEMPLATE("the US76 table and the power-law wind equal the scalar path bit for bit", V, FixedLanes<2>,
+                   FixedLanes<4>, SimdD) {
+  // Lanes mix every case: table nodes and segment bounds (+- 1 mm), both sides
+  // of 80 km (where the kinetic temperature's interpolation is skipped only
+  // when no lane needs it), out of range, NaN and inf; for the wind, heights
+  // at, below and far above the surface, and those outside the table's
+  // binades (where the formula is taken for some lanes only).
+  constexpr int W = LaneTraits<V>::kWidth;
+  namespace u = us76;
+  std::vector<double> special = {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                                 std::numeric_limits<double>::quiet_NaN(), -7000.0, 90000.0};
+  for (double b : u::table_detail::kBounds_m)
+    for (double dz : {-1e-3, 0.0, 1e-3}) special.push_back(b + dz);
+  for (std::size_t i = 0; i < u::kNumMolarRatioNodes; ++i)
+    special.push_back(u::kMolarRatioZ0_m + u::kMolarRatioStep_m * static_cast<double>(i));
+  const std::vector<double> special_hs = {0.0, -0.0, -1.0, 1e-30, 1e25, std::numeric_limits<double>::infinity(),
+                                          std::numeric_limits<double>::quiet_NaN(), 10.0, 1.0, 5e-20};
+  WindModel w;
+  w.kind = WindKind::kPowerLaw;
+  w.v_ref_W = {6.0, -2.0, 0.5};
+  w.exponent = 1.0 / 7.0;
+  PrepareWind(w);
+  REQUIRE(w.power_law != nullptr);
+  std::mt19937_64 rng(76u + static_cast<unsigned>(W));
+  std::uniform_real_distribution<double> any(-6000.0, 90000.0), near80(79000.0, 81000.0), lg(-70.0, 70.0);
+  alignas(64) double z[W], h[W], out[W];
+  for (int n = 0; n < 20000; ++n) {
+    for (int i = 0; i < W; ++i) {
+      const std::size_t k = static_cast<std::size_t>(n * W + i);
+      z[i] = n % 4 == 0 ? special[k % special.size()] : (n % 4 == 1 ? near80(rng) : any(rng));
+      h[i] = n % 3 == 0 ? special_hs[k % special_hs.size()] : std::exp2(lg(rng)) * (n % 7 == 0 ? -1.0 : 1.0);
+    }
+    MaskOf<V> oor = NoLanes<V>();
+    const AirState<V> a = Us76(LoadLanes<V>(z), &oor);
+    AirState<double> s[W];
+    bool soor[W];
+    for (int i = 0; i < W; ++i) {
+      soor[i] = false;
+      s[i] = Us76(z[i], &soor[i]);
+    }
+    const V fields[5] = {a.rho, a.p, a.T, a.a, a.mu};
+    for (int f = 0; f < 5; ++f) {
+      StoreLanes(fields[f], out);
+      for (int i = 0; i < W; ++i) {
+        const double sf[5] = {s[i].rho, s[i].p, s[i].T, s[i].a, s[i].mu};
+        INFO("z = " << z[i] << ", field " << f);
+        CHECK(Same(out[i], sf[f]));
+      }
+    }
+    StoreLanes(Select(oor, V(1.0), V(0.0)), out);
+    for (int i = 0; i < W; ++i) CHECK(out[i] == (soor[i] ? 1.0 : 0.0));
+    const Vec3<V> v = WindAt(w, LoadLanes<V>(h));
+    const V comps[3] = {v.x, v.y, v.z};
+    for (int c = 0; c < 3; ++c) {
+      StoreLanes(comps[c], out);
+      for (int i = 0; i < W; ++i) {
+        const Vec3d sv = WindAt(w, h[i]);
+        const double sc[3] = {sv.x, sv.y, sv.z};
+        INFO("h = " << h[i] << ", component " << c);
+        CHECK(Same(out[i], sc[c]));
+      }
+    }
   }
 }
 

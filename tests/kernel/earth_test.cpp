@@ -274,6 +274,7 @@ SimulationModel EarthPadModel(Method method, EarthShape shape) {
   m.env.wind.kind = WindKind::kPowerLaw;
   m.env.wind.frame = WindFrame::kNed;
   m.env.wind.v_ref_W = {3.0, 8.0, 0.0};  // north, east, down
+  PrepareWind(m.env.wind);
   EarthSpec s;
   s.shape = shape;
   s.anchor = {28.5 * kDegToRad, -80.6 * kDegToRad, 2.0};
