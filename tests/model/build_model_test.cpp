@@ -286,6 +286,10 @@ TEST_CASE("model: a scenario built in code flies bit for bit like the equivalent
   CHECK(file.model.dynamics.inertia_diagonal == code.model.dynamics.inertia_diagonal);
   CHECK_FALSE(code.model.dynamics.inertia_diagonal);
   CHECK(file.model.dynamics.aero.axis_lengths == code.model.dynamics.aero.axis_lengths);
+  // both built the power law's table (PrepareWind): the runs below use it
+  REQUIRE(code.model.env.wind.kind == WindKind::kPowerLaw);
+  CHECK(code.model.env.wind.power_law != nullptr);
+  CHECK(file.model.env.wind.power_law != nullptr);
   for (int i = 0; i < BodyState<double>::kSize; ++i) {
     CHECK(SameBits(file.model.integrator.tol.abs[i], code.model.integrator.tol.abs[i]));
     CHECK(SameBits(file.model.integrator.tol.rel[i], code.model.integrator.tol.rel[i]));
