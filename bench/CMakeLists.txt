@@ -1,5 +1,6 @@
 add_executable(dtraj_bench
   bench_aero_table.cpp
+  bench_stages.cpp
   bench_field.cpp
   bench_main.cpp
   bench_rebound.cpp

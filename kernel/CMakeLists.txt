@@ -32,6 +32,7 @@ dtraj_install_headers(kernel
   build_info.hpp
   aero_table.hpp
   atmosphere_us76.hpp
+  atmosphere_us76_table.hpp
   body_state.hpp
   body_system.hpp
   config.hpp
@@ -54,4 +55,5 @@ dtraj_install_headers(kernel
   surface_scene.hpp
   track.hpp
   trajectory.hpp
-  vec3.hpp)
+  vec3.hpp
+  wind_power_law.hpp)
