@@ -11,6 +11,7 @@
 
 #include "bench_models.hpp"
 #include "geometry/structured_field.hpp"
+#include "geometry/unstructured_field.hpp"
 #include "io/field_loader.hpp"
 #include "support/grids.hpp"
 #include "support/loci_fixture.hpp"
@@ -94,24 +95,28 @@ std::shared_ptr<const FlowField> PlotPlume() {
   return field;
 }
 
+// The plume grid's nodes as an unstructured hexahedral mesh.
+PolyMesh PlumeHexMesh(int ni, int nj, int nk) {
+  std::vector<Vec3d> nodes;
+  for (int k = 0; k < nk; ++k)
+    for (int j = 0; j < nj; ++j)
+      for (int i = 0; i < ni; ++i) nodes.push_back(PlumeNode(i, j, k, ni, nj, nk));
+  auto id = [&](int i, int j, int k) { return i + ni * (j + nj * k); };
+  std::vector<test::Element> hexes;
+  for (int k = 0; k + 1 < nk; ++k)
+    for (int j = 0; j + 1 < nj; ++j)
+      for (int i = 0; i + 1 < ni; ++i)
+        hexes.push_back({test::Shape::kHex,
+                         {id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
+                          id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)}});
+  return test::BuildPolyMesh(std::move(nodes), hexes);
+}
+
 // The same plume on an unstructured hexahedral mesh written as a Loci .vog
 // and output/ directory.
 std::shared_ptr<const FlowField> LociPlume() {
   static std::shared_ptr<const FlowField> field = [] {
-    const int ni = 41, nj = 41, nk = 51;
-    std::vector<Vec3d> nodes;
-    for (int k = 0; k < nk; ++k)
-      for (int j = 0; j < nj; ++j)
-        for (int i = 0; i < ni; ++i) nodes.push_back(PlumeNode(i, j, k, ni, nj, nk));
-    auto id = [&](int i, int j, int k) { return i + ni * (j + nj * k); };
-    std::vector<test::Element> hexes;
-    for (int k = 0; k + 1 < nk; ++k)
-      for (int j = 0; j + 1 < nj; ++j)
-        for (int i = 0; i + 1 < ni; ++i)
-          hexes.push_back({test::Shape::kHex,
-                           {id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
-                            id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)}});
-    const PolyMesh mesh = test::BuildPolyMesh(nodes, hexes);
+    const PolyMesh mesh = PlumeHexMesh(41, 41, 51);
     test::TempDir dir("dtraj-bench");
     test::loci::WriteVog(dir / "plume.vog", mesh);
     test::loci::WriteLociOutput(dir / "output", "plume", "0", PlumeAt(mesh.p_W), kP0, 0.0);
@@ -124,20 +129,51 @@ std::shared_ptr<const FlowField> LociPlume() {
   return field;
 }
 
-// Lookups along 4096 straight paths through the plume core, 64 points
-// each, 5 cm apart: every path keeps its own hint, as a lane does. `batch`
-// asks through the batch interface in groups of 8 paths, as the engine's
-// lane groups do; otherwise one Sample per lookup.
-void FieldLookup(benchmark::State& state, const FlowField& f, bool batch) {
-  constexpr int kPaths = 4096, kPoints = 64, kGroup = 8;
+// The plume on a mesh of 1,000,000 hexahedra (101^3 nodes, cells 0.4 m at
+// the axis), built in memory: a large CFD grid's memory and cache traffic.
+const UnstructuredField& LociPlume1M() {
+  static const std::unique_ptr<const UnstructuredField> field = [] {
+    PolyMesh mesh = PlumeHexMesh(101, 101, 101);
+    GasSnapshots gas;
+    gas.Add(0.0, PlumeAt(mesh.p_W), 0, mesh.num_nodes());
+    return std::make_unique<const UnstructuredField>(std::move(mesh), std::move(gas));
+  }();
+  return *field;
+}
+
+// Where the lookup paths start: the plume core, or (`spread`) most of the grid.
+struct PathStarts {
+  Vec3d centre{0, 0, 30}, half{8, 8, 20};
+};
+constexpr PathStarts kCore{}, kSpread{{0, 0, 60}, {30, 30, 45}};
+
+// Lookups along 4096 straight paths from `starts`, 64 points each, 5 cm
+// apart: every path keeps its own hint, as a lane does. `batch` asks
+// through the batch interface in groups of 8 paths, as the engine's lane
+// groups do; otherwise one Sample per lookup.
+constexpr int kPaths = 4096, kPoints = 64;
+struct Paths {
+  std::vector<Vec3d> start, dir;  // point k of path p: start[p] + k dir[p]
+};
+Paths LookupPaths(const PathStarts& starts) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<Vec3d> start(kPaths), dir(kPaths);
+  Paths paths{std::vector<Vec3d>(kPaths), std::vector<Vec3d>(kPaths)};
   for (int p = 0; p < kPaths; ++p) {
-    start[p] = {8 * u(rng), 8 * u(rng), 30 + 20 * u(rng)};
+    const Vec3d& c = starts.centre;
+    const Vec3d& h = starts.half;
+    paths.start[p] = {c.x + h.x * u(rng), c.y + h.y * u(rng), c.z + h.z * u(rng)};
     const Vec3d d{u(rng), u(rng), u(rng) + 1e-3};
-    dir[p] = d * (0.05 / Norm(d));
+    paths.dir[p] = d * (0.05 / Norm(d));
   }
+  return paths;
+}
+
+void FieldLookup(benchmark::State& state, const FlowField& f, bool batch, const PathStarts& starts = kCore) {
+  constexpr int kGroup = 8;
+  const Paths paths = LookupPaths(starts);
+  const std::vector<Vec3d>& start = paths.start;
+  const std::vector<Vec3d>& dir = paths.dir;
   std::vector<FieldHint> hints(kPaths);
   double lookups = 0, inside = 0, seconds = 0;
   for (auto _ : state) {
@@ -174,11 +210,38 @@ void FieldLookup(benchmark::State& state, const FlowField& f, bool batch) {
 }
 
 void BM_FieldLookupPlot3d(benchmark::State& state, bool batch) { FieldLookup(state, *PlotPlume(), batch); }
-void BM_FieldLookupLoci(benchmark::State& state, bool batch) { FieldLookup(state, *LociPlume(), batch); }
+// The unstructured field's heap bytes per cell, and the cells a lookup
+// moves by on the paths (untimed, one scalar pass), beside its lookup times.
+void CountCells(benchmark::State& state, const FlowField& f, const PathStarts& starts = kCore) {
+  if (const auto* u = dynamic_cast<const UnstructuredField*>(&f))
+    state.counters["bytes_per_cell"] = static_cast<double>(u->MemoryBytes()) / u->mesh().num_cells;
+  const Paths paths = LookupPaths(starts);
+  double moves = 0;
+  for (int p = 0; p < kPaths; ++p) {
+    FieldHint hint;
+    for (int k = 0; k < kPoints; ++k) {
+      const std::int64_t before = hint.cell;
+      GasSample s;
+      f.Sample(paths.start[p] + paths.dir[p] * static_cast<double>(k), 0.0, &hint, &s);
+      moves += k > 0 && hint.cell != before;
+    }
+  }
+  state.counters["cell_changes_per_lookup"] = moves / (kPaths * (kPoints - 1));
+}
+void BM_FieldLookupLoci(benchmark::State& state, bool batch) {
+  FieldLookup(state, *LociPlume(), batch);
+  CountCells(state, *LociPlume());
+}
+void BM_FieldLookupLoci1M(benchmark::State& state, bool batch) {
+  FieldLookup(state, LociPlume1M(), batch, kSpread);
+  CountCells(state, LociPlume1M(), kSpread);
+}
 BENCHMARK_CAPTURE(BM_FieldLookupPlot3d, scalar, false)->Name("field_lookup/plot3d/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupPlot3d, batch, true)->Name("field_lookup/plot3d")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupLoci, scalar, false)->Name("field_lookup/loci/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupLoci, batch, true)->Name("field_lookup/loci")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FieldLookupLoci1M, scalar, false)->Name("field_lookup/loci_1m/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FieldLookupLoci1M, batch, true)->Name("field_lookup/loci_1m")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Tumbling bricks released in the plume core, 0.25 s of fixed-step RK4:
 // four field samples per step.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "geometry/heap_bytes.hpp"
+
 namespace dtraj {
 
 namespace {
@@ -56,5 +58,7 @@ void BoxTree::Build(std::int32_t node, std::int32_t begin, std::int32_t end) {
   Build(left, begin, mid);
   Build(left + 1, mid, end);
 }
+
+std::size_t BoxTree::MemoryBytes() const { return HeapBytes(boxes_, ids_, nodes_); }
 
 }  // namespace dtraj

@@ -86,6 +86,8 @@ class BoxTree {
 
   const Box3& bounds() const { return nodes_.empty() ? empty_ : nodes_[0].box; }
   std::size_t size() const { return boxes_.size(); }
+  // Heap bytes held (boxes, ids, nodes).
+  std::size_t MemoryBytes() const;
 
  private:
   struct Node {

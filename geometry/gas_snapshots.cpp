@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "geometry/heap_bytes.hpp"
 #include "kernel/simd_lanes.hpp"
 
 namespace dtraj {
@@ -36,6 +37,8 @@ void GasSnapshots::Add(double t_s, const NodalGas& gas, std::size_t node_offset,
     d[6] = gas.vz_mps[n];
   }
 }
+
+std::size_t GasSnapshots::MemoryBytes() const { return HeapBytes(times_, packed_); }
 
 void GasSnapshots::Bracket(double t_s, std::size_t* k0, double* w1) const {
   *k0 = 0;

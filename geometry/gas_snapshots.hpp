@@ -39,6 +39,8 @@ class GasSnapshots {
   // The packed node values of one snapshot (kStride doubles per node); the
   // snapshots follow each other in one array.
   const double* packed(std::size_t snapshot) const { return packed_[snapshot * num_nodes_].v; }
+  // Heap bytes held (kStride doubles per node and snapshot, the times).
+  std::size_t MemoryBytes() const;
 
   // sum_n w[n] g(node[n]) at time t (held constant before the first and after
   // the last snapshot); fills every GasSample member but cell_size_m.

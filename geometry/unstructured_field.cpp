@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "geometry/heap_bytes.hpp"
 #include "kernel/simd_lanes.hpp"
 
 namespace dtraj {
@@ -158,6 +159,13 @@ UnstructuredField::UnstructuredField(PolyMesh mesh, GasSnapshots gas, const std:
     for (std::int64_t q = fb; q < fe; ++q) row[8 + (q - fb)] = static_cast<double>(cell_faces_[static_cast<std::size_t>(q)]);
     for (std::int64_t k = nb; k < ne; ++k) row[16 + (k - nb)] = cell_nodes_[static_cast<std::size_t>(k)];
   }
+}
+
+std::size_t UnstructuredField::MemoryBytes() const {
+  return HeapBytes(mesh_.p_W, mesh_.face_offsets, mesh_.face_nodes, mesh_.face_cl, mesh_.face_cr) +
+         HeapBytes(cell_face_offsets_, cell_faces_, cell_node_offsets_, cell_nodes_, apex_W_, face_plane_,
+                   cell_size_m_, cell_blanked_, lane_cells_, face_quad_, node_xyz4_) +
+         tree_.MemoryBytes() + gas_.MemoryBytes();
 }
 
 double UnstructuredField::BestTet(const Vec3d& p, std::size_t cell, std::int64_t face, double lambda[4],

@@ -62,6 +62,9 @@ class UnstructuredField final : public FlowField {
   const PolyMesh& mesh() const { return mesh_; }
   std::int64_t num_blanked_cells() const { return num_blanked_cells_; }
   const Box3& bounds() const { return tree_.bounds(); }
+  // Heap bytes the field holds: the mesh, the lookup's tables, the box tree
+  // and the gas state (README, Performance: bytes per cell).
+  std::size_t MemoryBytes() const;
 
  private:
   // Result of testing p against one cell.

@@ -57,6 +57,19 @@ TEST_CASE("unstructured field: a linear field on hex, prism and pyramid cells is
   CHECK(search < 1e-10);
 }
 
+TEST_CASE("unstructured field: its memory counts the mesh, the lookup's tables and the gas state") {
+  const PolyMesh m = test::MixedMesh(4, 0.5);
+  const std::size_t nc = static_cast<std::size_t>(m.num_cells), nf = m.num_faces(), nn = m.num_nodes();
+  // at least: the mesh, a cache row of gas per node, a face plane per face, three batch rows per cell
+  const std::size_t floor = nn * sizeof(Vec3d) + nf * (sizeof(std::int64_t) + 2 * sizeof(std::int32_t)) +
+                            m.face_nodes.size() * sizeof(std::int32_t) + nn * 64 + nf * 64 + nc * 3 * 64;
+  const UnstructuredField f = MakeField(m, LinearGas{});
+  std::printf("unstructured field (mixed, %zu cells): %.0f bytes per cell\n", nc,
+              static_cast<double>(f.MemoryBytes()) / static_cast<double>(nc));
+  CHECK(f.MemoryBytes() >= floor);
+  CHECK(f.MemoryBytes() < 2 * floor);
+}
+
 TEST_CASE("unstructured field: a linear field on tetrahedra is interpolated exactly") {
   const LinearGas lin;
   const UnstructuredField f = MakeField(test::MixedMesh(4, 0.5, true), lin);
