@@ -22,7 +22,12 @@ BoxTree::BoxTree(std::vector<Box3> boxes, double rel_pad) : boxes_(std::move(box
   ids_.resize(boxes_.size());
   std::iota(ids_.begin(), ids_.end(), 0);
   if (boxes_.empty()) return;
-  nodes_.reserve(2 * boxes_.size() / kLeafSize + 2);
+  // Median splits halve every range until it holds at most kLeafSize boxes,
+  // so the tree has at most 2 leaves - 1 nodes for the smallest power of two
+  // of leaves that suffices; a shorter reserve would double the capacity.
+  std::size_t leaves = 1;
+  while (boxes_.size() > leaves * kLeafSize) leaves *= 2;
+  nodes_.reserve(2 * leaves - 1);
   nodes_.emplace_back();
   Build(0, 0, static_cast<std::int32_t>(ids_.size()));
 }

@@ -64,6 +64,9 @@ UnstructuredField::UnstructuredField(PolyMesh mesh, GasSnapshots gas, const std:
   if (gas_.num_nodes() != mesh_.num_nodes())
     throw std::invalid_argument("gas state has " + std::to_string(gas_.num_nodes()) + " nodes, the mesh " +
                                 std::to_string(mesh_.num_nodes()));
+  // Readers and generators grow the mesh by push_back: hold what it needs, no more.
+  mesh_.p_W.shrink_to_fit(), mesh_.face_offsets.shrink_to_fit(), mesh_.face_nodes.shrink_to_fit();
+  mesh_.face_cl.shrink_to_fit(), mesh_.face_cr.shrink_to_fit();
   cell_blanked_ = BlankedCells(mesh_, node_iblank);
   num_blanked_cells_ = std::count(cell_blanked_.begin(), cell_blanked_.end(), std::uint8_t{1});
   // cell -> faces (CSR)
@@ -124,6 +127,7 @@ UnstructuredField::UnstructuredField(PolyMesh mesh, GasSnapshots gas, const std:
     cell_node_offsets_.push_back(static_cast<std::int64_t>(cell_nodes_.size()));
     cell_size_m_[c] = std::cbrt(std::max(metrics.volume_m3[c], 0.0));
   }
+  cell_node_offsets_.shrink_to_fit(), cell_nodes_.shrink_to_fit();
   tree_ = BoxTree(std::move(boxes));
 
   // The batch path's packed copy of the cells it handles (see the header).

@@ -35,6 +35,7 @@ set(DTRAJ_TESTS_KERNEL
   kernel/track_test.cpp
 )
 set(DTRAJ_TESTS_GEOMETRY
+  geometry/box_tree_test.cpp
   geometry/embree_scene_test.cpp
   geometry/facility_test.cpp
   geometry/moving_field_test.cpp

@@ -68,6 +68,11 @@ TEST_CASE("unstructured field: its memory counts the mesh, the lookup's tables a
               static_cast<double>(f.MemoryBytes()) / static_cast<double>(nc));
   CHECK(f.MemoryBytes() >= floor);
   CHECK(f.MemoryBytes() < 2 * floor);
+  // a mesh grown with spare capacity (as readers grow it) costs the field nothing more
+  PolyMesh spare = m;
+  spare.p_W.reserve(2 * nn), spare.face_offsets.reserve(2 * nf + 2), spare.face_nodes.reserve(2 * m.face_nodes.size());
+  spare.face_cl.reserve(2 * nf), spare.face_cr.reserve(2 * nf);
+  CHECK(MakeField(std::move(spare), LinearGas{}).MemoryBytes() == f.MemoryBytes());
 }
 
 TEST_CASE("unstructured field: a linear field on tetrahedra is interpolated exactly") {
