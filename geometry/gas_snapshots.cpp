@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "geometry/gas_snapshots.hpp"
+#include "geometry/heap_bytes.hpp"
 
 namespace dtraj {
 
@@ -45,6 +46,8 @@ void GasSnapshots::Add(double t_s, const NodalGas& gas, std::size_t node_offset,
     d[6] = gas.vz_mps[n];
   }
 }
+
+std::size_t GasSnapshots::MemoryBytes() const { return HeapBytes(times_, packed_); }
 
 void GasSnapshots::Bracket(double t_s, std::size_t* k0, double* w1) const {
   *k0 = 0;

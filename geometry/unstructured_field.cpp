@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "geometry/heap_bytes.hpp"
 #include "geometry/unstructured_field.hpp"
 #include "kernel/dispatch.hpp"
 
@@ -75,6 +76,9 @@ UnstructuredField::UnstructuredField(PolyMesh mesh, GasSnapshots gas, const std:
   if (gas_.num_nodes() != mesh_.num_nodes())
     throw std::invalid_argument("gas state has " + std::to_string(gas_.num_nodes()) + " nodes, the mesh " +
                                 std::to_string(mesh_.num_nodes()));
+  // Readers and generators grow the mesh by push_back: hold what it needs, no more.
+  mesh_.p_W.shrink_to_fit(), mesh_.face_offsets.shrink_to_fit(), mesh_.face_nodes.shrink_to_fit();
+  mesh_.face_cl.shrink_to_fit(), mesh_.face_cr.shrink_to_fit();
   cell_blanked_ = BlankedCells(mesh_, node_iblank);
   num_blanked_cells_ = std::count(cell_blanked_.begin(), cell_blanked_.end(), std::uint8_t{1});
   // cell -> faces (CSR)
@@ -135,6 +139,7 @@ UnstructuredField::UnstructuredField(PolyMesh mesh, GasSnapshots gas, const std:
     cell_node_offsets_.push_back(static_cast<std::int64_t>(cell_nodes_.size()));
     cell_size_m_[c] = std::cbrt(std::max(metrics.volume_m3[c], 0.0));
   }
+  cell_node_offsets_.shrink_to_fit(), cell_nodes_.shrink_to_fit();
   tree_ = BoxTree(std::move(boxes));
 
   // The batch path's packed copy of the cells it handles (see the header).
@@ -170,6 +175,13 @@ UnstructuredField::UnstructuredField(PolyMesh mesh, GasSnapshots gas, const std:
     for (std::int64_t q = fb; q < fe; ++q) row[8 + (q - fb)] = static_cast<double>(cell_faces_[static_cast<std::size_t>(q)]);
     for (std::int64_t k = nb; k < ne; ++k) row[16 + (k - nb)] = cell_nodes_[static_cast<std::size_t>(k)];
   }
+}
+
+std::size_t UnstructuredField::MemoryBytes() const {
+  return HeapBytes(mesh_.p_W, mesh_.face_offsets, mesh_.face_nodes, mesh_.face_cl, mesh_.face_cr) +
+         HeapBytes(cell_face_offsets_, cell_faces_, cell_node_offsets_, cell_nodes_, apex_W_, face_plane_,
+                   cell_size_m_, cell_blanked_, lane_cells_, face_quad_, node_xyz4_) +
+         tree_.MemoryBytes() + gas_.MemoryBytes();
 }
 
 double UnstructuredField::BestTet(const Vec3d& p, std::size_t cell, std::int64_t face, double lambda[4],
