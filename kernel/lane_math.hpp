@@ -372,9 +372,9 @@ DTRAJ_HD V Atan2T(const V& y, const V& x) {
   t = Select(ay == V(0.0), V(0.0), t);
   t = Select(both_inf, V(1.0), t);
   const V z = d::AtanNonNeg(t);
-  // sign bits: for zeros the reciprocal shows them (1/-0 = -inf)
-  const MaskOf<V> x_neg = x < V(0.0) || (x == V(0.0) && V(1.0) / x < V(0.0));
-  const MaskOf<V> y_neg = y < V(0.0) || (y == V(0.0) && V(1.0) / y < V(0.0));
+  // the sign bits, -0 included (a NaN's does not matter: NaN is returned below)
+  const MaskOf<V> x_neg = SignBit(x);
+  const MaskOf<V> y_neg = SignBit(y);
   // left half plane: pi - z, with pi = kPiHi + kPiLo (fdlibm's rounding)
   V a = Select(x_neg && t < V(d::kInf), V(d::kPiHi) - (z - V(d::kPiLo)), z);
   a = Select(both_inf && x_neg, V(d::kThreePiOver4), a);

@@ -41,6 +41,8 @@ DTRAJ_HD bool AnyOf(bool m) { return m; }
 DTRAJ_HD bool AllOf(bool m) { return m; }
 DTRAJ_HD bool NoneOf(bool m) { return !m; }
 DTRAJ_HD bool IsFinite(double x) { return std::isfinite(x); }
+// The sign bit (set for -0.0 and negative numbers, and some NaNs).
+DTRAJ_HD bool SignBit(double x) { return std::signbit(x); }
 // A mask with no lane set, of the mask type of lane type V.
 template <class V>
 DTRAJ_HD MaskOf<V> NoLanes() {

@@ -122,6 +122,11 @@ template <class D>
 inline bool NoneOf(LanesMask<D> m) { return hn::AllFalse(D(), m.m); }
 template <class D>
 inline LanesMask<D> IsFinite(Lanes<D> x) { return {hn::IsFinite(x.v)}; }
+template <class D>
+inline LanesMask<D> SignBit(Lanes<D> x) {
+  const hn::RebindToSigned<D> di;
+  return {hn::RebindMask(D(), hn::Lt(hn::BitCast(di, x.v), hn::Zero(di)))};
+}
 
 template <class D>
 inline Lanes<D> MulAdd(Lanes<D> a, Lanes<D> b, Lanes<D> c) { return a * b + c; }  // unfused, like the scalar path

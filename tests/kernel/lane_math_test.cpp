@@ -68,6 +68,7 @@ inline Lane2 Min(const Lane2& a, const Lane2& b) { return Map(a, b, [](double x,
 inline Lane2 Max(const Lane2& a, const Lane2& b) { return Map(a, b, [](double x, double y) { return dtraj::Max(x, y); }); }
 inline Lane2 Sqrt(const Lane2& a) { return Map(a, [](double x) { return dtraj::Sqrt(x); }); }
 inline Lane2 Floor(const Lane2& a) { return Map(a, [](double x) { return dtraj::Floor(x); }); }
+inline Mask2 SignBit(const Lane2& a) { return {{dtraj::SignBit(a.v[0]), dtraj::SignBit(a.v[1])}}; }
 inline Lane2 ExponentOf(const Lane2& a) { return Map(a, [](double x) { return dtraj::ExponentOf(x); }); }
 inline Lane2 MantissaOf(const Lane2& a) { return Map(a, [](double x) { return dtraj::MantissaOf(x); }); }
 inline Lane2 Ldexp2k(const Lane2& a, const Lane2& k) {
