@@ -34,7 +34,15 @@ from .scenario import AeroTable, Mesh, mesh, parse_aero, read_aero, scenario_tex
 
 __all__ = ["AeroTable", "Case", "InputError", "Mesh", "Progress", "Result", "Table", "load_case", "mesh",
            "merge", "parse_aero", "parse_case", "read_aero", "run", "run_shard", "scenario", "scenario_text", "shard_ranges",
-           "sphere_aero", "write_scenario"]
+           "force_simd_target", "simd_target", "simd_targets", "sphere_aero", "write_scenario"]
+
+# The SIMD target the batch paths run on, e.g. "AVX3, 8 lanes" (chosen at run
+# time for this CPU), the targets this CPU can run (best first), and forcing
+# one ("AVX2", ...; "best" to choose again): results are the same bit for bit
+# on every target, only the speed differs (`dtraj --simd` on the command line).
+simd_target = _dtraj.simd_target
+simd_targets = _dtraj.simd_targets
+force_simd_target = _dtraj.force_simd_target
 
 # A bad input file: a ValueError with `file`, `line` (0: the file as a whole)
 # and `message` (str(e) is "FILE:LINE: message", as the CLI prints it).

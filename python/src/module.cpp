@@ -22,6 +22,7 @@
 #include "io/column_table.hpp"
 #include "io/statistics_writers.hpp"
 #include "kernel/aero_sphere.hpp"
+#include "kernel/build_info.hpp"
 #include "run/in_memory_run.hpp"
 #include "run/run_folder.hpp"
 
@@ -127,6 +128,12 @@ PYBIND11_MODULE(_dtraj, m) {
         for (const SurfaceSpec& s : c.surface_specs) v.push_back(s.name);
         return v;
       });
+
+  // the SIMD target the batch paths run on (chosen for the CPU; forcing one
+  // changes the speed, never a result)
+  m.def("simd_target", &SimdTarget);
+  m.def("simd_targets", &SimdTargets);
+  m.def("force_simd_target", &ForceSimdTarget, py::arg("name"));
 
   // what a scenario built in Python holds in memory: aero tables and meshes
   py::class_<AeroDatabase>(m, "AeroTable")

@@ -34,6 +34,25 @@ def test_threads_give_identical_arrays(mc_case, pad_case):
                            ("summary", "events", "probabilities", "envelopes"))
 
 
+def test_every_simd_target_gives_the_same_arrays(mc_case):
+    targets = dtraj.simd_targets()
+    assert "SCALAR" in targets and dtraj.simd_target().startswith(targets[0] + ",")
+    case = mc_case.copy()
+    case.samples = 500
+    runs = []
+    try:
+        for target in targets:
+            dtraj.force_simd_target(target)
+            assert dtraj.simd_target().startswith(target + ",")
+            runs.append(dtraj.run(case, threads=2))
+    finally:
+        dtraj.force_simd_target("best")
+    for other in runs[1:]:
+        _assert_runs_identical(runs[0], other, ("summary", "probabilities", "envelopes"))
+    with pytest.raises(ValueError, match="unknown SIMD target"):
+        dtraj.force_simd_target("NEON")
+
+
 def test_samples_and_seed_change_the_run(mc_case):
     case = mc_case.copy()
     case.samples = 30

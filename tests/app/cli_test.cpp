@@ -197,7 +197,35 @@ TEST_CASE("app cli: bad aero input and usage errors") {
     const Result r = Dtraj(tmp, "--version");
     CHECK(r.status == 0);
     CHECK(r.out.rfind("dtraj ", 0) == 0);
+    // the SIMD target chosen for this CPU, those it runs and those compiled in
+    CHECK(r.out.find("\nSIMD: ") != std::string::npos);
+    CHECK(r.out.find("lanes (this CPU runs ") != std::string::npos);
+    CHECK(r.out.find("SCALAR") != std::string::npos);
   }
+  SUBCASE("--simd with a target not compiled in") {
+    const Result r = Dtraj(tmp, "--simd NEON --version");
+    CHECK(r.status == 0);  // --version answers first
+    const Result bad = Dtraj(tmp, "--simd NEON aero info " + Quote(kSourceDir + "/examples/default/sphere.aero"));
+    CHECK(bad.status == 1);
+    CHECK(bad.err.find("unknown SIMD target 'NEON'") != std::string::npos);
+  }
+}
+
+TEST_CASE("app cli: --simd (and DTRAJ_SIMD) fly the batch paths on another target, to the same bits") {
+  TempDir tmp("dtraj-cli-simd");
+  const std::string case_path = tmp.Write("drop.toml", QuarterDropCase("samples = 300"));
+  const Result best = Dtraj(tmp, "run " + Quote(case_path) + " --out " + Quote(tmp / "best"));
+  REQUIRE(best.status == 0);
+  const Result scalar = Dtraj(tmp, "--simd SCALAR run " + Quote(case_path) + " --out " + Quote(tmp / "scalar"));
+  REQUIRE(scalar.status == 0);
+  const Result env = Dtraj(tmp, "run " + Quote(case_path) + " --out " + Quote(tmp / "env"), "DTRAJ_SIMD=SCALAR ");
+  REQUIRE(env.status == 0);
+  const std::string a = ReadText(tmp / "best/summary.csv");
+  CHECK(a == ReadText(tmp / "scalar/summary.csv"));
+  CHECK(a == ReadText(tmp / "env/summary.csv"));
+  // the manifest says which target flew the run
+  CHECK(ReadText(tmp / "scalar/manifest.json").find("\"SCALAR, 1 lanes\"") != std::string::npos);
+  CHECK(ReadText(tmp / "env/manifest.json").find("\"SCALAR, 1 lanes\"") != std::string::npos);
 }
 
 TEST_CASE("app cli: control bytes of a bad CSV field are shown escaped, in a short quote") {
