@@ -138,6 +138,18 @@ static void BlendLanes(const G& g_, int width, const double* t_s, const int* cou
       continue;
     }
 #endif
+#if HWY_TARGET <= HWY_AVX2
+    if (m == 4) {
+      for (int half = 0; half < 2; ++half) {  // quantities 0-3, then 4-6
+        __m256d r[4], t[4];
+        for (int l = 0; l < 4; ++l) r[l] = _mm256_loadu_pd(rows[l] + 4 * half);
+        HWY_NAMESPACE::simd::Transpose4x4(r, t);
+        for (int q = 0; q < 4 && 4 * half + q <= GasLanes::kVz; ++q)
+          _mm256_storeu_pd(out.row(4 * half + q) + first + l0, t[q]);
+      }
+      continue;
+    }
+#endif
     for (int q = 0; q <= GasLanes::kVz; ++q)
       for (int l = 0; l < m; ++l) out.at(q, first + l0 + l) = rows[l][q];
   }

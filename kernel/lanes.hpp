@@ -178,7 +178,8 @@ DTRAJ_HD V LoadLanes(const double* p) {
   return LaneTraits<V>::Load(p);
 }
 DTRAJ_HD void StoreLanes(double x, double* p) { *p = x; }
-// Truncation toward zero of a value already known to be in index range.
+// An exact integer (every use: an index, a count, a floor) as an index; the
+// SIMD versions may assume it is one (kernel/simd_lanes-inl.hpp).
 DTRAJ_HD std::int64_t ToIndex(double x) { return static_cast<std::int64_t>(x); }
 
 }  // namespace dtraj

@@ -146,10 +146,34 @@ inline Lanes<D> Floor(Lanes<D> x) { return Lanes<D>(hn::Floor(x.v)); }
 
 template <class D>
 inline Lanes<D> Gather(const double* base, LanesIndex<D> i) { return Lanes<D>(hn::GatherIndex(D(), base, i.v)); }
+// The lanes' exact integers (indices, counts, floors: every use) as int64.
 template <class D>
-inline LanesIndex<D> ToIndex(Lanes<D> x) { return {hn::ConvertTo(hn::RebindToSigned<D>(), x.v)}; }
+inline LanesIndex<D> ToIndex(Lanes<D> x) {
+#if HWY_TARGET == HWY_AVX2
+  // AVX2 has no double -> int64 conversion (Highway emulates it at length):
+  // an integer of magnitude below 2^51 plus 1.5 * 2^52 is exact and sits in
+  // the low mantissa bits, so the difference of the bit patterns is it
+  const hn::RebindToSigned<D> di;
+  const auto magic = hn::Set(D(), 6755399441055744.0);
+  return {hn::Sub(hn::BitCast(di, hn::Add(x.v, magic)), hn::BitCast(di, magic))};
+#else
+  return {hn::ConvertTo(hn::RebindToSigned<D>(), x.v)};
+#endif
+}
+// int64 lanes of magnitude below 2^51 as doubles, exactly (AVX2: the
+// reverse of ToIndex's bit pattern difference, for want of a conversion).
 template <class D>
-inline Lanes<D> ToDouble(LanesIndex<D> i) { return Lanes<D>(hn::ConvertTo(D(), i.v)); }
+inline hn::Vec<D> SmallToDouble(D d, hn::Vec<hn::RebindToSigned<D>> i) {
+#if HWY_TARGET == HWY_AVX2
+  const hn::RebindToSigned<D> di;
+  const auto magic = hn::Set(d, 6755399441055744.0);
+  return hn::Sub(hn::BitCast(d, hn::Add(i, hn::BitCast(di, magic))), magic);
+#else
+  return hn::ConvertTo(d, i);
+#endif
+}
+template <class D>
+inline Lanes<D> ToDouble(LanesIndex<D> i) { return Lanes<D>(SmallToDouble(D(), i.v)); }
 
 template <class D>
 inline void StoreLanes(Lanes<D> x, double* p) { hn::StoreU(x.v, D(), p); }
@@ -177,8 +201,21 @@ inline void Transpose8x8(const __m512d r[8], __m512d out[8]) {
 }
 #endif
 
-// out[j] lane i = base[offset_i + j]: with eight AVX-512 lanes, eight rows
-// loaded and transposed where a gather per j costs far more.
+#if HWY_TARGET <= HWY_AVX2
+// out[j] lane i = r[i][j]: four rows of four doubles transposed (8 shuffles).
+inline void Transpose4x4(const __m256d r[4], __m256d out[4]) {
+  const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]), t1 = _mm256_unpackhi_pd(r[0], r[1]);
+  const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]), t3 = _mm256_unpackhi_pd(r[2], r[3]);
+  out[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+  out[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  out[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+  out[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+#endif
+
+// out[j] lane i = base[offset_i + j]: with eight AVX-512 lanes (or four
+// AVX2 ones), the rows loaded and transposed where a gather per j costs far
+// more.
 template <class D>
 inline void LoadRows8(const double* base, LanesIndex<D> offset, Lanes<D>* out) {
 #if HWY_TARGET <= HWY_AVX3
@@ -189,6 +226,19 @@ inline void LoadRows8(const double* base, LanesIndex<D> offset, Lanes<D>* out) {
     for (int i = 0; i < 8; ++i) r[i] = _mm512_loadu_pd(base + o[i]);
     Transpose8x8(r, t);
     for (int j = 0; j < 8; ++j) out[j] = Lanes<D>(hn::Vec512<double>{t[j]});
+    return;
+  }
+#endif
+#if HWY_TARGET <= HWY_AVX2
+  if constexpr (Lanes<D>::kCount == 4) {
+    alignas(32) std::int64_t o[4];
+    hn::Store(offset.v, hn::RebindToSigned<D>(), o);
+    for (int half = 0; half < 2; ++half) {  // values 0-3, then 4-7
+      __m256d r[4], t[4];
+      for (int i = 0; i < 4; ++i) r[i] = _mm256_loadu_pd(base + o[i] + 4 * half);
+      Transpose4x4(r, t);
+      for (int j = 0; j < 4; ++j) out[4 * half + j] = Lanes<D>(hn::Vec256<double>{t[j]});
+    }
     return;
   }
 #endif
@@ -231,6 +281,31 @@ inline void BlendCornerRows(const double* base, const LanesIndex<D> corner[8], c
     return;
   }
 #endif
+#if HWY_TARGET <= HWY_AVX2
+  if constexpr (Lanes<D>::kCount == 4) {
+    // as with AVX-512, lane by lane, in quarter rows of four values
+    const hn::RebindToSigned<D> di;
+    alignas(32) std::int64_t o[8][4];
+    alignas(32) double wl[6][4];
+    for (int k = 0; k < 8; ++k) hn::Store(corner[k].v, di, o[k]);
+    for (int k = 0; k < 6; ++k) hn::Store(w[k].v, D(), wl[k]);
+    const hn::FixedTag<double, 4> dq;
+    using Quarter = Lanes<hn::FixedTag<double, 4>>;
+    for (int q = 0; q < kRow / 4; ++q) {
+      __m256d rows[4], t[4];
+      for (int l = 0; l < 4; ++l) {
+        Quarter wq[6];
+        for (int k = 0; k < 6; ++k) wq[k] = Quarter(wl[k][l]);
+        const Quarter r = TrilinearBlend<Quarter>([&](int k) { return Quarter(hn::LoadU(dq, base + o[k][l] + 4 * q)); },
+                                                  wq, vary_b, vary_m);
+        rows[l] = r.v.raw;
+      }
+      Transpose4x4(rows, t);
+      for (int j = 0; j < 4; ++j) out[4 * q + j] = Lanes<D>(hn::Vec256<double>{t[j]});
+    }
+    return;
+  }
+#endif
   for (int j = 0; j < kRow; ++j)
     out[j] = TrilinearBlend<Lanes<D>>([&](int k) { return Gather(base + j, corner[k]); }, w, vary_b, vary_m);
 }
@@ -249,6 +324,26 @@ inline Lanes<D> GatherSmall(const double* table, [[maybe_unused]] int n, LanesIn
       const __m512d lo = _mm512_loadu_pd(table);
       const __m512d hi = _mm512_maskz_loadu_pd(static_cast<__mmask8>((1u << (n - 8)) - 1u), table + 8);
       return Lanes<D>(V512{_mm512_permutex2var_pd(lo, i.v.raw, hi)});
+    }
+  }
+#endif
+#if HWY_TARGET <= HWY_AVX2
+  if constexpr (Lanes<D>::kCount == 4) {
+    if (n <= 16) {
+      // quarters of the table in registers; each lane's value by a dword
+      // permute within its quarter (doubles as dword pairs 2k, 2k + 1)
+      const __m256i k2 = _mm256_slli_epi64(_mm256_and_si256(i.v.raw, _mm256_set1_epi64x(3)), 1);
+      const __m256i idx = _mm256_or_si256(k2, _mm256_slli_epi64(_mm256_add_epi64(k2, _mm256_set1_epi64x(1)), 32));
+      const __m256i quarter = _mm256_srli_epi64(i.v.raw, 2);
+      __m256d r = _mm256_setzero_pd();
+      for (int qt = 0; qt * 4 < n; ++qt) {
+        const int left = n - 4 * qt;  // values of this quarter in the table
+        const __m256i valid = _mm256_cmpgt_epi64(_mm256_set1_epi64x(left), _mm256_setr_epi64x(0, 1, 2, 3));
+        const __m256d t = _mm256_maskload_pd(table + 4 * qt, valid);
+        const __m256d v = _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(_mm256_castpd_si256(t), idx));
+        r = _mm256_blendv_pd(r, v, _mm256_castsi256_pd(_mm256_cmpeq_epi64(quarter, _mm256_set1_epi64x(qt))));
+      }
+      return Lanes<D>(hn::Vec256<double>{r});
     }
   }
 #endif
@@ -271,7 +366,7 @@ inline Lanes<D> ExponentOf(Lanes<D> x) {
   const hn::RebindToSigned<D> di;
   const auto b = hn::BitCast(di, x.v);
   const auto e = hn::And(hn::ShiftRight<52>(b), hn::Set(di, 0x7ff));
-  return Lanes<D>(hn::ConvertTo(D(), hn::Sub(e, hn::Set(di, 1023))));
+  return Lanes<D>(SmallToDouble(D(), hn::Sub(e, hn::Set(di, 1023))));
 }
 template <class D>
 inline Lanes<D> MantissaOf(Lanes<D> x) {
