@@ -36,7 +36,7 @@
 #include "kernel/ensemble.hpp"
 
 namespace dtraj {
-namespace batch {
+namespace {  // shared by every target's code below
 
 // What one lane carries, in scalar form (for refill, compaction and the tail).
 struct ScalarLane {
@@ -137,7 +137,7 @@ void FinishScalar(const RunContext& ctx, ScalarLane* s, TileSinks* sinks) {
     AdvanceTracked(sys, m, ctx.axes, &s->track, &s->L, true, &sinks->contacts, &sinks->stations);
 }
 
-}  // namespace batch
+}  // namespace
 }  // namespace dtraj
 
 #endif  // DTRAJ_KERNEL_BATCH_ENGINE_SHARED_
@@ -146,8 +146,6 @@ HWY_BEFORE_NAMESPACE();
 namespace dtraj {
 namespace HWY_NAMESPACE {
 namespace {
-
-using namespace batch;  // NOLINT: the shared context and sinks above
 
 using V = SimdD;
 constexpr int kW = LaneTraits<V>::kWidth;
@@ -323,7 +321,7 @@ void RunTile(RunContext& ctx) {
 
 // The workers' loop of this target: each worker flies tiles of lane groups
 // until no sample is left.
-void RunWorker(batch::RunContext* ctx) { RunTile(*ctx); }
+void RunWorker(RunContext* ctx) { RunTile(*ctx); }
 
 }  // namespace HWY_NAMESPACE
 }  // namespace dtraj
@@ -336,7 +334,7 @@ HWY_EXPORT(RunWorker);
 
 EnsembleResult RunEnsemble(const SimulationModel& model, const SampleSource& source, const EnsembleOptions& opt) {
   EnsembleResult result;
-  batch::RunContext ctx{model, source, opt, model.Axes(), source.size(), {}, {}, &result, {}};
+  RunContext ctx{model, source, opt, model.Axes(), source.size(), {}, {}, &result, {}};
   result.outcomes.resize(ctx.n);
   StartStations(model, &result);
   const int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
