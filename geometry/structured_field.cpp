@@ -279,10 +279,10 @@ bool StructuredField::Sample(const Vec3d& p_W, double t_s, FieldHint* hint, GasS
 HWY_BEFORE_NAMESPACE();
 namespace dtraj {
 
+// This target's batch path (a friend of the field: it reads its tables).
 template <>
 struct StructuredFieldLanes<hwy::HWY_NAMESPACE::ScalableTag<double>> {
   using SimdD = HWY_NAMESPACE::SimdD;
-  using StructuredLocationT = StructuredLocation;
   using BlockLanes = StructuredField::BlockLanes;
   using BlockCells = StructuredField::BlockCells;
   static constexpr std::uint8_t kHidden = StructuredField::kHidden, kShared = StructuredField::kShared;

@@ -344,6 +344,7 @@ void UnstructuredField::SampleFrom(const Vec3d& p, double t_s, std::int64_t cell
 HWY_BEFORE_NAMESPACE();
 namespace dtraj {
 
+// This target's batch path (a friend of the field: it reads its tables).
 template <>
 struct UnstructuredFieldLanes<hwy::HWY_NAMESPACE::ScalableTag<double>> {
   using SimdD = HWY_NAMESPACE::SimdD;
