@@ -88,11 +88,7 @@ DTRAJ_TARGET_FLATTEN double LookupPoints(const AeroTableSet& set, const Points& 
         LookupAero(set, V(0.0), LoadLanes<V>(p.alpha + i), LoadLanes<V>(p.beta + i), LoadLanes<V>(p.mach + i));
     sink = sink + c.c[kCX] + c.c[kCn];
   }
-  alignas(64) double lanes[W];
-  StoreLanes(sink, lanes);
-  double sum = 0;
-  for (double x : lanes) sum += x;
-  return sum;
+  return SumOfLanes(sink);
 }
 
 }  // namespace HWY_NAMESPACE

@@ -10,6 +10,17 @@
 
 namespace dtraj::bench {
 
+// The sum of a lane type's lanes (a benchmark's sink as one double; inlined
+// into the flattened per-target loops that call it).
+template <class V>
+double SumOfLanes(const V& x) {
+  alignas(64) double lanes[LaneTraits<V>::kWidth];
+  StoreLanes(x, lanes);
+  double sum = 0;
+  for (double v : lanes) sum += v;
+  return sum;
+}
+
 // A 20 x 10 x 5 cm brick-like body: smooth static coefficient and damping
 // tables over alpha, beta and Mach on 15-degree steps (the shape of a box's
 // Newtonian coefficients, not a real database), US76 air with a power-law

@@ -80,11 +80,7 @@ DTRAJ_TARGET_FLATTEN double StagePass(const StageInputs& in, Stage stage) {
       sink = sink + dx.s[3] + dx.s[10];
     }
   }
-  alignas(64) double lanes[W];
-  StoreLanes(sink, lanes);
-  double sum = 0;
-  for (double v : lanes) sum += v;
-  return sum;
+  return SumOfLanes(sink);
 }
 
 }  // namespace HWY_NAMESPACE

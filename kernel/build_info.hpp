@@ -21,6 +21,8 @@ std::vector<std::string> CompiledSimdTargets();
 // the best one again ("best" or ""), for every thread. Throws
 // std::invalid_argument for a target not compiled in or not supported by
 // this CPU. Results are the same bit for bit on every target; speed differs.
+// The choice is process-wide (Highway's): make it between runs, not while
+// batch paths run on other threads.
 void ForceSimdTarget(const std::string& name);
 
 }  // namespace dtraj
