@@ -1,5 +1,10 @@
 # HDF5's C library reads Loci grids and solutions and writes the ensemble summary.
 find_package(HDF5 REQUIRED COMPONENTS C)
+# The CGNS mid-level library (Debian's libcgns-dev ships no CMake package)
+# reads CGNS flow fields; linked by its full path, which the exported
+# static library's link interface carries.
+find_path(DTRAJ_CGNS_INCLUDE_DIR cgnslib.h REQUIRED)
+find_library(DTRAJ_CGNS_LIBRARY cgns REQUIRED)
 add_library(dtraj_io
   aero_db_io.cpp
   atomic_file.cpp
@@ -9,6 +14,9 @@ add_library(dtraj_io
   case_motions.cpp
   case_physics.cpp
   case_reader.cpp
+  cgns_file.cpp
+  cgns_reader.cpp
+  cgns_unstructured.cpp
   column_table.cpp
   csv_table.cpp
   ensemble_writers.cpp
@@ -29,16 +37,18 @@ add_library(dtraj_io
 add_library(dtraj::io ALIAS dtraj_io)
 # nlohmann_json is header-only and used by one source file: not part of the package's interface
 target_link_libraries(dtraj_io PUBLIC dtraj::kernel dtraj::geometry dtraj::analysis dtraj::model
-  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> dtraj_warnings tomlplusplus::tomlplusplus HDF5::HDF5)
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> dtraj_warnings tomlplusplus::tomlplusplus HDF5::HDF5 ${DTRAJ_CGNS_LIBRARY})
+target_include_directories(dtraj_io PRIVATE ${DTRAJ_CGNS_INCLUDE_DIR})
 # the version recorded in output files
 target_compile_definitions(dtraj_io PRIVATE DTRAJ_VERSION="${PROJECT_VERSION}")
 
-# hdf5_util.hpp (HDF5's C API) and the case reader's case_parser.hpp and
+# hdf5_util.hpp (HDF5's C API), cgns_file.hpp (CGNS's) and the case reader's case_parser.hpp and
 # case_schema.hpp (toml++) are internal.
 dtraj_install_headers(io
   aero_db_io.hpp
   atomic_file.hpp
   case_reader.hpp
+  cgns_reader.hpp
   column_table.hpp
   csv_table.hpp
   dispersions.hpp

@@ -17,6 +17,7 @@ packages=(
   libcli11-dev                        # command-line parsing
   doctest-dev                         # unit tests
   libhdf5-dev                         # HDF5 C library: Loci grids/solutions, the ensemble summary
+  libcgns-dev                         # CGNS mid-level library: CGNS flow fields and walls (HDF5 and ADF files)
   nlohmann-json3-dev                  # JSON: ParaView .p3d meta files of Plot3D time series
   libboost-dev                        # Boost.Math: exact binomial (Clopper-Pearson) intervals of precision-driven runs
   libssl-dev                          # OpenSSL's SHA-256: the hashes of a run's inputs in its manifest
