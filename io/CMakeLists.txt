@@ -15,6 +15,7 @@ add_library(dtraj_io
   case_physics.cpp
   case_reader.cpp
   cgns_file.cpp
+  cgns_gas.cpp
   cgns_reader.cpp
   cgns_unstructured.cpp
   column_table.cpp

@@ -8,6 +8,7 @@
 #include <cgnslib.h>
 
 #include <cstdint>
+#include <map>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -40,6 +41,35 @@ class File {
   std::string path_;
   int fn_ = -1;
 };
+
+// The DataClass and DimensionalUnits in effect at a node (SIDS: the nearest
+// one up the tree wins), with the node's own DataConversion
+// (value = raw * scale + offset). Units are SI factors; temperatures also
+// have an offset (Celsius, Fahrenheit) applied to absolute temperatures only.
+struct NodeClass {
+  int data_class = 0;            // DataClass_t; 0 (DataClassNull): none given on the way
+  bool class_given = false, units_given = false;
+  double mass = 1, length = 1, time = 1, temperature = 1, temperature_offset = 0;
+  double scale = 1, offset = 0;
+  bool conversion_given = false;
+};
+
+// Mass, length, time and temperature exponents of a quantity.
+struct Dims {
+  int mass = 0, length = 0, time = 0, temperature = 0;
+};
+
+// `parent` with what the current cg_goto node states (io/cgns_gas.cpp); its
+// DataConversion only when it is a DataArray_t (`data_array`).
+NodeClass ClassHere(const File& file, const NodeClass& parent, const std::string& where, bool data_array = false);
+// The SIDS names dtraj reads and their dimensions.
+const std::map<std::string, Dims>& SidsDims();
+double SiFactor(const NodeClass& c, const Dims& d);
+// Raw values of SIDS quantity `name` to SI in place (DataConversion, then
+// units); NormalizedByUnknownDimensional and NondimensionalParameter data are
+// left as they are and *nondimensional set.
+void Dimensionalise(const File& file, const std::string& where, const std::string& name, const NodeClass& c,
+                    std::vector<double>* values, bool* nondimensional);
 
 // "zone 'NAME'" and such, for messages (names printed safely).
 std::string ZoneWhere(const std::string& base, const std::string& zone);
