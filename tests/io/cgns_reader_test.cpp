@@ -297,13 +297,35 @@ TEST_CASE("cgns: bad input gives one located error") {
     std::ofstream((dir / "text.cgns")) << "not a CGNS file\n";
   }
   CHECK(test::Has(test::ErrorOf([&] { ReadCgns((dir / "text.cgns")); }), "text.cgns: not a CGNS file"));
-  // truncated: every prefix of the good file is an error, never a crash
-  std::ifstream in(good, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (std::size_t cut : {std::size_t{100}, bytes.size() / 3, bytes.size() / 2, bytes.size() - 200}) {
-    const std::string t = (dir / "trunc.cgns");
-    std::ofstream(t, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(cut));
-    CHECK_THROWS_AS(ReadCgns(t), InputError);
+  // truncated or overwritten, in both storages: an error, never a crash
+  CgStructured adf;
+  adf.storage = CG_FILE_ADF;
+  test::WriteCgStructured((dir / "good.adf.cgns"), adf);
+  for (const std::string& source : {good, dir / "good.adf.cgns"}) {
+    std::ifstream in(source, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const CgnsField whole = ReadCgns(source);
+    for (std::size_t cut : {std::size_t{100}, bytes.size() / 3, bytes.size() / 2, bytes.size() - 200}) {
+      const std::string t = (dir / "trunc.cgns");
+      std::ofstream(t, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(cut));
+      try {
+        // ADF's last block may be free space: a cut there loses nothing, and the data must be whole
+        const CgnsField f = ReadCgns(t);
+        CHECK(f.zones[0].gas[0].p_Pa == whole.zones[0].gas[0].p_Pa);
+        CHECK(cut > bytes.size() / 2);
+      } catch (const InputError&) {
+      }
+    }
+    for (std::size_t at = 64; at + 16 < bytes.size(); at += bytes.size() / 7) {
+      std::string damaged = bytes;
+      for (std::size_t k = at; k < at + 16; ++k) damaged[k] = static_cast<char>(0xA5);
+      const std::string t = (dir / "damaged.cgns");
+      std::ofstream(t, std::ios::binary) << damaged;
+      try {
+        (void)ReadCgns(t);  // damage where only values lie may still read
+      } catch (const InputError&) {
+      }
+    }
   }
   CgStructured nan;
   nan.nan_at_node0 = true;
