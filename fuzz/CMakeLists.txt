@@ -3,7 +3,7 @@
 # and ASan + UBSan (DTRAJ_FUZZ in the top-level CMakeLists.txt); each target
 # adds libFuzzer's main. make_seeds writes the generated seed corpora.
 find_package(HDF5 REQUIRED COMPONENTS C)
-set(DTRAJ_FUZZ_TARGETS fuzz_aero fuzz_case fuzz_loci_output fuzz_motions_csv fuzz_obj fuzz_plot3d_function
+set(DTRAJ_FUZZ_TARGETS fuzz_aero fuzz_case fuzz_cgns fuzz_loci_output fuzz_motions_csv fuzz_obj fuzz_plot3d_function
   fuzz_plot3d_grid fuzz_part fuzz_plot3d_meta fuzz_plot3d_q fuzz_releases_csv fuzz_stl fuzz_vog fuzz_wind_csv)
 foreach(name ${DTRAJ_FUZZ_TARGETS})
   set(src ${name}.cpp)

@@ -10,6 +10,7 @@
 
 #include "fuzz/loci_files.hpp"
 #include "fuzz/plot3d_files.hpp"
+#include "support/cgns_structured_fixtures.hpp"
 
 namespace {
 
@@ -71,5 +72,23 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < files.size(); ++i) {
     Put(out / "fuzz_loci_output", fuzz::kOutputFiles[i], std::string(1, static_cast<char>(i)) + files[i]);
   }
+  // CGNS: small structured files in both storages, with the knobs the reader turns
+  auto cgns = [&](const std::string& name, test::CgStructured c) {
+    const std::string path = (tmp / name).string();
+    test::WriteCgStructured(path, c);
+    Put(out / "fuzz_cgns", name, Slurp(path));
+  };
+  test::CgStructured c;
+  c.zones[0].ni = 3, c.zones[0].nj = 2, c.zones[0].nk = 2;
+  cgns("plain.cgns", c);
+  test::CgStructured a = c;
+  a.storage = CG_FILE_ADF;
+  cgns("plain_adf.cgns", a);
+  test::CgStructured t = c;
+  t.snapshots = 2, t.move_dx_per_snapshot_m = 0.5, t.bcs = true, t.holes = true, t.iblank_field = true, t.rind = true;
+  cgns("time_bc.cgns", t);
+  test::CgStructured n = c;
+  n.nondimensional = true, n.dimensional_reference = true, n.vars = test::CgVars::kConservative, n.imperial = false;
+  cgns("nondim.cgns", n);
   return 0;
 }

@@ -392,8 +392,8 @@ struct Reference {
   double rho_scale = 1, v_scale = 1;  // nondimensional -> SI
 };
 
-NodalGas GasOf(const File& f, const std::string& where, const Solution& s, std::size_t n, double gamma, double R,
-               const Reference& ref) {
+NodalGas GasOf(const File& f, const std::string& where, const Solution& s, std::size_t n, int phys_dim, double gamma,
+               double R, const Reference& ref) {
   auto get = [&](const char* name) -> const std::vector<double>* {
     const auto it = s.fields.find(name);
     return it == s.fields.end() ? nullptr : &it->second;
@@ -412,9 +412,8 @@ NodalGas GasOf(const File& f, const std::string& where, const Solution& s, std::
   double* v_out[3] = {g.vx_mps.data(), g.vy_mps.data(), g.vz_mps.data()};
   for (int c = 0; c < 3; ++c) {
     if (vel[c] && mom[c]) f.Fail(where, std::string("both Velocity and Momentum ") + "XYZ"[c] + "; give one");
-    const bool needed = c < 2 || vel[2] || mom[2];
     if (!vel[c] && !mom[c]) {
-      if (needed && c < 2) f.Fail(where, std::string("no Velocity") + "XYZ"[c] + " or Momentum" + "XYZ"[c]);
+      if (c < phys_dim) f.Fail(where, std::string("no Velocity") + "XYZ"[c] + " or Momentum" + "XYZ"[c]);
       continue;  // a 2D solution: no z component
     }
     for (std::size_t i = 0; i < n; ++i)
@@ -830,7 +829,7 @@ CgnsField ReadCgns(const std::string& path, const CgnsOptions& opt) {
     const std::string where = cgns::ZoneWhere(out.base, zone.name);
     for (int S : zone_snaps[zi]) {
       const Solution& s = zone_sols[zi][static_cast<std::size_t>(S - 1)];
-      NodalGas g = GasOf(f, where + "/" + s.name, s, zone.num_nodes, out.gamma, out.R_JpkgK, ref);
+      NodalGas g = GasOf(f, where + "/" + s.name, s, zone.num_nodes, out.phys_dim, out.gamma, out.R_JpkgK, ref);
       // finite and physical at every node that is served
       const std::vector<std::int32_t>* blank = zone.kind == CgnsZoneKind::kStructured ? &zone.block.iblank : nullptr;
       for (std::size_t i = 0; i < g.size(); ++i) {
