@@ -348,6 +348,13 @@ TEST_CASE("cgns: bad input gives one located error") {
     test::CgOk(cg_field_write(w.fn(), B, Z, S, CGNS_ENUMV(RealDouble), "VelocityX", one, &F));
     test::CgOk(cg_field_write(w.fn(), B, Z, S, CGNS_ENUMV(RealDouble), "VelocityY", one, &F));
   }
+  CHECK(test::Has(test::ErrorOf([&] { ReadCgns((dir / "nop.cgns")); }), "zone 'Z'/Flow: no VelocityZ or MomentumZ"));
+  {
+    test::CgnsWriter w((dir / "nop.cgns"), CG_FILE_HDF5, CG_MODE_MODIFY);
+    int F = 0;
+    const double one[8] = {1, 1, 1, 1, 1, 1, 1, 1};
+    test::CgOk(cg_field_write(w.fn(), 1, 1, 1, CGNS_ENUMV(RealDouble), "VelocityZ", one, &F));
+  }
   CHECK(test::Has(test::ErrorOf([&] { ReadCgns((dir / "nop.cgns")); }), "zone 'Z'/Flow: no Pressure, EnergyStagnationDensity or Temperature"));
   // a zone without CoordinateY
   {

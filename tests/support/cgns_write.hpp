@@ -18,9 +18,10 @@ inline void CgOk(int ier) {
 // (and so complete on disk) at scope exit.
 class CgnsWriter {
  public:
-  explicit CgnsWriter(const std::string& path, int file_type = CG_FILE_HDF5) {
+  // mode CG_MODE_MODIFY adds to an existing file
+  explicit CgnsWriter(const std::string& path, int file_type = CG_FILE_HDF5, int mode = CG_MODE_WRITE) {
     CgOk(cg_set_file_type(file_type));
-    CgOk(cg_open(path.c_str(), CG_MODE_WRITE, &fn_));
+    CgOk(cg_open(path.c_str(), mode, &fn_));
   }
   ~CgnsWriter() { Close(); }
   CgnsWriter(const CgnsWriter&) = delete;
