@@ -1,5 +1,6 @@
 add_library(dtraj_geometry
   box_tree.cpp
+  cell_faces.cpp
   embree_scene.cpp
   facility.cpp
   gas_snapshots.cpp
@@ -18,6 +19,7 @@ target_link_libraries(dtraj_geometry PUBLIC dtraj::kernel PRIVATE dtraj_warnings
 # structured_field.hpp (its lane-group lookup is on Highway vectors) is internal.
 dtraj_install_headers(geometry
   box_tree.hpp
+  cell_faces.hpp
   embree_scene.hpp
   facility.hpp
   gas_nodes.hpp

@@ -37,6 +37,7 @@ set(DTRAJ_TESTS_KERNEL
 )
 set(DTRAJ_TESTS_GEOMETRY
   geometry/box_tree_test.cpp
+  geometry/cell_faces_test.cpp
   geometry/embree_scene_test.cpp
   geometry/facility_test.cpp
   geometry/moving_field_test.cpp
