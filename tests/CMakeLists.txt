@@ -65,6 +65,7 @@ set(DTRAJ_TESTS_IO
   io/atomic_file_test.cpp
   io/case_motions_test.cpp
   io/case_reader_test.cpp
+  io/cgns_unstructured_test.cpp
   io/csv_table_test.cpp
   io/dispersions_test.cpp
   io/ensemble_writers_test.cpp
