@@ -37,6 +37,7 @@ set(DTRAJ_TESTS_KERNEL
 )
 set(DTRAJ_TESTS_GEOMETRY
   geometry/box_tree_test.cpp
+  geometry/cell_faces_test.cpp
   geometry/embree_scene_test.cpp
   geometry/facility_test.cpp
   geometry/moving_field_test.cpp
@@ -65,6 +66,7 @@ set(DTRAJ_TESTS_IO
   io/case_motions_test.cpp
   io/case_reader_test.cpp
   io/cgns_reader_test.cpp
+  io/cgns_unstructured_test.cpp
   io/csv_table_test.cpp
   io/dispersions_test.cpp
   io/ensemble_writers_test.cpp
