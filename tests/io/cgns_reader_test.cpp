@@ -14,7 +14,9 @@
 
 #include "geometry/gas_snapshots.hpp"
 #include "geometry/structured_field.hpp"
+#include "geometry/unstructured_field.hpp"
 #include "support/cgns_structured_fixtures.hpp"
+#include "support/cgns_unstructured_fixtures.hpp"
 #include "support/errors.hpp"
 #include "support/temp_dir.hpp"
 
@@ -273,6 +275,100 @@ TEST_CASE("cgns: a linear field is reproduced to round-off by the structured fie
     CHECK(Near(g.v_air_W.x, e.vx, 1e-13));
     CHECK(Near(g.v_air_W.z, e.vz, 1e-13));
   }
+}
+
+// Adds a vertex solution of the linear gas (and an Iblank blanking node 0 when asked) to zone 1.
+void AddLinearSolution(const std::string& path, bool iblank = false) {
+  std::vector<Vec3d> p;
+  {
+    test::CgnsWriter r(path, CG_FILE_HDF5, CG_MODE_READ);
+    char name[33] = {};
+    cgsize_t size[3] = {};
+    test::CgOk(cg_zone_read(r.fn(), 1, 1, name, size));
+    std::vector<double> xyz[3];
+    cgsize_t lo = 1, hi = size[0];
+    const char* names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
+    for (int c = 0; c < 3; ++c) {
+      xyz[c].resize(static_cast<std::size_t>(size[0]));
+      test::CgOk(cg_coord_read(r.fn(), 1, 1, names[c], CGNS_ENUMV(RealDouble), &lo, &hi, xyz[c].data()));
+    }
+    for (std::size_t i = 0; i < xyz[0].size(); ++i) p.push_back({xyz[0][i], xyz[1][i], xyz[2][i]});
+  }
+  test::CgnsWriter w(path, CG_FILE_HDF5, CG_MODE_MODIFY);
+  int S = 0, F = 0;
+  test::CgOk(cg_sol_write(w.fn(), 1, 1, "Flow", CGNS_ENUMV(Vertex), &S));
+  auto field = [&](const char* name, auto f) {
+    std::vector<double> v;
+    for (const Vec3d& q : p) v.push_back(f(LinearGas(q)));
+    test::CgOk(cg_field_write(w.fn(), 1, 1, S, CGNS_ENUMV(RealDouble), name, v.data(), &F));
+  };
+  field("Density", [](const test::CgGas& g) { return g.rho; });
+  field("VelocityX", [](const test::CgGas& g) { return g.vx; });
+  field("VelocityY", [](const test::CgGas& g) { return g.vy; });
+  field("VelocityZ", [](const test::CgGas& g) { return g.vz; });
+  field("Pressure", [](const test::CgGas& g) { return g.p; });
+  if (iblank) {
+    std::vector<double> ib(p.size(), 1.0);
+    ib[0] = 0;
+    test::CgOk(cg_field_write(w.fn(), 1, 1, S, CGNS_ENUMV(RealDouble), "Iblank", ib.data(), &F));
+  }
+}
+
+TEST_CASE("cgns: unstructured zones (MIXED cells, NGON polyhedra) carry the gas, and a linear field is reproduced") {
+  test::TempDir dir("cgns_unst");
+  for (int kind = 0; kind < 2; ++kind) {
+    CAPTURE(kind);
+    const std::string path = dir / (kind == 0 ? "mixed.cgns" : "ngon.cgns");
+    if (kind == 0) test::WriteMixedMesh(path, true);
+    else test::WriteNgonMesh(path);
+    AddLinearSolution(path);
+    const CgnsField f = ReadCgns(path);
+    REQUIRE(f.zones.size() == 1);
+    const CgnsZone& z = f.zones[0];
+    CHECK(z.kind == CgnsZoneKind::kUnstructured);
+    CHECK(z.num_cells == (kind == 0 ? 4 : 2));
+    REQUIRE(z.gas.size() == 1);
+    for (std::size_t i = 0; i < z.num_nodes; ++i) {
+      const test::CgGas e = LinearGas(z.mesh.p_W[i]);
+      CHECK(z.gas[0].rho_kgpm3[i] == e.rho);
+      CHECK(Near(z.gas[0].T_K[i], e.T()));
+      CHECK(Near(z.gas[0].a_mps[i], e.a()));
+    }
+    CHECK(DescribeCgns(f).find("unstructured") != std::string::npos);
+    GasSnapshots snaps;
+    snaps.Add(0, z.gas[0], 0, z.num_nodes);
+    PolyMesh mesh = z.mesh;
+    const UnstructuredField field(std::move(mesh), std::move(snaps));
+    std::mt19937_64 rng(11);
+    int served = 0;
+    const Box3 box = field.bounds();
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int n = 0; n < 200; ++n) {
+      const Vec3d p{box.lo.x + (box.hi.x - box.lo.x) * u(rng), box.lo.y + (box.hi.y - box.lo.y) * u(rng),
+                    box.lo.z + (box.hi.z - box.lo.z) * u(rng)};
+      FieldHint hint;
+      GasSample g;
+      if (!field.Sample(p, 0, &hint, &g)) continue;
+      ++served;
+      const test::CgGas e = LinearGas(p);
+      CHECK(Near(g.rho_kgpm3, e.rho, 1e-13));
+      CHECK(Near(g.p_Pa, e.p, 1e-13));
+      CHECK(Near(g.v_air_W.y, e.vy, 1e-13));
+    }
+    CHECK(served > 20);
+  }
+}
+
+TEST_CASE("cgns: an Iblank on an unstructured zone blanks its nodes in Loci's convention") {
+  test::TempDir dir("cgns_unst_blank");
+  const std::string path = dir / "mixed.cgns";
+  test::WriteMixedMesh(path, false);
+  AddLinearSolution(path, true);
+  const CgnsField f = ReadCgns(path);
+  const std::vector<std::uint8_t>& ib = f.zones[0].node_iblank;
+  REQUIRE(ib.size() == f.zones[0].num_nodes);
+  CHECK(ib[0] == kLociBlankedIblank);
+  CHECK(std::count(ib.begin(), ib.end(), 0) == static_cast<std::ptrdiff_t>(ib.size()) - 1);
 }
 
 TEST_CASE("cgns: cell-centred solutions are refused, or skipped with a warning beside vertex ones") {
