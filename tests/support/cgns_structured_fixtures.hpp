@@ -57,7 +57,7 @@ struct CgStructured {
   bool bcs = false;                     // a wall patch on k = 1 (Vertex PointRange, family "Pad") and an i-max FaceCenter patch
   bool cell_centred = false;            // the solution at CellCenter instead of Vertex
   bool extra_cell_solution = false;     // plus a CellCenter solution (ignored with a warning)
-  double nan_at_node0 = false;          // density NaN at the first node
+  bool nan_at_node0 = false;            // density NaN at the first node
 };
 
 // One zone's node values of a quantity (with rind planes when `rind`).
