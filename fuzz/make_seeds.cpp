@@ -11,6 +11,7 @@
 #include "fuzz/loci_files.hpp"
 #include "fuzz/plot3d_files.hpp"
 #include "support/cgns_structured_fixtures.hpp"
+#include "support/cgns_unstructured_fixtures.hpp"
 
 namespace {
 
@@ -90,5 +91,14 @@ int main(int argc, char** argv) {
   test::CgStructured n = c;
   n.nondimensional = true, n.dimensional_reference = true, n.vars = test::CgVars::kConservative, n.imperial = false;
   cgns("nondim.cgns", n);
+  // unstructured: cells in one MIXED section, NGON polyhedra (with a vertex solution, so the reader reaches them)
+  auto unstructured = [&](const std::string& name, auto write) {
+    const std::string path = (tmp / name).string();
+    write(path);
+    test::AddLinearCgSolution(path, true);
+    Put(out / "fuzz_cgns", name, Slurp(path));
+  };
+  unstructured("mixed.cgns", [](const std::string& p) { test::WriteMixedMesh(p, true); });
+  unstructured("ngon.cgns", [](const std::string& p) { test::WriteNgonMesh(p); });
   return 0;
 }

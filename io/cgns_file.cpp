@@ -1,7 +1,19 @@
 #include "io/cgns_file.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <system_error>
+#include <thread>
 
 #include "io/hdf5_util.hpp"
 
@@ -18,18 +30,113 @@ std::mutex& LibraryMutex() {
 
 }  // namespace
 
-File::File(const std::string& path) : lock_(LibraryMutex()), path_(path) {
-  // HDF5 files: the library's HDF5 calls must not print HDF5's error stack
-  h5::QuietLibrary();
+Storage SniffStorage(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError({path, 0}, "cannot open: no such file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path, 0}, "cannot open");
+  char head[2056] = {};
+  in.read(head, sizeof head);
+  const auto got = static_cast<std::size_t>(in.gcount());
+  // HDF5's signature at 0 or after a user block (512, 1024, 2048 bytes)
+  static constexpr char kHdf5[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  for (std::size_t at : {std::size_t{0}, std::size_t{512}, std::size_t{1024}, std::size_t{2048}})
+    if (got >= at + 8 && std::memcmp(head + at, kHdf5, 8) == 0) return Storage::kHdf5;
+  static constexpr char kAdf[] = "ADF Database Version";
+  if (got >= 4 + sizeof kAdf - 1 && std::memcmp(head + 4, kAdf, sizeof kAdf - 1) == 0) return Storage::kAdf;
+  throw InputError({path, 0}, "not a CGNS file (neither HDF5 nor ADF storage)");
+}
+
+HdfCopyOfAdf::HdfCopyOfAdf(const std::string& adf_path) {
+  static std::atomic<unsigned> counter{0};
+  copy_ = (std::filesystem::temp_directory_path() /
+           ("dtraj-adf-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".cgns"))
+              .string();
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(adf_path, ec);
+  const double limit_s = 60.0 + (ec ? 0.0 : static_cast<double>(bytes) / 1e6);
+  int pipe_fd[2] = {-1, -1};
+  if (pipe(pipe_fd) != 0)
+    throw InputError({adf_path, 0}, std::string("cannot read the ADF file: pipe failed: ") + std::strerror(errno));
+  std::unique_lock<std::mutex> lock(LibraryMutex());
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(pipe_fd[0]), close(pipe_fd[1]);
+    throw InputError({adf_path, 0}, std::string("cannot read the ADF file: fork failed: ") + std::strerror(errno));
+  }
+  if (pid == 0) {
+    // The child: this thread only, and _exit, so nothing of the parent's runs twice. Silent:
+    // what the library (or glibc's heap check) prints as it fails is the parent's message's job.
+    close(pipe_fd[0]);
+    const int null_fd = open("/dev/null", O_WRONLY);
+    if (null_fd >= 0) dup2(null_fd, STDERR_FILENO), dup2(null_fd, STDOUT_FILENO);
+    int fn = -1;
+    int type = CG_FILE_NONE;
+    const bool is_cgns = cg_is_cgns(adf_path.c_str(), &type) == CG_OK;
+    const bool ok = is_cgns && cg_open(adf_path.c_str(), CG_MODE_READ, &fn) == CG_OK &&
+                    cg_save_as(fn, copy_.c_str(), CG_FILE_HDF5, 0) == CG_OK;
+    if (!ok) {
+      // (cg_is_cgns sets no error text)
+      const char* e = is_cgns ? cg_get_error() : "the CGNS library does not take it for a CGNS file (a damaged ADF file?)";
+      const ssize_t n = write(pipe_fd[1], e, strnlen(e, 512));
+      (void)n;
+    }
+    if (fn >= 0) cg_close(fn);
+    _exit(ok ? 0 : 3);
+  }
+  lock.unlock();
+  close(pipe_fd[1]);
+  int status = 0;
+  const auto start = std::chrono::steady_clock::now();
+  bool timed_out = false;
+  for (;;) {
+    const pid_t w = waitpid(pid, &status, WNOHANG);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) break;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > limit_s) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      timed_out = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  char msg[513] = {};
+  const ssize_t got = read(pipe_fd[0], msg, 512);
+  close(pipe_fd[0]);
+  const std::string library = got > 0 ? Printable(std::string(msg, static_cast<std::size_t>(got))) : "";
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && !timed_out) return;
+  std::filesystem::remove(copy_, ec);
+  std::ostringstream m;
+  if (timed_out) {
+    m << "a damaged ADF file: the CGNS library did not finish reading it in " << limit_s << " s";
+  } else if (WIFEXITED(status) && WEXITSTATUS(status) == 3) {
+    m << "not a readable CGNS file: " << library;
+  } else {
+    m << "a damaged ADF file: the CGNS library's ADF reader "
+      << (WIFSIGNALED(status) ? std::string("crashed on it (") + strsignal(WTERMSIG(status)) + ")"
+                              : "failed on it (exit status " + std::to_string(WEXITSTATUS(status)) + ")")
+      << " in a separate process; the file is not read";
+  }
+  throw InputError({adf_path, 0}, m.str());
+}
+
+HdfCopyOfAdf::~HdfCopyOfAdf() {
+  std::error_code ec;
+  std::filesystem::remove(copy_, ec);
+}
+
+File::File(const std::string& path, const std::string& shown_as) : lock_(LibraryMutex()), path_(shown_as.empty() ? path : shown_as) {
+  // HDF5 files: the library's HDF5 calls must not print HDF5's error stack
+  h5::QuietLibrary();
+  (void)SniffStorage(path);
   int type = CG_FILE_NONE;
   // cg_is_cgns opens and closes the file itself; it refuses what is neither HDF5 nor ADF
   if (cg_is_cgns(path.c_str(), &type) != CG_OK)
-    throw InputError({path, 0}, "not a CGNS file (neither HDF5 nor ADF storage the CGNS library can open)");
+    throw InputError({path_, 0}, "not a CGNS file (neither HDF5 nor ADF storage the CGNS library can open)");
   if (cg_open(path.c_str(), CG_MODE_READ, &fn_) != CG_OK) {
     fn_ = -1;
-    throw InputError({path, 0}, std::string("not a readable CGNS file: ") + Printable(cg_get_error()));
+    throw InputError({path_, 0}, std::string("not a readable CGNS file: ") + Printable(cg_get_error()));
   }
 }
 

@@ -8,6 +8,7 @@
 #include <cgnslib.h>
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <string>
@@ -18,17 +19,47 @@
 
 namespace dtraj::cgns {
 
+// How a CGNS file is stored, from its first bytes (no library call).
+enum class Storage { kHdf5, kAdf };
+// Throws InputError "PATH: ..." for a missing file or one that is neither.
+Storage SniffStorage(const std::string& path);
+
+// An HDF5 copy of an ADF-stored CGNS file, made in a child process and
+// removed with this object. The CGNS library's ADF code overruns its buffers
+// on some damaged files (fuzzing found a heap overflow in
+// ADFI_read_sub_node_table, reached from cg_is_cgns and cg_open): it can
+// crash the process, or corrupt its heap silently and crash it later; dtraj
+// cannot fix the library. So dtraj never runs the ADF code in its own
+// process: a fork()ed child opens the file and writes it as HDF5
+// (cg_save_as, a node-for-node copy), and the reader reads the copy. When the
+// child dies by a signal, ends otherwise than by its own exit, or runs past a
+// time limit (60 s + 1 s per MB), the file is refused with an InputError; the
+// library's own refusal is passed on. The library lock is held across
+// fork(), so that no other thread's CGNS call is half done in the child.
+class HdfCopyOfAdf {
+ public:
+  explicit HdfCopyOfAdf(const std::string& adf_path);
+  ~HdfCopyOfAdf();
+  HdfCopyOfAdf(const HdfCopyOfAdf&) = delete;
+  HdfCopyOfAdf& operator=(const HdfCopyOfAdf&) = delete;
+  const std::string& path() const { return copy_; }
+
+ private:
+  std::string copy_;
+};
+
 class File {
  public:
-  // Opens `path` read-only; throws InputError "PATH: not a CGNS file ..." when
-  // the library refuses it.
-  explicit File(const std::string& path);
+  // Opens `path` read-only; throws InputError "SHOWN: not a CGNS file ..." when
+  // the library refuses it. Messages name `shown_as` (default: `path`; the
+  // original of an HdfCopyOfAdf).
+  explicit File(const std::string& path, const std::string& shown_as = "");
   ~File();
   File(const File&) = delete;
   File& operator=(const File&) = delete;
 
   int fn() const { return fn_; }
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return path_; }  // as messages name it
 
   // Throws InputError "PATH: <where>: <what> (<the library's message>)"
   // when `ier` is not CG_OK.

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "io/cgns_file.hpp"
+#include "io/hdf5_util.hpp"
 
 namespace dtraj {
 
@@ -626,13 +627,14 @@ void ReadHoles(const File& f, int B, const ZoneCtx& z, std::vector<std::int32_t>
 
 }  // namespace
 
-CgnsField ReadCgns(const std::string& path, const CgnsOptions& opt) {
-  File f(path);
+namespace {
+
+// Reads `open_path`; messages and the result name `path` (an ADF file's HDF5 copy is read as the original).
+CgnsField Read(const std::string& open_path, const std::string& path, const char* storage, const CgnsOptions& opt) {
+  File f(open_path, path);
   CgnsField out;
   out.path = path;
-  int type = CG_FILE_NONE;
-  f.Check(cg_get_file_type(f.fn(), &type), "", "the storage type");
-  out.storage = type == CG_FILE_HDF5 ? "HDF5" : "ADF";
+  out.storage = storage;
   f.Check(cg_version(f.fn(), &out.version), "", "CGNSLibraryVersion");
   f.Check(cg_nbases(f.fn(), &out.num_bases), "", "the bases");
   if (out.num_bases < 1) f.Fail("", "no CGNSBase_t (the file holds no grid)");
@@ -857,10 +859,23 @@ CgnsField ReadCgns(const std::string& path, const CgnsOptions& opt) {
   return out;
 }
 
+}  // namespace
+
+CgnsField ReadCgns(const std::string& path, const CgnsOptions& opt) {
+  if (cgns::SniffStorage(path) == cgns::Storage::kAdf) {
+    const cgns::HdfCopyOfAdf copy(path);
+    return Read(copy.path(), path, "ADF", opt);
+  }
+  return Read(path, path, "HDF5", opt);
+}
+
 bool IsCgnsFile(const std::string& path) {
+  // by the first bytes only: the library's own test (cg_is_cgns) is what can crash on a damaged ADF file
   try {
-    File f(path);
-    return true;
+    if (cgns::SniffStorage(path) == cgns::Storage::kAdf) return true;
+    // an HDF5 file is CGNS when its root holds the library version node (a Loci .vog does not)
+    const h5::File f(path);
+    return f.Exists("/CGNSLibraryVersion");
   } catch (const InputError&) {
     return false;
   }

@@ -97,7 +97,9 @@ struct CgnsOptions {
 // Reads the first base. Throws InputError naming the file and the node.
 CgnsField ReadCgns(const std::string& path, const CgnsOptions& options = {});
 
-// True when `path` is a CGNS file (HDF5 or ADF) the library can open.
+// True when `path` looks like a CGNS file: ADF storage, or HDF5 with a
+// CGNSLibraryVersion node at its root (so a Loci .vog is not). Reads the
+// first bytes (and the HDF5 root), not the file's contents.
 bool IsCgnsFile(const std::string& path);
 
 // The text of `dtraj field info FILE.cgns`: storage and version, bases,

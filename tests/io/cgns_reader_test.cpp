@@ -277,43 +277,6 @@ TEST_CASE("cgns: a linear field is reproduced to round-off by the structured fie
   }
 }
 
-// Adds a vertex solution of the linear gas (and an Iblank blanking node 0 when asked) to zone 1.
-void AddLinearSolution(const std::string& path, bool iblank = false) {
-  std::vector<Vec3d> p;
-  {
-    test::CgnsWriter r(path, CG_FILE_HDF5, CG_MODE_READ);
-    char name[33] = {};
-    cgsize_t size[3] = {};
-    test::CgOk(cg_zone_read(r.fn(), 1, 1, name, size));
-    std::vector<double> xyz[3];
-    cgsize_t lo = 1, hi = size[0];
-    const char* names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
-    for (int c = 0; c < 3; ++c) {
-      xyz[c].resize(static_cast<std::size_t>(size[0]));
-      test::CgOk(cg_coord_read(r.fn(), 1, 1, names[c], CGNS_ENUMV(RealDouble), &lo, &hi, xyz[c].data()));
-    }
-    for (std::size_t i = 0; i < xyz[0].size(); ++i) p.push_back({xyz[0][i], xyz[1][i], xyz[2][i]});
-  }
-  test::CgnsWriter w(path, CG_FILE_HDF5, CG_MODE_MODIFY);
-  int S = 0, F = 0;
-  test::CgOk(cg_sol_write(w.fn(), 1, 1, "Flow", CGNS_ENUMV(Vertex), &S));
-  auto field = [&](const char* name, auto f) {
-    std::vector<double> v;
-    for (const Vec3d& q : p) v.push_back(f(LinearGas(q)));
-    test::CgOk(cg_field_write(w.fn(), 1, 1, S, CGNS_ENUMV(RealDouble), name, v.data(), &F));
-  };
-  field("Density", [](const test::CgGas& g) { return g.rho; });
-  field("VelocityX", [](const test::CgGas& g) { return g.vx; });
-  field("VelocityY", [](const test::CgGas& g) { return g.vy; });
-  field("VelocityZ", [](const test::CgGas& g) { return g.vz; });
-  field("Pressure", [](const test::CgGas& g) { return g.p; });
-  if (iblank) {
-    std::vector<double> ib(p.size(), 1.0);
-    ib[0] = 0;
-    test::CgOk(cg_field_write(w.fn(), 1, 1, S, CGNS_ENUMV(RealDouble), "Iblank", ib.data(), &F));
-  }
-}
-
 TEST_CASE("cgns: unstructured zones (MIXED cells, NGON polyhedra) carry the gas, and a linear field is reproduced") {
   test::TempDir dir("cgns_unst");
   for (int kind = 0; kind < 2; ++kind) {
@@ -321,7 +284,7 @@ TEST_CASE("cgns: unstructured zones (MIXED cells, NGON polyhedra) carry the gas,
     const std::string path = dir / (kind == 0 ? "mixed.cgns" : "ngon.cgns");
     if (kind == 0) test::WriteMixedMesh(path, true);
     else test::WriteNgonMesh(path);
-    AddLinearSolution(path);
+    test::AddLinearCgSolution(path);
     const CgnsField f = ReadCgns(path);
     REQUIRE(f.zones.size() == 1);
     const CgnsZone& z = f.zones[0];
@@ -363,7 +326,7 @@ TEST_CASE("cgns: an Iblank on an unstructured zone blanks its nodes in Loci's co
   test::TempDir dir("cgns_unst_blank");
   const std::string path = dir / "mixed.cgns";
   test::WriteMixedMesh(path, false);
-  AddLinearSolution(path, true);
+  test::AddLinearCgSolution(path, true);
   const CgnsField f = ReadCgns(path);
   const std::vector<std::uint8_t>& ib = f.zones[0].node_iblank;
   REQUIRE(ib.size() == f.zones[0].num_nodes);

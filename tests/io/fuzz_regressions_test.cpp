@@ -10,6 +10,7 @@
 
 #include "io/aero_db_io.hpp"
 #include "io/case_reader.hpp"
+#include "io/cgns_reader.hpp"
 #include "io/hdf5_util.hpp"
 #include "io/loci_reader.hpp"
 #include "support/errors.hpp"
@@ -113,6 +114,20 @@ TEST_CASE("fuzz regressions: an HDF5 dataset declaring more values than it store
   const h5::File f(path);
   const std::string e = ErrorOf([&] { f.ReadReals("d"); });
   CHECK(Has(e, "dataset d cannot be read: 1000 elements of 8 bytes declared, but only 0 bytes stored (a damaged file)"));
+}
+
+// A damaged ADF file on which the CGNS library's ADF code overruns a heap
+// buffer (and aborts the process): opened only in a child process
+// (io/cgns_file.hpp HdfCopyOfAdf), it is refused with one error and this
+// process goes on.
+TEST_CASE("fuzz regressions: a CGNS ADF file that crashes the library's ADF reader is refused, not fatal") {
+  const std::string path = kRegressions + "cgns_adf_sub_node_table_overflow.cgns";
+  const std::string e = ErrorOf([&] { (void)ReadCgns(path); });
+  CAPTURE(e);
+  // the overflow crashes the child or not, as its heap happens to lie: refused either way
+  CHECK((Has(e, "cgns_adf_sub_node_table_overflow.cgns: a damaged ADF file: the CGNS library's ADF reader crashed") ||
+         Has(e, "cgns_adf_sub_node_table_overflow.cgns: not a readable CGNS file: the CGNS library does not take it")));
+  CHECK(IsCgnsFile(path));  // by its first bytes: the library's own test is what crashes
 }
 
 }  // namespace

@@ -232,4 +232,42 @@ inline void WriteCgStructured(const std::string& path, const CgStructured& s) {
   }
 }
 
+// Adds a vertex solution "Flow" of the linear gas (and an Iblank blanking node 0
+// when asked) to zone 1 of base 1 of an HDF5 file (any zone kind).
+inline void AddLinearCgSolution(const std::string& path, bool iblank = false) {
+  std::vector<Vec3d> p;
+  {
+    CgnsWriter r(path, CG_FILE_HDF5, CG_MODE_READ);
+    char name[33] = {};
+    cgsize_t size[3] = {};
+    CgOk(cg_zone_read(r.fn(), 1, 1, name, size));
+    std::vector<double> xyz[3];
+    cgsize_t lo = 1, hi = size[0];
+    const char* names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
+    for (int c = 0; c < 3; ++c) {
+      xyz[c].resize(static_cast<std::size_t>(size[0]));
+      CgOk(cg_coord_read(r.fn(), 1, 1, names[c], CGNS_ENUMV(RealDouble), &lo, &hi, xyz[c].data()));
+    }
+    for (std::size_t i = 0; i < xyz[0].size(); ++i) p.push_back({xyz[0][i], xyz[1][i], xyz[2][i]});
+  }
+  CgnsWriter w(path, CG_FILE_HDF5, CG_MODE_MODIFY);
+  int S = 0, F = 0;
+  CgOk(cg_sol_write(w.fn(), 1, 1, "Flow", CGNS_ENUMV(Vertex), &S));
+  auto field = [&](const char* name, auto f) {
+    std::vector<double> v;
+    for (const Vec3d& q : p) v.push_back(f(LinearGas(q)));
+    CgOk(cg_field_write(w.fn(), 1, 1, S, CGNS_ENUMV(RealDouble), name, v.data(), &F));
+  };
+  field("Density", [](const CgGas& g) { return g.rho; });
+  field("VelocityX", [](const CgGas& g) { return g.vx; });
+  field("VelocityY", [](const CgGas& g) { return g.vy; });
+  field("VelocityZ", [](const CgGas& g) { return g.vz; });
+  field("Pressure", [](const CgGas& g) { return g.p; });
+  if (iblank) {
+    std::vector<double> ib(p.size(), 1.0);
+    ib[0] = 0;
+    CgOk(cg_field_write(w.fn(), 1, 1, S, CGNS_ENUMV(RealDouble), "Iblank", ib.data(), &F));
+  }
+}
+
 }  // namespace dtraj::test
