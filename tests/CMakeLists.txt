@@ -62,6 +62,7 @@ set(DTRAJ_TESTS_MODEL
 set(DTRAJ_TESTS_IO
   io/aero_db_io_test.cpp
   io/atomic_file_test.cpp
+  io/cgns_field_test.cpp
   io/case_motions_test.cpp
   io/case_reader_test.cpp
   io/csv_table_test.cpp
