@@ -1,10 +1,12 @@
 // `dtraj field info`: what a CFD file holds, as dtraj reads it (detected
-// layout, blocks or cells, bounds, variable ranges), before a case uses it.
+// layout, blocks or cells, bounds, variable ranges), before a case uses it:
+// Plot3D, Loci or CGNS, told apart by the file.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "io/cgns_reader.hpp"
 #include "io/input_error.hpp"
 #include "io/loci_reader.hpp"
 #include "io/plot3d_reader.hpp"
@@ -39,6 +41,24 @@ int LociInfo(const FieldInfoOptions& opt) {
       sols.push_back(ReadLociSolution(dir, name, it, grid.mesh.num_nodes(), opt.pambient_Pa));
   }
   std::cout << DescribeVog(grid, sols);  // its text includes the warnings
+  return 0;
+}
+
+// A CGNS file: by its extension, else when the library opens it (before the
+// HDF5 signature test: a CGNS file in HDF5 storage has one too). A .vog is
+// never asked.
+bool IsCgns(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  if (ext == ".cgns") return true;
+  return ext != ".vog" && IsCgnsFile(path);
+}
+
+int CgnsInfo(const FieldInfoOptions& opt) {
+  if (opt.files.size() > 1)
+    throw InputError({opt.files[1], 0}, "a CGNS file holds its solutions: give it alone");
+  const CgnsField field = ReadCgns(opt.files[0]);
+  std::cout << DescribeCgns(field);
+  for (const std::string& w : field.warnings) std::cerr << "dtraj: warning: " << w << "\n";
   return 0;
 }
 
@@ -84,6 +104,7 @@ int FieldInfo(const FieldInfoOptions& opt) {
   const std::string& first = opt.files[0];
   std::error_code ec;
   if (!fs::is_regular_file(first, ec)) throw InputError({first, 0}, "file not found");
+  if (IsCgns(first)) return CgnsInfo(opt);
   return IsVog(first) ? LociInfo(opt) : Plot3dInfo(opt);
 }
 

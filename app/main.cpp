@@ -182,14 +182,14 @@ int main(int argc, char** argv) {
   est_cmd->add_option("--every", est.every, "Print every n-th estimated row (default: about 40 rows)");
   est_cmd->add_option("--out", est.out, "CSV file of every estimated row");
 
-  CLI::App* field_cmd = app.add_subcommand("field", "CFD flow fields (Plot3D, Loci)");
+  CLI::App* field_cmd = app.add_subcommand("field", "CFD flow fields (Plot3D, Loci, CGNS)");
   field_cmd->require_subcommand(1);
   dtraj::cli::FieldInfoOptions field_info;
   double pambient = 0;
   CLI::App* field_info_cmd = field_cmd->add_subcommand(
       "info", "Detected format, blocks or cells, bounds and variable ranges of CFD files");
   field_info_cmd->add_option("files", field_info.files,
-                             "GRID [Q|FUNCTION...] (Plot3D), META.p3d, or GRID.vog [OUTPUT_DIR...] (Loci)")
+                             "GRID [Q|FUNCTION...] (Plot3D), META.p3d, GRID.vog [OUTPUT_DIR...] (Loci), or FILE.cgns")
       ->required();
   field_info_cmd->add_option("--case", field_info.case_name, "Loci case name of the output files (default: the .vog's stem)");
   CLI::Option* o_pamb = field_info_cmd->add_option("--pambient", pambient, "Loci: ambient pressure [Pa] where Pambient_par is missing");

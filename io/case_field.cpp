@@ -139,7 +139,8 @@ void CaseParser::ReadField(const Section& top) {
   FieldSpec f;
   f.where = FileLoc{file_, s.TableLine()};
   s.Require("format");
-  f.format = s.Choice("format", {"plot3d", "loci"}, 0) == 1 ? FieldFormat::kLoci : FieldFormat::kPlot3d;
+  f.format = std::array{FieldFormat::kPlot3d, FieldFormat::kLoci,
+                        FieldFormat::kCgns}[static_cast<std::size_t>(s.Choice("format", {"plot3d", "loci", "cgns"}, 0))];
   // grid units -> the case's length unit (m, or ft with units = "US") -> m
   f.length_unit_m = u_.length * s.Positive("length_unit", 1.0);
   f.origin_W = u_.length * s.Vector3("origin").value_or(Vec3d{0, 0, 0});
@@ -172,6 +173,18 @@ void CaseParser::ReadField(const Section& top) {
     }
     ReadPlot3dLayout(s, &f.hints);
     ReadReference(s, &f.reference);
+  } else if (f.format == FieldFormat::kCgns) {
+    for (const char* k : {"solutions", "meta", "layout"})
+      s.Forbid(k, "not used with format = \"cgns\" (the file holds its grid, solutions and times)");
+    for (const char* k : {"output", "case_name", "iterations", "pambient"})
+      s.Forbid(k, "only used with format = \"loci\"");
+    s.Require("grid");
+    f.grid = ExistingFile(s, "grid", *s.String("grid"));
+    // optional: converts nondimensional solutions without a ReferenceState of their own
+    if (s.Table("reference")) {
+      ReadReference(s, &f.reference);
+      f.reference_given = true;
+    }
   } else {
     for (const char* k : {"solutions", "meta", "layout", "reference"})
       s.Forbid(k, "only used with format = \"plot3d\"");

@@ -11,6 +11,7 @@
 #include "geometry/rigid_fit.hpp"
 #include "geometry/structured_field.hpp"
 #include "geometry/unstructured_field.hpp"
+#include "io/cgns_reader.hpp"
 #include "io/loci_reader.hpp"
 
 namespace dtraj {
@@ -304,10 +305,134 @@ LoadedField LoadLoci(const FieldSpec& spec, const std::vector<Motion>& motions) 
   return out;
 }
 
+// Appends mesh `m` to `into` as a part of its own: node and cell ids shifted
+// past those already there, boundary tags kept.
+void AppendMesh(const PolyMesh& m, PolyMesh* into) {
+  const auto nodes = static_cast<std::int32_t>(into->p_W.size());
+  const std::int32_t cells = into->num_cells;
+  const std::int64_t base = into->face_nodes.size();
+  if (into->face_offsets.empty()) into->face_offsets.push_back(0);
+  into->p_W.insert(into->p_W.end(), m.p_W.begin(), m.p_W.end());
+  for (std::int32_t n : m.face_nodes) into->face_nodes.push_back(n + nodes);
+  for (std::size_t f = 0; f + 1 < m.face_offsets.size(); ++f) into->face_offsets.push_back(base + m.face_offsets[f + 1]);
+  for (std::int32_t c : m.face_cl) into->face_cl.push_back(c + cells);
+  for (std::int32_t c : m.face_cr) into->face_cr.push_back(c >= 0 ? c + cells : c);
+  into->num_cells += m.num_cells;
+}
+
+LoadedField LoadCgns(const FieldSpec& spec, const std::vector<Motion>& motions) {
+  LoadedField out;
+  CgnsOptions options;
+  options.reference = spec.reference;
+  options.reference_given = spec.reference_given;
+  CgnsField cg = ReadCgns(spec.grid, options);
+  out.warnings.insert(out.warnings.end(), cg.warnings.begin(), cg.warnings.end());
+  if (cg.zones.empty()) throw InputError({spec.grid, 0}, "base '" + cg.base + "' has no zones");
+  const std::size_t count = cg.zones.front().gas.size();
+  for (const CgnsZone& z : cg.zones)
+    if (z.gas.size() != count || count == 0)
+      throw InputError({spec.grid, 0}, "zone '" + z.name + "' has " + std::to_string(z.gas.size()) +
+                                           " flow solution(s), zone '" + cg.zones.front().name + "' " +
+                                           std::to_string(count) + "; every zone needs one per snapshot");
+  const std::vector<double> times = SnapshotTimes(spec, count, cg.times_s, "CGNS flow solutions");
+  // kind 0: the structured zones (as blocks), 1: the unstructured ones (as one mesh)
+  std::size_t total_nodes[2] = {0, 0}, zones[2] = {0, 0};
+  for (const CgnsZone& z : cg.zones) {
+    const int k = z.kind == CgnsZoneKind::kStructured ? 0 : 1;
+    total_nodes[k] += k == 0 ? z.block.num_nodes() : z.mesh.num_nodes();
+    ++zones[k];
+  }
+  // A zone whose coordinates change between snapshots: its first snapshot's
+  // nodes are the field's frame; every snapshot's nodes, placed, go to the rigid fit.
+  bool moving = false;
+  for (CgnsZone& z : cg.zones) {
+    if (z.p_snapshots.empty()) continue;
+    if (z.p_snapshots.size() != count)
+      throw InputError({spec.grid, 0}, "zone '" + z.name + "' has " + std::to_string(z.p_snapshots.size()) +
+                                           " grid coordinate sets for " + std::to_string(count) + " snapshots");
+    (z.kind == CgnsZoneKind::kStructured ? z.block.p_W : z.mesh.p_W) = z.p_snapshots.front();
+    moving = true;
+  }
+  std::shared_ptr<const Motion> fitted;
+  if (moving) {
+    std::vector<std::vector<Vec3d>> nodes(count);
+    for (std::size_t s = 0; s < count; ++s)
+      for (const CgnsZone& z : cg.zones) {
+        const std::vector<Vec3d>& p = !z.p_snapshots.empty()                  ? z.p_snapshots[s]
+                                      : z.kind == CgnsZoneKind::kStructured ? z.block.p_W
+                                                                            : z.mesh.p_W;
+        for (Vec3d q : p) Place(spec, &q), nodes[s].push_back(q);
+      }
+    fitted = FittedMotion(nodes, times, std::vector<std::string>(count, spec.grid));
+  }
+  GasSnapshots snaps[2];
+  for (std::size_t s = 0; s < count; ++s) {
+    std::size_t offset[2] = {0, 0};
+    for (const CgnsZone& z : cg.zones) {
+      const int k = z.kind == CgnsZoneKind::kStructured ? 0 : 1;
+      try {
+        snaps[k].Add(times[s], z.gas[s], offset[k], total_nodes[k]);
+      } catch (const std::invalid_argument& e) {
+        throw InputError({spec.grid, 0}, "zone '" + z.name + "': " + e.what());
+      }
+      offset[k] += z.gas[s].size();
+    }
+  }
+  std::vector<StructuredBlock> blocks;
+  PolyMesh mesh;
+  std::vector<std::uint8_t> node_iblank;
+  bool blanked = false;
+  for (CgnsZone& z : cg.zones) blanked = blanked || !z.node_iblank.empty();
+  for (CgnsZone& z : cg.zones) {
+    if (z.kind == CgnsZoneKind::kStructured) {
+      for (Vec3d& p : z.block.p_W) Place(spec, &p);
+      blocks.push_back(std::move(z.block));
+      continue;
+    }
+    for (Vec3d& p : z.mesh.p_W) Place(spec, &p);
+    if (blanked) {
+      if (z.node_iblank.empty()) node_iblank.resize(node_iblank.size() + z.mesh.num_nodes(), 0);
+      else node_iblank.insert(node_iblank.end(), z.node_iblank.begin(), z.node_iblank.end());
+    }
+    AppendMesh(z.mesh, &mesh);
+  }
+  std::vector<std::shared_ptr<const FlowField>> layers;
+  std::ostringstream s;
+  s << "CGNS " << spec.grid << ": ";
+  Box3 bounds;
+  try {
+    if (zones[0] > 0) {
+      auto f = std::make_shared<StructuredField>(std::move(blocks), std::move(snaps[0]));
+      s << zones[0] << " structured zone(s), " << f->num_cells() << " cells";
+      bounds.Grow(f->bounds());
+      layers.push_back(std::move(f));
+    }
+    if (zones[1] > 0) {
+      auto f = std::make_shared<UnstructuredField>(std::move(mesh), std::move(snaps[1]), node_iblank);
+      s << (zones[0] > 0 ? ", " : "") << zones[1] << " unstructured zone(s), " << f->mesh().num_cells << " cells";
+      if (f->num_blanked_cells() > 0) s << " (" << f->num_blanked_cells() << " blanked)";
+      bounds.Grow(f->bounds());
+      layers.push_back(std::move(f));
+    }
+  } catch (const std::invalid_argument& e) {
+    throw InputError({spec.grid, 0}, e.what());
+  }
+  s << ", " << count << " snapshot(s); " << Bounds(bounds);
+  out.summary = s.str();
+  out.field = layers.size() == 1 ? layers.front() : std::make_shared<LayeredField>(std::move(layers));
+  Move(spec, motions, fitted, &out);
+  return out;
+}
+
 }  // namespace
 
 LoadedField LoadField(const FieldSpec& spec, const std::vector<Motion>& motions) {
-  return spec.format == FieldFormat::kPlot3d ? LoadPlot3d(spec, motions) : LoadLoci(spec, motions);
+  switch (spec.format) {
+    case FieldFormat::kPlot3d: return LoadPlot3d(spec, motions);
+    case FieldFormat::kLoci: return LoadLoci(spec, motions);
+    case FieldFormat::kCgns: return LoadCgns(spec, motions);
+  }
+  throw std::invalid_argument("LoadField: unknown field format");
 }
 
 }  // namespace dtraj
