@@ -105,6 +105,7 @@ set(DTRAJ_TESTS_RUN
 set(DTRAJ_TESTS_APP
   app/aero_estimate_cli_test.cpp
   app/aero_tools_cli_test.cpp
+  app/cgns_cli_test.cpp
   app/checkcases_test.cpp
   app/cli_test.cpp
   app/distributed_cli_test.cpp

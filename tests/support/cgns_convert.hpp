@@ -148,59 +148,41 @@ inline CGNS_ENUMT(BCType_t) PatchType(const std::string& family, CGNS_ENUMT(BCTy
 
 }  // namespace detail
 
-// (a) Structured blocks (3D, node positions as the grid file holds them) and
-// their gas state: snapshots[s][b] is block b at snapshot s. Zone b is
-// "Zone<b+1>"; a block with iblank gets an Iblank field in every solution.
-inline void WriteStructured(const std::string& path, const std::vector<StructuredBlock>& blocks,
-                            const std::vector<std::vector<NodalGas>>& snapshots, const WriteOptions& o = {},
-                            const std::vector<StructuredPatch>& patches = {}) {
-  std::vector<std::string> families;
-  for (const StructuredPatch& p : patches) families.push_back(p.family);
-  CgnsWriter w(path, o.file_type);
-  const int fn = w.fn();
-  const int B = detail::WriteBase(fn, o, snapshots.size(), families);
+namespace detail {
+
+inline void StructuredZones(int fn, int B, const std::vector<StructuredBlock>& blocks,
+                            const std::vector<std::vector<NodalGas>>& snapshots,
+                            const std::vector<StructuredPatch>& patches) {
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     const StructuredBlock& blk = blocks[b];
     if (blk.planar || blk.nk < 2) throw std::invalid_argument("cgns convert: a 2D block is not written");
     const cgsize_t size[9] = {blk.ni, blk.nj, blk.nk, blk.ni - 1, blk.nj - 1, blk.nk - 1, 0, 0, 0};
     int Z = 0;
     CgOk(cg_zone_write(fn, B, ("Zone" + std::to_string(b + 1)).c_str(), size, CGNS_ENUMV(Structured), &Z));
-    detail::WriteCoordinates(fn, B, Z, blk.p_W);
+    WriteCoordinates(fn, B, Z, blk.p_W);
     for (std::size_t s = 0; s < snapshots.size(); ++s)
-      detail::WriteSolution(fn, B, Z, s, snapshots[s].at(b), blk.num_nodes(), blk.iblank);
-    detail::WriteZoneIterative(fn, B, Z, snapshots.size());
+      WriteSolution(fn, B, Z, s, snapshots[s].at(b), blk.num_nodes(), blk.iblank);
+    WriteZoneIterative(fn, B, Z, snapshots.size());
     for (const StructuredPatch& p : patches) {
       if (p.zone != static_cast<int>(b)) continue;
       const cgsize_t range[6] = {p.lo[0] + 1, p.lo[1] + 1, p.lo[2] + 1, p.hi[0] + 1, p.hi[1] + 1, p.hi[2] + 1};
       int BC = 0;
-      CgOk(cg_boco_write(fn, B, Z, p.name.c_str(), detail::PatchType(p.family, p.type), CGNS_ENUMV(PointRange), 2,
-                         range, &BC));
-      detail::WriteFamilyName(fn, B, Z, BC, p.family);
+      CgOk(cg_boco_write(fn, B, Z, p.name.c_str(), PatchType(p.family, p.type), CGNS_ENUMV(PointRange), 2, range,
+                         &BC));
+      WriteFamilyName(fn, B, Z, BC, p.family);
     }
   }
-  w.Close();
 }
 
-// (b) A face mesh (PolyMesh: right-hand normals out of face_cl, boundary
-// faces with face_cr = -tag) as one unstructured zone "Zone1": NGON_n with
-// the faces in mesh order (element ids 1 .. F), NFACE_n with every cell's
-// faces (ids F+1 .. F+C; +f where the cell is face_cl, -f where it is
-// face_cr), both with ElementStartOffset; the patches as ZoneBC.
-inline void WritePoly(const std::string& path, const PolyMesh& m, const std::vector<NodalGas>& snapshots,
-                      const WriteOptions& o = {}, const std::vector<PolyPatch>& patches = {},
-                      const std::vector<std::int32_t>& iblank = {}) {
-  std::vector<std::string> families;
-  for (const PolyPatch& p : patches) families.push_back(p.family);
-  CgnsWriter w(path, o.file_type);
-  const int fn = w.fn();
-  const int B = detail::WriteBase(fn, o, snapshots.size(), families);
+inline void PolyZone(int fn, int B, const std::string& name, const PolyMesh& m, const std::vector<NodalGas>& snapshots,
+                     const std::vector<PolyPatch>& patches, const std::vector<std::int32_t>& iblank) {
   const cgsize_t nf = static_cast<cgsize_t>(m.num_faces()), nc = m.num_cells;
   const cgsize_t size[3] = {static_cast<cgsize_t>(m.num_nodes()), nc, 0};
   int Z = 0;
-  CgOk(cg_zone_write(fn, B, "Zone1", size, CGNS_ENUMV(Unstructured), &Z));
-  detail::WriteCoordinates(fn, B, Z, m.p_W);
+  CgOk(cg_zone_write(fn, B, name.c_str(), size, CGNS_ENUMV(Unstructured), &Z));
+  WriteCoordinates(fn, B, Z, m.p_W);
   std::vector<cgsize_t> ngon, ngon_offsets;
-  for (std::int64_t o_ : m.face_offsets) ngon_offsets.push_back(static_cast<cgsize_t>(o_));
+  for (std::int64_t o : m.face_offsets) ngon_offsets.push_back(static_cast<cgsize_t>(o));
   for (std::int32_t n : m.face_nodes) ngon.push_back(n + 1);
   int S = 0;
   CgOk(cg_poly_section_write(fn, B, Z, "NGON", CGNS_ENUMV(NGON_n), 1, nf, 0, ngon.data(), ngon_offsets.data(), &S));
@@ -217,21 +199,69 @@ inline void WritePoly(const std::string& path, const PolyMesh& m, const std::vec
   }
   CgOk(cg_poly_section_write(fn, B, Z, "NFACE", CGNS_ENUMV(NFACE_n), nf + 1, nf + nc, 0, nface.data(),
                              nface_offsets.data(), &S));
-  for (std::size_t s = 0; s < snapshots.size(); ++s)
-    detail::WriteSolution(fn, B, Z, s, snapshots[s], m.num_nodes(), iblank);
-  detail::WriteZoneIterative(fn, B, Z, snapshots.size());
+  for (std::size_t s = 0; s < snapshots.size(); ++s) WriteSolution(fn, B, Z, s, snapshots[s], m.num_nodes(), iblank);
+  WriteZoneIterative(fn, B, Z, snapshots.size());
   for (const PolyPatch& p : patches) {
     std::vector<cgsize_t> ids;
     for (std::size_t f = 0; f < m.num_faces(); ++f)
       if (m.face_cr[f] == -p.tag) ids.push_back(static_cast<cgsize_t>(f) + 1);
     if (ids.empty()) continue;  // CGNS has no empty point set
     int BC = 0;
-    CgOk(cg_boco_write(fn, B, Z, p.name.c_str(), detail::PatchType(p.family, p.type), CGNS_ENUMV(PointList),
+    CgOk(cg_boco_write(fn, B, Z, p.name.c_str(), PatchType(p.family, p.type), CGNS_ENUMV(PointList),
                        static_cast<cgsize_t>(ids.size()), ids.data(), &BC));
     CgOk(cg_boco_gridlocation_write(fn, B, Z, BC, CGNS_ENUMV(FaceCenter)));
-    detail::WriteFamilyName(fn, B, Z, BC, p.family);
+    WriteFamilyName(fn, B, Z, BC, p.family);
   }
+}
+
+}  // namespace detail
+
+// One unstructured zone: a face mesh (PolyMesh: right-hand normals out of
+// face_cl, boundary faces with face_cr = -tag), its gas state per snapshot,
+// its patches and its overset blanking (Iblank, 0 = hole; empty: none).
+struct PolyZone {
+  std::string name = "Zone1";
+  PolyMesh mesh;
+  std::vector<NodalGas> snapshots;
+  std::vector<PolyPatch> patches;
+  std::vector<std::int32_t> iblank;
+};
+
+// Structured zones "Zone<b+1>" (3D blocks, node positions as the grid file
+// holds them; snapshots[s][b] is block b at snapshot s; a block with iblank
+// gets an Iblank field in every solution; patches as PointRange), then the
+// unstructured zones: NGON_n with the faces in mesh order (element ids
+// 1 .. F), NFACE_n with every cell's faces (ids F+1 .. F+C; +f where the cell
+// is face_cl, -f where it is face_cr), both with ElementStartOffset, patches
+// as FaceCenter PointLists.
+inline void WriteZones(const std::string& path, const std::vector<StructuredBlock>& blocks,
+                       const std::vector<std::vector<NodalGas>>& block_snapshots,
+                       const std::vector<PolyZone>& poly, const WriteOptions& o = {},
+                       const std::vector<StructuredPatch>& patches = {}) {
+  std::vector<std::string> families;
+  for (const StructuredPatch& p : patches) families.push_back(p.family);
+  for (const PolyZone& z : poly)
+    for (const PolyPatch& p : z.patches) families.push_back(p.family);
+  const std::size_t snapshots = blocks.empty() ? (poly.empty() ? 0 : poly.front().snapshots.size()) : block_snapshots.size();
+  CgnsWriter w(path, o.file_type);
+  const int B = detail::WriteBase(w.fn(), o, snapshots, families);
+  detail::StructuredZones(w.fn(), B, blocks, block_snapshots, patches);
+  for (const PolyZone& z : poly) detail::PolyZone(w.fn(), B, z.name, z.mesh, z.snapshots, z.patches, z.iblank);
   w.Close();
+}
+
+// (a) Structured blocks only.
+inline void WriteStructured(const std::string& path, const std::vector<StructuredBlock>& blocks,
+                            const std::vector<std::vector<NodalGas>>& snapshots, const WriteOptions& o = {},
+                            const std::vector<StructuredPatch>& patches = {}) {
+  WriteZones(path, blocks, snapshots, {}, o, patches);
+}
+
+// (b) One face mesh as the unstructured zone "Zone1".
+inline void WritePoly(const std::string& path, const PolyMesh& m, const std::vector<NodalGas>& snapshots,
+                      const WriteOptions& o = {}, const std::vector<PolyPatch>& patches = {},
+                      const std::vector<std::int32_t>& iblank = {}) {
+  WriteZones(path, {}, {}, {{"Zone1", m, snapshots, patches, iblank}}, o);
 }
 
 // A Plot3D grid and its Q files (one per snapshot), converted to the
