@@ -57,8 +57,7 @@ int CgnsInfo(const FieldInfoOptions& opt) {
   if (opt.files.size() > 1)
     throw InputError({opt.files[1], 0}, "a CGNS file holds its solutions: give it alone");
   const CgnsField field = ReadCgns(opt.files[0]);
-  std::cout << DescribeCgns(field);
-  for (const std::string& w : field.warnings) std::cerr << "dtraj: warning: " << w << "\n";
+  std::cout << DescribeCgns(field);  // its text includes the warnings
   return 0;
 }
 

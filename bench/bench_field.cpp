@@ -1,6 +1,6 @@
 // Flow-field throughput: point location + interpolation along coherent
 // trajectories (field_lookup/*), and whole ensembles flown through a plume
-// read from Plot3D and from Loci files (plume_*/*), against the scalar path
+// read from Plot3D, Loci and CGNS files (plume_*/*), against the scalar path
 // in the same run.
 #include <benchmark/benchmark.h>
 
@@ -13,6 +13,7 @@
 #include "geometry/structured_field.hpp"
 #include "geometry/unstructured_field.hpp"
 #include "io/field_loader.hpp"
+#include "support/cgns_convert.hpp"
 #include "support/grids.hpp"
 #include "support/loci_fixture.hpp"
 #include "support/plot3d_fixture.hpp"
@@ -58,20 +59,26 @@ NodalGas PlumeAt(const std::vector<Vec3d>& nodes) {
   return g;
 }
 
+// The plume grid as one curvilinear block of 61 x 61 x 81 nodes.
+StructuredBlock PlumeBlock() {
+  const int ni = 61, nj = 61, nk = 81;
+  StructuredBlock b;
+  b.ni = ni, b.nj = nj, b.nk = nk;
+  for (int k = 0; k < nk; ++k)
+    for (int j = 0; j < nj; ++j)
+      for (int i = 0; i < ni; ++i) b.p_W.push_back(PlumeNode(i, j, k, ni, nj, nk));
+  return b;
+}
+
 // The plume written as a Plot3D grid and Q file (Fortran, float64) and read
 // back through the case's loader, as a run would.
 std::shared_ptr<const FlowField> PlotPlume() {
   static std::shared_ptr<const FlowField> field = [] {
-    const int ni = 61, nj = 61, nk = 81;
-    StructuredBlock b;
-    b.ni = ni, b.nj = nj, b.nk = nk;
-    for (int k = 0; k < nk; ++k)
-      for (int j = 0; j < nj; ++j)
-        for (int i = 0; i < ni; ++i) b.p_W.push_back(PlumeNode(i, j, k, ni, nj, nk));
+    const StructuredBlock b = PlumeBlock();
     const NodalGas g = PlumeAt(b.p_W);
     const double rho_inf = kP0 / (kR * kT0), a_inf = std::sqrt(kGamma * kR * kT0);
     Plot3dQBlock q;
-    q.ni = ni, q.nj = nj, q.nk = nk, q.nvar = 5;
+    q.ni = b.ni, q.nj = b.nj, q.nk = b.nk, q.nvar = 5;
     const std::size_t n = b.num_nodes();
     q.q.resize(5 * n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -90,6 +97,21 @@ std::shared_ptr<const FlowField> PlotPlume() {
     spec.solutions = {dir / "plume.q"};
     spec.reference.p_inf_Pa = kP0;
     spec.reference.T_inf_K = kT0;
+    return LoadField(spec).field;
+  }();
+  return field;
+}
+
+// The Plot3D plume's grid and dimensional gas written as one structured CGNS
+// zone (vertex solution, SI) and read back through the case's loader.
+std::shared_ptr<const FlowField> CgnsPlume() {
+  static std::shared_ptr<const FlowField> field = [] {
+    const StructuredBlock b = PlumeBlock();
+    test::TempDir dir("dtraj-bench");
+    test::cgns::WriteStructured(dir / "plume.cgns", {b}, {{PlumeAt(b.p_W)}});
+    FieldSpec spec;
+    spec.format = FieldFormat::kCgns;
+    spec.grid = dir / "plume.cgns";
     return LoadField(spec).field;
   }();
   return field;
@@ -238,6 +260,9 @@ void BM_FieldLookupLoci1M(benchmark::State& state, bool batch) {
 }
 BENCHMARK_CAPTURE(BM_FieldLookupPlot3d, scalar, false)->Name("field_lookup/plot3d/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupPlot3d, batch, true)->Name("field_lookup/plot3d")->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_FieldLookupCgns(benchmark::State& state, bool batch) { FieldLookup(state, *CgnsPlume(), batch); }
+BENCHMARK_CAPTURE(BM_FieldLookupCgns, scalar, false)->Name("field_lookup/cgns/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FieldLookupCgns, batch, true)->Name("field_lookup/cgns")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupLoci, scalar, false)->Name("field_lookup/loci/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupLoci, batch, true)->Name("field_lookup/loci")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupLoci1M, scalar, false)->Name("field_lookup/loci_1m/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -274,10 +299,13 @@ void FlyPlume(benchmark::State& state, const FlowField* f, bool batch) {
 
 void BM_PlumePlot3d(benchmark::State& state, bool batch) { FlyPlume(state, PlotPlume().get(), batch); }
 void BM_PlumeLoci(benchmark::State& state, bool batch) { FlyPlume(state, LociPlume().get(), batch); }
+void BM_PlumeCgns(benchmark::State& state, bool batch) { FlyPlume(state, CgnsPlume().get(), batch); }
 BENCHMARK_CAPTURE(BM_PlumePlot3d, scalar, false)->Name("plume_plot3d/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_PlumePlot3d, batch, true)->Name("plume_plot3d/batch")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_PlumeLoci, scalar, false)->Name("plume_loci/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_PlumeLoci, batch, true)->Name("plume_loci/batch")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PlumeCgns, scalar, false)->Name("plume_cgns/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PlumeCgns, batch, true)->Name("plume_cgns/batch")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace dtraj::bench

@@ -15,7 +15,7 @@
 namespace dtraj {
 namespace {
 
-// Real files close to 2e-15 (docs/field_formats.md §3); anything above this is a broken cell.
+// Real files close to 2e-15 (docs/field_formats.md §4); anything above this is a broken cell.
 constexpr double kClosureTol = 1e-12;
 
 // --- cluster codec (§2.1) -----------------------------------------------------------

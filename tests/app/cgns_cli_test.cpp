@@ -28,14 +28,14 @@ std::string MultiCgns(const TempDir& tmp) {
   return tmp / "multi.cgns";
 }
 
-// A ball dropped onto the sample grid's floor (z = 0 at 10 m per grid unit) through its Mach 3 flow.
+// A ball dropped onto block 1's floor (z = 0, x < 4 m at 10 m per grid unit) through its Mach 3 flow.
 std::string DropCase(const std::string& field, const std::string& surface) {
   const std::string ex = std::string(DTRAJ_SOURCE_DIR) + "/examples/default/";
   return "name = \"drop\"\n"
          "[debris]\nname = \"ball\"\naero = \"" + ex + "sphere.aero\"\nmass = 0.5\ninertia = [5e-4, 5e-4, 5e-4]\n"
          "[integrator]\nmethod = \"rk4_doubling\"\ndt = 1e-3\nsteps_per_cell = 2\n"
          "[end]\nt_max = 0.3\nground = false\n"
-         "[initial]\nposition = [20.0, 40.0, 1.5]\nvelocity = [0, 0, -30]\n" + field +
+         "[initial]\nposition = [-30.0, 40.0, 1.5]\nvelocity = [0, 0, -30]\n" + field +
          "[[surfaces]]\nname = \"floor\"\n" + surface + "role = \"rebound\"\n";
 }
 

@@ -1,5 +1,5 @@
 // Loci / Loci-CHEM reader (io/loci_reader.hpp, docs/field_formats.md §2): every sample
-// .vog gives the facts of docs/field_formats.md §3 (counts, shapes, tags, names, bounds,
+// .vog gives the facts of docs/field_formats.md §4 (counts, shapes, tags, names, bounds,
 // volume, clusters); cluster 0 of fixedMass decodes as the worked bytes of
 // §2.1; the broken wedges file fails with its name and the reason; the
 // quickTest cylinder's node order matches its extract output; fixture grids
@@ -44,7 +44,7 @@ bool Near(double a, double b, double rel = kRel6, double abs = 1e-6) {
   return std::abs(a - b) <= std::max(abs, rel * std::abs(b));
 }
 
-// --- sample facts (docs/field_formats.md §3) ---------------------------------------------------
+// --- sample facts (docs/field_formats.md §4) ---------------------------------------------------
 
 struct Facts {
   const char* file;
@@ -88,7 +88,7 @@ const std::vector<Facts>& SampleFacts() {
   return facts;
 }
 
-TEST_CASE("Loci: ReadVog gives the docs/field_formats.md §3 facts of every sample .vog") {
+TEST_CASE("Loci: ReadVog gives the docs/field_formats.md §4 facts of every sample .vog") {
   for (const Facts& x : SampleFacts()) {
     CAPTURE(x.file);
     const VogGrid g = ReadVog(kLoci + x.file);
