@@ -5,6 +5,8 @@
 
 #include <cgnslib.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -290,8 +292,8 @@ TEST_CASE("CGNS field: a body through a uniform CGNS field equals uniform air (s
     s.origin_W = {-20, -20, 0};
     FieldSpec u = s;
     u.grid = tmp / "u.cgns";
-    u.length_unit_m = 1.0;
-    u.origin_W = {-30, -30, 0};
+    u.length_unit_m = 2.0;  // a 120 m box: the flight stays inside
+    u.origin_W = {-60, -60, 0};
     for (const FieldSpec& spec : {s, u}) {
       CAPTURE(spec.grid);
       const LoadedField f = LoadField(spec);
@@ -388,6 +390,14 @@ TEST_CASE("CGNS field: format = \"cgns\" in a case file, its walls by ZoneBC nam
   CHECK(Has(none, "floor2 (family deck)"));
 }
 
+// Triangles as a sorted list, each rotated to start at its smallest vertex (orientation kept).
+std::vector<std::array<std::int32_t, 3>> Oriented(std::vector<std::array<std::int32_t, 3>> t) {
+  for (auto& a : t)
+    while (a[0] > a[1] || a[0] > a[2]) a = {a[1], a[2], a[0]};
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
 TEST_CASE("CGNS field: a Loci boundary as a CGNS FaceCenter patch is the same facility surface as the .vog's") {
   TempDir tmp("dtraj-cgns");
   const std::string vog = kData + "/loci/flowPsi_oversetPiston_piston.vog";
@@ -411,7 +421,9 @@ TEST_CASE("CGNS field: a Loci boundary as a CGNS FaceCenter patch is the same fa
     REQUIRE(a.facility->surfaces().size() == 1);
     REQUIRE(c.facility->surfaces().size() == 1);
     const TriangleMesh &x = a.facility->surfaces()[0], &y = c.facility->surfaces()[0];
-    CHECK(x.triangles == y.triangles);
+    // the same triangles, each with its orientation, in another order (the reader builds the
+    // faces from the cells, not in the .vog's face order)
+    CHECK(Oriented(x.triangles) == Oriented(y.triangles));
     REQUIRE(x.vertices.size() == y.vertices.size());
     bool equal = true;
     for (std::size_t i = 0; i < x.vertices.size(); ++i)
