@@ -21,6 +21,7 @@
 #include "io/field_loader.hpp"
 #include "kernel/ensemble.hpp"
 #include "support/cgns_convert.hpp"
+#include "support/cgns_structured_fixtures.hpp"
 #include "support/errors.hpp"
 #include "support/grids.hpp"
 #include "support/loci_fixture.hpp"
@@ -302,6 +303,31 @@ TEST_CASE("CGNS field: a body through a uniform CGNS field equals uniform air (s
       CHECK(err < 1e-9);  // the weights sum to 1 to round-off, as for Plot3D and Loci
     }
   }
+}
+
+TEST_CASE("CGNS field: GridCoordinatesPointers that shift the grid rigidly move the field with the fitted motion") {
+  TempDir tmp("dtraj-cgns");
+  CgStructured spec;
+  spec.snapshots = 3;                  // at 0, 0.5 and 1 s
+  spec.move_dx_per_snapshot_m = 5.0;   // the grid's x + 5 m per snapshot
+  WriteCgStructured(tmp / "moving.cgns", spec);
+  FieldSpec f;
+  f.format = FieldFormat::kCgns;
+  f.grid = tmp / "moving.cgns";
+  f.origin_W = {100, 0, 0};
+  const LoadedField field = LoadField(f);
+  INFO(field.summary);
+  REQUIRE(field.motion);
+  CHECK(field.summary.find("moving with motion") != std::string::npos);
+  const Vec3d at0 = field.motion->At(0.0).p_W, at1 = field.motion->At(1.0).p_W;
+  CHECK(at1.x - at0.x == doctest::Approx(10.0).epsilon(1e-12));
+  CHECK(std::abs(at1.y - at0.y) < 1e-12);
+  CHECK(std::abs(at1.z - at0.z) < 1e-12);
+  // a grid fixed in the case's motion as well is refused: it moves by itself
+  f.motion = 0;
+  CHECK(Has(ErrorOf([&] { LoadField(f, {Motion::Table("m", {0.0, 1.0}, {Vec3d{0, 0, 0}, Vec3d{1, 0, 0}},
+                                                         {Quatd{1, 0, 0, 0}, Quatd{1, 0, 0, 0}})}); }),
+            "moves between snapshots by itself"));
 }
 
 // --- zones of both kinds, the case file, surfaces -------------------------------------------
