@@ -63,6 +63,7 @@ set(DTRAJ_TESTS_MODEL
 set(DTRAJ_TESTS_IO
   io/aero_db_io_test.cpp
   io/atomic_file_test.cpp
+  io/cgns_field_test.cpp
   io/case_motions_test.cpp
   io/case_reader_test.cpp
   io/cgns_reader_test.cpp
@@ -107,6 +108,7 @@ set(DTRAJ_TESTS_RUN
 set(DTRAJ_TESTS_APP
   app/aero_estimate_cli_test.cpp
   app/aero_tools_cli_test.cpp
+  app/cgns_cli_test.cpp
   app/checkcases_test.cpp
   app/cli_test.cpp
   app/distributed_cli_test.cpp
