@@ -28,8 +28,12 @@ File::File(const std::string& path) : lock_(LibraryMutex()), path_(path) {
   if (cg_is_cgns(path.c_str(), &type) != CG_OK)
     throw InputError({path, 0}, "not a CGNS file (neither HDF5 nor ADF storage the CGNS library can open)");
   if (cg_open(path.c_str(), CG_MODE_READ, &fn_) != CG_OK) {
+    const std::string error = Printable(cg_get_error());
+    // cg_open numbers the file before it reads the tree: a refusal there
+    // leaves the file open (its handle, and HDF5 refusing to open it again)
+    if (fn_ >= 0) cg_close(fn_);
     fn_ = -1;
-    throw InputError({path, 0}, std::string("not a readable CGNS file: ") + Printable(cg_get_error()));
+    throw InputError({path, 0}, "not a readable CGNS file: " + error);
   }
 }
 

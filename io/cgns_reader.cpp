@@ -27,6 +27,7 @@ std::string Name(const char* s) { return Printable(std::string(s, strnlen(s, 33)
 struct Array {
   std::string name;
   std::vector<cgsize_t> dims;
+  std::size_t count = 0;  // values the array holds (read only when at most the reader's max_count)
   std::vector<double> values;
   std::string text;  // Character arrays
   bool character = false;
@@ -35,9 +36,12 @@ struct Array {
 // Every DataArray_t of the node cg_goto went to last. `go_child(A)` must
 // cg_goto the A-th array (its DataClass, units, DataConversion); `cls` is
 // the node's class. Numeric arrays are dimensionalised when `dimensionalise`.
+// Arrays of more than `max_count` values keep no values (a damaged count
+// allocates nothing; callers that need them see count != values.size()).
 template <class GoChild>
 std::vector<Array> ReadArraysHere(const File& f, const std::string& where, const NodeClass& cls, GoChild go_child,
-                                  bool dimensionalise, std::vector<bool>* nondimensional = nullptr) {
+                                  bool dimensionalise, std::vector<bool>* nondimensional = nullptr,
+                                  std::size_t max_count = std::size_t{1} << 31) {
   int n = 0;
   f.Check(cg_narrays(&n), where, "the number of DataArray_t nodes");
   std::vector<Array> out;
@@ -56,6 +60,12 @@ std::vector<Array> ReadArraysHere(const File& f, const std::string& where, const
       count *= static_cast<std::size_t>(dims[d]);
       a.dims.push_back(dims[d]);
     }
+    a.count = count;
+    if (count > max_count) {
+      a.character = type == CGNS_ENUMV(Character);
+      out.push_back(std::move(a));
+      continue;
+    }
     if (count > (std::size_t{1} << 31)) f.Fail(where, a.name + ": " + std::to_string(count) + " values (too many)");
     if (type == CGNS_ENUMV(Character)) {
       a.character = true;
@@ -71,7 +81,7 @@ std::vector<Array> ReadArraysHere(const File& f, const std::string& where, const
   // (after the reads: going to an array moves the library's current node)
   if (nondimensional) nondimensional->assign(out.size(), false);
   for (std::size_t k = 0; dimensionalise && k < out.size(); ++k) {
-    if (out[k].character) continue;
+    if (out[k].character || out[k].count > max_count) continue;
     const std::string sub = where + "/" + out[k].name;
     go_child(static_cast<int>(k) + 1);
     const NodeClass c = cgns::ClassHere(f, cls, sub, true);
@@ -116,13 +126,17 @@ struct Base {
 
 void ReadGasModel(const File& f, Base* b, const CgnsOptions& opt, CgnsField* out) {
   out->gamma = opt.reference.gamma, out->R_JpkgK = opt.reference.R_JpkgK;
+  if (cg_goto(f.fn(), b->B, "FlowEquationSet_t", 1, "end") != CG_OK) return;
+  // the FlowEquationSet may state the class and units of its models
+  const NodeClass set_cls = cgns::ClassHere(f, b->cls, b->where + "/FlowEquationSet");
   if (cg_goto(f.fn(), b->B, "FlowEquationSet_t", 1, "GasModel_t", 1, "end") != CG_OK) return;
   const std::string where = b->where + "/FlowEquationSet/GasModel";
-  const NodeClass cls = cgns::ClassHere(f, b->cls, where);
+  const NodeClass cls = cgns::ClassHere(f, set_cls, where);
   std::vector<bool> nd;
+  // only scalars are read (SpecificHeatRatio, IdealGasConstant)
   const std::vector<Array> arrays = ReadArraysHere(
       f, where, cls, [&](int A) { cg_goto(f.fn(), b->B, "FlowEquationSet_t", 1, "GasModel_t", 1, "DataArray_t", A, "end"); },
-      true, &nd);
+      true, &nd, 1);
   for (std::size_t k = 0; k < arrays.size(); ++k) {
     const Array& a = arrays[k];
     if (a.values.size() != 1) continue;
@@ -148,14 +162,16 @@ void ReadReferenceState(const File& f, Base* b) {
   const NodeClass cls = cgns::ClassHere(f, b->cls, where);
   std::vector<bool> nd;
   const std::vector<Array> arrays = ReadArraysHere(
-      f, where, cls, [&](int A) { cg_goto(f.fn(), b->B, "ReferenceState_t", 1, "DataArray_t", A, "end"); }, true, &nd);
+      f, where, cls, [&](int A) { cg_goto(f.fn(), b->B, "ReferenceState_t", 1, "DataArray_t", A, "end"); }, true, &nd, 1);
   bool any_dim = false, any_nd = false;
   for (std::size_t k = 0; k < arrays.size(); ++k) {
     const Array& a = arrays[k];
     if (a.character || a.values.size() != 1 || !cgns::SidsDims().count(a.name)) continue;
     if (!std::isfinite(a.values[0])) f.Fail(where, a.name + " is not finite");
     b->ref[a.name] = a.values[0];
-    if (a.name == "Mach") continue;  // dimensionless either way
+    const cgns::Dims d = cgns::SidsDims().at(a.name);
+    // Mach, SpecificHeatRatio: dimensionless, whatever class they state
+    if (d.mass == 0 && d.length == 0 && d.time == 0 && d.temperature == 0) continue;
     (nd[k] ? any_nd : any_dim) = true;
   }
   if (any_dim && any_nd)
@@ -273,6 +289,15 @@ struct Solution {
   std::vector<std::int32_t> iblank;
 };
 
+// The solution fields the gas state is made of (Mach, VelocityMagnitude,
+// turbulence and such are not read: their classes do not matter).
+bool GasField(const std::string& name) {
+  static const std::set<std::string> names = {"Density",   "VelocityX",   "VelocityY",    "VelocityZ",
+                                              "MomentumX", "MomentumY",   "MomentumZ",    "Pressure",
+                                              "Temperature", "SpeedOfSound", "EnergyStagnationDensity"};
+  return names.count(name) > 0;
+}
+
 bool HasGas(const Solution& s) {
   return s.fields.count("Density") || s.fields.count("Pressure") || s.fields.count("MomentumX") ||
          s.fields.count("VelocityX");
@@ -302,7 +327,7 @@ Solution ReadSolution(const File& f, int B, const ZoneCtx& z, int S) {
     const std::string field = Name(fname);
     const std::string fw = where + "/" + field;
     const bool iblank = field == "Iblank" || field == "IBlank";
-    if (!iblank && !cgns::SidsDims().count(field)) continue;
+    if (!iblank && !GasField(field)) continue;
     std::vector<double> v(NumNodes(z));
     f.Check(cg_field_read(f.fn(), B, z.Z, S, fname, CGNS_ENUMV(RealDouble), lo, hi, v.data()), fw,
             "the field's values at the zone's vertices");
@@ -438,6 +463,12 @@ NodalGas GasOf(const File& f, const std::string& where, const Solution& s, std::
   return g;
 }
 
+// True where the zone's blanking says node i is no field point.
+bool Blanked(const CgnsZone& z, std::size_t i) {
+  if (z.kind == CgnsZoneKind::kStructured) return !z.block.iblank.empty() && z.block.iblank[i] == 0;
+  return !z.node_iblank.empty() && z.node_iblank[i] != 0;
+}
+
 // The nodes on the zone's boundary, for the free-stream medians: a
 // structured zone's outer faces, an unstructured zone's boundary faces.
 std::vector<std::size_t> OuterNodes(const CgnsZone& z, bool planar) {
@@ -483,7 +514,7 @@ void CheckFreeStream(const std::string& where, const CgnsZone& z, const NodalGas
   std::vector<double> rho, p, speed;
   const std::vector<std::size_t> nodes = OuterNodes(z, planar);
   for (std::size_t i : nodes) {
-    if (z.kind == CgnsZoneKind::kStructured && !z.block.iblank.empty() && z.block.iblank[i] == 0) continue;
+    if (Blanked(z, i)) continue;
     rho.push_back(g.rho_kgpm3[i] / rho_inf);
     p.push_back(g.p_Pa[i] / p_inf);
     if (std::isfinite(speed_inf) && speed_inf > 0)
@@ -518,10 +549,21 @@ void ReadStructuredBcs(const File& f, int B, const ZoneCtx& z, CgnsZone* zone) {
     const std::string where = z.where + "/ZoneBC/" + bc.name;
     CGNS_ENUMT(GridLocation_t) loc = CGNS_ENUMV(Vertex);
     f.Check(cg_boco_gridlocation_read(f.fn(), B, z.Z, BC, &loc), where, "GridLocation");
-    if (npnts < 1 || npnts > (cgsize_t{1} << 28)) f.Fail(where, std::to_string(npnts) + " points");
+    // a range is two points; a list holds at most a face's nodes (checked before anything of its size is allocated)
+    const bool range = ptset == CGNS_ENUMV(PointRange) || ptset == CGNS_ENUMV(ElementRange);
+    cgsize_t max_face = 1;
+    for (int a = 0; a < z.index_dim; ++a) {
+      cgsize_t face = 1;
+      for (int d = 0; d < z.index_dim; ++d)
+        if (d != a) face *= z.n[static_cast<std::size_t>(d)];
+      max_face = std::max(max_face, face);
+    }
+    if (range ? npnts != 2 : npnts < 1 || npnts > max_face)
+      f.Fail(where, std::string(cg_PointSetTypeName(ptset)) + " of " + std::to_string(npnts) + " points; expected " +
+                        (range ? std::string("2") : "1 to " + std::to_string(max_face) + " (a face of the block)"));
     std::vector<cgsize_t> pts(static_cast<std::size_t>(npnts) * static_cast<std::size_t>(z.index_dim));
-    std::vector<double> normals(static_cast<std::size_t>(std::max<cgsize_t>(normal_size, 0)) * 3 + 3);
-    f.Check(cg_boco_read(f.fn(), B, z.Z, BC, pts.data(), normal_size > 0 ? normals.data() : nullptr), where, "the points");
+    // (the normals are not used: not read, whatever their stated size)
+    f.Check(cg_boco_read(f.fn(), B, z.Z, BC, pts.data(), nullptr), where, "the points");
     std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
     for (int d = 0; d < z.index_dim; ++d) lo[static_cast<std::size_t>(d)] = 1 << 30, hi[static_cast<std::size_t>(d)] = -1;
     for (std::size_t q = 0; q < static_cast<std::size_t>(npnts); ++q)
@@ -531,8 +573,9 @@ void ReadStructuredBcs(const File& f, int B, const ZoneCtx& z, CgnsZone* zone) {
         hi[static_cast<std::size_t>(d)] = std::max(hi[static_cast<std::size_t>(d)], v);
       }
     // face-centred ranges count faces: their node ranges reach one further on the face's own axes
+    // (a 2D block's faces are its edges: the library allows only EdgeCenter there)
     const bool faces = loc == CGNS_ENUMV(FaceCenter) || loc == CGNS_ENUMV(IFaceCenter) || loc == CGNS_ENUMV(JFaceCenter) ||
-                       loc == CGNS_ENUMV(KFaceCenter);
+                       loc == CGNS_ENUMV(KFaceCenter) || (z.index_dim == 2 && loc == CGNS_ENUMV(EdgeCenter));
     if (!faces && loc != CGNS_ENUMV(Vertex))
       f.Fail(where, std::string("GridLocation ") + cg_GridLocationName(loc) + "; a structured patch must be at Vertex or a FaceCenter");
     int axis = -1;
@@ -562,11 +605,27 @@ void ReadStructuredBcs(const File& f, int B, const ZoneCtx& z, CgnsZone* zone) {
     if (lo[ua] != hi[ua] || (lo[ua] != 0 && lo[ua] != z.n[ua] - 1))
       f.Fail(where, "the patch is not on a face of the block (index " + std::to_string(axis + 1) + " at " +
                         std::to_string(lo[ua] + 1) + ", the faces are at 1 and " + std::to_string(z.n[ua]) + ")");
-    if (ptset == CGNS_ENUMV(PointList) || ptset == CGNS_ENUMV(ElementList)) {
+    if (!range) {
+      // every point of the rectangle once (a count alone lets a repeated point stand in for a missing one)
       std::int64_t nodes = 1;
+      std::array<std::int64_t, 3> stride{0, 0, 0};
       for (int d = 0; d < z.index_dim; ++d)
-        if (d != axis) nodes *= hi[static_cast<std::size_t>(d)] - lo[static_cast<std::size_t>(d)] + (faces ? 0 : 1);
-      if (nodes != npnts) f.Fail(where, "the PointList is not a whole rectangle of the face; give a PointRange");
+        if (d != axis) {
+          stride[static_cast<std::size_t>(d)] = nodes;
+          nodes *= hi[static_cast<std::size_t>(d)] - lo[static_cast<std::size_t>(d)] + (faces ? 0 : 1);
+        }
+      std::vector<bool> seen(nodes == npnts ? static_cast<std::size_t>(nodes) : 0, false);
+      bool whole = nodes == npnts;
+      for (std::size_t q = 0; whole && q < static_cast<std::size_t>(npnts); ++q) {
+        std::int64_t at = 0;
+        for (int d = 0; d < z.index_dim; ++d) {
+          const auto u = static_cast<std::size_t>(d);
+          at += (pts[q * static_cast<std::size_t>(z.index_dim) + u] - 1 - lo[u]) * stride[u];
+        }
+        whole = !seen[static_cast<std::size_t>(at)];
+        seen[static_cast<std::size_t>(at)] = true;
+      }
+      if (!whole) f.Fail(where, "the PointList is not a whole rectangle of the face; give a PointRange");
     }
     bc.lo = lo, bc.hi = hi;
     bc.num_faces = count;
@@ -592,8 +651,14 @@ void ReadHoles(const File& f, int B, const ZoneCtx& z, std::vector<std::int32_t>
     const std::string where = z.where + "/" + Name(name);
     if (loc != CGNS_ENUMV(Vertex))
       f.Fail(where, std::string("OversetHoles at ") + cg_GridLocationName(loc) + "; dtraj reads holes at Vertex");
-    const std::size_t per = ptset == CGNS_ENUMV(PointRange) ? 2 * static_cast<std::size_t>(std::max(nptsets, 0)) : static_cast<std::size_t>(npnts);
-    if (per > (std::size_t{1} << 28)) f.Fail(where, "too many points");
+    // at most one point per node of the zone, one range per node (before anything of that size is allocated)
+    const bool range = ptset == CGNS_ENUMV(PointRange);
+    if (!range && ptset != CGNS_ENUMV(PointList)) f.Fail(where, "OversetHoles must be given by PointRange or PointList");
+    if (range ? nptsets < 1 || static_cast<std::size_t>(nptsets) > NumNodes(z)
+              : npnts < 0 || static_cast<std::size_t>(npnts) > NumNodes(z))
+      f.Fail(where, std::to_string(range ? nptsets : npnts) + (range ? " point ranges" : " points") + " in a zone of " +
+                        std::to_string(NumNodes(z)) + " nodes");
+    const std::size_t per = range ? 2 * static_cast<std::size_t>(nptsets) : static_cast<std::size_t>(npnts);
     std::vector<cgsize_t> pts(per * static_cast<std::size_t>(z.index_dim) + 1);
     f.Check(cg_hole_read(f.fn(), B, z.Z, I, pts.data()), where, "the points");
     if (iblank->empty()) iblank->assign(NumNodes(z), 1);
@@ -610,8 +675,10 @@ void ReadHoles(const File& f, int B, const ZoneCtx& z, std::vector<std::int32_t>
     const auto D = static_cast<std::size_t>(z.index_dim);
     if (ptset == CGNS_ENUMV(PointRange)) {
       for (int r = 0; r < nptsets; ++r) {
-        const cgsize_t* lo = &pts[2 * D * static_cast<std::size_t>(r)];
-        const cgsize_t* hi = lo + D;
+        const cgsize_t* a = &pts[2 * D * static_cast<std::size_t>(r)];
+        // a range may run either way
+        cgsize_t lo[3] = {1, 1, 1}, hi[3] = {1, 1, 1};
+        for (std::size_t d = 0; d < D; ++d) lo[d] = std::min(a[d], a[D + d]), hi[d] = std::max(a[d], a[D + d]);
         cgsize_t q[3] = {1, 1, 1};
         const cgsize_t klo = D > 2 ? lo[2] : 1, khi = D > 2 ? hi[2] : 1, jlo = D > 1 ? lo[1] : 1, jhi = D > 1 ? hi[1] : 1;
         for (q[2] = klo; q[2] <= khi; ++q[2])
@@ -641,8 +708,17 @@ CgnsField ReadCgns(const std::string& path, const CgnsOptions& opt) {
   f.Check(cg_base_read(f.fn(), 1, bname, &out.cell_dim, &out.phys_dim), "", "the first base");
   out.base = Name(bname);
   base.where = "base '" + out.base + "'";
-  if (out.num_bases > 1)
-    out.warnings.push_back(path + ": " + std::to_string(out.num_bases) + " bases; only the first ('" + out.base + "') is read");
+  if (out.num_bases > 1) {
+    std::string others;
+    for (int B = 2; B <= out.num_bases; ++B) {
+      char other[33] = {};
+      int cd = 0, pd = 0;
+      f.Check(cg_base_read(f.fn(), B, other, &cd, &pd), "", "base " + std::to_string(B));
+      others += (B > 2 ? ", '" : "'") + Name(other) + "'";
+    }
+    out.warnings.push_back(path + ": " + std::to_string(out.num_bases) + " bases; only the first ('" + out.base +
+                           "') is read, not " + others);
+  }
   if (out.cell_dim < 2 || out.cell_dim > 3 || out.phys_dim < 2 || out.phys_dim > 3 || out.cell_dim > out.phys_dim)
     f.Fail(base.where, "CellDimension " + std::to_string(out.cell_dim) + ", PhysicalDimension " + std::to_string(out.phys_dim) +
                            "; a flow field is 3D (3, 3) or 2D (2, 2)");
@@ -711,6 +787,9 @@ CgnsField ReadCgns(const std::string& path, const CgnsOptions& opt) {
       f.Fail(z.where, std::to_string(snaps.size()) + " snapshots, zone '" + out.zones.front().name + "' " +
                           std::to_string(zone_snaps.front().size()));
     // node positions per snapshot (GridCoordinatesPointers)
+    if (!grid_pointers.empty() && grid_pointers.size() != snaps.size())
+      f.Fail(z.where, "GridCoordinatesPointers names " + std::to_string(grid_pointers.size()) + " grids for " +
+                          std::to_string(snaps.size()) + " snapshot" + (snaps.size() == 1 ? "" : "s"));
     if (!grid_pointers.empty()) {
       std::vector<std::vector<Vec3d>> ps;
       bool moves = false;
@@ -831,9 +910,8 @@ CgnsField ReadCgns(const std::string& path, const CgnsOptions& opt) {
       const Solution& s = zone_sols[zi][static_cast<std::size_t>(S - 1)];
       NodalGas g = GasOf(f, where + "/" + s.name, s, zone.num_nodes, out.phys_dim, out.gamma, out.R_JpkgK, ref);
       // finite and physical at every node that is served
-      const std::vector<std::int32_t>* blank = zone.kind == CgnsZoneKind::kStructured ? &zone.block.iblank : nullptr;
       for (std::size_t i = 0; i < g.size(); ++i) {
-        if (blank && !blank->empty() && (*blank)[i] == 0) continue;
+        if (Blanked(zone, i)) continue;
         const bool ok = g.rho_kgpm3[i] > 0 && g.p_Pa[i] > 0 && g.T_K[i] > 0 && g.a_mps[i] > 0 && std::isfinite(g.rho_kgpm3[i]) &&
                         std::isfinite(g.p_Pa[i]) && std::isfinite(g.T_K[i]) && std::isfinite(g.a_mps[i]) &&
                         std::isfinite(g.vx_mps[i]) && std::isfinite(g.vy_mps[i]) && std::isfinite(g.vz_mps[i]);
@@ -938,9 +1016,7 @@ std::string DescribeCgns(const CgnsField& field) {
     for (const CgnsZone& z : field.zones)
       for (const NodalGas& g : z.gas)
         for (std::size_t i = 0; i < g.size(); ++i) {
-          const bool blanked = z.kind == CgnsZoneKind::kStructured ? !z.block.iblank.empty() && z.block.iblank[i] == 0
-                                                                   : !z.node_iblank.empty() && z.node_iblank[i] != 0;
-          if (blanked) continue;
+          if (Blanked(z, i)) continue;
           mn = std::min(mn, (g.*v.v)[i]), mx = std::max(mx, (g.*v.v)[i]);
         }
     if (mn <= mx) o << "  " << v.name << ": [" << mn << ", " << mx << "]\n";

@@ -67,6 +67,7 @@ set(DTRAJ_TESTS_IO
   io/case_reader_test.cpp
   io/cgns_reader_test.cpp
   io/cgns_unstructured_test.cpp
+  io/cgns_edges_test.cpp
   io/csv_table_test.cpp
   io/dispersions_test.cpp
   io/ensemble_writers_test.cpp
