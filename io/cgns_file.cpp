@@ -15,6 +15,8 @@
 #include <system_error>
 #include <thread>
 
+#include <hdf5.h>
+
 #include "io/hdf5_util.hpp"
 
 namespace dtraj::cgns {
@@ -26,6 +28,39 @@ namespace {
 std::mutex& LibraryMutex() {
   static std::mutex m;
   return m;
+}
+
+// Closes the HDF5 objects still open on file `path` (none after a good
+// cg_close). The CGNS library's HDF5 layer leaves some open after it refuses
+// a damaged file (cg_is_cgns on a file damaged near its superblock leaks a
+// file object): they would pin the file in HDF5's cache, so that the next
+// open of the same path sees the damaged one, and count against any check of
+// open ids. Only objects of this path are closed; other files' are not
+// touched.
+void CloseHdf5Leftovers(const std::string& path) {
+  const ssize_t n = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
+  if (n <= 0) return;
+  std::vector<hid_t> ids(static_cast<std::size_t>(n));
+  const ssize_t got = H5Fget_obj_ids(H5F_OBJ_ALL, H5F_OBJ_ALL, ids.size(), ids.data());
+  std::error_code ec;
+  const std::filesystem::path want = std::filesystem::weakly_canonical(path, ec);
+  std::vector<hid_t> files;
+  for (ssize_t k = 0; k < got; ++k) {
+    const hid_t id = ids[static_cast<std::size_t>(k)];
+    char name[4096] = {};
+    if (H5Fget_name(id, name, sizeof name) < 0) continue;
+    std::error_code ec2;
+    if (std::filesystem::weakly_canonical(name, ec2) != want) continue;
+    switch (H5Iget_type(id)) {
+      case H5I_FILE: files.push_back(id); break;  // last, after what lies in them
+      case H5I_GROUP: H5Gclose(id); break;
+      case H5I_DATASET: H5Dclose(id); break;
+      case H5I_ATTR: H5Aclose(id); break;
+      case H5I_DATATYPE: H5Tclose(id); break;
+      default: break;
+    }
+  }
+  for (hid_t id : files) H5Fclose(id);
 }
 
 }  // namespace
@@ -132,20 +167,25 @@ File::File(const std::string& path, const std::string& shown_as) : lock_(Library
   (void)SniffStorage(path);
   int type = CG_FILE_NONE;
   // cg_is_cgns opens and closes the file itself; it refuses what is neither HDF5 nor ADF
-  if (cg_is_cgns(path.c_str(), &type) != CG_OK)
+  if (cg_is_cgns(path.c_str(), &type) != CG_OK) {
+    CloseHdf5Leftovers(path);
     throw InputError({path_, 0}, "not a CGNS file (neither HDF5 nor ADF storage the CGNS library can open)");
+  }
   if (cg_open(path.c_str(), CG_MODE_READ, &fn_) != CG_OK) {
     const std::string error = Printable(cg_get_error());
     // cg_open numbers the file before it reads the tree: a refusal there
     // leaves the file open (its handle, and HDF5 refusing to open it again)
     if (fn_ >= 0) cg_close(fn_);
     fn_ = -1;
+    CloseHdf5Leftovers(path);
     throw InputError({path_, 0}, "not a readable CGNS file: " + error);
   }
+  opened_ = path;
 }
 
 File::~File() {
   if (fn_ >= 0) cg_close(fn_);
+  if (!opened_.empty()) CloseHdf5Leftovers(opened_);
 }
 
 void File::Check(int ier, const std::string& where, const std::string& what) const {

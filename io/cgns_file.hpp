@@ -70,6 +70,7 @@ class File {
  private:
   std::unique_lock<std::mutex> lock_;
   std::string path_;
+  std::string opened_;  // the path opened (an HdfCopyOfAdf's), once open
   int fn_ = -1;
 };
 
