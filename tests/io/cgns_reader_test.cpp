@@ -334,6 +334,29 @@ TEST_CASE("cgns: an Iblank on an unstructured zone blanks its nodes in Loci's co
   CHECK(std::count(ib.begin(), ib.end(), 0) == static_cast<std::ptrdiff_t>(ib.size()) - 1);
 }
 
+TEST_CASE("cgns: a left-handed zone (every index running against its axis) serves the linear field too") {
+  test::TempDir dir("cgns_left");
+  CgStructured s;
+  s.zones[0].ni = 4, s.zones[0].nj = 4, s.zones[0].nk = 3;
+  s.zones[0].origin_m = {3, 3, 2};
+  s.zones[0].h_m = -1;  // i, j, k toward -x, -y, -z: a left-handed index system
+  test::WriteCgStructured((dir / "left.cgns"), s);
+  CgnsField f = ReadCgns((dir / "left.cgns"));
+  CheckZones(f, s);
+  GasSnapshots snaps;
+  snaps.Add(0, f.zones[0].gas[0], 0, f.zones[0].num_nodes);
+  const StructuredField field({f.zones[0].block}, std::move(snaps));
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.01, 0.99);
+  for (int n = 0; n < 30; ++n) {
+    const Vec3d p{3 * u(rng), 3 * u(rng), 2 * u(rng)};
+    FieldHint hint;
+    GasSample g;
+    REQUIRE(field.Sample(p, 0, &hint, &g));
+    CHECK(Near(g.p_Pa, LinearGas(p).p, 1e-13));
+  }
+}
+
 TEST_CASE("cgns: cell-centred solutions are refused, or skipped with a warning beside vertex ones") {
   test::TempDir dir("cgns_cc");
   CgStructured s;
