@@ -10,6 +10,7 @@
 
 #include "io/case_parser.hpp"
 #include "io/case_reader.hpp"
+#include "io/cgns_reader.hpp"
 #include "io/facility_loader.hpp"
 
 namespace dtraj::case_io {
@@ -138,9 +139,12 @@ void CaseParser::ReadField(const Section& top) {
                    "output", "case_name", "iterations", "pambient", "motion", "velocity_frame", "motion_blocks"});
   FieldSpec f;
   f.where = FileLoc{file_, s.TableLine()};
-  s.Require("format");
-  f.format = std::array{FieldFormat::kPlot3d, FieldFormat::kLoci,
-                        FieldFormat::kCgns}[static_cast<std::size_t>(s.Choice("format", {"plot3d", "loci", "cgns"}, 0))];
+  // a CGNS grid tells what it is by itself; Plot3D and Loci files are named
+  const bool cgns_grid = !s.Has("format") && s.String("grid") && IsCgnsFile(Resolve(*s.String("grid")).string());
+  if (!cgns_grid) s.Require("format");
+  f.format = cgns_grid ? FieldFormat::kCgns
+                       : std::array{FieldFormat::kPlot3d, FieldFormat::kLoci, FieldFormat::kCgns}[static_cast<std::size_t>(
+                             s.Choice("format", {"plot3d", "loci", "cgns"}, 0))];
   // grid units -> the case's length unit (m, or ft with units = "US") -> m
   f.length_unit_m = u_.length * s.Positive("length_unit", 1.0);
   f.origin_W = u_.length * s.Vector3("origin").value_or(Vec3d{0, 0, 0});

@@ -403,6 +403,18 @@ TEST_CASE("CGNS field: format = \"cgns\" in a case file, its walls by ZoneBC nam
   CHECK(same(s[2], placed(Plot3dWall(grid.blocks[0], 'i', 7, "wall"))));
   CHECK(s[0].name == "floor");
 
+  // without format, the grid is detected as CGNS; a Plot3D grid still needs its format named
+  const std::string detected = "[field]\ngrid = \"multi.cgns\"\nlength_unit = 10.0\norigin = [1, 2, 3]\n";
+  const Scenario sd = ParseScenario(FieldCase(detected), tmp / "case.toml");
+  REQUIRE(sd.field);
+  REQUIRE(sd.field_spec);
+  CHECK(sd.field_spec->format == FieldFormat::kCgns);
+  const std::string p3d = ErrorOf([&] {
+    ParseScenario(FieldCase("[field]\ngrid = \"" + xyz + "\"\nsolutions = [\"" + q + "\"]\n"), tmp / "p3d.toml");
+  });
+  CHECK(Has(p3d, "p3d.toml:"));
+  CHECK(Has(p3d, "format"));
+
   // errors name the case file's line
   CHECK(Has(ErrorOf([&] { ParseScenario(FieldCase(field + "solutions = [\"multi.cgns\"]\n"), tmp / "bad.toml"); }),
             "bad.toml:"));
