@@ -17,6 +17,7 @@ add_library(dtraj_io
   cgns_file.cpp
   cgns_gas.cpp
   cgns_reader.cpp
+  cgns_transfer.cpp
   cgns_unstructured.cpp
   column_table.cpp
   csv_table.cpp

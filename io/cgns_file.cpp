@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -82,45 +84,103 @@ Storage SniffStorage(const std::string& path) {
   throw InputError({path, 0}, "not a CGNS file (neither HDF5 nor ADF storage)");
 }
 
-HdfCopyOfAdf::HdfCopyOfAdf(const std::string& adf_path) {
-  static std::atomic<unsigned> counter{0};
-  copy_ = (std::filesystem::temp_directory_path() /
-           ("dtraj-adf-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".cgns"))
-              .string();
+namespace {
+
+// Set in ReadInChild's child: its copy of the library lock is held by the parent's thread.
+bool in_child = false;
+
+// What the child sends: a tag byte, then the field or the error.
+enum : char { kField = 0, kInputError = 1, kBadAlloc = 2, kOtherError = 3 };
+
+void PutString(std::string* b, const std::string& s) {
+  const std::uint64_t n = s.size();
+  b->append(reinterpret_cast<const char*>(&n), sizeof n);
+  b->append(s);
+}
+
+std::string TakeString(const std::string& b, std::size_t* at) {
+  std::uint64_t n = 0;
+  if (*at + sizeof n > b.size()) throw std::runtime_error("CGNS transfer: the bytes end early");
+  std::memcpy(&n, b.data() + *at, sizeof n);
+  *at += sizeof n;
+  if (n > b.size() - *at) throw std::runtime_error("CGNS transfer: the bytes end early");
+  std::string s = b.substr(*at, static_cast<std::size_t>(n));
+  *at += static_cast<std::size_t>(n);
+  return s;
+}
+
+// The message of an InputError without its "FILE[:LINE]: " prefix.
+std::string MessageOf(const InputError& e) {
+  std::string prefix = e.loc().file;
+  if (e.loc().line > 0) prefix += ":" + std::to_string(e.loc().line);
+  prefix += ": ";
+  const std::string what = e.what();
+  return what.compare(0, prefix.size(), prefix) == 0 ? what.substr(prefix.size()) : what;
+}
+
+bool WriteAll(int fd, const std::string& b) {
+  std::size_t done = 0;
+  while (done < b.size()) {
+    const ssize_t n = write(fd, b.data() + done, b.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
+
+}  // namespace dtraj::cgns
+
+// libFuzzer's (and the sanitizers') death callback, when linked in: a child
+// that the library crashes must not report itself as the fuzzer's finding.
+extern "C" void __sanitizer_set_death_callback(void (*)()) __attribute__((weak));
+
+namespace dtraj::cgns {
+
+CgnsField ReadInChild(const std::string& path, const std::function<CgnsField()>& read) {
   std::error_code ec;
-  const auto bytes = std::filesystem::file_size(adf_path, ec);
-  const double limit_s = 60.0 + (ec ? 0.0 : static_cast<double>(bytes) / 1e6);
-  int pipe_fd[2] = {-1, -1};
-  if (pipe(pipe_fd) != 0)
-    throw InputError({adf_path, 0}, std::string("cannot read the ADF file: pipe failed: ") + std::strerror(errno));
+  const auto file_bytes = std::filesystem::file_size(path, ec);
+  const double limit_s = 60.0 + (ec ? 0.0 : static_cast<double>(file_bytes) / 1e6);
+  const int mem = memfd_create("dtraj-cgns", MFD_CLOEXEC);
+  if (mem < 0) throw InputError({path, 0}, std::string("cannot read the CGNS file: memfd_create failed: ") + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { close(fd); }
+  } closer{mem};
   std::unique_lock<std::mutex> lock(LibraryMutex());
   const pid_t pid = fork();
-  if (pid < 0) {
-    close(pipe_fd[0]), close(pipe_fd[1]);
-    throw InputError({adf_path, 0}, std::string("cannot read the ADF file: fork failed: ") + std::strerror(errno));
-  }
+  if (pid < 0) throw InputError({path, 0}, std::string("cannot read the CGNS file: fork failed: ") + std::strerror(errno));
   if (pid == 0) {
     // The child: this thread only, and _exit, so nothing of the parent's runs twice. Silent:
-    // what the library (or glibc's heap check) prints as it fails is the parent's message's job.
-    close(pipe_fd[0]);
+    // what the libraries (or glibc's heap check) print as they fail is the parent's message's job.
+    in_child = true;
+    if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(nullptr);
     const int null_fd = open("/dev/null", O_WRONLY);
     if (null_fd >= 0) dup2(null_fd, STDERR_FILENO), dup2(null_fd, STDOUT_FILENO);
-    int fn = -1;
-    int type = CG_FILE_NONE;
-    const bool is_cgns = cg_is_cgns(adf_path.c_str(), &type) == CG_OK;
-    const bool ok = is_cgns && cg_open(adf_path.c_str(), CG_MODE_READ, &fn) == CG_OK &&
-                    cg_save_as(fn, copy_.c_str(), CG_FILE_HDF5, 0) == CG_OK;
-    if (!ok) {
-      // (cg_is_cgns sets no error text)
-      const char* e = is_cgns ? cg_get_error() : "the CGNS library does not take it for a CGNS file (a damaged ADF file?)";
-      const ssize_t n = write(pipe_fd[1], e, strnlen(e, 512));
-      (void)n;
+    std::string out;
+    try {
+      const CgnsField f = read();
+      out = std::string(1, kField) + ToBytes(f);
+    } catch (const InputError& e) {
+      out = std::string(1, kInputError);
+      PutString(&out, e.loc().file);
+      const std::int64_t line = e.loc().line;
+      out.append(reinterpret_cast<const char*>(&line), sizeof line);
+      PutString(&out, MessageOf(e));
+    } catch (const std::bad_alloc&) {
+      out = std::string(1, kBadAlloc);
+    } catch (const std::exception& e) {
+      out = std::string(1, kOtherError);
+      PutString(&out, e.what());
+    } catch (...) {
+      out = std::string(1, kOtherError);
+      PutString(&out, "an unknown exception");
     }
-    if (fn >= 0) cg_close(fn);
-    _exit(ok ? 0 : 3);
+    _exit(WriteAll(mem, out) ? 0 : 5);
   }
   lock.unlock();
-  close(pipe_fd[1]);
   int status = 0;
   const auto start = std::chrono::steady_clock::now();
   bool timed_out = false;
@@ -134,34 +194,49 @@ HdfCopyOfAdf::HdfCopyOfAdf(const std::string& adf_path) {
       timed_out = true;
       break;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
-  char msg[513] = {};
-  const ssize_t got = read(pipe_fd[0], msg, 512);
-  close(pipe_fd[0]);
-  const std::string library = got > 0 ? Printable(std::string(msg, static_cast<std::size_t>(got))) : "";
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && !timed_out) return;
-  std::filesystem::remove(copy_, ec);
-  std::ostringstream m;
   if (timed_out) {
-    m << "a damaged ADF file: the CGNS library did not finish reading it in " << limit_s << " s";
-  } else if (WIFEXITED(status) && WEXITSTATUS(status) == 3) {
-    m << "not a readable CGNS file: " << library;
-  } else {
-    m << "a damaged ADF file: the CGNS library's ADF reader "
-      << (WIFSIGNALED(status) ? std::string("crashed on it (") + strsignal(WTERMSIG(status)) + ")"
-                              : "failed on it (exit status " + std::to_string(WEXITSTATUS(status)) + ")")
-      << " in a separate process; the file is not read";
+    std::ostringstream m;
+    m << "a damaged file? the CGNS library did not finish reading it in " << limit_s << " s";
+    throw InputError({path, 0}, m.str());
   }
-  throw InputError({adf_path, 0}, m.str());
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string how = WIFSIGNALED(status) ? std::string("crashed on it (") + strsignal(WTERMSIG(status)) + ")"
+                                                : "failed on it (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
+    throw InputError({path, 0}, "a damaged file: the CGNS library " + how + " in a separate process; the file is not read");
+  }
+  // the child's bytes
+  struct stat st {};
+  if (fstat(mem, &st) != 0 || st.st_size < 1) throw InputError({path, 0}, "the CGNS read sent nothing back");
+  std::string bytes(static_cast<std::size_t>(st.st_size), '\0');
+  std::size_t got = 0;
+  while (got < bytes.size()) {
+    const ssize_t n = pread(mem, bytes.data() + got, bytes.size() - got, static_cast<off_t>(got));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw InputError({path, 0}, "the CGNS read's result could not be taken back");
+    got += static_cast<std::size_t>(n);
+  }
+  std::size_t at = 1;
+  switch (bytes[0]) {
+    case kField: return FromBytes(bytes.substr(1));
+    case kInputError: {
+      FileLoc loc;
+      loc.file = TakeString(bytes, &at);
+      std::int64_t line = 0;
+      if (at + sizeof line > bytes.size()) throw std::runtime_error("CGNS transfer: the bytes end early");
+      std::memcpy(&line, bytes.data() + at, sizeof line);
+      at += sizeof line;
+      loc.line = static_cast<int>(line);
+      throw InputError(loc, TakeString(bytes, &at));
+    }
+    case kBadAlloc: throw std::bad_alloc();
+    default: throw std::runtime_error(TakeString(bytes, &at));
+  }
 }
 
-HdfCopyOfAdf::~HdfCopyOfAdf() {
-  std::error_code ec;
-  std::filesystem::remove(copy_, ec);
-}
-
-File::File(const std::string& path, const std::string& shown_as) : lock_(LibraryMutex()), path_(shown_as.empty() ? path : shown_as) {
+File::File(const std::string& path) : path_(path) {
+  if (!in_child) lock_ = std::unique_lock<std::mutex>(LibraryMutex());
   // HDF5 files: the library's HDF5 calls must not print HDF5's error stack
   h5::QuietLibrary();
   (void)SniffStorage(path);
@@ -180,12 +255,12 @@ File::File(const std::string& path, const std::string& shown_as) : lock_(Library
     CloseHdf5Leftovers(path);
     throw InputError({path_, 0}, "not a readable CGNS file: " + error);
   }
-  opened_ = path;
+  opened_ = true;
 }
 
 File::~File() {
   if (fn_ >= 0) cg_close(fn_);
-  if (!opened_.empty()) CloseHdf5Leftovers(opened_);
+  if (opened_) CloseHdf5Leftovers(path_);
 }
 
 void File::Check(int ier, const std::string& where, const std::string& what) const {

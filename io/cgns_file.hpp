@@ -24,42 +24,37 @@ enum class Storage { kHdf5, kAdf };
 // Throws InputError "PATH: ..." for a missing file or one that is neither.
 Storage SniffStorage(const std::string& path);
 
-// An HDF5 copy of an ADF-stored CGNS file, made in a child process and
-// removed with this object. The CGNS library's ADF code overruns its buffers
-// on some damaged files (fuzzing found a heap overflow in
-// ADFI_read_sub_node_table, reached from cg_is_cgns and cg_open): it can
-// crash the process, or corrupt its heap silently and crash it later; dtraj
-// cannot fix the library. So dtraj never runs the ADF code in its own
-// process: a fork()ed child opens the file and writes it as HDF5
-// (cg_save_as, a node-for-node copy), and the reader reads the copy. When the
-// child dies by a signal, ends otherwise than by its own exit, or runs past a
-// time limit (60 s + 1 s per MB), the file is refused with an InputError; the
-// library's own refusal is passed on. The library lock is held across
+// Runs `read` (a whole read through the library) in a child process and
+// returns its result, or throws the InputError (or std::bad_alloc) it threw.
+// The CGNS library, and the HDF5 library under it, are not safe on damaged
+// files: fuzzing found a heap overflow in the ADF code
+// (ADFI_read_sub_node_table, from cg_is_cgns) and an invalid free in HDF5's
+// group iteration (H5G__dense_iterate, from cg_open) that abort the process
+// or corrupt its heap silently; dtraj cannot fix either. So the library runs
+// only in a fork()ed child, which sends the field back as bytes (through a
+// memfd). When the child dies by a signal, ends otherwise than by its own
+// exit, or runs past a time limit (60 s + 1 s per MB), the file is refused
+// with an InputError and the caller goes on. The library lock is held across
 // fork(), so that no other thread's CGNS call is half done in the child.
-class HdfCopyOfAdf {
- public:
-  explicit HdfCopyOfAdf(const std::string& adf_path);
-  ~HdfCopyOfAdf();
-  HdfCopyOfAdf(const HdfCopyOfAdf&) = delete;
-  HdfCopyOfAdf& operator=(const HdfCopyOfAdf&) = delete;
-  const std::string& path() const { return copy_; }
+CgnsField ReadInChild(const std::string& path, const std::function<CgnsField()>& read);
 
- private:
-  std::string copy_;
-};
+// A field as bytes and back (io/cgns_transfer.cpp); FromBytes throws
+// std::runtime_error on bytes that are not ToBytes's.
+std::string ToBytes(const CgnsField& field);
+CgnsField FromBytes(const std::string& bytes);
 
 class File {
  public:
-  // Opens `path` read-only; throws InputError "SHOWN: not a CGNS file ..." when
-  // the library refuses it. Messages name `shown_as` (default: `path`; the
-  // original of an HdfCopyOfAdf).
-  explicit File(const std::string& path, const std::string& shown_as = "");
+  // Opens `path` read-only; throws InputError "PATH: not a CGNS file ..." when
+  // the library refuses it. Takes the library lock (not in ReadInChild's
+  // child, the only thread of its process, whose parent holds it).
+  explicit File(const std::string& path);
   ~File();
   File(const File&) = delete;
   File& operator=(const File&) = delete;
 
   int fn() const { return fn_; }
-  const std::string& path() const { return path_; }  // as messages name it
+  const std::string& path() const { return path_; }
 
   // Throws InputError "PATH: <where>: <what> (<the library's message>)"
   // when `ier` is not CG_OK.
@@ -70,7 +65,7 @@ class File {
  private:
   std::unique_lock<std::mutex> lock_;
   std::string path_;
-  std::string opened_;  // the path opened (an HdfCopyOfAdf's), once open
+  bool opened_ = false;
   int fn_ = -1;
 };
 

@@ -696,12 +696,11 @@ void ReadHoles(const File& f, int B, const ZoneCtx& z, std::vector<std::int32_t>
 
 namespace {
 
-// Reads `open_path`; messages and the result name `path` (an ADF file's HDF5 copy is read as the original).
-CgnsField Read(const std::string& open_path, const std::string& path, const char* storage, const CgnsOptions& opt) {
-  File f(open_path, path);
+CgnsField Read(const std::string& path, const CgnsOptions& opt) {
+  File f(path);
   CgnsField out;
   out.path = path;
-  out.storage = storage;
+  out.storage = cgns::SniffStorage(path) == cgns::Storage::kHdf5 ? "HDF5" : "ADF";
   f.Check(cg_version(f.fn(), &out.version), "", "CGNSLibraryVersion");
   f.Check(cg_nbases(f.fn(), &out.num_bases), "", "the bases");
   if (out.num_bases < 1) f.Fail("", "no CGNSBase_t (the file holds no grid)");
@@ -940,11 +939,8 @@ CgnsField Read(const std::string& open_path, const std::string& path, const char
 }  // namespace
 
 CgnsField ReadCgns(const std::string& path, const CgnsOptions& opt) {
-  if (cgns::SniffStorage(path) == cgns::Storage::kAdf) {
-    const cgns::HdfCopyOfAdf copy(path);
-    return Read(copy.path(), path, "ADF", opt);
-  }
-  return Read(path, path, "HDF5", opt);
+  (void)cgns::SniffStorage(path);  // a missing or foreign file: said here, without a child
+  return cgns::ReadInChild(path, [&] { return Read(path, opt); });
 }
 
 bool IsCgnsFile(const std::string& path) {

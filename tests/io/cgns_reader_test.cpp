@@ -15,6 +15,7 @@
 #include "geometry/gas_snapshots.hpp"
 #include "geometry/structured_field.hpp"
 #include "geometry/unstructured_field.hpp"
+#include "io/cgns_file.hpp"
 #include "support/cgns_structured_fixtures.hpp"
 #include "support/cgns_unstructured_fixtures.hpp"
 #include "support/errors.hpp"
@@ -368,6 +369,23 @@ TEST_CASE("cgns: cell-centred solutions are refused, or skipped with a warning b
   const CgnsField f = ReadCgns((dir / "both.cgns"));
   REQUIRE(f.warnings.size() == 1);
   CHECK(f.warnings[0].find("CellData: a solution at CellCenter is not read") != std::string::npos);
+}
+
+TEST_CASE("cgns: the field read in the child process comes back whole; short or long bytes are refused") {
+  test::TempDir dir("cgns_bytes");
+  CgStructured s = TwoZones();
+  s.snapshots = 2, s.bcs = true, s.iblank_field = true, s.move_dx_per_snapshot_m = 0.5;
+  test::WriteCgStructured((dir / "s.cgns"), s);
+  const CgnsField f = ReadCgns((dir / "s.cgns"));
+  const std::string bytes = cgns::ToBytes(f);
+  CHECK(cgns::ToBytes(cgns::FromBytes(bytes)) == bytes);
+  const CgnsField back = cgns::FromBytes(bytes);
+  CHECK(back.zones[1].gas[1].p_Pa == f.zones[1].gas[1].p_Pa);
+  CHECK(back.zones[0].boundaries[0].family == "Pad");
+  CHECK(back.zones[0].p_snapshots.size() == 2);
+  for (std::size_t cut : {std::size_t{0}, std::size_t{7}, bytes.size() / 2, bytes.size() - 1})
+    CHECK_THROWS_AS(cgns::FromBytes(bytes.substr(0, cut)), std::runtime_error);
+  CHECK_THROWS_AS(cgns::FromBytes(bytes + "x"), std::runtime_error);
 }
 
 TEST_CASE("cgns: bad input gives one located error") {

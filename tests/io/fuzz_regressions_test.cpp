@@ -116,18 +116,24 @@ TEST_CASE("fuzz regressions: an HDF5 dataset declaring more values than it store
   CHECK(Has(e, "dataset d cannot be read: 1000 elements of 8 bytes declared, but only 0 bytes stored (a damaged file)"));
 }
 
-// A damaged ADF file on which the CGNS library's ADF code overruns a heap
-// buffer (and aborts the process): opened only in a child process
-// (io/cgns_file.hpp HdfCopyOfAdf), it is refused with one error and this
-// process goes on.
-TEST_CASE("fuzz regressions: a CGNS ADF file that crashes the library's ADF reader is refused, not fatal") {
-  const std::string path = kRegressions + "cgns_adf_sub_node_table_overflow.cgns";
-  const std::string e = ErrorOf([&] { (void)ReadCgns(path); });
-  CAPTURE(e);
-  // the overflow crashes the child or not, as its heap happens to lie: refused either way
-  CHECK((Has(e, "cgns_adf_sub_node_table_overflow.cgns: a damaged ADF file: the CGNS library's ADF reader crashed") ||
-         Has(e, "cgns_adf_sub_node_table_overflow.cgns: not a readable CGNS file: the CGNS library does not take it")));
-  CHECK(IsCgnsFile(path));  // by its first bytes: the library's own test is what crashes
+// Damaged CGNS files on which the libraries under the reader fail in memory:
+// the ADF code overruns a heap buffer (an abort), HDF5's group iteration
+// frees an invalid pointer (a crash under ASan; in a release build the heap
+// is silently damaged). The library runs only in a child process
+// (io/cgns_file.hpp ReadInChild): each file is refused with one error, and
+// this process goes on.
+TEST_CASE("fuzz regressions: CGNS files that crash the CGNS or HDF5 library are refused, not fatal") {
+  for (const char* name : {"cgns_adf_sub_node_table_overflow.cgns", "cgns_hdf5_dense_group_invalid_free.cgns"}) {
+    CAPTURE(name);
+    const std::string path = kRegressions + name;
+    const std::string e = ErrorOf([&] { (void)ReadCgns(path); });
+    CAPTURE(e);
+    // crashed in the child or refused by the library there, as the child's heap happens to lie
+    CHECK(Has(e, path + ": "));
+    CHECK((Has(e, "a damaged file: the CGNS library crashed") || Has(e, "not a CGNS file") ||
+           Has(e, "not a readable CGNS file") || Has(e, "zone 'Zone1'")));
+    CHECK(IsCgnsFile(path));  // by its first bytes and HDF5 root: the library's own test is what crashes
+  }
 }
 
 }  // namespace
