@@ -117,6 +117,10 @@ std::shared_ptr<const FlowField> CgnsPlume() {
   return field;
 }
 
+// The Loci plume's hexahedra written as one CGNS NGON_n/NFACE_n zone: the
+// unstructured path of the CGNS reader (faces rebuilt from the cells).
+std::shared_ptr<const FlowField> CgnsNgonPlume();
+
 // The plume grid's nodes as an unstructured hexahedral mesh.
 PolyMesh PlumeHexMesh(int ni, int nj, int nk) {
   std::vector<Vec3d> nodes;
@@ -146,6 +150,19 @@ std::shared_ptr<const FlowField> LociPlume() {
     spec.format = FieldFormat::kLoci;
     spec.grid = dir / "plume.vog";
     spec.output_dir = dir / "output";
+    return LoadField(spec).field;
+  }();
+  return field;
+}
+
+std::shared_ptr<const FlowField> CgnsNgonPlume() {
+  static std::shared_ptr<const FlowField> field = [] {
+    const PolyMesh mesh = PlumeHexMesh(41, 41, 51);
+    test::TempDir dir("dtraj-bench");
+    test::cgns::WritePoly(dir / "plume_ngon.cgns", mesh, {PlumeAt(mesh.p_W)});
+    FieldSpec spec;
+    spec.format = FieldFormat::kCgns;
+    spec.grid = dir / "plume_ngon.cgns";
     return LoadField(spec).field;
   }();
   return field;
@@ -263,6 +280,12 @@ BENCHMARK_CAPTURE(BM_FieldLookupPlot3d, batch, true)->Name("field_lookup/plot3d"
 void BM_FieldLookupCgns(benchmark::State& state, bool batch) { FieldLookup(state, *CgnsPlume(), batch); }
 BENCHMARK_CAPTURE(BM_FieldLookupCgns, scalar, false)->Name("field_lookup/cgns/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupCgns, batch, true)->Name("field_lookup/cgns")->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_FieldLookupCgnsNgon(benchmark::State& state, bool batch) {
+  FieldLookup(state, *CgnsNgonPlume(), batch);
+  CountCells(state, *CgnsNgonPlume());
+}
+BENCHMARK_CAPTURE(BM_FieldLookupCgnsNgon, scalar, false)->Name("field_lookup/cgns_ngon/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FieldLookupCgnsNgon, batch, true)->Name("field_lookup/cgns_ngon")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupLoci, scalar, false)->Name("field_lookup/loci/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupLoci, batch, true)->Name("field_lookup/loci")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupLoci1M, scalar, false)->Name("field_lookup/loci_1m/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -300,12 +323,15 @@ void FlyPlume(benchmark::State& state, const FlowField* f, bool batch) {
 void BM_PlumePlot3d(benchmark::State& state, bool batch) { FlyPlume(state, PlotPlume().get(), batch); }
 void BM_PlumeLoci(benchmark::State& state, bool batch) { FlyPlume(state, LociPlume().get(), batch); }
 void BM_PlumeCgns(benchmark::State& state, bool batch) { FlyPlume(state, CgnsPlume().get(), batch); }
+void BM_PlumeCgnsNgon(benchmark::State& state, bool batch) { FlyPlume(state, CgnsNgonPlume().get(), batch); }
 BENCHMARK_CAPTURE(BM_PlumePlot3d, scalar, false)->Name("plume_plot3d/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_PlumePlot3d, batch, true)->Name("plume_plot3d/batch")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_PlumeLoci, scalar, false)->Name("plume_loci/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_PlumeLoci, batch, true)->Name("plume_loci/batch")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_PlumeCgns, scalar, false)->Name("plume_cgns/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_PlumeCgns, batch, true)->Name("plume_cgns/batch")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PlumeCgnsNgon, scalar, false)->Name("plume_cgns_ngon/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PlumeCgnsNgon, batch, true)->Name("plume_cgns_ngon/batch")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace dtraj::bench
