@@ -328,6 +328,15 @@ TEST_CASE("CGNS field: GridCoordinatesPointers that shift the grid rigidly move 
   CHECK(Has(ErrorOf([&] { LoadField(f, {Motion::Table("m", {0.0, 1.0}, {Vec3d{0, 0, 0}, Vec3d{1, 0, 0}},
                                                          {Quatd{1, 0, 0, 0}, Quatd{1, 0, 0, 0}})}); }),
             "moves between snapshots by itself"));
+  // a grid that deforms between snapshots is refused: dtraj moves a grid only as a rigid body
+  spec.stretch_per_snapshot = 0.01;
+  WriteCgStructured(tmp / "deforming.cgns", spec);
+  FieldSpec d;
+  d.format = FieldFormat::kCgns;
+  d.grid = tmp / "deforming.cgns";
+  const std::string e = ErrorOf([&] { LoadField(d); });
+  CHECK(Has(e, "deforming.cgns"));
+  CHECK(Has(e, "not rigidly"));
 }
 
 // --- zones of both kinds, the case file, surfaces -------------------------------------------

@@ -47,6 +47,7 @@ struct CgStructured {
   int snapshots = 1;                    // > 1: BaseIterativeData + ZoneIterativeData pointers
   bool pointers = true;                 //   with FlowSolutionPointers (else only as many solutions as steps)
   double move_dx_per_snapshot_m = 0;    // != 0: GridCoordinates per snapshot, shifted in x
+  double stretch_per_snapshot = 0;      //   and x scaled by 1 + this per snapshot (a grid that deforms)
   bool imperial = false;                // slug, foot, Rankine units (the base's DimensionalUnits)
   bool nondimensional = false;          // NormalizedByUnknownDimensional with a ReferenceState
   bool dimensional_reference = false;   //   the ReferenceState dimensional (solution = value / reference)
@@ -122,7 +123,7 @@ inline void WriteCgStructured(const std::string& path, const CgStructured& s) {
     int Z = 0;
     CgOk(cg_zone_write(fn, B, z.name.c_str(), size, CGNS_ENUMV(Structured), &Z));
     const int rind[6] = {1, 1, 1, 1, s.cell_dim == 3 ? 1 : 0, s.cell_dim == 3 ? 1 : 0};
-    auto write_grid = [&](const char* gname, double dx) {
+    auto write_grid = [&](const char* gname, double dx, double sx = 1.0) {
       int G = 0, C = 0;
       CgOk(cg_grid_write(fn, B, Z, gname, &G));
       if (s.rind) {
@@ -132,7 +133,7 @@ inline void WriteCgStructured(const std::string& path, const CgStructured& s) {
       const char* names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
       for (int c = 0; c < s.cell_dim; ++c) {
         const std::vector<double> x = CgNodeValues(z, s.cell_dim, s.rind, [&](const Vec3d& p) {
-          return (c == 0 ? p.x + dx : c == 1 ? p.y : p.z) / L;
+          return (c == 0 ? p.x * sx + dx : c == 1 ? p.y : p.z) / L;
         });
         if (std::string(gname) == "GridCoordinates") {
           CgOk(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), names[c], x.data(), &C));
@@ -191,7 +192,7 @@ inline void WriteCgStructured(const std::string& path, const CgStructured& s) {
       }
       if (s.move_dx_per_snapshot_m != 0) {
         const std::string gname = t == 0 ? "GridCoordinates" : "GridCoordinates" + std::to_string(t + 1);
-        if (t > 0) write_grid(gname.c_str(), s.move_dx_per_snapshot_m * t);
+        if (t > 0) write_grid(gname.c_str(), s.move_dx_per_snapshot_m * t, 1 + s.stretch_per_snapshot * t);
         grid_names.push_back(gname);
       }
     }
