@@ -185,7 +185,13 @@ void CaseParser::ReadField(const Section& top) {
     s.Require("grid");
     f.grid = ExistingFile(s, "grid", *s.String("grid"));
     // optional: converts nondimensional solutions without a ReferenceState of their own
-    if (s.Table("reference")) {
+    if (const toml::table* rt = s.Table("reference")) {
+      // the file's ReferenceState says how its numbers scale, and its free-stream check runs on the zones' outer nodes
+      for (const char* k : {"scaling", "allow_unnormalised", "freestream_box"})
+        if (rt->contains(k))
+          s.Fail("reference", std::string("field.reference.") + k +
+                                  " is not used with format = \"cgns\" (the file's ReferenceState sets the scaling; the "
+                                  "free-stream check uses each zone's outer nodes)");
       ReadReference(s, &f.reference);
       f.reference_given = true;
     }

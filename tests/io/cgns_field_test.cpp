@@ -424,6 +424,15 @@ TEST_CASE("CGNS field: format = \"cgns\" in a case file, its walls by ZoneBC nam
   CHECK(Has(p3d, "p3d.toml:"));
   CHECK(Has(p3d, "format"));
 
+  // Plot3D-only reference keys are refused, not ignored
+  const std::string box = ErrorOf([&] {
+    ParseScenario(FieldCase(field + "[field.reference]\npressure = 1e5\ntemperature = 300.0\n"
+                                    "freestream_box = [[0, 0, 0], [1, 1, 1]]\n"),
+                  tmp / "box.toml");
+  });
+  CHECK(Has(box, "box.toml:"));
+  CHECK(Has(box, "field.reference.freestream_box is not used with format = \"cgns\""));
+
   // errors name the case file's line
   CHECK(Has(ErrorOf([&] { ParseScenario(FieldCase(field + "solutions = [\"multi.cgns\"]\n"), tmp / "bad.toml"); }),
             "bad.toml:"));
