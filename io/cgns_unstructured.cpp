@@ -438,12 +438,23 @@ void ReadUnstructuredZone(const File& file, int B, int Z, const std::string& whe
                         ", expected Vertex or FaceCenter in an unstructured zone");
     if (ptset == CGNS_ENUMV(PointRange) && npnts != 2)
       file.Fail(at, "PointRange with " + std::to_string(npnts) + " values, expected 2");
+    // the ids a patch can name (nodes, or elements): a damaged count is refused before anything is allocated for it
+    std::int64_t max_id = static_cast<std::int64_t>(zone->num_nodes);
+    if (location != CGNS_ENUMV(Vertex)) {
+      max_id = 0;
+      for (const CgnsSection& sec : zone->sections) max_id = std::max(max_id, sec.last);
+    }
+    if (ptset == CGNS_ENUMV(PointList) && npnts > max_id)
+      file.Fail(at, "PointList of " + std::to_string(npnts) + " ids, more than the zone's " + std::to_string(max_id));
     std::vector<cgsize_t> pnts(static_cast<std::size_t>(std::max<cgsize_t>(npnts, 0)));
     if (npnts > 0) file.Check(cg_boco_read(file.fn(), B, Z, BC, pnts.data(), nullptr), at, "its point set");
     std::vector<std::int64_t> ids;
     if (ptset == CGNS_ENUMV(PointRange)) {
       if (pnts[1] < pnts[0])
         file.Fail(at, "PointRange " + std::to_string(pnts[0]) + ".." + std::to_string(pnts[1]) + ", expected first <= last");
+      if (pnts[0] < 1 || pnts[1] > max_id)
+        file.Fail(at, "PointRange " + std::to_string(pnts[0]) + ".." + std::to_string(pnts[1]) + " leaves the zone's ids 1.." +
+                          std::to_string(max_id));
       for (std::int64_t v = pnts[0]; v <= pnts[1]; ++v) ids.push_back(v);
     } else {
       ids.assign(pnts.begin(), pnts.end());

@@ -323,6 +323,22 @@ TEST_CASE("cgns: unstructured zones (MIXED cells, NGON polyhedra) carry the gas,
   }
 }
 
+TEST_CASE("cgns: an unstructured patch naming more ids than the zone has is refused before anything is allocated") {
+  test::TempDir dir("cgns_unst_huge");
+  const std::string path = dir / "mixed.cgns";
+  test::WriteMixedMesh(path, true);
+  test::AddLinearCgSolution(path);
+  {
+    test::CgnsWriter w(path, CG_FILE_HDF5, CG_MODE_MODIFY);
+    int BC = 0;
+    const cgsize_t range[2] = {1, cgsize_t{1} << 30};
+    test::CgOk(cg_boco_write(w.fn(), 1, 1, "huge", CGNS_ENUMV(BCWall), CGNS_ENUMV(PointRange), 2, range, &BC));
+    test::CgOk(cg_boco_gridlocation_write(w.fn(), 1, 1, BC, CGNS_ENUMV(FaceCenter)));
+  }
+  const std::string e = test::ErrorOf([&] { ReadCgns(path); });
+  CHECK(test::Has(e, "BC 'huge': PointRange 1..1073741824 leaves the zone's ids 1.."));
+}
+
 TEST_CASE("cgns: an Iblank on an unstructured zone blanks its nodes in Loci's convention") {
   test::TempDir dir("cgns_unst_blank");
   const std::string path = dir / "mixed.cgns";
