@@ -157,14 +157,15 @@ TEST_CASE("app ensemble: SIGINT stops the run, writes the finished samples and e
   const pid_t pid = SpawnDtraj(tmp, {"run", case_path, "--out", out});
   REQUIRE(pid > 0);
 
-  // let it fly for a while: 1.5 s of its CPU time (reading the case takes milliseconds;
-  // CPU time, not wall time, so that a busy machine does not matter), or 3 s of wall
-  // time where /proc cannot tell
+  // let it fly for a while: 4 s of its CPU time (reading the case takes milliseconds;
+  // CPU time, not wall time, so that a busy machine does not matter; 1.5 s, over two
+  // threads, once ended before an ASan build under load had finished a sample), or 3 s
+  // of wall time where /proc cannot tell
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   while (Clock::now() - start < std::chrono::seconds(60)) {
     const double cpu = CpuSeconds(pid);
-    if (cpu >= 1.5 || (cpu < 0.0 && Clock::now() - start > std::chrono::seconds(3))) break;
+    if (cpu >= 4.0 || (cpu < 0.0 && Clock::now() - start > std::chrono::seconds(3))) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   REQUIRE(kill(pid, SIGINT) == 0);
