@@ -43,6 +43,14 @@ target_link_libraries(dtraj_io PUBLIC dtraj::kernel dtraj::geometry dtraj::analy
 target_include_directories(dtraj_io PRIVATE ${DTRAJ_CGNS_INCLUDE_DIR})
 # the version recorded in output files
 target_compile_definitions(dtraj_io PRIVATE DTRAJ_VERSION="${PROJECT_VERSION}")
+# The sanitizer test build reads CGNS files in the caller's process
+# (io/cgns_file.hpp ReadInChild): GCC 12's ASan allocator does not survive
+# fork() from a process with other threads (a TBB worker inside it at the
+# fork leaves its lock held in the child, which then hangs), and in-process
+# ASan sees the reader's own code. The fuzz build keeps the child.
+if(DTRAJ_SANITIZE)
+  target_compile_definitions(dtraj_io PRIVATE DTRAJ_CGNS_IN_PROCESS=1)
+endif()
 
 # hdf5_util.hpp (HDF5's C API), cgns_file.hpp (CGNS's) and the case reader's case_parser.hpp and
 # case_schema.hpp (toml++) are internal.

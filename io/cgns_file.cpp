@@ -139,7 +139,16 @@ extern "C" void __sanitizer_set_death_callback(void (*)()) __attribute__((weak))
 
 namespace dtraj::cgns {
 
+bool ReadsInChildProcess() {
+#if defined(DTRAJ_CGNS_IN_PROCESS)
+  return false;
+#else
+  return true;
+#endif
+}
+
 CgnsField ReadInChild(const std::string& path, const std::function<CgnsField()>& read) {
+  if (!ReadsInChildProcess()) return read();
   std::error_code ec;
   const auto file_bytes = std::filesystem::file_size(path, ec);
   const double limit_s = 60.0 + (ec ? 0.0 : static_cast<double>(file_bytes) / 1e6);

@@ -37,6 +37,9 @@ Storage SniffStorage(const std::string& path);
 // with an InputError and the caller goes on. The library lock is held across
 // fork(), so that no other thread's CGNS call is half done in the child.
 CgnsField ReadInChild(const std::string& path, const std::function<CgnsField()>& read);
+// False in the sanitizer test build, which runs `read` in the caller's
+// process (io/CMakeLists.txt says why).
+bool ReadsInChildProcess();
 
 // A field as bytes and back (io/cgns_transfer.cpp); FromBytes throws
 // std::runtime_error on bytes that are not ToBytes's.

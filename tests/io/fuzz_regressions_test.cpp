@@ -10,6 +10,7 @@
 
 #include "io/aero_db_io.hpp"
 #include "io/case_reader.hpp"
+#include "io/cgns_file.hpp"
 #include "io/cgns_reader.hpp"
 #include "io/hdf5_util.hpp"
 #include "io/loci_reader.hpp"
@@ -123,6 +124,8 @@ TEST_CASE("fuzz regressions: an HDF5 dataset declaring more values than it store
 // (io/cgns_file.hpp ReadInChild): each file is refused with one error, and
 // this process goes on.
 TEST_CASE("fuzz regressions: CGNS files that crash the CGNS or HDF5 library are refused, not fatal") {
+  // the sanitizer build reads in-process (io/CMakeLists.txt): there these files are what ASan reports
+  if (!cgns::ReadsInChildProcess()) return;
   for (const char* name : {"cgns_adf_sub_node_table_overflow.cgns", "cgns_hdf5_dense_group_invalid_free.cgns"}) {
     CAPTURE(name);
     const std::string path = kRegressions + name;
