@@ -897,9 +897,9 @@ CgnsField Read(const std::string& path, const CgnsOptions& opt) {
         f.Fail(base.where + "/ReferenceState", "a nondimensional solution needs Density and VelocitySound (or Pressure) here");
       ref.rho_scale = rho, ref.v_scale = a;
     } else {
-      throw InputError({path, 0}, base.where + ": the solution is nondimensional (DataClass " +
-                                      std::string(any_nd ? "NormalizedByUnknownDimensional" : "") +
-                                      ") and the file has no dimensional ReferenceState: give [field.reference] (two of "
+      throw InputError({path, 0}, base.where +
+                                      ": the solution is nondimensional (DataClass NormalizedByUnknownDimensional) and "
+                                      "the file has no dimensional ReferenceState: give [field.reference] (two of "
                                       "pressure, temperature, density, speed_of_sound) in the case");
     }
     p_nd = file_ref("Pressure", rho_nd * a_nd * a_nd / g);
