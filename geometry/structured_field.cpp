@@ -101,13 +101,44 @@ StructuredField::StructuredField(std::vector<StructuredBlock> blocks, GasSnapsho
     for (const Vec3d& p : B.p_W) xyz4_.insert(xyz4_.end(), {p.x, p.y, p.z, 0.0});
   xyz4_.insert(xyz4_.end(), 4, 0.0);
   if (blocks_.size() > 1) {
+    // Overlaps between blocks, and which shared cells win them. The volumes
+    // are the search's (CellVolume), so a cell marked kPrevails is the one
+    // the search would pick wherever it contains the point. Ties do not
+    // prevail (the search's order decides them). The cell's box is widened a
+    // little: a point the walk accepts may lie a round-off outside it.
+    std::vector<double> volume(boxes.size());
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      const BlockCells& C = cells_[b];
+      for (std::int64_t c = 0; c < cell_offset_[b + 1] - cell_offset_[b]; ++c)
+        volume[static_cast<std::size_t>(cell_offset_[b] + c)] =
+            CellVolume(static_cast<int>(b), static_cast<int>(c % C.ci), static_cast<int>((c / C.ci) % C.cj),
+                       static_cast<int>(c / (static_cast<std::int64_t>(C.ci) * C.cj)));
+    }
+    auto block_of = [&](std::int32_t id) {
+      return static_cast<std::size_t>(std::upper_bound(cell_offset_.begin(), cell_offset_.end(), id) -
+                                      cell_offset_.begin()) - 1;
+    };
     for (std::size_t b = 0; b < blocks_.size(); ++b) {
       for (std::int64_t c = 0; c < cell_offset_[b + 1] - cell_offset_[b]; ++c) {
-        bool shared = false;
-        tree_.QueryBox(boxes[static_cast<std::size_t>(cell_offset_[b] + c)], [&](std::int32_t id) {
-          if (id < cell_offset_[b] || id >= cell_offset_[b + 1]) shared = true;
+        const std::size_t id_c = static_cast<std::size_t>(cell_offset_[b] + c);
+        std::uint8_t& flags = cells_[b].flags[static_cast<std::size_t>(c)];
+        const bool fringe = (flags & kFringe) != 0;
+        bool shared = false, prevails = (flags & kHidden) == 0;
+        Box3 box = boxes[id_c];
+        const Vec3d pad = 1e-6 * (box.hi - box.lo);
+        box.lo = box.lo - pad, box.hi = box.hi + pad;
+        tree_.QueryBox(box, [&](std::int32_t id) {
+          if (id >= cell_offset_[b] && id < cell_offset_[b + 1]) return;
+          shared = true;
+          const std::size_t ob = block_of(id);
+          const std::uint8_t other = cells_[ob].flags[static_cast<std::size_t>(id - cell_offset_[ob])];
+          if (other & kHidden) return;  // never a candidate
+          const bool other_fringe = (other & kFringe) != 0;
+          const bool loses = (other_fringe && !fringe) ||
+                             (other_fringe == fringe && volume[static_cast<std::size_t>(id)] > volume[id_c]);
+          if (!loses) prevails = false;
         });
-        if (shared) cells_[b].flags[static_cast<std::size_t>(c)] |= kShared;
+        if (shared) flags |= prevails ? (kShared | kPrevails) : kShared;
       }
     }
   }
@@ -185,6 +216,19 @@ bool StructuredField::Walk(const Vec3d& p, int block, std::int64_t cell, const s
   return false;
 }
 
+// Cell volume (area for planar blocks) from the Jacobian at the centre.
+double StructuredField::CellVolume(int block, int i, int j, int k) const {
+  const StructuredBlock& B = blocks_[static_cast<std::size_t>(block)];
+  Vec3d X[8];
+  const int dk = B.planar ? 0 : 1;
+  for (int q = 0; q < 8; ++q) X[q] = B.p_W[B.Index(i + (q & 1), j + ((q >> 1) & 1), k + ((q >> 2) & 1) * dk)];
+  if (B.planar)
+    for (int q = 0; q < 8; ++q) X[q].z = (q >> 2) & 1;
+  Vec3d J[3], x;
+  TrilinearMap<double>(X).Evaluate({0.5, 0.5, 0.5}, &x, J);
+  return std::abs(Dot(J[0], Cross(J[1], J[2])));
+}
+
 // Every cell whose box contains p, by the preference of docs/field_formats.md §1.4.
 bool StructuredField::Search(const Vec3d& p, StructuredLocation* loc) const {
   bool found = false;
@@ -201,19 +245,7 @@ bool StructuredField::Search(const Vec3d& p, StructuredLocation* loc) const {
     if (!InCell(p, b, static_cast<int>(c % C.ci), static_cast<int>((c / C.ci) % C.cj),
                 static_cast<int>(c / (static_cast<std::int64_t>(C.ci) * C.cj)), &l, &trusted))
       return false;
-    // Cell volume (area for planar blocks) from the Jacobian at the centre.
-    {
-      const StructuredBlock& B = blocks_[static_cast<std::size_t>(b)];
-      Vec3d X[8];
-      const int dk = B.planar ? 0 : 1;
-      for (int q = 0; q < 8; ++q)
-        X[q] = B.p_W[B.Index(l.i + (q & 1), l.j + ((q >> 1) & 1), l.k + ((q >> 2) & 1) * dk)];
-      if (B.planar)
-        for (int q = 0; q < 8; ++q) X[q].z = (q >> 2) & 1;
-      Vec3d J[3], x;
-      TrilinearMap<double>(X).Evaluate({0.5, 0.5, 0.5}, &x, J);
-      l.volume_m3 = std::abs(Dot(J[0], Cross(J[1], J[2])));
-    }
+    l.volume_m3 = CellVolume(b, l.i, l.j, l.k);
     const bool fringe = (flags & kFringe) != 0;
     if (!found || (!fringe && best_fringe) || (fringe == best_fringe && l.volume_m3 < best_volume)) {
       *loc = l;
@@ -221,8 +253,8 @@ bool StructuredField::Search(const Vec3d& p, StructuredLocation* loc) const {
       best_fringe = fringe;
       best_volume = l.volume_m3;
     }
-    // Alone where no other block overlaps: nothing can beat it.
-    return (flags & kShared) == 0;
+    // Alone where no other block overlaps, or preferred to all that do: nothing can beat it.
+    return !NeedsPolicy(flags);
   });
   return found;
 }
@@ -231,9 +263,10 @@ bool StructuredField::Locate(const Vec3d& p_W, FieldHint* hint, StructuredLocati
   bool found = false;
   if (hint->block >= 0 && hint->block < static_cast<std::int64_t>(blocks_.size()) && hint->cell >= 0 &&
       Walk(p_W, static_cast<int>(hint->block), hint->cell, hint->ijk, loc)) {
-    if (!(loc->flags & kShared)) {
-      if (loc->flags & kHidden) return false;  // a hole no other block covers
+    if (!NeedsPolicy(loc->flags)) {
       found = true;
+    } else if ((loc->flags & kHidden) && !(loc->flags & kShared)) {
+      return false;  // a hole no other block covers
     }
   }
   if (!found) found = Search(p_W, loc);
@@ -430,7 +463,7 @@ DTRAJ_TARGET_FLATTEN static void SampleLanes(const StructuredField& f, int n, co
           if (at_d[l] == 0.0) continue;
           const std::int64_t cell = static_cast<std::int64_t>(cell_d[l]);
           if (policy &&
-              (f.cells_[static_cast<std::size_t>(blk[l])].flags[static_cast<std::size_t>(cell)] & (kShared | kHidden))) {
+              StructuredField::NeedsPolicy(f.cells_[static_cast<std::size_t>(blk[l])].flags[static_cast<std::size_t>(cell)])) {
             scalar[l] = true;
             continue;
           }

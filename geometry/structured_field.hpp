@@ -9,7 +9,9 @@
 // point the policy of docs/field_formats.md §1.4 picks one: hidden cells (a corner with
 // iblank 0) are never served, cells without fringe corners are preferred,
 // then the smallest cell. Cells that overlap no other block's cells are
-// served straight from the walk.
+// served straight from the walk, and so are shared cells that the policy
+// prefers to every other block's cell they overlap (decided at load time):
+// the global search is left for the cells where blocks really compete.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +43,10 @@ class StructuredField final : public FlowField {
   static constexpr std::uint8_t kHidden = 1;  // a corner is blanked (iblank 0)
   static constexpr std::uint8_t kFringe = 2;  // a corner is a fringe point (iblank < 0)
   static constexpr std::uint8_t kShared = 4;  // overlaps a cell of another block
+  // shared, but preferred by the policy to every other block's cell it overlaps
+  // (not fringe where they are, or smaller): wherever the walk finds a point in
+  // it, the search would pick it too
+  static constexpr std::uint8_t kPrevails = 8;
 
   // `gas` holds the snapshots with the nodes of all blocks concatenated in
   // block order. Throws std::invalid_argument when sizes disagree.
@@ -74,6 +80,11 @@ class StructuredField final : public FlowField {
   bool Walk(const Vec3d& p, int block, std::int64_t cell, const std::int32_t ijk[3], StructuredLocation* loc) const;
   bool InCell(const Vec3d& p, int block, int i, int j, int k, StructuredLocation* loc, bool* converged) const;
   bool Search(const Vec3d& p, StructuredLocation* loc) const;
+  double CellVolume(int block, int i, int j, int k) const;  // |det J| at the centre (area when planar)
+  // The walk's cell needs the search (the overlap policy) or is a hole.
+  static bool NeedsPolicy(std::uint8_t flags) {
+    return (flags & kHidden) || ((flags & kShared) && !(flags & kPrevails));
+  }
   std::int64_t CellIndex(int block, int i, int j, int k) const;
   void CornerNodes(const StructuredLocation& loc, std::int64_t nodes[8], double w[8], int* count) const;
   void Serve(const StructuredLocation& loc, double t_s, GasSample* out) const;  // interpolate at a location

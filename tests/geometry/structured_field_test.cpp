@@ -3,6 +3,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -165,6 +166,67 @@ TEST_CASE("structured field: blanked cells are never served, fringe cells only a
     CHECK((loc.flags & StructuredField::kHidden) == 0);
   }
   CHECK(served == 3000);  // B covers A's hole entirely
+}
+
+// The walk serves a shared cell without the search only where the cell
+// prevails (the policy prefers it to every other block's cell it overlaps):
+// there its answer must be the search's, to the bit.
+TEST_CASE("structured field: a walk that ends in a prevailing shared cell gives the search's answer") {
+  const OversetPair& o = OversetPairHolder::Get();
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.01, 1.99), step(-0.03, 0.03);
+  int prevailing = 0, shared_searched = 0;
+  for (int path = 0; path < 40; ++path) {
+    Vec3d s{u(rng), u(rng), u(rng)};
+    FieldHint walk;
+    for (int n = 0; n < 100; ++n) {  // a coherent path: the hint is the last point's cell
+      s = {std::clamp(s.x + step(rng), 0.01, 1.99), std::clamp(s.y + step(rng), 0.01, 1.99),
+           std::clamp(s.z + step(rng), 0.01, 1.99)};
+      const Vec3d x = test::Distort(s.x, s.y, s.z);
+      FieldHint none;
+      StructuredLocation a, b;
+      REQUIRE(o.field.Locate(x, &walk, &a));
+      REQUIRE(o.field.Locate(x, &none, &b));
+      if (a.flags & StructuredField::kPrevails) ++prevailing;
+      if ((a.flags & StructuredField::kShared) && !(a.flags & StructuredField::kPrevails)) ++shared_searched;
+      CHECK(a.block == b.block);
+      CHECK(walk.cell == none.cell);
+      CHECK(a.xi.x == b.xi.x);
+      CHECK(a.xi.y == b.xi.y);
+      CHECK(a.xi.z == b.xi.z);
+    }
+  }
+  // both kinds of shared cells were met: B's interior prevails, A's cells over B do not
+  CHECK(prevailing > 200);
+  CHECK(shared_searched > 200);
+}
+
+TEST_CASE("structured field: which shared cells prevail follows the policy") {
+  const OversetPair& o = OversetPairHolder::Get();
+  StructuredLocation loc;
+  // B's interior (smaller, no fringe): prevails over A
+  {
+    FieldHint h;
+    REQUIRE(o.field.Locate(test::Distort(1.8, 1.8, 1.8), &h, &loc));
+    CHECK(loc.block == 1);
+    CHECK((loc.flags & StructuredField::kPrevails) != 0);
+  }
+  // A's cell over B's interior: shared, but B's smaller cells win there
+  {
+    FieldHint h{0, 0};
+    REQUIRE(o.field.Locate(test::Distort(0.4, 0.4, 0.4), &h, &loc));
+    CHECK(loc.block == 0);
+    CHECK((loc.flags & StructuredField::kShared) == 0);  // far from B: not shared at all
+  }
+  // In B's fringe layer where A is valid, A serves: its cell there is
+  // shared (it overlaps B) and does not prevail (B's interior cells nearby are smaller)
+  {
+    FieldHint h{1, 0};
+    REQUIRE(o.field.Locate(test::Distort(1.06, 1.9, 1.9), &h, &loc));
+    CHECK(loc.block == 0);
+    CHECK((loc.flags & StructuredField::kShared) != 0);
+    CHECK((loc.flags & StructuredField::kPrevails) == 0);
+  }
 }
 
 TEST_CASE("structured field: the batch interface gives every lane the bits of the scalar lookup") {
