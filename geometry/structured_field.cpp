@@ -30,6 +30,14 @@ constexpr int kMaxWalkSteps = 200;
 
 bool Inside01(double s) { return s >= -kXiTol && s <= 1.0 + kXiTol; }
 
+// A cell's box widened by 1e-6 of its extent on every side (the overlap
+// decisions' margin; the tree pads its boxes by 1e-9 of their diagonal).
+Box3 Widened(Box3 box) {
+  const Vec3d pad = 1e-6 * (box.hi - box.lo);
+  box.lo = box.lo - pad, box.hi = box.hi + pad;
+  return box;
+}
+
 // Cells to move in one direction of the stencil walk: the Newton estimate of
 // the local coordinate says how far outside the cell the point is.
 int WalkStep(double s, bool trusted) {
@@ -105,7 +113,10 @@ StructuredField::StructuredField(std::vector<StructuredBlock> blocks, GasSnapsho
     // are the search's (CellVolume), so a cell marked kPrevails is the one
     // the search would pick wherever it contains the point. Ties do not
     // prevail (the search's order decides them). The cell's box is widened a
-    // little: a point the walk accepts may lie a round-off outside it.
+    // little: a point the walk accepts may lie a round-off outside it. A
+    // shared cell that does not prevail keeps the box around its rivals
+    // (each widened likewise, beyond the tree's padding): a point outside it
+    // is held by no rival, and the cell wins there too (Unrivalled).
     std::vector<double> volume(boxes.size());
     for (std::size_t b = 0; b < blocks_.size(); ++b) {
       const BlockCells& C = cells_[b];
@@ -124,9 +135,8 @@ StructuredField::StructuredField(std::vector<StructuredBlock> blocks, GasSnapsho
         std::uint8_t& flags = cells_[b].flags[static_cast<std::size_t>(c)];
         const bool fringe = (flags & kFringe) != 0;
         bool shared = false, prevails = (flags & kHidden) == 0;
-        Box3 box = boxes[id_c];
-        const Vec3d pad = 1e-6 * (box.hi - box.lo);
-        box.lo = box.lo - pad, box.hi = box.hi + pad;
+        const Box3 box = Widened(boxes[id_c]);
+        Box3 rivals;
         tree_.QueryBox(box, [&](std::int32_t id) {
           if (id >= cell_offset_[b] && id < cell_offset_[b + 1]) return;
           shared = true;
@@ -137,8 +147,15 @@ StructuredField::StructuredField(std::vector<StructuredBlock> blocks, GasSnapsho
           const bool loses = (other_fringe && !fringe) ||
                              (other_fringe == fringe && volume[static_cast<std::size_t>(id)] > volume[id_c]);
           if (!loses) prevails = false;
+          if (!loses) rivals.Grow(Widened(boxes[static_cast<std::size_t>(id)]));
         });
         if (shared) flags |= prevails ? (kShared | kPrevails) : kShared;
+        if (shared && !prevails && !(flags & kHidden)) {
+          std::vector<std::int32_t>& rival = cells_[b].rival;
+          if (rival.empty()) rival.assign(cells_[b].flags.size(), -1);
+          rival[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(rivals_.size());
+          rivals_.push_back(rivals);
+        }
       }
     }
   }
@@ -254,7 +271,7 @@ bool StructuredField::Search(const Vec3d& p, StructuredLocation* loc) const {
       best_volume = l.volume_m3;
     }
     // Alone where no other block overlaps, or preferred to all that do: nothing can beat it.
-    return !NeedsPolicy(flags);
+    return !NeedsPolicy(flags) || Unrivalled(b, c, p);
   });
   return found;
 }
@@ -263,7 +280,7 @@ bool StructuredField::Locate(const Vec3d& p_W, FieldHint* hint, StructuredLocati
   bool found = false;
   if (hint->block >= 0 && hint->block < static_cast<std::int64_t>(blocks_.size()) && hint->cell >= 0 &&
       Walk(p_W, static_cast<int>(hint->block), hint->cell, hint->ijk, loc)) {
-    if (!NeedsPolicy(loc->flags)) {
+    if (!NeedsPolicy(loc->flags) || Unrivalled(loc->block, CellIndex(loc->block, loc->i, loc->j, loc->k), p_W)) {
       found = true;
     } else if ((loc->flags & kHidden) && !(loc->flags & kShared)) {
       return false;  // a hole no other block covers
@@ -462,8 +479,10 @@ DTRAJ_TARGET_FLATTEN static void SampleLanes(const StructuredField& f, int n, co
           now_d[l] = 0.0;
           if (at_d[l] == 0.0) continue;
           const std::int64_t cell = static_cast<std::int64_t>(cell_d[l]);
+          const int g = first + l;
           if (policy &&
-              StructuredField::NeedsPolicy(f.cells_[static_cast<std::size_t>(blk[l])].flags[static_cast<std::size_t>(cell)])) {
+              StructuredField::NeedsPolicy(f.cells_[static_cast<std::size_t>(blk[l])].flags[static_cast<std::size_t>(cell)]) &&
+              !f.Unrivalled(blk[l], cell, {x_W[g], y_W[g], z_W[g]})) {
             scalar[l] = true;
             continue;
           }

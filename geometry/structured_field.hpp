@@ -69,6 +69,9 @@ class StructuredField final : public FlowField {
     int ci = 0, cj = 0, ck = 0;  // cells per direction (2D: ck = 1)
     std::vector<std::uint8_t> flags;
     bool any_policy = false;  // some cell is shared or hidden (the batch path then reads the flags)
+    // per cell, the index of its rivals' box in rivals_ (shared cells that do
+    // not prevail), else -1; empty for a block without such cells
+    std::vector<std::int32_t> rival;
   };
   // What the batch path needs of a lane's block, as exact integers in
   // doubles: first global node, node strides in j and k (k: 0 for a planar
@@ -85,6 +88,15 @@ class StructuredField final : public FlowField {
   static bool NeedsPolicy(std::uint8_t flags) {
     return (flags & kHidden) || ((flags & kShared) && !(flags & kPrevails));
   }
+  // A shared cell that holds p and does not prevail still wins where no
+  // rival (another block's cell the policy prefers) can hold p: outside the
+  // box around its rivals. False for every other cell.
+  bool Unrivalled(int block, std::int64_t cell, const Vec3d& p) const {
+    const BlockCells& C = cells_[static_cast<std::size_t>(block)];
+    if (C.rival.empty()) return false;
+    const std::int32_t r = C.rival[static_cast<std::size_t>(cell)];
+    return r >= 0 && !rivals_[static_cast<std::size_t>(r)].Contains(p);
+  }
   std::int64_t CellIndex(int block, int i, int j, int k) const;
   void CornerNodes(const StructuredLocation& loc, std::int64_t nodes[8], double w[8], int* count) const;
   void Serve(const StructuredLocation& loc, double t_s, GasSample* out) const;  // interpolate at a location
@@ -100,6 +112,7 @@ class StructuredField final : public FlowField {
   std::vector<double> xyz4_;               // node positions, 4 doubles per node (x, y, z, 0) + one spare node:
                                            // one 8-double row holds the corners i and i+1 (the batch path)
   BoxTree tree_;                           // over all cells, id = global cell
+  std::vector<Box3> rivals_;               // boxes around the rivals of shared cells (Unrivalled)
   GasSnapshots gas_;
 };
 

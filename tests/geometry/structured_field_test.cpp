@@ -168,14 +168,34 @@ TEST_CASE("structured field: blanked cells are never served, fringe cells only a
   CHECK(served == 3000);  // B covers A's hole entirely
 }
 
-// The walk serves a shared cell without the search only where the cell
-// prevails (the policy prefers it to every other block's cell it overlaps):
-// there its answer must be the search's, to the bit.
-TEST_CASE("structured field: a walk that ends in a prevailing shared cell gives the search's answer") {
+// The block the policy gives the overset pair at lattice coordinates s (the
+// point Distort(s)), from the layout alone; -1 near a boundary between the
+// answers, where the cells' trilinear faces stray from the lattice's planes
+// (by up to ~3e-3 with A's spacing: h^2/8 times the distortion's curvature).
+int ExpectedBlock(const Vec3d& s) {
+  constexpr double kMargin = 0.01;
+  auto within = [](double v, double lo, double hi) { return v > lo + kMargin && v < hi - kMargin; };
+  auto near = [](double v, double edge) { return std::abs(v - edge) <= kMargin; };
+  for (double v : {s.x, s.y, s.z})
+    for (double edge : {1.0, 1.125, 1.75, 1.875})
+      if (near(v, edge)) return -1;
+  const bool in_b = within(s.x, 1.0, 2.0) && within(s.y, 1.0, 2.0) && within(s.z, 1.0, 2.0);
+  const bool b_interior = within(s.x, 1.125, 1.875) && within(s.y, 1.125, 1.875) && within(s.z, 1.125, 1.875);
+  const bool a_hidden = within(s.x, 1.0, 1.75) && within(s.y, 1.0, 1.75) && within(s.z, 1.0, 1.75);
+  if (b_interior) return 1;           // smaller, and no fringe
+  if (in_b && a_hidden) return 1;     // B's fringe where A has its hole
+  return 0;                           // A: outside B, or over B's fringe
+}
+
+// The walk serves a shared cell without the search where the cell prevails
+// (the policy prefers it to every other block's cell it overlaps) or where
+// no cell that beats it can hold the point (outside its rivals' box): its
+// answer must be the policy's (from the layout) and the search's, to the bit.
+TEST_CASE("structured field: a walk that ends in a shared cell gives the policy's and the search's answer") {
   const OversetPair& o = OversetPairHolder::Get();
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(0.01, 1.99), step(-0.03, 0.03);
-  int prevailing = 0, shared_searched = 0;
+  int prevailing = 0, shared_searched = 0, checked = 0;
   for (int path = 0; path < 40; ++path) {
     Vec3d s{u(rng), u(rng), u(rng)};
     FieldHint walk;
@@ -189,6 +209,11 @@ TEST_CASE("structured field: a walk that ends in a prevailing shared cell gives 
       REQUIRE(o.field.Locate(x, &none, &b));
       if (a.flags & StructuredField::kPrevails) ++prevailing;
       if ((a.flags & StructuredField::kShared) && !(a.flags & StructuredField::kPrevails)) ++shared_searched;
+      const int expected = ExpectedBlock(s);
+      if (expected >= 0) {
+        ++checked;
+        CHECK(a.block == expected);
+      }
       CHECK(a.block == b.block);
       CHECK(walk.cell == none.cell);
       CHECK(a.xi.x == b.xi.x);
@@ -199,6 +224,7 @@ TEST_CASE("structured field: a walk that ends in a prevailing shared cell gives 
   // both kinds of shared cells were met: B's interior prevails, A's cells over B do not
   CHECK(prevailing > 200);
   CHECK(shared_searched > 200);
+  CHECK(checked > 3000);
 }
 
 TEST_CASE("structured field: which shared cells prevail follows the policy") {
