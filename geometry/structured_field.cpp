@@ -79,8 +79,11 @@ StructuredField::StructuredField(std::vector<StructuredBlock> blocks, GasSnapsho
                                   std::to_string(node_offset_.back()));
   if (gas_.num_snapshots() == 0) throw std::invalid_argument("structured field without a solution");
 
-  // Cell boxes and iblank flags; a planar block's boxes span every z.
+  // Cell boxes and iblank flags; a planar block's boxes span every z. With
+  // several blocks also the cells' volumes, which the overlap policy compares
+  // (the search's own CellVolume).
   std::vector<Box3> boxes(static_cast<std::size_t>(cell_offset_.back()));
+  std::vector<double> volume(blocks_.size() > 1 ? boxes.size() : 0);
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     const StructuredBlock& B = blocks_[b];
     BlockCells& C = cells_[b];
@@ -101,6 +104,8 @@ StructuredField::StructuredField(std::vector<StructuredBlock> blocks, GasSnapsho
           }
           if (B.planar) box.lo.z = -1e300, box.hi.z = 1e300;
           C.flags[static_cast<std::size_t>(cell)] = f;
+          if (!volume.empty())
+            volume[static_cast<std::size_t>(cell_offset_[b] + cell)] = CellVolume(static_cast<int>(b), i, j, k);
         }
   }
   tree_ = BoxTree(boxes);
@@ -117,14 +122,6 @@ StructuredField::StructuredField(std::vector<StructuredBlock> blocks, GasSnapsho
     // shared cell that does not prevail keeps the box around its rivals
     // (each widened likewise, beyond the tree's padding): a point outside it
     // is held by no rival, and the cell wins there too (Unrivalled).
-    std::vector<double> volume(boxes.size());
-    for (std::size_t b = 0; b < blocks_.size(); ++b) {
-      const BlockCells& C = cells_[b];
-      for (std::int64_t c = 0; c < cell_offset_[b + 1] - cell_offset_[b]; ++c)
-        volume[static_cast<std::size_t>(cell_offset_[b] + c)] =
-            CellVolume(static_cast<int>(b), static_cast<int>(c % C.ci), static_cast<int>((c / C.ci) % C.cj),
-                       static_cast<int>(c / (static_cast<std::int64_t>(C.ci) * C.cj)));
-    }
     auto block_of = [&](std::int32_t id) {
       return static_cast<std::size_t>(std::upper_bound(cell_offset_.begin(), cell_offset_.end(), id) -
                                       cell_offset_.begin()) - 1;
@@ -146,8 +143,9 @@ StructuredField::StructuredField(std::vector<StructuredBlock> blocks, GasSnapsho
           const bool other_fringe = (other & kFringe) != 0;
           const bool loses = (other_fringe && !fringe) ||
                              (other_fringe == fringe && volume[static_cast<std::size_t>(id)] > volume[id_c]);
-          if (!loses) prevails = false;
-          if (!loses) rivals.Grow(Widened(boxes[static_cast<std::size_t>(id)]));
+          if (loses) return;
+          prevails = false;
+          rivals.Grow(Widened(boxes[static_cast<std::size_t>(id)]));
         });
         if (shared) flags |= prevails ? (kShared | kPrevails) : kShared;
         if (shared && !prevails && !(flags & kHidden)) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <random>
 
@@ -225,6 +226,42 @@ TEST_CASE("structured field: a walk that ends in a shared cell gives the policy'
   CHECK(prevailing > 200);
   CHECK(shared_searched > 200);
   CHECK(checked > 3000);
+}
+
+// Hostile input where blocks overlap: from hints in shared cells of both
+// kinds (prevailing, and with rivals), a non-finite point is never served
+// (a NaN lies outside every box, so "outside the rivals' box" must not serve
+// it), by the scalar and the batch lookup alike, and the hint still works.
+TEST_CASE("structured field: non-finite points from hints in shared cells are not served") {
+  const OversetPair& o = OversetPairHolder::Get();
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const Vec3d bad[] = {{nan, 1.5, 1.5}, {1.5, nan, 1.5}, {1.5, 1.5, nan}, {inf, 1.5, 1.5}, {1.5, -inf, 1.5}, {nan, nan, nan}};
+  // a point in B's prevailing interior, and one in an A cell over B's fringe (rivals)
+  const Vec3d starts[] = {test::Distort(1.8, 1.8, 1.8), test::Distort(1.06, 1.9, 1.9)};
+  for (const Vec3d& start : starts) {
+    for (const Vec3d& p : bad) {
+      FieldHint h;
+      StructuredLocation loc;
+      REQUIRE(o.field.Locate(start, &h, &loc));
+      REQUIRE((loc.flags & StructuredField::kShared) != 0);
+      GasSample g;
+      CHECK_FALSE(o.field.Sample(p, 0.0, &h, &g));
+      CHECK(o.field.Locate(start, &h, &loc));  // the hint is still usable
+      // the batch path: eight lanes hinted at the start, every other one hostile
+      constexpr int kN = 8;
+      double x[kN], y[kN], z[kN], t[kN] = {};
+      FieldHint hints[kN];
+      GasSample gs[kN];
+      bool in[kN];
+      for (int l = 0; l < kN; ++l) {
+        const Vec3d q = l % 2 ? p : start;
+        x[l] = q.x, y[l] = q.y, z[l] = q.z;
+        REQUIRE(o.field.Locate(start, &hints[l], &loc));
+      }
+      test::SampleLanes(o.field, kN, x, y, z, t, hints, gs, in);
+      for (int l = 0; l < kN; ++l) CHECK(in[l] == (l % 2 == 0));
+    }
+  }
 }
 
 TEST_CASE("structured field: which shared cells prevail follows the policy") {
