@@ -408,6 +408,58 @@ TEST_CASE("lane math: Atan2T accuracy") {
   CHECK(sub.max_ulp <= 1.0);
 }
 
+// The ends of the double range: arguments near DBL_MAX (where a reduction
+// formed from |y| and |x| themselves, e.g. 2|x| + |y|, would overflow), both
+// subnormal (where products such as 1.5 |x| would round by half the subnormal
+// spacing), one huge and one tiny (the ratio overflows or underflows), and
+// ratios on the reduction's interval edges and a representable step either side.
+TEST_CASE("lane math: Atan2T at the ends of the double range and on the reduction's edges") {
+  Rng r(14);
+  auto ref = [](double y, double x) { return std::atan2(static_cast<long double>(y), static_cast<long double>(x)); };
+  Stats huge, huge_tiny, subnormal, edges;
+  for (long i = 0; i < kN / 10; ++i) {
+    // both near DBL_MAX: every ratio of the reduction's intervals
+    const double x = r.Sign() * r.LogUniform(1e306, kMax);
+    const double y = r.Sign() * r.LogUniform(1e306, kMax);
+    huge.Add(Atan2T(y, x), ref(y, x), std::atan2(y, x), y, x);
+    huge.Add(Atan2T(x, y), ref(x, y), std::atan2(x, y), x, y);
+    // one huge, one tiny or subnormal: the ratio overflows or underflows
+    const double t = r.Sign() * (i % 2 == 0 ? r.LogUniform(1e-300, 1e300) : r.AnyPositiveSubnormal());
+    const long double R1 = ref(t, x);
+    if (std::fabs(R1) >= static_cast<long double>(kMinNormal) || R1 == 0.0L) huge_tiny.Add(Atan2T(t, x), R1, std::atan2(t, x), t, x);
+    huge_tiny.Add(Atan2T(x, t), ref(x, t), std::atan2(x, t), x, t);
+    // both subnormal
+    const double a = r.Sign() * r.AnyPositiveSubnormal(), b = r.Sign() * r.AnyPositiveSubnormal();
+    subnormal.Add(Atan2T(a, b), ref(a, b), std::atan2(a, b), a, b);
+    // on an edge: |y| = c |x| rounded, and its neighbours
+    const double c = (i % 4 == 0) ? 0.4375 : (i % 4 == 1) ? 0.6875 : (i % 4 == 2) ? 1.1875 : 2.4375;
+    const double ex = r.Sign() * r.LogUniform(1e-300, 1e300);
+    const double ey0 = c * std::fabs(ex);
+    for (double ey : {std::nextafter(ey0, 0.0), ey0, std::nextafter(ey0, kInf)}) {
+      const double sy = r.Sign() * ey;
+      edges.Add(Atan2T(sy, ex), ref(sy, ex), std::atan2(sy, ex), sy, ex);
+    }
+  }
+  huge.Report("atan2, |y|, |x| log-uniform [1e306, DBL_MAX]");
+  huge_tiny.Report("atan2, one of |y|, |x| near DBL_MAX");
+  subnormal.Report("atan2, y, x subnormal");
+  edges.Report("atan2, |y/x| on 7/16, 11/16, 19/16, 39/16 +- 1 ulp");
+  CHECK(huge.max_ulp <= 2.0);
+  CHECK(huge_tiny.max_ulp <= 2.0);
+  CHECK(subnormal.max_ulp <= 2.0);
+  CHECK(edges.max_ulp <= 2.0);
+  const double pi4 = 0.78539816339744828, pi = 3.1415926535897931;
+  CHECK(SameBits(Atan2T(kMax, kMax), pi4));
+  CHECK(SameBits(Atan2T(-kMax, kMax), -pi4));
+  CHECK(SameBits(Atan2T(kMax, -kMax), 3.0 * pi4));
+  CHECK(SameBits(Atan2T(kDenormMin, kDenormMin), pi4));
+  CHECK(SameBits(Atan2T(kDenormMin, -kDenormMin), 3.0 * pi4));
+  CHECK(SameBits(Atan2T(kDenormMin, kMax), 0.0));
+  CHECK(SameBits(Atan2T(-kDenormMin, -kMax), -pi));
+  CHECK(UlpsApart(Atan2T(kMax, kDenormMin), std::atan2(kMax, kDenormMin)) <= 1.0);
+  CHECK(UlpsApart(Atan2T(kMax, -kDenormMin), std::atan2(kMax, -kDenormMin)) <= 1.0);
+}
+
 TEST_CASE("lane math: AsinT, AcosT accuracy") {
   Rng r(5);
   Stats as, ac, as1, ac1;
@@ -581,6 +633,21 @@ TEST_CASE("lane math: the templates take any lane type, lane by lane bit-identic
       CHECK(SameBits(t.v[1], Atan2T(b, a)));
       CHECK(SameBits(s.v[0], AsinT(a)));
       CHECK(SameBits(c.v[1], AcosT(b)));
+    }
+  }
+  // atan2 with a huge, subnormal or zero argument pair beside an ordinary
+  // one, every pair of argument pairs
+  const double w[] = {1.0, -3.7, 1e-300, kMax, -kDenormMin, 2.4375, 0.0};
+  for (double a : v) {
+    for (double b : v) {
+      for (double c : w) {
+        for (double d : w) {
+          INFO("a = " << a << ", b = " << b << ", c = " << c << ", d = " << d);
+          const Lane2 t = Atan2T(Lane2(a, c), Lane2(b, d));
+          CHECK(SameBits(t.v[0], Atan2T(a, b)));
+          CHECK(SameBits(t.v[1], Atan2T(c, d)));
+        }
+      }
     }
   }
 }
