@@ -15,7 +15,7 @@ namespace dtraj {
 // derivatives (absent ones are zero).
 inline constexpr int kAeroValuesPerNode = int(kNumStaticCoefs) + int(kNumDampingCoefs);
 // Doubles per grid node in storage: the values padded to two rows of eight,
-// so a lane blends a node's values as rows (BlendCornerRows) rather than by gathers.
+// so a lane blends a node's values as rows (BlendNodeRows) rather than by gathers.
 inline constexpr int kAeroNodeStride = 16;
 // Offset of the damping derivatives within a node's values.
 inline constexpr int kDampingOffset = int(kNumStaticCoefs);
@@ -108,20 +108,27 @@ DTRAJ_HD AeroCoefs<V> LookupAero(const AeroTableSet& set, const V& id, const V& 
     if (k & 4) o = o + stride * sm;
     corner[k] = ToIndex(o);
   }
-  V res[8];
+  // a row is interpolated where some lane's value in it is a table; a
+  // constant is used as it is (interpolating it would round)
+  bool interpolate[2];
   for (int half = 0; half < 2; ++half) {
     const int n = half == 0 ? 8 : kAeroValuesPerNode - 8;
-    // a constant is used as it is (interpolating it would round)
     MaskOf<V> any_table = NoLanes<V>();
     for (int j = 0; j < n; ++j) any_table = any_table || (field(AeroTableSet::kIsTable + 8 * half + j) > V(0.5));
-    const bool interpolate = AnyOf(any_table);
-    if (interpolate && half == 0) BlendCornerRows<8>(val, corner, w, beta_varies, mach_varies, res);
-    if (interpolate && half == 1) BlendCornerRows<4>(val + 8, corner, w, beta_varies, mach_varies, res);
-    for (int j = 0; j < n; ++j) {
-      const int c = 8 * half + j;
-      const V constant = field(AeroTableSet::kConstant + c);
-      out.c[c] = interpolate ? Select(field(AeroTableSet::kIsTable + c) > V(0.5), res[j], constant) : constant;
-    }
+    interpolate[half] = AnyOf(any_table);
+  }
+  V res[2][8];
+  if (interpolate[0] && interpolate[1]) {
+    BlendNodeRows<true, true>(val, corner, w, beta_varies, mach_varies, res[0], res[1]);
+  } else if (interpolate[0]) {
+    BlendNodeRows<true, false>(val, corner, w, beta_varies, mach_varies, res[0], res[1]);
+  } else if (interpolate[1]) {
+    BlendNodeRows<false, true>(val, corner, w, beta_varies, mach_varies, res[0], res[1]);
+  }
+  for (int c = 0; c < kAeroValuesPerNode; ++c) {
+    const int half = c / 8, j = c % 8;
+    const V constant = field(AeroTableSet::kConstant + c);
+    out.c[c] = interpolate[half] ? Select(field(AeroTableSet::kIsTable + c) > V(0.5), res[half][j], constant) : constant;
   }
   return out;
 }

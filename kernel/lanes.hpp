@@ -155,14 +155,21 @@ DTRAJ_HD R TrilinearBlend(Corner r, const W w[6], bool vary_b, bool vary_m) {
   const R e11 = vary_b ? R(w[0] * r(6) + w[1] * r(7)) : e01;
   return w[4] * c0 + w[5] * (w[2] * e01 + w[3] * e11);
 }
-// out[j] = TrilinearBlend of the corner rows base[corner[k] + j], j < kRow
-// (4 or 8): the values stored at a table node, interpolated together (SIMD
-// lane types blend each lane's rows as vectors, then transpose).
-template <int kRow>
-DTRAJ_HD void BlendCornerRows(const double* base, const std::int64_t corner[8], const double w[6], bool vary_b,
-                              bool vary_m, double* out) {
-  for (int j = 0; j < kRow; ++j)
-    out[j] = TrilinearBlend<double>([&](int k) { return base[corner[k] + j]; }, w, vary_b, vary_m);
+// The values stored at a table node, interpolated together at a cell's
+// corners: out0[j] = TrilinearBlend of base[corner[k] + j], j < 8 (the
+// node's first row) where kRow0, out1[j] of base[corner[k] + 8 + j], j < 4
+// (its second row) where kRow1. SIMD lane types blend each lane's rows as
+// vectors, reading a lane's corner offsets and weights once for both rows,
+// then transpose.
+template <bool kRow0, bool kRow1>
+DTRAJ_HD void BlendNodeRows(const double* base, const std::int64_t corner[8], const double w[6], bool vary_b,
+                            bool vary_m, double* out0, double* out1) {
+  if constexpr (kRow0)
+    for (int j = 0; j < 8; ++j)
+      out0[j] = TrilinearBlend<double>([&](int k) { return base[corner[k] + j]; }, w, vary_b, vary_m);
+  if constexpr (kRow1)
+    for (int j = 0; j < 4; ++j)
+      out1[j] = TrilinearBlend<double>([&](int k) { return base[corner[k] + 8 + j]; }, w, vary_b, vary_m);
 }
 // Gather from a small table of at most 16 values (0 <= i < n); SIMD lane
 // types permute registers instead of gathering from memory.

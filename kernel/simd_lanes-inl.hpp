@@ -245,69 +245,87 @@ inline void LoadRows8(const double* base, LanesIndex<D> offset, Lanes<D>* out) {
   for (int j = 0; j < 8; ++j) out[j] = Lanes<D>(hn::GatherIndex(D(), base + j, offset.v));
 }
 
-// BlendCornerRows (kernel/lanes.hpp) for a lane group: with eight AVX-512
-// lanes each lane blends its corner rows as vectors of kRow values (the
+// BlendNodeRows (kernel/lanes.hpp) for a lane group: with eight AVX-512
+// lanes (or four AVX2 ones) each lane blends its corner rows as vectors (the
 // products and sums of the transposed form, one lane at a time, without
-// transposing the 8 x 2 x kRow corner values), and only the kRow results
-// are transposed. Elsewhere the transposed form on gathers.
-template <int kRow, class D>
-inline void BlendCornerRows(const double* base, const LanesIndex<D> corner[8], const Lanes<D> w[6], bool vary_b,
-                            bool vary_m, Lanes<D>* out) {
-  static_assert(kRow == 4 || kRow == 8);
-#if HWY_TARGET <= HWY_AVX3
-  if constexpr (Lanes<D>::kCount == 8) {
-    const hn::RebindToSigned<D> di;
-    alignas(64) std::int64_t o[8][8];
-    alignas(64) double wl[6][8];
-    for (int k = 0; k < 8; ++k) hn::Store(corner[k].v, di, o[k]);
-    for (int k = 0; k < 6; ++k) hn::Store(w[k].v, D(), wl[k]);
-    const hn::FixedTag<double, kRow> dr;
-    // a row as a lane type of this target: TrilinearBlend is defined outside
-    // the target's region and may only see the lane vocabulary's operators
-    using Row = Lanes<hn::FixedTag<double, kRow>>;
-    __m512d rows[8], t[8];
-    for (int l = 0; l < 8; ++l) {
-      Row wr[6];
-      for (int k = 0; k < 6; ++k) wr[k] = Row(wl[k][l]);
-      const Row r = TrilinearBlend<Row>([&](int k) { return Row(hn::LoadU(dr, base + o[k][l])); }, wr, vary_b, vary_m);
-      if constexpr (kRow == 8) {
-        rows[l] = r.v.raw;
-      } else {
-        rows[l] = _mm512_castpd256_pd512(r.v.raw);  // the upper half is never read
-      }
-    }
-    Transpose8x8(rows, t);
-    for (int j = 0; j < kRow; ++j) out[j] = Lanes<D>(hn::Vec512<double>{t[j]});
-    return;
-  }
-#endif
+// transposing the 8 corners' values), its corner offsets and weights read
+// once for both rows, and only the results are transposed. The same
+// operations on each value as the scalar form, so the same bits. Elsewhere
+// the transposed form on gathers.
+template <bool kRow0, bool kRow1, class D>
+inline void BlendNodeRows(const double* base, const LanesIndex<D> corner[8], const Lanes<D> w[6], bool vary_b,
+                          bool vary_m, Lanes<D>* out0, Lanes<D>* out1) {
+  [[maybe_unused]] const hn::RebindToSigned<D> di;
+  [[maybe_unused]] constexpr int kW = Lanes<D>::kCount;
 #if HWY_TARGET <= HWY_AVX2
-  if constexpr (Lanes<D>::kCount == 4) {
-    // as with AVX-512, lane by lane, in quarter rows of four values
-    const hn::RebindToSigned<D> di;
-    alignas(32) std::int64_t o[8][4];
-    alignas(32) double wl[6][4];
+  if constexpr (kW == 8 || kW == 4) {
+    alignas(64) std::int64_t o[8][kW];
+    alignas(64) double wl[6][kW];
     for (int k = 0; k < 8; ++k) hn::Store(corner[k].v, di, o[k]);
     for (int k = 0; k < 6; ++k) hn::Store(w[k].v, D(), wl[k]);
+    // rows of four values as a lane type of this target: TrilinearBlend is
+    // defined outside the target's region and may only see the lane vocabulary
     const hn::FixedTag<double, 4> dq;
     using Quarter = Lanes<hn::FixedTag<double, 4>>;
-    for (int q = 0; q < kRow / 4; ++q) {
-      __m256d rows[4], t[4];
+#if HWY_TARGET <= HWY_AVX3
+    if constexpr (kW == 8) {
+      // the first row as one vector of eight, the second as four
+      const hn::FixedTag<double, 8> dr;
+      using Row = Lanes<hn::FixedTag<double, 8>>;
+      __m512d rows0[8], rows1[8], t[8];
+      for (int l = 0; l < 8; ++l) {
+        Row wr[6];
+        Quarter wq[6];
+        for (int k = 0; k < 6; ++k) {
+          wr[k] = Row(wl[k][l]);
+          wq[k] = Quarter(hn::Vec256<double>{_mm512_castpd512_pd256(wr[k].v.raw)});  // the same weight
+        }
+        const double* p[8];
+        for (int k = 0; k < 8; ++k) p[k] = base + o[k][l];
+        if constexpr (kRow0)
+          rows0[l] = TrilinearBlend<Row>([&](int k) { return Row(hn::LoadU(dr, p[k])); }, wr, vary_b, vary_m).v.raw;
+        if constexpr (kRow1)
+          rows1[l] = _mm512_castpd256_pd512(  // the upper half is never read
+              TrilinearBlend<Quarter>([&](int k) { return Quarter(hn::LoadU(dq, p[k] + 8)); }, wq, vary_b, vary_m).v.raw);
+      }
+      if constexpr (kRow0) {
+        Transpose8x8(rows0, t);
+        for (int j = 0; j < 8; ++j) out0[j] = Lanes<D>(hn::Vec512<double>{t[j]});
+      }
+      if constexpr (kRow1) {
+        Transpose8x8(rows1, t);
+        for (int j = 0; j < 4; ++j) out1[j] = Lanes<D>(hn::Vec512<double>{t[j]});
+      }
+      return;
+    }
+#endif
+    if constexpr (kW == 4) {
+      // quarter rows: 0 and 1 the first row, 2 the second
+      constexpr int q0 = kRow0 ? 0 : 2, q1 = kRow1 ? 3 : 2;
+      __m256d rows[3][4], t[4];
       for (int l = 0; l < 4; ++l) {
         Quarter wq[6];
         for (int k = 0; k < 6; ++k) wq[k] = Quarter(wl[k][l]);
-        const Quarter r = TrilinearBlend<Quarter>([&](int k) { return Quarter(hn::LoadU(dq, base + o[k][l] + 4 * q)); },
-                                                  wq, vary_b, vary_m);
-        rows[l] = r.v.raw;
+        const double* p[8];
+        for (int k = 0; k < 8; ++k) p[k] = base + o[k][l];
+        for (int q = q0; q < q1; ++q)
+          rows[q][l] =
+              TrilinearBlend<Quarter>([&](int k) { return Quarter(hn::LoadU(dq, p[k] + 4 * q)); }, wq, vary_b, vary_m).v.raw;
       }
-      Transpose4x4(rows, t);
-      for (int j = 0; j < 4; ++j) out[4 * q + j] = Lanes<D>(hn::Vec256<double>{t[j]});
+      for (int q = q0; q < q1; ++q) {
+        Transpose4x4(rows[q], t);
+        for (int j = 0; j < 4; ++j) (q < 2 ? out0[4 * q + j] : out1[j]) = Lanes<D>(hn::Vec256<double>{t[j]});
+      }
+      return;
     }
-    return;
   }
 #endif
-  for (int j = 0; j < kRow; ++j)
-    out[j] = TrilinearBlend<Lanes<D>>([&](int k) { return Gather(base + j, corner[k]); }, w, vary_b, vary_m);
+  if constexpr (kRow0)
+    for (int j = 0; j < 8; ++j)
+      out0[j] = TrilinearBlend<Lanes<D>>([&](int k) { return Gather(base + j, corner[k]); }, w, vary_b, vary_m);
+  if constexpr (kRow1)
+    for (int j = 0; j < 4; ++j)
+      out1[j] = TrilinearBlend<Lanes<D>>([&](int k) { return Gather(base + 8 + j, corner[k]); }, w, vary_b, vary_m);
 }
 
 // a gather from a table of at most 16 values, by register permutes

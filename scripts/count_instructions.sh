@@ -67,7 +67,7 @@ done
 echo "tumbling_brick/batch by stage, instructions per body-step (a stage: the first group one of whose functions the instruction is inlined from):"
 /usr/bin/python3 scripts/count/stages.py "$work/tumbling_brick_batch_real_time.cg" "$bench" 512000 \
   "ambient air (US76, wind)=SampleAmbient" \
-  "lookup: corner rows, blend=Transpose,TrilinearBlend,BlendCornerRows" \
+  "lookup: corner rows, blend=Transpose,TrilinearBlend,BlendNodeRows" \
   "lookup: interval location=Locate,GatherSmall" \
   "lookup: descriptor, corners=LookupAero" \
   "angles, Mach (AirAngles)=AirAngles" \

@@ -157,6 +157,60 @@ TEST_CASE_TEMPLATE("the US76 table and the power-law wind equal the scalar path 
   }
 }
 
+// Tables whose damping derivatives are tables too (both rows of a node
+// interpolated), constant (the first row only), or whose statics are
+// constant (the second row only): the lookup's row blends, alone and merged.
+AeroDatabase WithDampingTables(AeroDatabase db, bool constant_statics) {
+  for (int k = 0; k < kNumDampingCoefs; ++k) {
+    CoefficientData& c = db.damping[k];
+    c = {true, false, 0.0, std::vector<double>(db.NumNodes())};
+    for (std::size_t im = 0; im < db.mach.size(); ++im)
+      for (std::size_t ib = 0; ib < db.beta_rad.size(); ++ib)
+        for (std::size_t ia = 0; ia < db.alpha_rad.size(); ++ia)
+          c.table[db.NodeIndex(ia, ib, im)] = (-0.2 - 0.1 * k) * (1.0 + 0.3 * std::cos(db.alpha_rad[ia]) +
+                                                                  0.1 * std::sin(db.beta_rad[ib])) / (1.0 + 0.2 * db.mach[im]);
+  }
+  if (constant_statics)
+    for (int k = 0; k < kNumStaticCoefs; ++k) db.statics[k] = {true, true, 0.1 * (k + 1), {}};
+  return db;
+}
+
+TEST_CASE_TEMPLATE("the aero lookup of all eleven values equals the scalar path bit for bit", V, FixedLanes<2>,
+                   FixedLanes<4>, SimdD) {
+  constexpr int W = LaneTraits<V>::kWidth;
+  AeroTableSet set;
+  set.Add(WithDampingTables(TumblingBodyAero(), false));  // 0: both rows
+  set.Add(TumblingBodyAero());                            // 1: the first row
+  set.Add(WithDampingTables(TumblingBodyAero(), true));   // 2: the second row
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> ua(-4.0, 4.0), ub(-2.0, 2.0), um(-0.5, 2.5);  // past every edge too
+  std::uniform_int_distribution<int> uid(0, 2);
+  int calls_with[2] = {0, 0};  // groups of one table, of mixed tables
+  for (int n = 0; n < 4000; ++n) {
+    alignas(64) double id[W], a[W], b[W], M[W], out[W];
+    const int mode = n % 4;  // 0-2: every lane on table `mode`; 3: tables mixed
+    for (int i = 0; i < W; ++i) {
+      id[i] = mode < 3 ? mode : uid(rng);
+      a[i] = ua(rng), b[i] = ub(rng), M[i] = um(rng);
+      if (n % 5 == 0) a[i] = std::round(a[i] / (15 * kDegToRad)) * (15 * kDegToRad);  // on nodes
+    }
+    ++calls_with[mode == 3 ? 1 : 0];
+    const AeroCoefs<V> c = LookupAero(set, LoadLanes<V>(id), LoadLanes<V>(a), LoadLanes<V>(b), LoadLanes<V>(M));
+    for (int v = 0; v < kAeroValuesPerNode; ++v) {
+      StoreLanes(c.c[v], out);
+      for (int i = 0; i < W; ++i) {
+        const AeroCoefs<double> s = LookupAero(set, id[i], a[i], b[i], M[i]);
+        INFO("table " << id[i] << ", value " << v << ", alpha " << a[i] << ", beta " << b[i] << ", Mach " << M[i]);
+        CHECK(Same(out[i], s.c[v]));
+      }
+    }
+    StoreLanes(Select(c.out_of_table, V(1.0), V(0.0)), out);
+    for (int i = 0; i < W; ++i) CHECK(out[i] == (LookupAero(set, id[i], a[i], b[i], M[i]).out_of_table ? 1.0 : 0.0));
+  }
+  CHECK(calls_with[0] > 0);
+  CHECK(calls_with[1] > 0);
+}
+
 TEST_CASE_TEMPLATE("every lane width flies each body exactly like the scalar path", V, FixedLanes<2>, FixedLanes<4>,
                    SimdD) {
   constexpr int W = LaneTraits<V>::kWidth;
