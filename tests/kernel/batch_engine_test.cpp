@@ -194,6 +194,12 @@ TEST_CASE_TEMPLATE("the aero lookup of all eleven values equals the scalar path 
       a[i] = ua(rng), b[i] = ub(rng), M[i] = um(rng);
       if (n % 5 == 0) a[i] = std::round(a[i] / (15 * kDegToRad)) * (15 * kDegToRad);  // on nodes
     }
+    if (n % 7 == 0) {  // hostile: a non-finite argument in one lane, clamped (or not) as the scalar path does
+      const double bad[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                            -std::numeric_limits<double>::infinity()};
+      double* arg[] = {a, b, M};
+      arg[(n / 7) % 3][(n / 21) % W] = bad[(n / 63) % 3];
+    }
     ++calls_with[mode == 3 ? 1 : 0];
     const AeroCoefs<V> c = LookupAero(set, LoadLanes<V>(id), LoadLanes<V>(a), LoadLanes<V>(b), LoadLanes<V>(M));
     for (int v = 0; v < kAeroValuesPerNode; ++v) {
