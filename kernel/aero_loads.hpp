@@ -85,8 +85,7 @@ DTRAJ_HD AeroEval<V> AeroLoads(const AeroTableSet& tables, const AeroSettings& s
   // default, there is no clamp and a linear damping model is exact at any speed).
   // With per-axis lengths (s.axis_lengths, uniform over lanes) roll, pitch and
   // yaw use their own L_x, L_y, L_z in p^, q^, r^ and in the moments.
-  const V rate_max = Gather(tables.desc(), ToIndex(body.aero_id * V(double(AeroTableSet::kDescSize)) +
-                                                   V(double(AeroTableSet::kRateHatMax))));
+  const V rate_max = c.rate_hat_max;
   V D = V(0.25) * air.rho * body.ref_area_m2 * e.airspeed_mps;  // qbar S / (2 V)
   V v_d = e.airspeed_mps;
   if (s.v_min_damping_mps > 0.0) {

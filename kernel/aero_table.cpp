@@ -75,12 +75,18 @@ int AeroTableSet::Add(const AeroDatabase& db) {
   row[kMachN] = double(nm);
   std::tie(row[kMachInv], row[kMachBuckets]) = IndexAxis(db.mach);
   row[kValueOff] = v_off;
+  row[kStrideAlpha] = na > 1 ? double(kAeroNodeStride) : 0.0;
+  row[kStrideBeta] = nb > 1 ? double(kAeroNodeStride * na) : 0.0;
+  row[kStrideMach] = nm > 1 ? double(kAeroNodeStride * na * nb) : 0.0;
   row[kRateHatMax] = db.rate_hat_max;
+  for (int half = 0; half < 2; ++half) row[kRowAllTable + half] = 1.0;
   for (int c = 0; c < kAeroValuesPerNode; ++c) {
     const CoefficientData& d = c < kNumStaticCoefs ? db.statics[c] : db.damping[c - kNumStaticCoefs];
     const bool constant = d.constant || !d.present;
     row[kIsTable + c] = constant ? 0.0 : 1.0;
     row[kConstant + c] = d.present && d.constant ? d.value : 0.0;
+    if (!constant) row[kRowHasTable + c / 8] = 1.0;
+    if (constant) row[kRowAllTable + c / 8] = 0.0;
   }
   desc_.insert(desc_.end(), row.begin(), row.end());
   return id;

@@ -33,17 +33,60 @@ struct Interval {
 //   at their left edge, which is at most one interval off either way;
 // - otherwise a branchless binary search.
 // The last two give the exact answer: the largest i <= n-2 with ord[i] <= x.
-// `shared` says all lanes use the same ordinates (then read once, not gathered:
-// the same numbers either way). Shared non-uniform ordinates of at most
-// kSmallOrdinates values take a third exact way, which needs no memory
-// gathers: i counts the inner ordinates ord[1..n-2] <= x (broadcast compares),
-// and the interval's ends come from register permutes (GatherSmall).
+// `shared` says all lanes use the same ordinates (then read once, not gathered,
+// and the way is chosen by scalar branches: the same numbers either way).
+// Shared non-uniform ordinates of at most kSmallOrdinates values take a third
+// exact way, which needs no memory gathers: i counts the inner ordinates
+// ord[1..n-2] <= x (broadcast compares), the interval's ends selected with it.
 inline constexpr int kSmallOrdinates = 16;
+
+// Locate on ordinates that every lane shares, o[0..n) with their scalar
+// properties (inv_step, bucketed as in Locate): the way is chosen by scalar
+// branches and only what it needs is computed. Uniform and small ordinates
+// are handled here; otherwise it returns false and Locate's general ways
+// apply. The same operations on each lane's numbers as there, so the same bits.
+template <class V>
+DTRAJ_HD bool LocateShared(const double* o, int n, double inv_step, bool bucketed, const V& x, double slack,
+                           Interval<V>* out) {
+  if (n < 2) {
+    *out = {V(0.0), V(0.0), NoLanes<V>()};
+    return true;
+  }
+  const bool uniform = inv_step > 0.0 && !bucketed;
+  if (!uniform && n > kSmallOrdinates) return false;
+  const V lo(o[0]), hi(o[n - 1]);
+  const MaskOf<V> outside = (x < V(o[0] - slack)) || (x > V(o[n - 1] + slack));
+  const V xc = Clamp(x, lo, hi);
+  if (uniform) {
+    const V t = (xc - lo) * V(inv_step);
+    const V i = Min(Max(Floor(t), V(0.0)), V(double(n - 2)));
+    *out = {i, t - i, outside};
+    return true;
+  }
+  // small: the same interval as the bucket index or the search (ordinates
+  // increase, so the compares hold for a prefix of k); its ends are selected
+  // along with the count
+  V count(0.0), x0 = lo, x1(o[1]);
+  for (int k = 1; k + 1 < n; ++k) {
+    const MaskOf<V> past = V(o[k]) <= xc;
+    count = Select(past, count + V(1.0), count);
+    x0 = Select(past, V(o[k]), x0);
+    x1 = Select(past, V(o[k + 1]), x1);
+  }
+  *out = {count, (xc - x0) / (x1 - x0), outside};
+  return true;
+}
 
 template <class V>
 DTRAJ_HD Interval<V> Locate(const double* ord, const V& offset, const V& n, const V& x, double slack,
                             const V& inv_step = V(0.0), const double* buckets = nullptr,
                             const V& bucket_off = V(-1.0), bool shared = false) {
+  if (shared) {
+    Interval<V> iv;
+    if (LocateShared(ord + static_cast<std::size_t>(FirstLane(offset)), static_cast<int>(FirstLane(n)),
+                     FirstLane(inv_step), FirstLane(bucket_off) >= 0.0, x, slack, &iv))
+      return iv;
+  }
   const V last = offset + n - V(1.0);
   const std::size_t off0 = shared ? static_cast<std::size_t>(FirstLane(offset)) : 0;
   const V lo = shared ? V(ord[off0]) : Gather(ord, ToIndex(offset));
@@ -57,17 +100,6 @@ DTRAJ_HD Interval<V> Locate(const double* ord, const V& offset, const V& n, cons
   // (xc - lo) * inv_step: the interval of uniform ordinates, the bucket of bucketed ones
   const V position = Max(Floor((xc - lo) * inv_step), V(0.0));
   V i = Min(position, i_max);
-  const int n0 = shared ? static_cast<int>(FirstLane(n)) : 0;
-  const bool small = shared && n0 > 1 && n0 <= kSmallOrdinates && !AnyOf(uniform);
-  if (small) {
-    // the same interval as the bucket index or the search (ordinates increase)
-    const double* o = ord + off0;
-    V count(0.0);
-    for (int k = 1; k + 1 < n0; ++k) count = Select(V(o[k]) <= xc, count + V(1.0), count);
-    const V x0 = GatherSmall(o, n0, ToIndex(count));
-    const V x1 = GatherSmall(o, n0, ToIndex(count + V(1.0)));
-    return {count, (xc - x0) / (x1 - x0), outside};
-  }
   if (AnyOf(bucketed)) {
     const V guess = Gather(buckets, ToIndex(Select(bucketed, bucket_off + position, V(0.0))));
     V j = Select(bucketed, guess, V(0.0));

@@ -182,15 +182,32 @@ TEST_CASE_TEMPLATE("the aero lookup of all eleven values equals the scalar path 
   set.Add(WithDampingTables(TumblingBodyAero(), false));  // 0: both rows
   set.Add(TumblingBodyAero());                            // 1: the first row
   set.Add(WithDampingTables(TumblingBodyAero(), true));   // 2: the second row
+  // every way of locating an interval (kernel/interp.hpp), for shared
+  // ordinates and per lane: 3: alpha non-uniform with buckets (25 values),
+  // one beta, Mach non-uniform without buckets (20 values, a gap too small
+  // for a bucket index: binary search); 4: one alpha, Mach small and
+  // non-uniform without buckets
+  std::vector<double> alpha_nu, mach_search;
+  for (int k = 0; k < 25; ++k) alpha_nu.push_back(kPi * (2.0 * std::pow(k / 24.0, 1.3) - 1.0));
+  for (int k = 0; k < 20; ++k) mach_search.push_back(0.1 * k + (k >= 10 ? 1e-5 - 0.1 : 0.0));
+  auto field = [](int c, double a, double b, double M) { return (c + 1) * (0.1 * std::sin(a) + 0.2 * b + 0.05 * M * M); };
+  set.Add(WithDampingTables(SampledAero(alpha_nu, {0.0}, mach_search, field), false));
+  set.Add(WithDampingTables(SampledAero({0.0}, Range(-90 * kDegToRad, 90 * kDegToRad, 10 * kDegToRad),
+                                        {0.0, 0.5, 0.50001, 1.0, 2.0}, field), false));
+  constexpr int kTables = 5;
+  const double* d3 = set.desc() + 3 * AeroTableSet::kDescSize;
+  REQUIRE(d3[AeroTableSet::kAlphaBuckets] >= 0.0);  // the ways claimed above
+  REQUIRE((d3[AeroTableSet::kMachBuckets] < 0.0 && d3[AeroTableSet::kMachInv] == 0.0));
+  REQUIRE(set.desc()[4 * AeroTableSet::kDescSize + AeroTableSet::kMachBuckets] < 0.0);
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> ua(-4.0, 4.0), ub(-2.0, 2.0), um(-0.5, 2.5);  // past every edge too
-  std::uniform_int_distribution<int> uid(0, 2);
+  std::uniform_int_distribution<int> uid(0, kTables - 1);
   int calls_with[2] = {0, 0};  // groups of one table, of mixed tables
-  for (int n = 0; n < 4000; ++n) {
+  for (int n = 0; n < 6000; ++n) {
     alignas(64) double id[W], a[W], b[W], M[W], out[W];
-    const int mode = n % 4;  // 0-2: every lane on table `mode`; 3: tables mixed
+    const int mode = n % (kTables + 1);  // every lane on table `mode`, or tables mixed (mode kTables)
     for (int i = 0; i < W; ++i) {
-      id[i] = mode < 3 ? mode : uid(rng);
+      id[i] = mode < kTables ? mode : uid(rng);
       a[i] = ua(rng), b[i] = ub(rng), M[i] = um(rng);
       if (n % 5 == 0) a[i] = std::round(a[i] / (15 * kDegToRad)) * (15 * kDegToRad);  // on nodes
     }
@@ -200,7 +217,7 @@ TEST_CASE_TEMPLATE("the aero lookup of all eleven values equals the scalar path 
       double* arg[] = {a, b, M};
       arg[(n / 7) % 3][(n / 21) % W] = bad[(n / 63) % 3];
     }
-    ++calls_with[mode == 3 ? 1 : 0];
+    ++calls_with[mode == kTables ? 1 : 0];
     const AeroCoefs<V> c = LookupAero(set, LoadLanes<V>(id), LoadLanes<V>(a), LoadLanes<V>(b), LoadLanes<V>(M));
     for (int v = 0; v < kAeroValuesPerNode; ++v) {
       StoreLanes(c.c[v], out);
