@@ -77,7 +77,7 @@ class BodySystem {
   LocalAir<V> AirAt(const V& t_s, const Vec3<V>& p_W) {
     const Environment& env = model_.env;
     const V zero(0.0), inf(std::numeric_limits<double>::infinity());
-    LocalAir<V> la{{zero, zero, zero, zero, zero}, {zero, zero, zero}, {zero, zero, zero}, GravityAt(env, p_W)};
+    LocalAir<V> la{{zero, zero, zero, zero, zero}, {zero, zero, zero}, GravityAt(env, p_W)};
     cell_size_m_ = inf;
     MaskOf<V> in_field = NoLanes<V>();
     if (env.field) in_field = SampleField(t_s, p_W, &la);
@@ -87,7 +87,6 @@ class BodySystem {
                 Select(in_field, la.air.T, amb.air.T), Select(in_field, la.air.a, amb.air.a),
                 Select(in_field, la.air.mu, amb.air.mu)};
       la.v_air_W = Select(in_field, la.v_air_W, amb.v_air_W);
-      la.w_air_W = Select(in_field, la.w_air_W, amb.w_air_W);
       cell_size_m_ = Select(in_field, cell_size_m_, amb.cell_size_m);
       atmosphere_clamped_ = atmosphere_clamped_ || (amb.atmosphere_clamped && !in_field);
     }

@@ -96,7 +96,6 @@ template <class V>
 struct Ambient {
   AirState<V> air;
   Vec3<V> v_air_W;     // air velocity [m/s]
-  Vec3<V> w_air_W;     // local rotation of the air [rad/s] (zero for these models)
   V cell_size_m;       // infinity without a CFD field
   MaskOf<V> atmosphere_clamped;  // altitude outside the atmosphere model's range
 };
@@ -120,7 +119,9 @@ DTRAJ_HD Vec3<V> WindAt(const WindModel& w, const V& h_m) {
       return PowerLawFactor(w.power_law.get(), w.exponent, w.ref_height_m, hs) * v_ref;
     case WindKind::kLinearShear: return v_ref + (hs - V(w.ref_height_m)) * Splat<V>(w.shear_W);
     case WindKind::kTable: {
-      const Interval<V> iv = Locate(w.table_h_m.data(), V(0.0), V(double(w.table_h_m.size())), h_m, 0.0);
+      // one profile for every lane: shared ordinates
+      const Interval<V> iv = Locate(w.table_h_m.data(), V(0.0), V(double(w.table_h_m.size())), h_m, 0.0, V(0.0),
+                                    nullptr, V(-1.0), true);
       auto lerp = [&](const std::vector<double>& f) {
         const V f0 = Gather(f.data(), ToIndex(iv.i));
         const V f1 = Gather(f.data(), ToIndex(Min(iv.i + V(1.0), V(double(f.size() - 1)))));
@@ -136,18 +137,14 @@ DTRAJ_HD Vec3<V> WindAt(const WindModel& w, const V& h_m) {
 // at altitude h.
 template <class V>
 DTRAJ_HD Ambient<V> AmbientAtAltitude(const Environment& env, const V& h) {
-  Ambient<V> out;
-  out.atmosphere_clamped = NoLanes<V>();
-  if (env.atmosphere == AtmosphereKind::kUs76) {
-    out.air = Us76(h, &out.atmosphere_clamped);
-  } else {
-    const UniformAir& u = env.uniform;
-    out.air = {V(u.rho_kgpm3), V(u.p_Pa), V(u.T_K), V(u.a_mps), V(u.mu_Pas)};
-  }
-  out.v_air_W = WindAt(env.wind, h);
-  out.w_air_W = {V(0.0), V(0.0), V(0.0)};
-  out.cell_size_m = V(std::numeric_limits<double>::infinity());
-  return out;
+  MaskOf<V> clamped = NoLanes<V>();
+  const UniformAir& u = env.uniform;
+  // one expression for the air (GCC copies a struct of vectors assigned in
+  // branches through memory, in 8-byte pieces)
+  const AirState<V> air = env.atmosphere == AtmosphereKind::kUs76
+                              ? Us76(h, &clamped)
+                              : AirState<V>{V(u.rho_kgpm3), V(u.p_Pa), V(u.T_K), V(u.a_mps), V(u.mu_Pas)};
+  return {air, WindAt(env.wind, h), V(std::numeric_limits<double>::infinity()), clamped};
 }
 
 // The ambient air at p_W; with the Earth model, at its geodetic height, and

@@ -14,7 +14,6 @@ template <class V>
 struct LocalAir {
   AirState<V> air;
   Vec3<V> v_air_W;  // [m/s]
-  Vec3<V> w_air_W;  // local rotation of the air [rad/s]
   Vec3<V> g_W;      // gravity (gravitation only with the Earth model) [m/s^2]
 };
 
@@ -73,16 +72,10 @@ DTRAJ_HD BodyState<V> Derivatives(const AeroTableSet& tables, const DynamicsSett
   }
 
   const Vec3<V> v_rel_B = RotateInv(R_WB, v_rel_W);
-  // rates relative to the air (which co-rotates with the Earth) and to W
-  Vec3<V> w_rel_B, w_WB_B;
-  if (rotating) {
-    const Vec3<V> w_E_W = Splat<V>(earth.w_IE_W);
-    w_rel_B = w_B - RotateInv(R_WB, env.w_air_W + w_E_W);
-    w_WB_B = w_B - RotateInv(R_WB, w_E_W);
-  } else {
-    w_rel_B = w_B - RotateInv(R_WB, env.w_air_W);
-    w_WB_B = w_B;
-  }
+  // rates relative to W, which are those relative to the air: the air
+  // co-rotates with the Earth and no model rotates it further (docs/physics.md §5)
+  const Vec3<V> w_WB_B = rotating ? w_B - RotateInv(R_WB, Splat<V>(earth.w_IE_W)) : w_B;
+  const Vec3<V>& w_rel_B = w_WB_B;
   *eval = AeroLoads(tables, s.aero, b, v_rel_B, w_rel_B, env.air);
   const Vec3<V> F_B = eval->F_B + b.F_extra_B;
   const Vec3<V> M_B = eval->M_B + b.M_extra_B;
