@@ -152,6 +152,9 @@ DTRAJ_HD AeroCoefs<V> LookupAero(const AeroTableSet& set, const V& id, const V& 
     auto field = [d0](int k) { return V(d0[k]); };
     auto flag = [d0](int k) { return d0[k] > 0.5; };
     auto choose = [d0](int k, const V& a, const V& b) { return d0[k] > 0.5 ? a : b; };
+    // Locate(..., shared = true) in effect, with the descriptor's scalars
+    // passed as they are (the lane extracts it would take cost 18 AVX2
+    // instructions per body-step)
     auto locate = [&](int a, const V& x) {
       Interval<V> iv;
       if (!LocateShared(ord + static_cast<std::size_t>(d0[a]), static_cast<int>(d0[a + 1]), d0[a + 2], d0[a + 3] >= 0.0,

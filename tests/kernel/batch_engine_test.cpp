@@ -3,7 +3,9 @@
 // (including empty ensembles and partial tails).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -153,6 +155,61 @@ TEST_CASE_TEMPLATE("the US76 table and the power-law wind equal the scalar path 
         const double sc[3] = {sv.x, sv.y, sv.z};
         INFO("h = " << h[i] << ", component " << c);
         CHECK(Same(out[i], sc[c]));
+      }
+    }
+  }
+}
+
+// The tabulated wind's rows are shared by every lane: a small table is
+// located by the count over its rows, a large one (more than
+// kSmallOrdinates rows) by the binary search. Both against the scalar path
+// bit for bit, heights on rows, between them, beyond the ends and not
+// finite; and against the linear interpolation of the rows (the oracle).
+TEST_CASE_TEMPLATE("the tabulated wind equals the scalar path bit for bit, small and large tables", V, FixedLanes<2>,
+                   FixedLanes<4>, SimdD) {
+  constexpr int W = LaneTraits<V>::kWidth;
+  for (const int rows : {5, kSmallOrdinates, kSmallOrdinates + 1, 40}) {
+    CAPTURE(rows);
+    WindModel w;
+    w.kind = WindKind::kTable;
+    for (int r = 0; r < rows; ++r) {
+      const double h = 12.0 * r + 0.7 * r * r;  // non-uniform rows
+      w.table_h_m.push_back(h);
+      w.table_vx_W.push_back(3.0 + 0.1 * h);
+      w.table_vy_W.push_back(std::sin(0.05 * h));
+      w.table_vz_W.push_back(-0.01 * r);
+    }
+    const double top = w.table_h_m.back();
+    const std::vector<double> special = {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                                         std::numeric_limits<double>::quiet_NaN(), -50.0, 0.0, top, top + 1.0, -0.0};
+    std::mt19937_64 rng(11u + static_cast<unsigned>(rows));
+    std::uniform_real_distribution<double> any(-20.0, top + 20.0);
+    std::uniform_int_distribution<int> row(0, rows - 1);
+    for (int n = 0; n < 3000; ++n) {
+      alignas(64) double h[W], out[W];
+      for (int i = 0; i < W; ++i) {
+        const int k = n * W + i;
+        h[i] = n % 5 == 0 ? special[k % special.size()] : (n % 5 == 1 ? w.table_h_m[row(rng)] : any(rng));
+      }
+      const Vec3<V> v = WindAt(w, LoadLanes<V>(h));
+      const V comps[3] = {v.x, v.y, v.z};
+      const std::vector<double>* f[3] = {&w.table_vx_W, &w.table_vy_W, &w.table_vz_W};
+      for (int c = 0; c < 3; ++c) {
+        StoreLanes(comps[c], out);
+        for (int i = 0; i < W; ++i) {
+          const Vec3d sv = WindAt(w, h[i]);
+          const double sc[3] = {sv.x, sv.y, sv.z};
+          INFO("h = " << h[i] << ", component " << c);
+          CHECK(Same(out[i], sc[c]));
+          if (!std::isfinite(h[i])) continue;
+          // the oracle: linear between the rows around h, the end rows beyond
+          const std::vector<double>& hs = w.table_h_m;
+          const double hc = std::clamp(h[i], hs.front(), hs.back());
+          const std::size_t j = std::min<std::size_t>(
+              static_cast<std::size_t>(std::upper_bound(hs.begin(), hs.end(), hc) - hs.begin()), hs.size() - 1) - 1;
+          const double t = (hc - hs[j]) / (hs[j + 1] - hs[j]);
+          CHECK(sc[c] == doctest::Approx((1 - t) * (*f[c])[j] + t * (*f[c])[j + 1]).epsilon(1e-14).scale(1.0));
+        }
       }
     }
   }
