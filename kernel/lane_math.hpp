@@ -149,24 +149,11 @@ DTRAJ_HD DD<V> Split(const V& a) {
   return {hi, a - hi};
 }
 
-// Whether lane type V has an exact fused multiply-subtract, ProductError(a,
-// b, p) = a * b - p rounded once (LaneTraits<V>::kFusedProductError).
-template <class V>
-constexpr bool HasFusedProductError() {
-  if constexpr (requires { LaneTraits<V>::kFusedProductError; })
-    return LaneTraits<V>::kFusedProductError;
-  else
-    return false;
-}
-
-// a * b exactly; needs |a|, |b| < 2^995 and no underflow of the partial
-// products. Without FMA by Dekker's splitting; with it the error term is
-// a * b - p rounded once, which is exact, so both give the same two doubles
-// (the SIMD targets with FMA reproduce the scalar path bit for bit).
+// a * b exactly, without FMA (Dekker); needs |a|, |b| < 2^995 and no
+// underflow of the partial products.
 template <class V>
 DTRAJ_HD DD<V> TwoProd(const V& a, const V& b) {
   const V p = a * b;
-  if constexpr (HasFusedProductError<V>()) return {p, ProductError(a, b, p)};
   const DD<V> as = Split(a);
   const DD<V> bs = Split(b);
   const V e = (((as.hi * bs.hi - p) + as.hi * bs.lo) + as.lo * bs.hi) + as.lo * bs.lo;

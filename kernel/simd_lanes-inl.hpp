@@ -130,16 +130,6 @@ inline LanesMask<D> SignBit(Lanes<D> x) {
 
 template <class D>
 inline Lanes<D> MulAdd(Lanes<D> a, Lanes<D> b, Lanes<D> c) { return a * b + c; }  // unfused, like the scalar path
-// a * b - p rounded once (fused): the exact error of p = fl(a * b) where no
-// partial product underflows, which Dekker's TwoProd of the scalar path also
-// gives exactly (kernel/lane_math.hpp); only where the target has FMA.
-#if HWY_TARGET == HWY_AVX2 || HWY_TARGET <= HWY_AVX3
-inline constexpr bool kTargetHasFma = true;
-template <class D>
-inline Lanes<D> ProductError(Lanes<D> a, Lanes<D> b, Lanes<D> p) { return Lanes<D>(hn::MulSub(a.v, b.v, p.v)); }
-#else
-inline constexpr bool kTargetHasFma = false;
-#endif
 template <class D>
 inline Lanes<D> Abs(Lanes<D> x) { return Lanes<D>(hn::Abs(x.v)); }
 // Min/Max follow the scalar a < b ? a : b, also for NaN operands
@@ -443,7 +433,6 @@ struct LaneTraits<HWY_NAMESPACE::simd::Lanes<D>> {
   using Mask = HWY_NAMESPACE::simd::LanesMask<D>;
   using Index = HWY_NAMESPACE::simd::LanesIndex<D>;
   static constexpr int kWidth = HWY_NAMESPACE::simd::Lanes<D>::kCount;
-  static constexpr bool kFusedProductError = HWY_NAMESPACE::simd::kTargetHasFma;
   static Mask NoLanes() { return {hwy::HWY_NAMESPACE::FirstN(D(), 0)}; }
   static HWY_NAMESPACE::simd::Lanes<D> Load(const double* p) {
     return HWY_NAMESPACE::simd::Lanes<D>(hwy::HWY_NAMESPACE::LoadU(D(), p));

@@ -11,7 +11,6 @@
 #include <limits>
 #include <new>
 #include <random>
-#include <string>
 
 #include "kernel/ensemble.hpp"
 #include "support/native_lanes.hpp"
@@ -290,43 +289,6 @@ TEST_CASE_TEMPLATE("the aero lookup of all eleven values equals the scalar path 
   }
   CHECK(calls_with[0] > 0);
   CHECK(calls_with[1] > 0);
-}
-
-// TwoProd's error term by a fused multiply-subtract (targets with FMA) is
-// the exact error, as Dekker's splitting on the scalar path gives it: the
-// same two doubles over the domain both need (no partial product underflows,
-// |a|, |b| < 2^995), zeros and signs included.
-TEST_CASE_TEMPLATE("TwoProd at every lane width equals the scalar path's bit for bit", V, FixedLanes<2>, FixedLanes<4>,
-                   SimdD) {
-  namespace d = lane_math_detail;
-  constexpr int W = LaneTraits<V>::kWidth;
-  const std::string how = d::HasFusedProductError<V>() ? "fused" : "Dekker's splitting, as the scalar path";
-  MESSAGE("TwoProd error term in the lanes: " << how);
-  std::mt19937_64 rng(17);
-  std::uniform_real_distribution<double> mant(-2.0, 2.0);
-  std::uniform_int_distribution<int> ex(-400, 400);
-  const double special[] = {0.0, -0.0, 1.0, -1.0, 6378137.0, 0x1p-400, 0x1p400, 1.0 + 0x1p-52, -3.0};
-  int checked = 0;
-  for (int n = 0; n < 20000; ++n) {
-    alignas(64) double a[W], b[W], hi[W], lo[W];
-    for (int i = 0; i < W; ++i) {
-      a[i] = std::ldexp(mant(rng), ex(rng));
-      b[i] = std::ldexp(mant(rng), ex(rng));
-      if (n % 11 == 0) a[i] = special[(n / 11 + i) % 9];
-      if (n % 13 == 0) b[i] = special[(n / 13 + 2 * i) % 9];
-    }
-    const d::DD<V> t = d::TwoProd(LoadLanes<V>(a), LoadLanes<V>(b));
-    StoreLanes(t.hi, hi);
-    StoreLanes(t.lo, lo);
-    for (int i = 0; i < W; ++i) {
-      const d::DD<double> s = d::TwoProd(a[i], b[i]);
-      INFO(a[i] << " * " << b[i]);
-      CHECK(Same(hi[i], s.hi));
-      CHECK(Same(lo[i], s.lo));
-      ++checked;
-    }
-  }
-  CHECK(checked == 20000 * W);
 }
 
 TEST_CASE_TEMPLATE("every lane width flies each body exactly like the scalar path", V, FixedLanes<2>, FixedLanes<4>,
