@@ -82,22 +82,29 @@ template <class Node>
 static void Accumulate(const G& g_, double t_s, const Node* nodes, const double* w, int count, int stride,
                        double* row) {
   namespace hn = hwy::HWY_NAMESPACE;
-  // Bracket t between snapshots k0 and k0 + 1 with weight w1 on the later one.
+  // Bracket t between snapshots k0 and k0 + 1 with weight w1 on the later one
+  // (a steady field has one snapshot: no call).
   std::size_t k0 = 0;
   double w1 = 0.0;
-  g_.Bracket(t_s, &k0, &w1);
+  if (g_.times_.size() > 1) g_.Bracket(t_s, &k0, &w1);
   const hn::CappedTag<double, kStride> d;  // at most one node per vector
   const std::size_t lanes = hn::Lanes(d), nvec = kStride / lanes;
   hn::Vec<decltype(d)> sum[kStride];
   for (std::size_t v = 0; v < nvec; ++v) sum[v] = hn::Zero(d);
-  for (int s = 0; s < (w1 > 0 ? 2 : 1); ++s) {
-    const double ws = s == 0 ? 1.0 - w1 : w1;
-    const double* base = g_.packed(k0 + static_cast<std::size_t>(s));
+  auto pass = [&](std::size_t k, auto weight) {
+    const double* base = g_.packed(k);
     for (int n = 0; n < count; ++n) {
       const double* g = base + static_cast<std::int64_t>(nodes[n * stride]) * kStride;
-      const auto wn = hn::Set(d, ws * w[n * stride]);
+      const auto wn = hn::Set(d, weight(w[n * stride]));
       for (std::size_t v = 0; v < nvec; ++v) sum[v] = hn::Add(sum[v], hn::Mul(wn, hn::Load(d, g + v * lanes)));
     }
+  };
+  if (w1 > 0) {
+    const double w0 = 1.0 - w1;
+    pass(k0, [w0](double x) { return w0 * x; });
+    pass(k0 + 1, [w1](double x) { return w1 * x; });
+  } else {
+    pass(k0, [](double x) { return x; });  // snapshot k0 alone: its weight 1 - 0 is 1, and 1 * x is x
   }
   for (std::size_t v = 0; v < nvec; ++v) hn::StoreU(sum[v], d, row + v * lanes);
 }

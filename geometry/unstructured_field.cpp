@@ -382,28 +382,31 @@ DTRAJ_TARGET_FLATTEN static void SampleGroup(const UnstructuredField& self, cons
 
   // A lane's state: walking (in a batch cell), found, or handed to the scalar path
   // (`resume`: the walk's cell and steps left there; -1: the whole lookup).
-  std::int64_t cell[W], resume[W];
+  // The cell and the walking flag are kept as the doubles each round loads
+  // (cell ids are exact in a double), not converted lane by lane every round.
+  std::int64_t resume[W];
   int steps_left[W];
-  bool walking[W], found[W] = {};
+  bool found[W] = {};
   double cell_d[W], walk_d[W];
   bool any = false;
+  const Vec3<V> p{LoadLanes<V>(x_W), LoadLanes<V>(y_W), LoadLanes<V>(z_W)};
+  double finite_d[W];
+  StoreLanes(Select(IsFinite(p.x) && IsFinite(p.y) && IsFinite(p.z), V(1.0), V(0.0)), finite_d);
   for (int l = 0; l < W; ++l) {
     const std::int64_t c = hints[l].cell;
     const bool hinted = c >= 0 && c < self.mesh_.num_cells;
-    walking[l] = hinted && std::isfinite(x_W[l]) && std::isfinite(y_W[l]) && std::isfinite(z_W[l]) &&
-                 self.lane_cells_[kLaneRows * static_cast<std::size_t>(c)].v[4] > 0;
-    cell[l] = walking[l] ? c : 0;
+    const bool walking = hinted && finite_d[l] != 0.0 && self.lane_cells_[kLaneRows * static_cast<std::size_t>(c)].v[4] > 0;
+    cell_d[l] = walking ? static_cast<double>(c) : 0.0;
+    walk_d[l] = walking ? 1.0 : 0.0;
     resume[l] = hinted ? c : -1;
     steps_left[l] = kMaxWalkSteps;
-    any = any || walking[l];
+    any = any || walking;
   }
-  const Vec3<V> p{LoadLanes<V>(x_W), LoadLanes<V>(y_W), LoadLanes<V>(z_W)};
   // kept from the round a lane is found in: its cell, node count, apex, and Weights' exit face
   V cell_f(0.0), nn(1.0), ray_code(-1.0);
   Vec3<V> X_f{V(0.0), V(0.0), V(0.0)}, F_f{V(0.0), V(0.0), V(0.0)};
   M found_m = NoLanes<V>();
   for (int round = 0; round < kRounds && any; ++round) {
-    for (int l = 0; l < W; ++l) cell_d[l] = static_cast<double>(cell[l]), walk_d[l] = walking[l] ? 1.0 : 0.0;
     const V cv = LoadLanes<V>(cell_d);
     const M active = LoadLanes<V>(walk_d) > V(0.0);
     V head[8], codes[8];
@@ -442,7 +445,7 @@ DTRAJ_TARGET_FLATTEN static void SampleGroup(const UnstructuredField& self, cons
     found_m = found_m || in;
     if (AllOf(in || !active)) {
       // the usual round with coherent hints: every walking lane is found, none moves
-      for (int l = 0; l < W; ++l) found[l] = found[l] || walking[l], walking[l] = false;
+      for (int l = 0; l < W; ++l) found[l] = found[l] || walk_d[l] != 0.0, walk_d[l] = 0.0;
       break;
     }
     double in_d[W], out_d[W], worst_d[W];
@@ -451,23 +454,25 @@ DTRAJ_TARGET_FLATTEN static void SampleGroup(const UnstructuredField& self, cons
     StoreLanes(worst_code, worst_d);
     any = false;
     for (int l = 0; l < W; ++l) {
-      if (!walking[l]) continue;
-      walking[l] = false;
+      if (walk_d[l] == 0.0) continue;
+      walk_d[l] = 0.0;
       if (in_d[l] != 0.0) {
         found[l] = true;
         continue;
       }
-      resume[l] = cell[l];  // a warped face's slab: Test's tetrahedra decide
+      const std::int64_t cell = static_cast<std::int64_t>(cell_d[l]);
+      resume[l] = cell;  // a warped face's slab: Test's tetrahedra decide
       if (out_d[l] == 0.0) continue;
       // Walk's move
       const std::size_t f = static_cast<std::size_t>(static_cast<std::int64_t>(worst_d[l]) >> 1);
-      const std::int64_t next = self.mesh_.face_cl[f] == cell[l] ? self.mesh_.face_cr[f] : self.mesh_.face_cl[f];
+      const std::int64_t next = self.mesh_.face_cl[f] == cell ? self.mesh_.face_cr[f] : self.mesh_.face_cl[f];
       --steps_left[l];
       resume[l] = next;  // -1 at the boundary: the search decides
       if (next < 0) continue;
-      cell[l] = next;
-      walking[l] = round + 1 < kRounds && self.lane_cells_[kLaneRows * static_cast<std::size_t>(next)].v[4] > 0;
-      any = any || walking[l];
+      cell_d[l] = static_cast<double>(next);
+      const bool walking = round + 1 < kRounds && self.lane_cells_[kLaneRows * static_cast<std::size_t>(next)].v[4] > 0;
+      walk_d[l] = walking ? 1.0 : 0.0;
+      any = any || walking;
     }
   }
 
@@ -534,13 +539,14 @@ DTRAJ_TARGET_FLATTEN static void SampleGroup(const UnstructuredField& self, cons
   self.gas_.BlendLanes(W, t_s, count, nodes, w, out, first);
   for (int l = 0; l < W; ++l) {
     const Vec3d pl{x_W[l], y_W[l], z_W[l]};
+    const std::int64_t cell = static_cast<std::int64_t>(cell_d[l]);
     if (count[l] > 0) {
       hints[l].block = 0;
-      hints[l].cell = cell[l];
-      out.at(GasLanes::kCellSize, first + l) = self.cell_size_m_[static_cast<std::size_t>(cell[l])];
+      hints[l].cell = cell;
+      out.at(GasLanes::kCellSize, first + l) = self.cell_size_m_[static_cast<std::size_t>(cell)];
       out.inside[first + l] = true;
     } else if (found[l]) {
-      self.SampleFrom(pl, t_s[l], cell[l], &hints[l], out, first + l);
+      self.SampleFrom(pl, t_s[l], cell, &hints[l], out, first + l);
     } else if (resume[l] >= 0) {
       self.SampleFrom(pl, t_s[l], self.Walk(pl, resume[l], steps_left[l]), &hints[l], out, first + l);
     } else {
