@@ -176,18 +176,19 @@ class TargetSystem final : public BodySystem<V> {
 };
 
 // --- lane access through the field visitors ---------------------------------
+// A lane's values are blended in under a mask of that lane: storing the one
+// value into a copy of the vector and loading the vector back would stall
+// store forwarding at every value (moves only, so the same bits either way).
 template <class GroupT, class ScalarT>
 void CopyLaneIn(GroupT* g, int lane, ScalarT s) {
   double vals[kMaxLaneValues];
   int n = 0;
   ForEachLaneValue(s, [&](double& x) { vals[n++] = x; });
+  static_assert(kW <= 16);
+  alignas(64) static constexpr double kLaneNumbers[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+  const MaskOf<V> at = LoadLanes<V>(kLaneNumbers) == V(static_cast<double>(lane));
   int k = 0;
-  ForEachLaneValue(*g, [&](V& v) {
-    alignas(64) double t[kW];
-    StoreLanes(v, t);
-    t[lane] = vals[k++];
-    v = LoadLanes<V>(t);
-  });
+  ForEachLaneValue(*g, [&](V& v) { v = Select(at, V(vals[k++]), v); });
 }
 template <class GroupT, class ScalarT>
 void CopyLaneOut(GroupT& g, int lane, ScalarT* s) {
