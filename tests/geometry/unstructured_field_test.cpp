@@ -158,7 +158,11 @@ int CheckBatchEqualsScalar(const UnstructuredField& f, double step, int passes, 
       for (int i = 1; i < kN; i += 5) hb[i] = hs[i] = FieldHint{};
       hb[2] = hs[2] = FieldHint{0, f.mesh().num_cells + 5};  // out of range
     }
-    if (pass == passes / 2) x[5] = std::numeric_limits<double>::quiet_NaN();  // a lane gone bad
+    if (pass == passes / 2) {  // lanes gone bad: not a number, infinitely far
+      x[5] = std::numeric_limits<double>::quiet_NaN();
+      y[11] = std::numeric_limits<double>::infinity();
+      z[20] = -std::numeric_limits<double>::infinity();
+    }
     GasSample gb[kN], gs[kN];
     bool ib[kN], is[kN];
     test::SampleLanes(f, kN, x, y, z, t, hb, gb, ib);

@@ -94,6 +94,25 @@ TEST_CASE("SIMD transcendental functions equal the scalar ones bit for bit") {
   }
 }
 
+// The wind of a lane group at heights h (W of them) equals the scalar
+// path's, component by component, bit for bit.
+template <class V>
+void CheckWindEqualsScalar(const WindModel& w, const double* h) {
+  constexpr int W = LaneTraits<V>::kWidth;
+  alignas(64) double out[W];
+  const Vec3<V> v = WindAt(w, LoadLanes<V>(h));
+  const V comps[3] = {v.x, v.y, v.z};
+  for (int c = 0; c < 3; ++c) {
+    StoreLanes(comps[c], out);
+    for (int i = 0; i < W; ++i) {
+      const Vec3d sv = WindAt(w, h[i]);
+      const double sc[3] = {sv.x, sv.y, sv.z};
+      INFO("h = " << h[i] << ", component " << c);
+      CHECK(Same(out[i], sc[c]));
+    }
+  }
+}
+
 TEST_CASE_TEMPLATE("the US76 table and the power-law wind equal the scalar path bit for bit", V, FixedLanes<2>,
                    FixedLanes<4>, SimdD) {
   // Lanes mix every case: table nodes and segment bounds (+- 1 mm), both sides
@@ -145,17 +164,7 @@ TEST_CASE_TEMPLATE("the US76 table and the power-law wind equal the scalar path 
     }
     StoreLanes(Select(oor, V(1.0), V(0.0)), out);
     for (int i = 0; i < W; ++i) CHECK(out[i] == (soor[i] ? 1.0 : 0.0));
-    const Vec3<V> v = WindAt(w, LoadLanes<V>(h));
-    const V comps[3] = {v.x, v.y, v.z};
-    for (int c = 0; c < 3; ++c) {
-      StoreLanes(comps[c], out);
-      for (int i = 0; i < W; ++i) {
-        const Vec3d sv = WindAt(w, h[i]);
-        const double sc[3] = {sv.x, sv.y, sv.z};
-        INFO("h = " << h[i] << ", component " << c);
-        CHECK(Same(out[i], sc[c]));
-      }
-    }
+    CheckWindEqualsScalar<V>(w, h);
   }
 }
 
@@ -185,28 +194,25 @@ TEST_CASE_TEMPLATE("the tabulated wind equals the scalar path bit for bit, small
     std::uniform_real_distribution<double> any(-20.0, top + 20.0);
     std::uniform_int_distribution<int> row(0, rows - 1);
     for (int n = 0; n < 3000; ++n) {
-      alignas(64) double h[W], out[W];
+      alignas(64) double h[W];
       for (int i = 0; i < W; ++i) {
         const int k = n * W + i;
         h[i] = n % 5 == 0 ? special[k % special.size()] : (n % 5 == 1 ? w.table_h_m[row(rng)] : any(rng));
       }
-      const Vec3<V> v = WindAt(w, LoadLanes<V>(h));
-      const V comps[3] = {v.x, v.y, v.z};
+      CheckWindEqualsScalar<V>(w, h);
+      // the oracle: linear between the rows around h, the end rows beyond
       const std::vector<double>* f[3] = {&w.table_vx_W, &w.table_vy_W, &w.table_vz_W};
-      for (int c = 0; c < 3; ++c) {
-        StoreLanes(comps[c], out);
-        for (int i = 0; i < W; ++i) {
-          const Vec3d sv = WindAt(w, h[i]);
-          const double sc[3] = {sv.x, sv.y, sv.z};
+      const std::vector<double>& hs = w.table_h_m;
+      for (int i = 0; i < W; ++i) {
+        if (!std::isfinite(h[i])) continue;
+        const Vec3d sv = WindAt(w, h[i]);
+        const double sc[3] = {sv.x, sv.y, sv.z};
+        const double hc = std::clamp(h[i], hs.front(), hs.back());
+        const std::size_t j = std::min<std::size_t>(
+            static_cast<std::size_t>(std::upper_bound(hs.begin(), hs.end(), hc) - hs.begin()), hs.size() - 1) - 1;
+        const double t = (hc - hs[j]) / (hs[j + 1] - hs[j]);
+        for (int c = 0; c < 3; ++c) {
           INFO("h = " << h[i] << ", component " << c);
-          CHECK(Same(out[i], sc[c]));
-          if (!std::isfinite(h[i])) continue;
-          // the oracle: linear between the rows around h, the end rows beyond
-          const std::vector<double>& hs = w.table_h_m;
-          const double hc = std::clamp(h[i], hs.front(), hs.back());
-          const std::size_t j = std::min<std::size_t>(
-              static_cast<std::size_t>(std::upper_bound(hs.begin(), hs.end(), hc) - hs.begin()), hs.size() - 1) - 1;
-          const double t = (hc - hs[j]) / (hs[j + 1] - hs[j]);
           CHECK(sc[c] == doctest::Approx((1 - t) * (*f[c])[j] + t * (*f[c])[j + 1]).epsilon(1e-14).scale(1.0));
         }
       }
