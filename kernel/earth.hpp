@@ -160,27 +160,42 @@ DTRAJ_HD GeodeticPoint<V> GeodeticPointFromEcef(const EarthModel& e, const Vec3<
   GeodeticPoint<V> g;
   g.cos_lon = Select(on_axis, V(1.0), r_hi.x * inv_p);
   g.sin_lon = Select(on_axis, V(0.0), r_hi.y * inv_p);
-  // Bowring's iteration on (cos beta, sin beta)
+  // Bowring's iteration on (C, S), proportional to (cos beta, sin beta) and
+  // kept near unit size by constant scales: with n = |(C, S)|,
+  //   tan(phi) = (z + e'^2 b (S/n)^3) / (p - e^2 a (C/n)^3) = (z n^3 + e'^2 b S^3) / (p n^3 - e^2 a C^3)
+  // and the next (C, S) is along (a den, b num). Multiplying through by n^3
+  // leaves one square root and no division per iteration on the chain that
+  // every later value waits on (the height, then the air, the wind and the loads).
   auto unit = [](V* c, V* s) {
     const V inv = V(1.0) / Sqrt(*c * *c + *s * *s);
     *c = *c * inv;
     *s = *s * inv;
   };
-  V cb = b * p, sb = a * z;
-  unit(&cb, &sb);
+  const double inv_a = 1.0 / e.a_m, b_a2 = e.b_m * inv_a * inv_a;
   const V ep2_b(e.ep2 * e.b_m), e2_a(e.e2 * e.a_m);
-  for (int it = 0; it < 2; ++it) {
-    const V num = z + ep2_b * (sb * sb * sb);
-    const V den = p - e2_a * (cb * cb * cb);
-    cb = a * den;
-    sb = b * num;
-    unit(&cb, &sb);
+  // the first iteration from the start (C, S) = (b p, a z) / a^2, its size
+  // taken from p^2 so that its square root runs beside p's:
+  //   p n^3 - e^2 a C^3 = p (n^3 - e^2 a (b/a^2)^3 p^2)
+  const V s0 = V(inv_a) * z;
+  const V n2_0 = V(b_a2 * b_a2) * p2.hi + s0 * s0;
+  const V n3_0 = n2_0 * Sqrt(n2_0);
+  V cb = V(inv_a) * (p * (n3_0 - V(e.e2 * e.a_m * b_a2 * b_a2 * b_a2) * p2.hi));  // along (a den, b num)
+  V sb = V(b_a2) * (z * n3_0 + ep2_b * (s0 * s0 * s0));
+  {  // the second
+    const V n2 = cb * cb + sb * sb;
+    const V n3 = n2 * Sqrt(n2);
+    const V num = z * n3 + ep2_b * (sb * sb * sb);
+    const V den = p * n3 - e2_a * (cb * cb * cb);
+    cb = V(inv_a) * den;
+    sb = V(b_a2) * num;
   }
-  // geodetic latitude: the normal at the foot point is along (b cos beta, a sin beta)
+  // geodetic latitude: the normal at the foot point is along (b cos beta, a sin beta);
+  // the foot point's and the normal's directions normalised side by side
   g.tan_num = a * sb;
   g.tan_den = b * cb;
   V cphi = g.tan_den, sphi = g.tan_num;
   unit(&cphi, &sphi);
+  unit(&cb, &sb);
   g.cos_lat = cphi;
   g.sin_lat = sphi;
   // height along the normal from the foot point; |(cb, sb)| = 1 + eps/2
