@@ -206,9 +206,12 @@ DTRAJ_HD GeodeticPoint<V> GeodeticPointFromEcef(const EarthModel& e, const Vec3<
   const d::DD<V> s2 = d::TwoProd(sb, sb);
   const d::DD<V> n2 = d::TwoSum(c2.hi, s2.hi);  // n2.hi is within an ulp of 1: n2.hi - 1 is exact
   const V eps = (n2.hi - V(1.0)) + ((n2.lo + c2.lo) + s2.lo);  // |(cb, sb)|^2 - 1
-  const d::DD<V> fp2 = d::MulDD(fp, fp);
-  const d::DD<V> diff = d::AddDD(p2, d::DD<V>{V(-1.0) * fp2.hi, V(-1.0) * fp2.lo});  // p^2 - (a cb)^2
-  const V dp = (diff.hi + diff.lo) / (p + fp.hi);
+  // p - a cb with p = sqrt(p^2) as p + p_lo: p's rounding error from the
+  // exact residual p^2 - p p (no division on the chain: 1/p is at hand), and
+  // p - a cb is exact (Sterbenz: the two are within a factor 2 of each other)
+  const d::DD<V> pp = d::TwoProd(p, p);
+  const V p_lo = (((p2.hi - pp.hi) - pp.lo) + p2.lo) * (V(0.5) * inv_p);
+  const V dp = (p - fp.hi) + (p_lo - fp.lo);
   const V dz = ((z - fz.hi) + r_lo.z) - fz.lo;
   g.h_m = (dp * cphi + dz * sphi) + V(0.5) * eps * (fp.hi * cphi + fz.hi * sphi);
   return g;
@@ -252,8 +255,11 @@ template <class V>
 DTRAJ_HD Vec3<V> EarthGravitationW(const EarthModel& e, const Vec3<V>& p_W) {
   const Vec3<V> r = Splat<V>(e.p_EoWo_W) + p_W;
   const V r2 = Dot(r, r);
-  const V inv_r2 = V(1.0) / r2;
-  const V gm_r3 = V(e.gm_m3ps2) * inv_r2 / Sqrt(r2);
+  // one division for 1/r^3 and 1/r^2 (= r / r^3)
+  const V rr = Sqrt(r2);
+  const V inv_r3 = V(1.0) / (r2 * rr);
+  const V inv_r2 = rr * inv_r3;
+  const V gm_r3 = V(e.gm_m3ps2) * inv_r3;
   if (e.j2 == 0.0) return (V(-1.0) * gm_r3) * r;
   const Vec3<V> k = Splat<V>(e.k_W);
   const V z = Dot(r, k);

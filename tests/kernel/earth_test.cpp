@@ -105,6 +105,9 @@ TEST_CASE("geodetic -> ECEF -> geodetic round trip over latitudes, longitudes an
         }
     MESSAGE("round trip (a = " << e.a_m << "): height " << double(worst_h) << " m, position " << double(worst_pos)
                                << " m; lane-kernel height vs long double " << double(worst_lane_h) << " m (tolerance 1e-9 m)");
+    // the lane kernel's own error stays well below ulp(a) = 9.3e-10 m (measured
+    // 3.5e-10 m; without the rounding error of p = sqrt(p^2) in p - a cos beta, 7.4e-10 m)
+    CHECK(double(worst_lane_h) <= 6e-10);
   }
 }
 
@@ -132,6 +135,7 @@ TEST_CASE("ECEF -> geodetic -> ECEF: the lane kernel's height and NED axes at ra
   }
   MESSAGE("lane kernel vs long double: height " << worst_h << " m, axes/latitude " << worst_axes);
   CHECK(worst_h <= 1e-9);
+  CHECK(worst_h <= 7e-10);  // measured 4.7e-10 m; 9.3e-10 m without p's rounding error (above)
   CHECK(worst_axes <= 1e-15);
 }
 
