@@ -138,11 +138,11 @@ struct GeodeticPoint {
 // The height is measured along the normal from the foot point (a cos beta,
 // b sin beta): h = (p - a cos beta) cos phi + (z - b sin beta) sin phi. The
 // point is r_hi + r_lo (a double-double, so that W -> ECEF loses nothing), the
-// differences p - a cos beta = (p^2 - (a cos beta)^2)/(p + a cos beta) and
-// z - b sin beta are formed in double-double, and the foot point is corrected
+// difference p - a cos beta is formed with p's own rounding error and
+// z - b sin beta in double-double, and the foot point is corrected
 // for the rounding of |(cos beta, sin beta)| = 1: h carries no error of the
-// size of ulp(a) = 9e-10 m from the large terms (measured: within 2e-11 m of
-// a long double solution).
+// size of ulp(a) = 9e-10 m from the large terms (measured: within 5e-10 m of
+// the long double solution of the same rounded point, tested).
 // @pre |r_E| > 100 km (the iteration is not meant for the Earth's core).
 template <class V>
 DTRAJ_HD GeodeticPoint<V> GeodeticPointFromEcef(const EarthModel& e, const Vec3<V>& r_hi, const Vec3<V>& r_lo) {
