@@ -10,6 +10,7 @@
 #include <random>
 
 #include "bench_models.hpp"
+#include "bench_plume.hpp"
 #include "geometry/structured_field.hpp"
 #include "geometry/unstructured_field.hpp"
 #include "io/field_loader.hpp"
@@ -72,6 +73,9 @@ StructuredBlock PlumeBlock() {
 
 // The plume written as a Plot3D grid and Q file (Fortran, float64) and read
 // back through the case's loader, as a run would.
+}  // namespace
+
+// The Plot3D plume (bench_plume.hpp)
 std::shared_ptr<const FlowField> PlotPlume() {
   static std::shared_ptr<const FlowField> field = [] {
     const StructuredBlock b = PlumeBlock();
@@ -101,6 +105,8 @@ std::shared_ptr<const FlowField> PlotPlume() {
   }();
   return field;
 }
+
+namespace {
 
 // The Plot3D plume's grid and dimensional gas written as one structured CGNS
 // zone (vertex solution, SI) and read back through the case's loader.
@@ -291,6 +297,8 @@ BENCHMARK_CAPTURE(BM_FieldLookupLoci, batch, true)->Name("field_lookup/loci")->U
 BENCHMARK_CAPTURE(BM_FieldLookupLoci1M, scalar, false)->Name("field_lookup/loci_1m/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupLoci1M, batch, true)->Name("field_lookup/loci_1m")->Unit(benchmark::kMillisecond)->UseRealTime();
 
+}  // namespace
+
 // Tumbling bricks released in the plume core, 0.25 s of fixed-step RK4:
 // four field samples per step.
 std::vector<BodyInit> PlumeBodies(std::size_t n) {
@@ -303,6 +311,8 @@ std::vector<BodyInit> PlumeBodies(std::size_t n) {
   }
   return bodies;
 }
+
+namespace {
 
 void FlyPlume(benchmark::State& state, const FlowField* f, bool batch) {
   SimulationModel m = BrickModel(Method::kRk4, 1e-3, 0.25);
