@@ -160,12 +160,15 @@ DTRAJ_HD GeodeticPoint<V> GeodeticPointFromEcef(const EarthModel& e, const Vec3<
   GeodeticPoint<V> g;
   g.cos_lon = Select(on_axis, V(1.0), r_hi.x * inv_p);
   g.sin_lon = Select(on_axis, V(0.0), r_hi.y * inv_p);
-  // Bowring's iteration on (C, S), proportional to (cos beta, sin beta) and
-  // kept near unit size by constant scales: with n = |(C, S)|,
+  // Bowring's iteration on (C, S), proportional to (cos beta, sin beta): with n = |(C, S)|,
   //   tan(phi) = (z + e'^2 b (S/n)^3) / (p - e^2 a (C/n)^3) = (z n^3 + e'^2 b S^3) / (p n^3 - e^2 a C^3)
   // and the next (C, S) is along (a den, b num). Multiplying through by n^3
   // leaves one square root and no division per iteration on the chain that
-  // every later value waits on (the height, then the air, the wind and the loads).
+  // every later value waits on (the height, then the air, the wind and the
+  // loads). An iteration multiplies the size of (C, S) by about its cube
+  // times r/a, so (C, S) is brought to size [1, 4) by a power of two before
+  // each iteration: exact, so every result but that size is the same bits,
+  // and no far point (r up to 1e150 m) overflows.
   auto unit = [](V* c, V* s) {
     const V inv = V(1.0) / Sqrt(*c * *c + *s * *s);
     *c = *c * inv;
@@ -173,15 +176,21 @@ DTRAJ_HD GeodeticPoint<V> GeodeticPointFromEcef(const EarthModel& e, const Vec3<
   };
   const double inv_a = 1.0 / e.a_m, b_a2 = e.b_m * inv_a * inv_a;
   const V ep2_b(e.ep2 * e.b_m), e2_a(e.e2 * e.a_m);
-  // the first iteration from the start (C, S) = (b p, a z) / a^2, its size
-  // taken from p^2 so that its square root runs beside p's:
-  //   p n^3 - e^2 a C^3 = p (n^3 - e^2 a (b/a^2)^3 p^2)
+  // the first iteration from the start (C, S) = sigma (b p, a z) / a^2, its
+  // size taken from p^2 so that its square root runs beside p's:
+  //   p n^3 - e^2 a C^3 = p (n^3 - e^2 a (b/a^2)^3 sigma^3 p^2)
   const V s0 = V(inv_a) * z;
-  const V n2_0 = V(b_a2 * b_a2) * p2.hi + s0 * s0;
-  const V n3_0 = n2_0 * Sqrt(n2_0);
-  V cb = V(inv_a) * (p * (n3_0 - V(e.e2 * e.a_m * b_a2 * b_a2 * b_a2) * p2.hi));  // along (a den, b num)
-  V sb = V(b_a2) * (z * n3_0 + ep2_b * (s0 * s0 * s0));
-  {  // the second
+  const V n2_0 = V(b_a2 * b_a2) * p2.hi + s0 * s0;  // n^2 / sigma^2
+  const V k0 = Floor(V(0.5) * ExponentOf(n2_0));     // sigma = 2^-k0: sigma^2 n2_0 in [1, 4)
+  const V sigma = Ldexp2k(V(1.0), V(-1.0) * k0), sigma2 = sigma * sigma;
+  const V n3_0 = (sigma2 * n2_0) * (sigma * Sqrt(n2_0));  // sqrt(sigma^2 x) = sigma sqrt(x) exactly
+  const V ss0 = sigma * s0;
+  V cb = V(inv_a) * (p * (n3_0 - V(e.e2 * e.a_m * b_a2 * b_a2 * b_a2) * ((sigma2 * sigma) * p2.hi)));  // along (a den, b num)
+  V sb = V(b_a2) * (z * n3_0 + ep2_b * (ss0 * ss0 * ss0));
+  {  // the second, from (C, S) brought to [1, 2) by its larger part's exponent
+    const V sigma1 = Ldexp2k(V(1.0), V(-1.0) * ExponentOf(Max(Abs(cb), Abs(sb))));
+    cb = sigma1 * cb;
+    sb = sigma1 * sb;
     const V n2 = cb * cb + sb * sb;
     const V n3 = n2 * Sqrt(n2);
     const V num = z * n3 + ep2_b * (sb * sb * sb);

@@ -139,6 +139,43 @@ TEST_CASE("ECEF -> geodetic -> ECEF: the lane kernel's height and NED axes at ra
   CHECK(worst_axes <= 1e-15);
 }
 
+// Far points: an iteration multiplies the size of the unnormalised (C, S) by
+// about its cube times r/a; unless it is rescaled, a point at 1e20 m came back
+// at height 0 and one at 1e30 m as NaN. Every lane width gives the scalar
+// path's bits there too.
+TEST_CASE_TEMPLATE("the lane kernel's geodetic solution of far points: the long double one, every lane width", V,
+                   FixedLanes<2>, SimdD) {
+  constexpr int W = LaneTraits<V>::kWidth;
+  const EarthModel e = Wgs84(0, 0, 0, 0);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int n = 0; n < 400; ++n) {
+    alignas(64) double x[W], y[W], z[W];
+    for (int i = 0; i < W; ++i) {
+      const double r = std::pow(10.0, 7.0 + 143.0 * (u(rng) + 1.0) / 2.0);  // 1e7 .. 1e150 m
+      const double lat = 1.5707963267948966 * u(rng), lon = 3.141592653589793 * u(rng);
+      x[i] = r * std::cos(lat) * std::cos(lon), y[i] = r * std::cos(lat) * std::sin(lon), z[i] = r * std::sin(lat);
+    }
+    const GeodeticPoint<V> g = GeodeticPointFromEcef(e, Vec3<V>{LoadLanes<V>(x), LoadLanes<V>(y), LoadLanes<V>(z)});
+    alignas(64) double h[W], cl[W], sl[W];
+    StoreLanes(g.h_m, h);
+    StoreLanes(g.cos_lat, cl);
+    StoreLanes(g.sin_lat, sl);
+    for (int i = 0; i < W; ++i) {
+      const Vec3d r_E{x[i], y[i], z[i]};
+      const Geodetic ref = GeodeticFromEcef(e, r_E);
+      const GeodeticPoint<double> s = GeodeticPointFromEcef<double>(e, r_E);
+      INFO("r = " << Norm(r_E) << " m");
+      REQUIRE(std::isfinite(h[i]));
+      CHECK(std::fabs(h[i] - ref.h_m) <= 1e-15 * std::fabs(ref.h_m));
+      CHECK(std::fabs(std::atan2(sl[i], cl[i]) - ref.lat_rad) <= 1e-15);
+      CHECK(std::memcmp(&h[i], &s.h_m, sizeof(double)) == 0);
+      CHECK(std::memcmp(&cl[i], &s.cos_lat, sizeof(double)) == 0);
+      CHECK(std::memcmp(&sl[i], &s.sin_lat, sizeof(double)) == 0);
+    }
+  }
+}
+
 TEST_CASE("the anchor: W = ENU rotated by the azimuth, the normal through the anchor") {
   const double lat = 30 * kDegToRad, lon = 40 * kDegToRad;
   SUBCASE("azimuth 90 deg: W is east-north-up") {
