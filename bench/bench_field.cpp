@@ -71,11 +71,10 @@ StructuredBlock PlumeBlock() {
   return b;
 }
 
-// The plume written as a Plot3D grid and Q file (Fortran, float64) and read
-// back through the case's loader, as a run would.
 }  // namespace
 
-// The Plot3D plume (bench_plume.hpp)
+// The plume written as a Plot3D grid and Q file (Fortran, float64) and read
+// back through the case's loader, as a run would (bench_plume.hpp).
 std::shared_ptr<const FlowField> PlotPlume() {
   static std::shared_ptr<const FlowField> field = [] {
     const StructuredBlock b = PlumeBlock();
