@@ -166,9 +166,10 @@ DTRAJ_HD GeodeticPoint<V> GeodeticPointFromEcef(const EarthModel& e, const Vec3<
   // leaves one square root and no division per iteration on the chain that
   // every later value waits on (the height, then the air, the wind and the
   // loads). An iteration multiplies the size of (C, S) by about its cube
-  // times r/a, so (C, S) is brought to size [1, 4) by a power of two before
-  // each iteration: exact, so every result but that size is the same bits,
-  // and no far point (r up to 1e150 m) overflows.
+  // times r/a, so the start is brought to size [1, 2) by a power of two
+  // sigma ~ a/r and the first iteration's result scaled by sigma again
+  // (folded into its constants, off that chain): exact, so every result but
+  // that size is the same bits, and no far point (r up to 1e150 m) overflows.
   auto unit = [](V* c, V* s) {
     const V inv = V(1.0) / Sqrt(*c * *c + *s * *s);
     *c = *c * inv;
@@ -185,12 +186,10 @@ DTRAJ_HD GeodeticPoint<V> GeodeticPointFromEcef(const EarthModel& e, const Vec3<
   const V sigma = Ldexp2k(V(1.0), V(-1.0) * k0), sigma2 = sigma * sigma;
   const V n3_0 = (sigma2 * n2_0) * (sigma * Sqrt(n2_0));  // sqrt(sigma^2 x) = sigma sqrt(x) exactly
   const V ss0 = sigma * s0;
-  V cb = V(inv_a) * (p * (n3_0 - V(e.e2 * e.a_m * b_a2 * b_a2 * b_a2) * ((sigma2 * sigma) * p2.hi)));  // along (a den, b num)
-  V sb = V(b_a2) * (z * n3_0 + ep2_b * (ss0 * ss0 * ss0));
-  {  // the second, from (C, S) brought to [1, 2) by its larger part's exponent
-    const V sigma1 = Ldexp2k(V(1.0), V(-1.0) * ExponentOf(Max(Abs(cb), Abs(sb))));
-    cb = sigma1 * cb;
-    sb = sigma1 * sb;
+  // along (a den, b num), times sigma: of size [1/2, 16)
+  V cb = (sigma * V(inv_a)) * (p * (n3_0 - V(e.e2 * e.a_m * b_a2 * b_a2 * b_a2) * ((sigma2 * sigma) * p2.hi)));
+  V sb = (sigma * V(b_a2)) * (z * n3_0 + ep2_b * (ss0 * ss0 * ss0));
+  {  // the second
     const V n2 = cb * cb + sb * sb;
     const V n3 = n2 * Sqrt(n2);
     const V num = z * n3 + ep2_b * (sb * sb * sb);
