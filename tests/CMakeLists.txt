@@ -46,6 +46,7 @@ set(DTRAJ_TESTS_GEOMETRY
   geometry/rebound_test.cpp
   geometry/structured_field_test.cpp
   geometry/surface_from_grid_test.cpp
+  geometry/trilinear_test.cpp
   geometry/unstructured_field_test.cpp
 )
 set(DTRAJ_TESTS_ANALYSIS
@@ -132,6 +133,7 @@ set(DTRAJ_TESTS_NATIVE_LANES
   kernel/batch_engine_test.cpp
   kernel/earth_test.cpp
   geometry/rebound_test.cpp
+  geometry/trilinear_test.cpp
 )
 list(TRANSFORM DTRAJ_TESTS_NATIVE_LANES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 get_target_property(DTRAJ_NATIVE_LANES_OPTIONS dtraj_native_lanes INTERFACE_COMPILE_OPTIONS)
