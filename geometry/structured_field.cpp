@@ -204,7 +204,7 @@ bool StructuredField::InCell(const Vec3d& p, int block, int i, int j, int k, Str
   loc->j = j;
   loc->k = k;
   loc->xi = s;
-  loc->cell_size_m = B.planar ? std::min(Norm(J[0]), Norm(J[1])) : std::min({Norm(J[0]), Norm(J[1]), Norm(J[2])});
+  loc->cell_size_m = SmallestEdge(J, B.planar);
   loc->flags = cells_[static_cast<std::size_t>(block)].flags[static_cast<std::size_t>(CellIndex(block, i, j, k))];
   return *converged && Inside01(s.x) && Inside01(s.y) && Inside01(s.z);
 }
@@ -418,8 +418,9 @@ DTRAJ_TARGET_FLATTEN static void SampleLanes(const StructuredField& f, int n, co
       }
     }
     // the overlap policy's flags need reading only where a lane's block has such cells
-    bool policy = false;
-    for (int l = 0; l < W; ++l) policy = policy || f.cells_[static_cast<std::size_t>(blk[l])].any_policy;
+    bool policy = f.cells_[static_cast<std::size_t>(blk[0])].any_policy;
+    if (!one_block)
+      for (int l = 1; l < W; ++l) policy = policy || f.cells_[static_cast<std::size_t>(blk[l])].any_policy;
     V ci = LoadLanes<V>(i_d), cj = LoadLanes<V>(j_d), ck = LoadLanes<V>(k_d);
     const V noff = bc[BlockLanes::kNodeOffset], dj = bc[BlockLanes::kDj], nij = bc[BlockLanes::kNij];
     const V dk = bc[BlockLanes::kDk];
@@ -465,36 +466,37 @@ DTRAJ_TARGET_FLATTEN static void SampleLanes(const StructuredField& f, int n, co
       const M give_up = active && !at_cell && !moves;
       M now = NoLanes<V>();
       if (AnyOf(at_cell)) {
-        // the overlap policy's flags decide, per lane
-        double at_d[W], cell_d[W], now_d[W];
-        StoreLanes(Select(at_cell, V(1.0), V(0.0)), at_d);
-        StoreLanes(ci + cell_j * cj + cell_k * ck, cell_d);
-        double ci_d[W], cj_l[W], ck_d[W];
-        StoreLanes(ci, ci_d);
-        StoreLanes(cj, cj_l);
-        StoreLanes(ck, ck_d);
-        for (int l = 0; l < W; ++l) {
-          now_d[l] = 0.0;
-          if (at_d[l] == 0.0) continue;
-          const std::int64_t cell = static_cast<std::int64_t>(cell_d[l]);
-          const int g = first + l;
-          if (policy &&
-              StructuredField::NeedsPolicy(f.cells_[static_cast<std::size_t>(blk[l])].flags[static_cast<std::size_t>(cell)]) &&
-              !f.Unrivalled(blk[l], cell, {x_W[g], y_W[g], z_W[g]})) {
-            scalar[l] = true;
-            continue;
+        if (round == 0 && !policy) {
+          now = at_cell;  // the hinted cells, which the hints already name
+        } else {
+          // the overlap policy's flags decide, per lane
+          double at_d[W], cell_d[W], now_d[W];
+          StoreLanes(Select(at_cell, V(1.0), V(0.0)), at_d);
+          StoreLanes(ci + cell_j * cj + cell_k * ck, cell_d);
+          double ci_d[W], cj_l[W], ck_d[W];
+          StoreLanes(ci, ci_d);
+          StoreLanes(cj, cj_l);
+          StoreLanes(ck, ck_d);
+          for (int l = 0; l < W; ++l) {
+            now_d[l] = 0.0;
+            if (at_d[l] == 0.0) continue;
+            const std::int64_t cell = static_cast<std::int64_t>(cell_d[l]);
+            const int g = first + l;
+            if (policy &&
+                StructuredField::NeedsPolicy(f.cells_[static_cast<std::size_t>(blk[l])].flags[static_cast<std::size_t>(cell)]) &&
+                !f.Unrivalled(blk[l], cell, {x_W[g], y_W[g], z_W[g]})) {
+              scalar[l] = true;
+              continue;
+            }
+            FieldHint& h = hints[first + l];
+            h.cell = cell;
+            h.ijk[0] = static_cast<std::int32_t>(ci_d[l]), h.ijk[1] = static_cast<std::int32_t>(cj_l[l]),
+            h.ijk[2] = static_cast<std::int32_t>(ck_d[l]);
+            now_d[l] = 1.0;
           }
-          FieldHint& h = hints[first + l];
-          h.cell = cell;
-          h.ijk[0] = static_cast<std::int32_t>(ci_d[l]), h.ijk[1] = static_cast<std::int32_t>(cj_l[l]),
-          h.ijk[2] = static_cast<std::int32_t>(ck_d[l]);
-          now_d[l] = 1.0;
+          now = LoadLanes<V>(now_d) > V(0.0);
         }
-        now = LoadLanes<V>(now_d) > V(0.0);
-        // InCell's cell size: the smallest edge length of the map at s (std::min's order)
-        const V len0 = Norm(J[0]), len1 = Norm(J[1]), len2 = Norm(J[2]);
-        const V min01 = Select(len1 < len0, len1, len0);
-        const V size = Select(planar, min01, Select(len2 < min01, len2, min01));
+        const V size = SmallestEdge(J, planar);  // InCell's cell size
         s_served = Select(now, s, s_served);
         n0_served = Select(now, n0, n0_served);
         size_served = Select(now, size, size_served);

@@ -41,6 +41,17 @@ struct TrilinearMap {
   V Twist() const { return Max(Max(Abs(e123.x), Abs(e123.y)), Abs(e123.z)); }
 };
 
+// The cell size at s: the smallest edge length of the map, |J[0]|, |J[1]| or
+// (unless planar) |J[2]|, by std::min's order. One square root: the square
+// root is monotonic and correctly rounded, so the root of the smallest square
+// is the smallest root.
+template <class V>
+V SmallestEdge(const Vec3<V> J[3], const MaskOf<V>& planar) {
+  const V q0 = Dot(J[0], J[0]), q1 = Dot(J[1], J[1]), q2 = Dot(J[2], J[2]);
+  const V min01 = Select(q1 < q0, q1, q0);
+  return Sqrt(Select(planar, min01, Select(q2 < min01, q2, min01)));
+}
+
 // Newton iterations for x(s) = target from the start value in *s. Returns
 // the lanes that converged; their s and the Jacobian J of their last iterate
 // are frozen from then on. Other lanes hold their last iterate (a singular
