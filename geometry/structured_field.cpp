@@ -381,6 +381,9 @@ DTRAJ_TARGET_FLATTEN static void SampleLanes(const StructuredField& f, int n, co
   using M = MaskOf<V>;
   constexpr int W = LaneTraits<V>::kWidth;
   constexpr int kRounds = 3;
+  const std::int64_t nblocks = static_cast<std::int64_t>(f.blocks_.size());
+  const bool single = nblocks == 1;
+  const std::int64_t single_cells = f.cell_offset_[1];
   int first = 0;
   for (; W > 1 && first + W <= n; first += W) {
     // Per lane: the hinted cell, and its block's constants (broadcast when
@@ -391,12 +394,14 @@ DTRAJ_TARGET_FLATTEN static void SampleLanes(const StructuredField& f, int n, co
     bool one_block = true;
     for (int l = 0; l < W; ++l) {
       const FieldHint& h = hints[first + l];
-      const bool hinted = h.block >= 0 && h.block < static_cast<std::int64_t>(f.blocks_.size()) && h.cell >= 0 &&
-                          h.cell < f.cell_offset_[static_cast<std::size_t>(h.block) + 1] -
-                                       f.cell_offset_[static_cast<std::size_t>(h.block)];
+      // (a field of one block, the usual one, needs no per-lane block)
+      const bool hinted = single ? h.block == 0 && h.cell >= 0 && h.cell < single_cells
+                                 : h.block >= 0 && h.block < nblocks && h.cell >= 0 &&
+                                       h.cell < f.cell_offset_[static_cast<std::size_t>(h.block) + 1] -
+                                                    f.cell_offset_[static_cast<std::size_t>(h.block)];
       scalar[l] = !hinted;
       hinted_d[l] = hinted ? 1.0 : 0.0;
-      blk[l] = hinted ? static_cast<int>(h.block) : 0;
+      blk[l] = hinted && !single ? static_cast<int>(h.block) : 0;
       one_block = one_block && blk[l] == blk[0];
       if (hinted && h.ijk[0] >= 0) {
         i_d[l] = h.ijk[0], j_d[l] = h.ijk[1], k_d[l] = h.ijk[2];
