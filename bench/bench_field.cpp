@@ -213,7 +213,12 @@ Paths LookupPaths(const PathStarts& starts) {
   return paths;
 }
 
-void FieldLookup(benchmark::State& state, const FlowField& f, bool batch, const PathStarts& starts = kCore) {
+// `num_paths` < kPaths flies the first paths alone: the same lookups, whose
+// cells and nodes then stay in the core's caches between one point of a path
+// and its next (kPaths of them wait on the shared cache, as a lane group's
+// first step of a sweep does).
+void FieldLookup(benchmark::State& state, const FlowField& f, bool batch, const PathStarts& starts = kCore,
+                 int num_paths = kPaths) {
   constexpr int kGroup = 8;
   const Paths paths = LookupPaths(starts);
   const std::vector<Vec3d>& start = paths.start;
@@ -223,7 +228,7 @@ void FieldLookup(benchmark::State& state, const FlowField& f, bool batch, const 
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < kPoints; ++k) {
-      for (int p0 = 0; p0 < kPaths; p0 += kGroup) {
+      for (int p0 = 0; p0 < num_paths; p0 += kGroup) {
         double x[kGroup], y[kGroup], z[kGroup], t[kGroup] = {};
         double gas[GasLanes::kQuantities * kGroup];
         bool in[kGroup];
@@ -246,7 +251,7 @@ void FieldLookup(benchmark::State& state, const FlowField& f, bool batch, const 
       }
     }
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    lookups += kPaths * kPoints;
+    lookups += static_cast<double>(num_paths) * kPoints;
   }
   state.counters["lookups_per_second"] = benchmark::Counter(lookups, benchmark::Counter::kIsRate);
   state.counters["ns_per_lookup"] = 1e9 * seconds / lookups;
@@ -282,6 +287,8 @@ void BM_FieldLookupLoci1M(benchmark::State& state, bool batch) {
 }
 BENCHMARK_CAPTURE(BM_FieldLookupPlot3d, scalar, false)->Name("field_lookup/plot3d/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupPlot3d, batch, true)->Name("field_lookup/plot3d")->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_FieldLookupPlot3dCached(benchmark::State& state) { FieldLookup(state, *PlotPlume(), true, kCore, 256); }
+BENCHMARK(BM_FieldLookupPlot3dCached)->Name("field_lookup/plot3d/paths:256")->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_FieldLookupCgns(benchmark::State& state, bool batch) { FieldLookup(state, *CgnsPlume(), batch); }
 BENCHMARK_CAPTURE(BM_FieldLookupCgns, scalar, false)->Name("field_lookup/cgns/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupCgns, batch, true)->Name("field_lookup/cgns")->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -293,6 +300,8 @@ BENCHMARK_CAPTURE(BM_FieldLookupCgnsNgon, scalar, false)->Name("field_lookup/cgn
 BENCHMARK_CAPTURE(BM_FieldLookupCgnsNgon, batch, true)->Name("field_lookup/cgns_ngon")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupLoci, scalar, false)->Name("field_lookup/loci/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupLoci, batch, true)->Name("field_lookup/loci")->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_FieldLookupLociCached(benchmark::State& state) { FieldLookup(state, *LociPlume(), true, kCore, 256); }
+BENCHMARK(BM_FieldLookupLociCached)->Name("field_lookup/loci/paths:256")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupLoci1M, scalar, false)->Name("field_lookup/loci_1m/scalar")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FieldLookupLoci1M, batch, true)->Name("field_lookup/loci_1m")->Unit(benchmark::kMillisecond)->UseRealTime();
 
