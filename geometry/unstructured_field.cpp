@@ -52,17 +52,23 @@ MaskOf<V> RayMeetsEarlier(const V& num, const V& den, const V& num_min, const V&
 // tetrahedron, all relative to the apex (p_ = p - X, f_ = F - X, ...); `ok`
 // is false where the tetrahedron is flat or inverted. Returns the smallest
 // coordinate (the first of equals, as std::min does).
+// FanLambdas from the tetrahedron's six-fold volume vol = f_ . (a_ x b_) and
+// the numerators p_ . (a_ x b_), p_ . (b_ x f_), p_ . (f_ x a_); the batch
+// path forms those from products the fans of a face share.
 template <class V>
-V FanLambdas(const Vec3<V>& p_, const Vec3<V>& f_, const Vec3<V>& a_, const Vec3<V>& b_, V l[4], MaskOf<V>* ok) {
-  const Vec3<V> ab = Cross(a_, b_);
-  const V vol = Dot(f_, ab);
+V FanLambdasOf(const V& vol, const V& n1, const V& n2, const V& n3, V l[4], MaskOf<V>* ok) {
   *ok = vol > V(0.0);
   const V inv = V(1.0) / Select(*ok, vol, V(1.0));
-  l[1] = Dot(p_, ab) * inv, l[2] = Dot(p_, Cross(b_, f_)) * inv, l[3] = Dot(p_, Cross(f_, a_)) * inv;
+  l[1] = n1 * inv, l[2] = n2 * inv, l[3] = n3 * inv;
   l[0] = V(1.0) - l[1] - l[2] - l[3];
   V m = l[0];
   for (int k = 1; k < 4; ++k) m = Select(l[k] < m, l[k], m);
   return m;
+}
+template <class V>
+V FanLambdas(const Vec3<V>& p_, const Vec3<V>& f_, const Vec3<V>& a_, const Vec3<V>& b_, V l[4], MaskOf<V>* ok) {
+  const Vec3<V> ab = Cross(a_, b_);
+  return FanLambdasOf(Dot(f_, ab), Dot(p_, ab), Dot(p_, Cross(b_, f_)), Dot(p_, Cross(f_, a_)), l, ok);
 }
 
 
@@ -493,24 +499,31 @@ DTRAJ_TARGET_FLATTEN static void SampleGroup(const UnstructuredField& self, cons
   const M quad4 = quad[3] >= V(0.0);
   const V nfn = Select(quad4, V(4.0), V(3.0));
   const Vec3<V> p_ = p - X_f, f_ = F_f - X_f;
+  // FanLambdas' numerators with b x f = -(f x b) and, for a reversed face
+  // (a and b swapped), b x a = -(a x b): exact negations, so p . (f x node j)
+  // serves two fans and each fan forms a x b once. (A zero may change its
+  // sign; no weight does: they are sums from the apex's, which is never -0.)
+  V pf[4];
+  for (int j = 0; j < 4; ++j) pf[j] = Dot(p_, Cross(f_, rel[j]));
   V best(-1e300), bl[4] = {V(1.0), V(0.0), V(0.0), V(0.0)}, best_a(-1.0), best_b(-1.0);
   for (int t = 0; t < 4; ++t) {
     // fan t: edge node t -> node t + 1 (cyclic) of the face, reversed for its cr
     const M fan = ok && (t < 3 ? !NoLanes<V>() : quad4);
-    V na = quad[t], nb;
-    Vec3<V> A = rel[t], B;
+    V na = quad[t], nb, pf_b;
+    Vec3<V> B;
     if (t == 2) {
-      nb = Select(quad4, quad[3], quad[0]), B = Select(quad4, rel[3], rel[0]);
+      nb = Select(quad4, quad[3], quad[0]), B = Select(quad4, rel[3], rel[0]), pf_b = Select(quad4, pf[3], pf[0]);
     } else {
-      nb = quad[(t + 1) % 4], B = rel[(t + 1) % 4];
+      nb = quad[(t + 1) % 4], B = rel[(t + 1) % 4], pf_b = pf[(t + 1) % 4];
     }
     const V sa = na;
-    const Vec3<V> sA = A;
     na = Select(rev, nb, na), nb = Select(rev, sa, nb);
-    A = Select(rev, B, A), B = Select(rev, sA, B);
+    const Vec3<V> ab = Cross(rel[t], B);
+    const V vol = Dot(f_, ab), n1 = Dot(p_, ab);
     V l[4];
     M vol_ok = NoLanes<V>();
-    const V m = FanLambdas(p_, f_, A, B, l, &vol_ok);
+    const V m = FanLambdasOf(Select(rev, -vol, vol), Select(rev, -n1, n1), Select(rev, -pf[t], -pf_b),
+                             Select(rev, pf_b, pf[t]), l, &vol_ok);
     const M better = fan && !(best >= V(0.0)) && vol_ok && m > best;
     best = Select(better, m, best);
     for (int k = 0; k < 4; ++k) bl[k] = Select(better, l[k], bl[k]);
