@@ -16,8 +16,9 @@
 namespace dtraj {
 namespace {
 
-// The unit cube's corners (a + 2b + 4c at (a, b, c)) scaled by h, moved by
-// `shear` (an affine part) and each by a random offset of up to `bend` h.
+// The unit cube's corners (a + 2b + 4c at (a, b, c)) scaled by h, sheared by
+// a random affine map, placed up to 100 m from the origin, and each moved by
+// a random offset of up to `bend` h (0: a parallelepiped).
 void Corners(std::mt19937_64& rng, double h, double bend, Vec3d X[8]) {
   std::uniform_real_distribution<double> u(-1, 1);
   const Vec3d o{100 * u(rng), 100 * u(rng), 100 * u(rng)};
@@ -116,6 +117,63 @@ TEST_CASE_TEMPLATE("Newton's inversion of a smoothly curved cell: two iterations
 TEST_CASE_TEMPLATE("Newton's inversion of a strongly curved cell: within 1e-12, every lane as the scalar one", V,
                    double, FixedLanes<2>, SimdD) {
   InvertCells<V>(0.15, 0, 1e-12);
+}
+
+// Newton from the centre of one cell in every lane; returns whether any lane
+// converged, and the iterations and the lanes' first local coordinate.
+template <class V>
+bool InvertEverywhere(const Vec3d X1[8], const Vec3d& target, int* iterations, double* s_x) {
+  Vec3<V> X[8];
+  for (int c = 0; c < 8; ++c) X[c] = {V(X1[c].x), V(X1[c].y), V(X1[c].z)};
+  Vec3<V> s{V(0.5), V(0.5), V(0.5)}, J[3];
+  for (Vec3<V>& Jc : J) Jc = {V(0.0), V(0.0), V(0.0)};
+  const MaskOf<V> done = InvertTrilinear(TrilinearMap<V>(X), Vec3<V>{V(target.x), V(target.y), V(target.z)}, &s, J,
+                                         iterations);
+  StoreLanes(s.x, s_x);
+  return !NoneOf(done);
+}
+
+// Hostile input claims no convergence: a non-finite point, a flat cell (its
+// Jacobian singular), and a point far outside a parallelepiped, where every
+// step is clamped and the bound (0 there) must not be trusted.
+TEST_CASE_TEMPLATE("Newton's inversion of hostile input: a non-finite point, a flat cell, a clamped step", V, double,
+                   FixedLanes<2>, SimdD) {
+  constexpr int W = LaneTraits<V>::kWidth;
+  std::mt19937_64 rng(9);
+  Vec3d X[8];
+  Corners(rng, 0.4, 0.0, X);
+  alignas(64) double s_x[W];
+  int iterations = 0;
+  SUBCASE("a non-finite point") {
+    for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+      CHECK_FALSE(InvertEverywhere<V>(X, {bad, X[0].y, X[0].z}, &iterations, s_x));
+      for (int l = 0; l < W; ++l) CHECK((s_x[l] >= -20.0 && s_x[l] <= 21.0));  // held within the clamp
+    }
+  }
+  SUBCASE("a flat cell") {
+    Vec3d flat[8];
+    for (int c = 0; c < 8; ++c) flat[c] = {X[c].x, X[c].y, X[0].z};
+    CHECK_FALSE(InvertEverywhere<V>(flat, flat[0], &iterations, s_x));
+    CHECK(iterations == 1);  // stopped where it is
+    for (int l = 0; l < W; ++l) CHECK(s_x[l] == 0.5);
+  }
+  SUBCASE("a point 50 cells away along the first axis") {
+    // a sheared box of dyadic corners: its bend and twist are exactly 0, so
+    // the bound alone would call any step converged
+    Vec3d box[8];
+    for (int c = 0; c < 8; ++c) {
+      const double a = c & 1, b = (c >> 1) & 1, k = (c >> 2) & 1;
+      box[c] = {10 + 0.5 * a + 0.125 * b, 20 + 0.25 * b, 30 + 0.5 * k + 0.0625 * a};
+    }
+    const TrilinearMap<double> box_map(box);
+    REQUIRE(box_map.Bend() == 0.0);
+    REQUIRE(box_map.Twist() == 0.0);
+    Vec3d far, J[3];
+    box_map.Evaluate({50.0, 0.5, 0.5}, &far, J);
+    CHECK_FALSE(InvertEverywhere<V>(box, far, &iterations, s_x));
+    CHECK(iterations == 12);
+    for (int l = 0; l < W; ++l) CHECK(s_x[l] == 21.0);  // clamped: the walk only takes the direction
+  }
 }
 
 }  // namespace
