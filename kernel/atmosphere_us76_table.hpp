@@ -167,8 +167,16 @@ DTRAJ_HD AirState<V> Us76(const V& z_m, MaskOf<V>* out_of_range) {
   const V x = t - i;  // in [0, 1] up to a rounding at the segment's top
   const V row = (GatherSmall(tab.first_row.data(), kS, is) + i) * V(static_cast<double>(u::kTableRow));
   V c[u::kTableRow];
-  LoadRows8(tab.rows.data(), ToIndex(row), c);
-  LoadRows8(tab.rows.data(), ToIndex(row + V(8.0)), c + 8);
+  const double row0 = FirstLane(row);
+  if (AllOf(row == V(row0))) {
+    // lanes at one interval (a group's bodies within a few hundred metres of
+    // each other, as they usually are): its coefficients broadcast, no transposes
+    const double* r = tab.rows.data() + static_cast<std::size_t>(row0);
+    for (std::size_t j = 0; j < u::kTableRow; ++j) c[j] = V(r[j]);
+  } else {
+    LoadRows8(tab.rows.data(), ToIndex(row), c);
+    LoadRows8(tab.rows.data(), ToIndex(row + V(8.0)), c + 8);
+  }
   const V p = Polynomial<6>(c + u::kRowP, x);
   const V rho = Polynomial<6>(c + u::kRowRho, x);
   const V TM = Polynomial<4>(c + u::kRowTM, x);

@@ -99,7 +99,10 @@ DTRAJ_HD V PowerLawFactor(const PowerLawTable* t, double exponent, double ref_he
   const V j = Floor(s);
   V c[kPowerLawRow];
   LoadRows8(t->pieces.data(), ToIndex(j * V(double(kPowerLawRow))), c);
-  const V f = Gather(t->binade.data(), ToIndex(k)) * Polynomial<6>(c, s - j);
+  // lanes in one binade (the usual case) take its factor without a gather
+  const double k0 = FirstLane(k);
+  const V binade = AllOf(k == V(k0)) ? V(t->binade[static_cast<std::size_t>(k0)]) : Gather(t->binade.data(), ToIndex(k));
+  const V f = binade * Polynomial<6>(c, s - j);
   V out = Select(in, f, V(0.0));  // h_s <= 0 and NaN: 0, as the formula gives
   const MaskOf<V> outside = hs > V(0.0) && !in;
   if (AnyOf(outside)) out = Select(outside, PowerLawFactorExact(exponent, ref_height_m, hs), out);

@@ -119,7 +119,11 @@ TEST_CASE_TEMPLATE("the US76 table and the power-law wind equal the scalar path 
   // of 80 km (where the kinetic temperature's interpolation is skipped only
   // when no lane needs it), out of range, NaN and inf; for the wind, heights
   // at, below and far above the surface, and those outside the table's
-  // binades (where the formula is taken for some lanes only).
+  // binades (where the formula is taken for some lanes only). Every eighth
+  // group's lanes lie within a metre of each other (one table interval and
+  // one binade as a rule, the usual case, which broadcasts its interval's
+  // coefficients and its binade's factor), also where that metre straddles
+  // an interval's end.
   constexpr int W = LaneTraits<V>::kWidth;
   namespace u = us76;
   std::vector<double> special = {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
@@ -144,6 +148,11 @@ TEST_CASE_TEMPLATE("the US76 table and the power-law wind equal the scalar path 
       const std::size_t k = static_cast<std::size_t>(n * W + i);
       z[i] = n % 4 == 0 ? special[k % special.size()] : (n % 4 == 1 ? near80(rng) : any(rng));
       h[i] = n % 3 == 0 ? special_hs[k % special_hs.size()] : std::exp2(lg(rng)) * (n % 7 == 0 ? -1.0 : 1.0);
+    }
+    if (n % 8 == 2) {
+      const double z0 = n % 16 == 2 ? any(rng) : u::table_detail::kBounds_m[(n / 16) % u::kTableSegments] - 0.5;
+      const double h0 = std::exp2(std::floor(lg(rng))) * 1.5;
+      for (int i = 0; i < W; ++i) z[i] = z0 + 0.1 * i, h[i] = h0 + 1e-3 * i;
     }
     MaskOf<V> oor = NoLanes<V>();
     const AirState<V> a = Us76(LoadLanes<V>(z), &oor);
