@@ -37,7 +37,7 @@ class BodySystem {
 
   // `hints` holds kWidth field-search hints that persist between steps.
   BodySystem(const SimulationModel& model, const BodyParams<V>& body, FieldHint* hints)
-      : model_(model), body_(body), hints_(hints) {}
+      : model_(model), body_(body), hints_(hints), up_W_(model.env.up_W()) {}
 
   BodyState<V> Derivative(const V& t_s, const BodyState<V>& x) {
     AeroEval<V> e;
@@ -57,6 +57,8 @@ class BodySystem {
   MaskOf<V> RateClamped() const { return rate_clamped_; }
   MaskOf<V> AtmosphereClamped() const { return atmosphere_clamped_; }
   const Environment& environment() const { return model_.env; }
+  // The environment's up direction, computed once with the system.
+  const Vec3d& up_W() const { return up_W_; }
   const BodyParams<V>& body() const { return body_; }
 
   // The largest step that keeps `steps_per_cell` steps in a cell of size cell_m.
@@ -77,12 +79,12 @@ class BodySystem {
   LocalAir<V> AirAt(const V& t_s, const Vec3<V>& p_W) {
     const Environment& env = model_.env;
     const V zero(0.0), inf(std::numeric_limits<double>::infinity());
-    LocalAir<V> la{{zero, zero, zero, zero, zero}, {zero, zero, zero}, GravityAt(env, p_W)};
+    LocalAir<V> la{{zero, zero, zero, zero, zero}, {zero, zero, zero}, GravityAt(env, p_W, up_W_)};
     cell_size_m_ = inf;
     MaskOf<V> in_field = NoLanes<V>();
     if (env.field) in_field = SampleField(t_s, p_W, &la);
     if (!AllOf(in_field)) {
-      const Ambient<V> amb = SampleAmbient(env, p_W);
+      const Ambient<V> amb = SampleAmbient(env, p_W, up_W_);
       la.air = {Select(in_field, la.air.rho, amb.air.rho), Select(in_field, la.air.p, amb.air.p),
                 Select(in_field, la.air.T, amb.air.T), Select(in_field, la.air.a, amb.air.a),
                 Select(in_field, la.air.mu, amb.air.mu)};
@@ -122,6 +124,7 @@ class BodySystem {
   const SimulationModel& model_;
   const BodyParams<V>& body_;
   FieldHint* hints_;
+  Vec3d up_W_;  // the environment's, once per system (not per evaluation)
   V cell_size_m_ = V(std::numeric_limits<double>::infinity());
   MaskOf<V> out_of_table_ = NoLanes<V>(), rate_clamped_ = NoLanes<V>(), atmosphere_clamped_ = NoLanes<V>();
 };

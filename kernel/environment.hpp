@@ -100,12 +100,18 @@ struct Ambient {
   MaskOf<V> atmosphere_clamped;  // altitude outside the atmosphere model's range
 };
 
-// altitude of p_W above the datum [m]: flat Earth, along up_W() from the
-// origin's altitude; with the Earth model, the geodetic height
+// altitude of p_W above the datum [m]: flat Earth, along up_W (env.up_W(),
+// which a caller evaluating many points computes once: its square root and
+// division are scalar work on the divider the lanes need) from the origin's
+// altitude; with the Earth model, the geodetic height
+template <class V>
+DTRAJ_HD V Altitude(const Environment& env, const Vec3<V>& p_W, const Vec3d& up_W) {
+  if (env.earth.on) return GeodeticPointFromWorld(env.earth, p_W).h_m;
+  return V(env.origin_altitude_m) + Dot(p_W, Splat<V>(up_W));
+}
 template <class V>
 DTRAJ_HD V Altitude(const Environment& env, const Vec3<V>& p_W) {
-  if (env.earth.on) return GeodeticPointFromWorld(env.earth, p_W).h_m;
-  return V(env.origin_altitude_m) + Dot(p_W, Splat<V>(env.up_W()));
+  return Altitude(env, p_W, env.up_W());
 }
 
 template <class V>
@@ -148,9 +154,9 @@ DTRAJ_HD Ambient<V> AmbientAtAltitude(const Environment& env, const V& h) {
 }
 
 // The ambient air at p_W; with the Earth model, at its geodetic height, and
-// NED wind vectors turned into W at the point.
+// NED wind vectors turned into W at the point. up_W: env.up_W().
 template <class V>
-DTRAJ_HD Ambient<V> SampleAmbient(const Environment& env, const Vec3<V>& p_W) {
+DTRAJ_HD Ambient<V> SampleAmbient(const Environment& env, const Vec3<V>& p_W, const Vec3d& up_W) {
   if (env.earth.on) {
     // one geodetic solution for the altitude and the NED axes of the wind
     const GeodeticPoint<V> g = GeodeticPointFromWorld(env.earth, p_W);
@@ -159,20 +165,28 @@ DTRAJ_HD Ambient<V> SampleAmbient(const Environment& env, const Vec3<V>& p_W) {
       out.v_air_W = NedAxesW(env.earth, g) * out.v_air_W;
     return out;
   }
-  return AmbientAtAltitude<V>(env, Altitude(env, p_W));
+  return AmbientAtAltitude<V>(env, Altitude(env, p_W, up_W));
+}
+template <class V>
+DTRAJ_HD Ambient<V> SampleAmbient(const Environment& env, const Vec3<V>& p_W) {
+  return SampleAmbient(env, p_W, env.up_W());
 }
 
 // Gravity at p_W: constant, or scaled by (r0/(r0 + h))^2 with the altitude.
 // With the Earth model: its gravitation (inverse-square or J2; the
 // centrifugal term is a rotating-frame term, kernel/rigid_body.hpp).
 template <class V>
-DTRAJ_HD Vec3<V> GravityAt(const Environment& env, const Vec3<V>& p_W) {
+DTRAJ_HD Vec3<V> GravityAt(const Environment& env, const Vec3<V>& p_W, const Vec3d& up_W) {
   if (env.earth.on) return EarthGravitationW(env.earth, p_W);
   const Vec3<V> g0 = Splat<V>(env.gravity.g_W);
   if (env.gravity.kind == GravityKind::kConstant) return g0;
   const V r0(env.gravity.r0_m);
-  const V ratio = r0 / (r0 + Altitude(env, p_W));
+  const V ratio = r0 / (r0 + Altitude(env, p_W, up_W));
   return (ratio * ratio) * g0;
+}
+template <class V>
+DTRAJ_HD Vec3<V> GravityAt(const Environment& env, const Vec3<V>& p_W) {
+  return GravityAt(env, p_W, env.up_W());
 }
 
 // q_WL: the level frame L of docs/conventions.md §2 at p_W (for Euler angles): from

@@ -98,12 +98,12 @@ DTRAJ_HD V NextGridTime(const V& t, const V& t0, double G) {
 }
 
 // Signed distance to the nearest end surface: altitude above the ground and
-// distance inside the box; <= 0 once a body has crossed one.
+// distance inside the box; <= 0 once a body has crossed one. up_W: env.up_W().
 template <class V>
-DTRAJ_HD V EndSurfaceDistance(const Environment& env, const EndConditions& end, const BodyState<V>& x,
-                              MaskOf<V>* ground_is_nearest) {
+DTRAJ_HD V EndSurfaceDistance(const Environment& env, const Vec3d& up_W, const EndConditions& end,
+                              const BodyState<V>& x, MaskOf<V>* ground_is_nearest) {
   const V inf(std::numeric_limits<double>::infinity());
-  const V d_ground = end.ground ? Altitude(env, x.p_W()) - V(end.ground_altitude_m) : inf;
+  const V d_ground = end.ground ? Altitude(env, x.p_W(), up_W) - V(end.ground_altitude_m) : inf;
   V d_box = inf;
   if (end.box) {
     const Vec3<V> p = x.p_W();
@@ -430,7 +430,7 @@ DTRAJ_HD void AdvanceLanes(System& sys, const IntegratorSettings& s, const EndCo
   const V clearance(scene ? scene->Clearance() : 0.0);
   // signed distance at time t to the nearest end surface (ground, box, a crossed facility surface)
   auto distance = [&](const BodyState<V>& x, const V& t, MaskOf<V>* ground_is_nearest, MaskOf<V>* surface_is_nearest) {
-    const V d_end = EndSurfaceDistance(sys.environment(), end, x, ground_is_nearest);
+    const V d_end = EndSurfaceDistance(sys.environment(), sys.up_W(), end, x, ground_is_nearest);
     Vec3<V> n_W, p_W, v_W;
     planes.At(t, x.p_W(), hit, &n_W, &p_W, &v_W);
     const V d_surf = Select(hit, Dot(n_W, x.p_W() - p_W) - clearance, inf);

@@ -61,7 +61,7 @@ LaneIntegrator<double> InitLane(const SimulationModel& model, const BodyInit& in
   // tolerance (a geodetic altitude of 0 comes back as -6e-13 m at some
   // latitudes, the round-off of the geodetic -> W -> geodetic round trip)
   MaskOf<double> ground = false;
-  if (EndSurfaceDistance(model.env, model.end, L.x, &ground) < -model.end.event_tolerance_m) {
+  if (EndSurfaceDistance(model.env, model.env.up_W(), model.end, L.x, &ground) < -model.end.event_tolerance_m) {
     L.status = double(ground ? LaneStatus::kGround : LaneStatus::kExitedDomain);
   }
   if (!(L.t_s < model.end.t_max_s)) L.status = double(LaneStatus::kTimeLimit);
