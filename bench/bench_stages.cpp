@@ -89,7 +89,7 @@ DTRAJ_TARGET_FLATTEN double StagePass(const StageInputs& in, Stage stage) {
     BodyState<V> x;
     for (int i = 0; i < BodyState<V>::kSize; ++i) x.s[i] = LoadLanes<V>(in.state[i].data() + first);
     if (stage == Stage::kAmbient) {
-      const Ambient<V> a = SampleAmbient(in.model.env, x.p_W());
+      const Ambient<V> a = SampleAmbient(in.model.env, x.p_W(), sys.up_W());  // as BodySystem::AirAt
       sink = sink + a.air.rho + a.v_air_W.x;
     } else if (stage == Stage::kDerivative) {
       const BodyState<V> dx = sys.Derivative(V(0.0), x);
